@@ -1,0 +1,12 @@
+# Areas, leaves first. A target may link only the areas listed before it (one-way deps).
+relight_area(base   DEPS fmt::fmt)
+relight_area(math   DEPS relight_base PkgConfig::OPENBLAS)
+relight_area(io     DEPS relight_math opencv::core opencv::imgproc opencv::imgcodecs OpenEXR::OpenEXR)
+relight_area(core   DEPS relight_base nlohmann_json::nlohmann_json PkgConfig::XXHASH spdlog::spdlog Threads::Threads)
+relight_area(manifest DEPS relight_base yaml-cpp nlohmann_json::nlohmann_json)
+relight_area(stages DEPS relight_math relight_io nlohmann_json::nlohmann_json NLopt::nlopt opencv::photo spdlog::spdlog)
+relight_area(synth  DEPS relight_math relight_io relight_manifest yaml-cpp nlohmann_json::nlohmann_json)
+relight_area(cli    DEPS relight_core relight_manifest relight_stages relight_synth CLI11::CLI11 spdlog::spdlog)
+
+add_executable(relight-pipeline ${CMAKE_SOURCE_DIR}/src/main.cpp)
+target_link_libraries(relight-pipeline PRIVATE relight_cli)

@@ -1,0 +1,25 @@
+#pragma once
+/// Small file helpers used by every area: whole-file reads and crash-safe writes.
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace relight {
+
+/// Reads a whole file as bytes. Throws UserError naming the file when it cannot be read.
+std::vector<std::uint8_t> read_file_bytes(const std::filesystem::path& path);
+
+/// Reads a whole file as text. Throws UserError naming the file when it cannot be read.
+std::string read_file_text(const std::filesystem::path& path);
+
+/// Writes `bytes` to `path` atomically: a temporary file beside it is written, flushed
+/// (fsync) and renamed over `path`, so a reader sees the old file or the new one, never a
+/// partial one. Creates missing parent folders. Throws UserError on failure.
+void write_file_atomic(const std::filesystem::path& path, std::string_view bytes);
+
+/// A unique temporary path beside `path` (same folder, so a rename is atomic).
+std::filesystem::path temporary_path_beside(const std::filesystem::path& path);
+
+}  // namespace relight

@@ -1,0 +1,46 @@
+#include "cli/app.h"
+
+#include <spdlog/spdlog.h>
+
+#include <CLI/CLI.hpp>
+#include <cstdio>
+#include <exception>
+
+#include "base/error.h"
+
+namespace relight::cli {
+
+int main(int argc, char** argv) {
+  CLI::App app{
+      "relight-pipeline: relight a photographed object under any HDR environment map.\n"
+      "Turns a capture (exposure brackets, light probes, masks) described in a YAML manifest "
+      "into relit frames, through a cached stage graph.",
+      "relight-pipeline"};
+  app.set_version_flag("--version", std::string("relight-pipeline ") + RELIGHT_VERSION);
+  app.require_subcommand(1);
+  app.fallthrough(false);
+  bool verbose = false;
+  app.add_flag("-v,--verbose", verbose, "Debug logging on stderr");
+  app.parse_complete_callback(
+      [&] { spdlog::set_level(verbose ? spdlog::level::debug : spdlog::level::info); });
+
+  int exit_code = 0;
+  // Verbs, in the order --help lists them.
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    int rc = app.exit(e);
+    // Usage errors are the user's: exit 1, as the command-line contract says.
+    return rc == 0 ? 0 : 1;
+  } catch (const UserError& e) {
+    std::fprintf(stderr, "relight-pipeline: error: %s\n", e.what());
+    return 1;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "relight-pipeline: internal error: %s\n", e.what());
+    return 2;
+  }
+  return exit_code;
+}
+
+}  // namespace relight::cli

@@ -1,0 +1,16 @@
+#pragma once
+/// The `relight-pipeline` command line: verbs, exit codes (0 ok, 1 user error, 2 internal).
+namespace CLI {
+class App;
+}
+
+namespace relight::cli {
+
+/// Runs the command line and returns the process exit code.
+int main(int argc, char** argv);
+
+/// Each verb lives in its own file (verb_<name>.cpp) and registers itself on the app here.
+/// The callback it installs returns the verb's exit code through `exit_code`.
+// (declarations follow, one per verb)
+
+}  // namespace relight::cli

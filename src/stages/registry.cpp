@@ -1,0 +1,40 @@
+#include <algorithm>
+
+#include "base/error.h"
+#include "stages/stage.h"
+
+namespace relight::stages {
+
+// Each stage file declares its entry point here; the table below is the only list of kinds.
+// (declarations: void run_<kind>(const StageIO&);)
+
+namespace {
+// Bump a kind's version whenever its output for the same inputs changes.
+constexpr StageKind kKinds[] = {
+    {"", 0, nullptr},  // sentinel so the table is never empty; skipped by lookups
+};
+}  // namespace
+
+std::span<const StageKind> stage_kinds() { return {kKinds + 1, std::size(kKinds) - 1}; }
+
+const StageKind* find_stage_kind(std::string_view name) {
+  for (const auto& k : stage_kinds())
+    if (k.name == name) return &k;
+  return nullptr;
+}
+
+const std::filesystem::path& StageIO::input(const std::string& name) const {
+  auto it = inputs.find(name);
+  if (it == inputs.end() || it->second.empty()) fail("stage input '{}' is missing", name);
+  if (it->second.size() != 1)
+    fail("stage input '{}' holds {} files where one was expected", name, it->second.size());
+  return it->second.front();
+}
+
+const std::vector<std::filesystem::path>& StageIO::input_list(const std::string& name) const {
+  static const std::vector<std::filesystem::path> none;  // immutable empty sentinel
+  auto it = inputs.find(name);
+  return it == inputs.end() ? none : it->second;
+}
+
+}  // namespace relight::stages

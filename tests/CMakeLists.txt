@@ -1,0 +1,23 @@
+include(${CMAKE_SOURCE_DIR}/cmake/RelightTests.cmake)
+
+# Unit tests: tests/unit/<area>/*.cpp become one doctest binary per area, registered with ctest
+# one test case at a time (label "unit"). An area is tested against its own library only.
+add_library(relight_doctest_main OBJECT ${CMAKE_CURRENT_SOURCE_DIR}/unit/doctest_main.cpp)
+target_link_libraries(relight_doctest_main PUBLIC doctest::doctest relight_options)
+
+relight_unit_tests(math     relight_math)
+relight_unit_tests(io       relight_io)
+relight_unit_tests(core     relight_core)
+relight_unit_tests(manifest relight_manifest)
+relight_unit_tests(stages   relight_stages)
+relight_unit_tests(synth    relight_synth)
+relight_unit_tests(cli      relight_cli)
+
+# End-to-end tests: tests/e2e/*.sh run the real executable (label "e2e").
+file(GLOB _e2e CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/e2e/*.sh)
+foreach(_t ${_e2e})
+  get_filename_component(_n ${_t} NAME_WE)
+  add_test(NAME e2e.${_n} COMMAND bash ${_t})
+  set_tests_properties(e2e.${_n} PROPERTIES LABELS e2e
+    ENVIRONMENT "RELIGHT_BIN=$<TARGET_FILE:relight-pipeline>;RELIGHT_SOURCE_DIR=${CMAKE_SOURCE_DIR};RELIGHT_SHARED_DATA=${RELIGHT_SHARED_DATA}")
+endforeach()
