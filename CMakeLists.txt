@@ -37,7 +37,7 @@ target_compile_definitions(relight_options INTERFACE
 target_include_directories(relight_options INTERFACE ${CMAKE_SOURCE_DIR}/src)
 
 # One static library per area; links encode the one-way dependencies of DESIGN.md:
-#   cli -> core, manifest, stages, synth -> math, io -> base
+#   cli -> core, manifest, stages, synth; manifest, stages, synth -> io -> math -> base; core -> base
 function(relight_area name)
   cmake_parse_arguments(A "" "" "DEPS" ${ARGN})
   file(GLOB _src CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/${name}/*.cpp)
