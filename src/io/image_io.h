@@ -1,0 +1,189 @@
+#pragma once
+/// Image and array files: the only place where file formats, OpenCV and OpenEXR are seen.
+///
+/// Reading gives one `relight::Image` (float, interleaved, RGB(A) order, top row first) from
+/// OpenEXR, PFM, Radiance .hdr (RGBE), PNG 8/16, TIFF 8/16/float, JPEG and TGA. The format is
+/// detected from the file's magic bytes (the extension is only a fallback for formats without
+/// one). Float formats (EXR, PFM, HDR, float TIFF) return their values unchanged. Integer
+/// formats (PNG, TIFF, JPEG, TGA) return the stored code values normalised to [0, 1]
+/// (v / 255 or v / 65535) and are NOT linearised: inverting the camera response or display
+/// gamma is a stage's job (hdr_merge), not io's. Greyscale files give 1 channel, RGB 3, RGBA 4.
+///
+/// Every failure a user can cause (missing file, unknown format, truncated or corrupt data,
+/// unsupported variant, NaN/Inf on write) throws relight::UserError whose message starts with
+/// the file's path and says what is wrong, e.g. "x.hdr: truncated RLE scanline 17 of 128".
+/// A read either returns a complete image or throws: never a partial image.
+#include <cstddef>
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "math/image.h"
+
+namespace relight::io {
+
+/// The file formats io knows.
+enum class ImageFormat { exr, pfm, hdr, png, tiff, jpeg, tga };
+
+/// Short lower-case name of a format: "exr", "pfm", "hdr", "png", "tiff", "jpeg", "tga".
+std::string_view format_name(ImageFormat format);
+
+/// What a file holds, read from its header only.
+struct ImageInfo {
+  int width = 0;       ///< pixels
+  int height = 0;      ///< pixels
+  int channels = 0;    ///< channels read_image() would return: 1, 3 or 4
+  std::string format;  ///< format_name() of the detected format
+};
+
+/// Reads a whole image file (any format listed above) into linear float RGB(A)/grey, top row
+/// first. EXR: half, float or uint channels; R,G,B[,A], luminance/chroma (Y,RY,BY) or a single
+/// channel of any name; string attributes go to Image::attributes (other formats give none).
+/// PFM: 'PF' (RGB) and 'Pf' (grey), either byte order, rows flipped to top-first. Radiance:
+/// flat or RLE (old and new) RGBE, "-Y H +X W" only; EXPOSURE= is recorded in the attributes
+/// as "hdr:exposure" but NOT applied (values are returned as stored, as HDRShop and most
+/// readers do). TGA: types 2/3/10/11, 24/32-bit colour or 8-bit grey, either origin.
+/// Throws UserError naming the file on any error (see the file comment).
+Image read_image(const std::filesystem::path& path);
+
+/// Reads only the header (cheap: no pixel decoding except for TIFF files that need it) and
+/// returns the size and channel count read_image() would give. Throws UserError naming the
+/// file when it is missing, not an image, or its header is corrupt or truncated. A file
+/// whose header is fine but whose pixel data is truncated passes here and fails in read_image.
+ImageInfo read_image_info(const std::filesystem::path& path);
+
+/// Sample type of EXR channels on write.
+enum class ExrPixelType {
+  half,     ///< 16-bit float; finite values beyond +-65504 saturate to +-65504 (never Inf)
+  float32,  ///< 32-bit float: values are kept exactly
+};
+
+/// How write_image() encodes. Defaults keep the most precision each format has.
+struct WriteOptions {
+  ExrPixelType exr_pixel = ExrPixelType::float32;  ///< .exr sample type
+  int png_bit_depth = 16;                          ///< .png: 8 or 16
+};
+
+/// Writes `image` in the format given by the extension of `path` (case-insensitive):
+///  .exr  channels R,G,B / R,G,B,A / Y (1 channel), half or float (WriteOptions), ZIP
+///        compression, Image::attributes written as string attributes;
+///  .pfm  'PF' (3 channels) or 'Pf' (1 channel), little-endian, bottom-up rows as PFM requires;
+///  .hdr  Radiance RGBE with new-style RLE, "-Y H +X W"; 1 channel is written as grey RGB;
+///        negative values are written as 0 (RGBE cannot hold them); attributes are dropped;
+///  .png  8 or 16 bit (WriteOptions), 1/3/4 channels, values clamped to [0, 1] and quantised
+///        with rounding (no gamma applied: values are written as given);
+///  .tif/.tiff  16-bit, 1/3/4 channels, clamped and rounded like PNG.
+/// The write is atomic: the bytes are encoded in memory and written through a temporary file
+/// renamed over `path` (missing folders are created). Throws UserError naming the file for an
+/// unsupported extension or channel count, a NaN/Inf value (nothing is written), an empty
+/// image, or an I/O failure.
+void write_image(const std::filesystem::path& path, const Image& image,
+                 const WriteOptions& options = {});
+
+/// Writes a display preview of a linear image: values times 2^exposure_stops, clamped to
+/// [0, 1], sRGB-encoded (IEC 61966-2-1 curve; alpha is only clamped), as an 8-bit PNG.
+/// Atomic like write_image. Throws UserError naming the file for NaN/Inf values, an
+/// unsupported channel count (1, 3 or 4 are accepted) or an I/O failure.
+void write_display_png(const std::filesystem::path& path, const Image& linear,
+                       double exposure_stops = 0.0);
+
+/// The sRGB transfer function (IEC 61966-2-1) from linear [0, 1] to encoded [0, 1]; inputs
+/// outside [0, 1] are clamped first.
+float srgb_from_linear(float linear);
+
+// ---------------------------------------------------------------------------------------------
+// Array blobs: stacks and weights (DESIGN "Artifact"). File layout, all little-endian:
+//   bytes  0..7   magic "RLARRAY1"
+//   bytes  8..11  dtype (u32: 1 = f32, 2 = f16)
+//   bytes 12..15  number of dims (u32, 1..4)
+//   bytes 16..47  dims (4 x u64; unused dims are 1)
+//   bytes 48..55  payload size in bytes (u64)
+//   bytes 56..63  reserved (0)
+//   bytes 64..    payload: row-major (last dim fastest) raw elements
+// The payload starts at offset 64 so that a memory mapping of the file gives aligned data.
+// ---------------------------------------------------------------------------------------------
+
+/// Element type of an array blob.
+enum class DType : std::uint32_t {
+  f32 = 1,  ///< IEEE float32
+  f16 = 2,  ///< IEEE half (binary16), as produced by half_from_float()
+};
+
+/// Size in bytes of one element of `dtype` (4 or 2).
+std::size_t dtype_size(DType dtype);
+
+/// Element type and shape (1 to 4 dims, each >= 1, row-major with the last dim fastest).
+struct ArrayHeader {
+  DType dtype = DType::f32;
+  std::vector<std::uint64_t> shape;
+
+  /// Product of the dims (0 for an empty shape).
+  std::uint64_t element_count() const;
+  /// element_count() * dtype_size(dtype).
+  std::uint64_t payload_bytes() const;
+};
+
+/// Offset of the payload in an array file (bytes).
+inline constexpr std::size_t kArrayPayloadOffset = 64;
+
+/// Writes an array blob atomically (temporary file + rename). `data` points to
+/// header.payload_bytes() bytes in the host's (little-endian) order. For f32 data, NaN/Inf
+/// values are refused. Throws UserError naming the file for a bad shape (0 or > 4 dims, a zero
+/// dim), a NaN/Inf (f32), or an I/O failure.
+void write_array(const std::filesystem::path& path, const ArrayHeader& header, const void* data);
+
+/// A read-only memory mapping of an array blob, unmapped on destruction (move-only).
+class MappedArray {
+ public:
+  /// Maps `path` and checks its header. Throws UserError naming the file when it cannot be
+  /// opened, is not an array blob (bad magic), has a bad dtype or shape, or is shorter or
+  /// longer than its header says ("truncated: header says N payload bytes, file has M").
+  explicit MappedArray(const std::filesystem::path& path);
+  ~MappedArray();
+  MappedArray(MappedArray&& other) noexcept;
+  MappedArray& operator=(MappedArray&& other) noexcept;
+  MappedArray(const MappedArray&) = delete;
+  MappedArray& operator=(const MappedArray&) = delete;
+
+  /// The dims, as written (1 to 4 values).
+  const std::vector<std::uint64_t>& shape() const { return header_.shape; }
+  /// Element type.
+  DType dtype() const { return header_.dtype; }
+  /// The header (dtype and shape).
+  const ArrayHeader& header() const { return header_; }
+  /// Number of elements.
+  std::uint64_t element_count() const { return header_.element_count(); }
+  /// Start of the payload (64-byte aligned within the mapping, which is page aligned).
+  const void* data() const;
+  /// The payload as float32; throws UserError naming the file when dtype() is not f32.
+  const float* f32() const;
+  /// The payload as half bits; throws UserError naming the file when dtype() is not f16.
+  const std::uint16_t* f16() const;
+  /// The mapped file's path.
+  const std::filesystem::path& path() const { return path_; }
+
+ private:
+  void release() noexcept;
+  std::filesystem::path path_;
+  ArrayHeader header_;
+  void* map_ = nullptr;
+  std::size_t map_size_ = 0;
+};
+
+/// IEEE half bits from a float, rounding to nearest even. Finite values beyond +-65504
+/// saturate to +-65504 (never Inf); +-Inf stays +-Inf and NaN stays NaN (callers that must not
+/// store them check first); values below the smallest half subnormal become +-0.
+std::uint16_t half_from_float(float value);
+
+/// Float from IEEE half bits (exact).
+float float_from_half(std::uint16_t bits);
+
+/// Converts `count` floats to half bits with half_from_float().
+void halves_from_floats(const float* in, std::uint16_t* out, std::size_t count);
+
+/// Converts `count` half bits to floats with float_from_half().
+void floats_from_halves(const std::uint16_t* in, float* out, std::size_t count);
+
+}  // namespace relight::io
