@@ -23,13 +23,12 @@
 #include <filesystem>
 #include <functional>
 #include <map>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <set>
 #include <string>
 #include <string_view>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "core/graph.h"
 
@@ -109,9 +108,9 @@ struct NodeResult {
   /// Which part changed, for messages: "weighting: \"hat\" -> \"tent\"", "slot 'brackets':
   /// c/0.png", "output 'radiance.exr' of node 'hdr/c3'"... Empty when nothing to add.
   std::string detail;
-  std::string error;    ///< failed: the cause; skipped: which failed node it depended on
-  std::string key;      ///< node key (hex), empty when not computable (dry run downstream)
-  double seconds = 0;   ///< wall time of the stage (ran/failed), of the recorded run (cached)
+  std::string error;   ///< failed: the cause; skipped: which failed node it depended on
+  std::string key;     ///< node key (hex), empty when not computable (dry run downstream)
+  double seconds = 0;  ///< wall time of the stage (ran/failed), of the recorded run (cached)
   std::map<std::string, std::string> outputs;  ///< output name -> object name in the cache
 };
 
