@@ -1,0 +1,57 @@
+#pragma once
+/// The planner registry: turns a pipeline manifest and a capture manifest into the stage graph
+/// the executor runs. One planner per pipeline kind, each in its own file
+/// (src/cli/plan_<kind>.cpp, e.g. plan_light_stage.cpp), listed in the constant table of
+/// plan.cpp. A planner only builds nodes: it never reads images or touches the cache.
+#include <nlohmann/json.hpp>
+#include <span>
+#include <string>
+#include <string_view>
+
+#include "core/graph.h"
+#include "manifest/capture.h"
+#include "manifest/pipeline.h"
+
+namespace relight::cli {
+
+/// What a planner returns.
+struct Plan {
+  core::Graph graph;
+  /// `auto` choices the planner made (mask set, Gaussian width, sample counts...), each with
+  /// its reason, e.g. {"find_lights.mask_set": {"value": "low_freq", "reason": "..."}}.
+  /// Copied into run.json.
+  nlohmann::json decisions = nlohmann::json::object();
+};
+
+/// A planner: builds the graph for one pipeline kind. Throws UserError (naming the manifest
+/// file and line) when the two manifests do not fit together (e.g. an office-room pipeline
+/// on a light-stage capture).
+using PlanFn = Plan (*)(const manifest::PipelineManifest& pipeline,
+                        const manifest::CaptureManifest& capture);
+
+/// One row of the planner table.
+struct PipelinePlanner {
+  manifest::PipelineKind kind;
+  PlanFn plan;
+};
+
+/// Every pipeline kind that can be planned (the constant table in plan.cpp; may be empty).
+std::span<const PipelinePlanner> pipeline_planners();
+
+/// True when at least one pipeline kind can be planned: the verbs run/status/dag/clean are
+/// registered (and listed in --help) only then.
+bool have_pipeline_planners();
+
+/// Plans `pipeline` on `capture` by dispatching on pipeline.kind, then validates the graph.
+/// Throws UserError "FILE:LINE:COL: unknown pipeline kind 'x' (known: ...)" when no planner
+/// handles the kind, and whatever the planner throws.
+Plan plan_pipeline(const manifest::PipelineManifest& pipeline,
+                   const manifest::CaptureManifest& capture);
+
+/// A node of stage kind `kind` with its version taken from the stage registry
+/// (stages/registry.cpp), for planners. Throws UserError "LOCATION: unknown stage kind 'x'"
+/// when the registry has no such kind.
+core::Node stage_node(std::string id, std::string_view kind, nlohmann::json params,
+                      std::string location);
+
+}  // namespace relight::cli
