@@ -80,8 +80,8 @@ Image rotate_latlong_y(const Image& map, double angle);
 /// target pixel is the solid-angle-weighted mean of the source area it covers (exact
 /// overlaps, so non-integer ratios are right); along an axis that grows it is linear
 /// interpolation between pixel centres (wrapping in phi, clamped in theta); the result is then
-/// rescaled per channel so its energy equals the source's (channels with zero energy are left
-/// as they are). Attributes are copied. Width and height must be >= 1 (asserted; callers
+/// rescaled per channel so its energy equals the source's (channels whose energy is not positive
+/// are left as they are). Attributes are copied. Width and height must be >= 1 (asserted; callers
 /// validate user input).
 Image resample_latlong(const Image& map, int width, int height);
 
