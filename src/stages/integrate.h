@@ -1,0 +1,90 @@
+#pragma once
+/// Integration of the env map over the Voronoi cells: one RGB weight per light and rotation
+/// (thesis 4.2.3, eq. 4.2-4.8).
+///
+/// Rotations. Rotating the env map by a about +y (L_a(theta, phi) = L(theta, phi - a), DESIGN
+/// "Conventions") gives weights w_i(a) = sum over the pixels of cell i of L_a dOmega. This
+/// module computes them by ROTATING THE DIRECTIONS instead: w_i(a) is the integral of the
+/// unrotated map over the cell of the light rotated by -a, so the map is never resampled (no
+/// interpolation blur) and the K rotations share their work: a rotation by s = a W / 2 pi
+/// pixels = n + f (integer n, fraction f) reuses the cells computed at sub-pixel offset f,
+/// shifted by n columns. There is one cell map per distinct fraction (one in all when W is a
+/// multiple of K), then every rotation costs one pass over the map. `weights_rotating_map` is
+/// the reference that rotates the map (circular linear interpolation); the two agree exactly
+/// for whole-pixel shifts and to the interpolation error otherwise (tests pin both).
+#include <array>
+#include <filesystem>
+#include <vector>
+
+#include "math/image.h"
+#include "stages/light_directions.h"
+#include "stages/stage.h"
+#include "stages/voronoi.h"
+
+namespace relight::stages {
+
+/// How a cell's pixels are weighted.
+enum class IntegrationKind {
+  point,             ///< eq. 4.3-4.5: every pixel of the cell counts fully (Masselus et al.)
+  gaussian_pixel,    ///< eq. 4.6-4.8: times the thesis's 2-d Gaussian in map pixels around the
+                     ///< light's pixel, G = exp(-(dx^2 + dy^2) / 2 var) / (2 pi var), dx wrapped
+                     ///< around the seam; `pixel_variance` in (working-resolution pixels)^2
+  gaussian_angular,  ///< times exp((cos(angle to the light) - 1) / sigma^2): a Gaussian of
+                     ///< width ~sigma radians on the sphere, peak 1, right at seam and poles
+};
+
+/// How the lights' intensities enter the weights.
+enum class IntensityUse {
+  divide,    ///< weight / I: each image is divided by its light's intensity (physically right)
+  multiply,  ///< weight * I, as the thesis's eq. 4.3 writes it
+  ignore,    ///< intensities are not used
+};
+
+/// Options of the integration. Defaults: point integration, divide by the intensities.
+struct IntegrateOptions {
+  IntegrationKind kind = IntegrationKind::point;
+  double pixel_variance = 300.0;  ///< gaussian_pixel: variance, pixels^2 (thesis uses 300)
+  double angular_sigma = 0.1;     ///< gaussian_angular: width, radians
+  IntensityUse intensities = IntensityUse::divide;
+};
+
+/// Weights of K rotations x N lights x 3 channels: w[(k * N + i) * 3 + c], in radiance x sr
+/// (point/angular) divided or multiplied by the light's intensity per the options.
+struct Weights {
+  int rotations = 0;
+  int lights = 0;
+  std::vector<double> angles_deg;  ///< the rotation of each frame, degrees
+  std::vector<double> w;
+
+  double at(int k, int i, int c) const {
+    return w[(static_cast<std::size_t>(k) * lights + i) * 3 + c];
+  }
+};
+
+/// Weights for every rotation in `angles_deg` (degrees about +y) of the RGB lat-long map
+/// `envmap` (linear radiance) over the cells of `lights`, by rotating the directions (see the
+/// file comment). `base_cells` (the cells at offset 0, e.g. from the voronoi stage) is reused
+/// when given and must match the map's size. The map must have 3 channels (asserted).
+Weights integrate_weights(const Image& envmap, const LightSet& lights,
+                          const std::vector<double>& angles_deg, const IntegrateOptions& options,
+                          const CellMap* base_cells = nullptr);
+
+/// Reference path: each rotation resamples the map (math::rotate_latlong_y) and integrates it
+/// over the fixed cells. Same result as integrate_weights up to interpolation.
+Weights weights_rotating_map(const Image& envmap, const LightSet& lights,
+                             const std::vector<double>& angles_deg,
+                             const IntegrateOptions& options);
+
+/// Writes weights.rla (f32 array [K, N, 3]) and weights.json ({"angles_deg": [...]}) into `dir`.
+/// Throws UserError naming the file when a weight is not finite.
+void write_weights(const std::filesystem::path& dir, const Weights& weights);
+/// Reads what write_weights wrote; throws UserError naming the file when it is malformed.
+Weights read_weights(const std::filesystem::path& rla, const std::filesystem::path& json);
+
+/// Stage `integrate`. Inputs: "lights" (directions.json), "cells" (cells.rla), "envmap"
+/// (working-resolution envmap.exr). Params: kind (point | gaussian_pixel | gaussian_angular),
+/// variance (px^2), sigma_deg (degrees), intensities (divide | multiply | ignore),
+/// rotations_deg (list of degrees, default [0]). Outputs: weights.rla, weights.json.
+void run_integrate(const StageIO& io);
+
+}  // namespace relight::stages

@@ -1,0 +1,68 @@
+#pragma once
+/// Light-stage light directions and intensities (thesis 4.1, 4.2.1). The project's convention
+/// is a unit vector from the object toward the light (DESIGN "Conventions"); files written the
+/// other way round (from the light toward the object, like Debevec's light stage 6 file) are
+/// read with DirectionConvention::toward_object and negated.
+#include <array>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "math/vec.h"
+#include "stages/stage.h"
+
+namespace relight::stages {
+
+/// Which way the vectors of a directions file point.
+enum class DirectionConvention {
+  from_object,    ///< from the object toward the light (ours; the UW photometric-stereo files)
+  toward_object,  ///< from the light toward the object (Debevec's light stage 6 file)
+};
+
+/// Parses "from_object" / "toward_object"; throws UserError naming `where` otherwise.
+DirectionConvention direction_convention_from_name(std::string_view name, std::string_view where);
+
+/// Light directions read from a text file: one light per line, three numbers "x y z"
+/// (spaces, tabs or commas between them); blank lines and lines starting with '#' are skipped;
+/// an optional first line holding a single integer is the light count and must match the
+/// number of lines that follow. Each vector is normalised and, for toward_object, negated, so
+/// the result is always unit vectors from the object toward the light (world frame, y up).
+/// `source` names the file in messages. When `expected_count` is given (the number of images)
+/// the count must match. Throws UserError naming the file and line for a line that is not
+/// three finite numbers, a zero vector, a count mismatch, or an empty file.
+std::vector<math::Vec3> parse_light_directions(std::string_view text, const std::string& source,
+                                               DirectionConvention convention,
+                                               std::optional<int> expected_count = std::nullopt);
+
+/// Light intensities (relative radiance of each light, per RGB channel) from a text file in
+/// the same line format: "r g b" or a single grey value per line, optional count line first.
+/// Throws UserError naming the file and line for a malformed line, a value <= 0 or non-finite,
+/// or a count different from `expected_count`.
+std::vector<std::array<double, 3>> parse_light_intensities(std::string_view text,
+                                                           const std::string& source,
+                                                           int expected_count);
+
+/// The artifact the `light_directions` stage writes (directions.json): unit directions and
+/// per-channel intensities (all 1 when the capture gives none), one per image.
+struct LightSet {
+  std::vector<math::Vec3> directions;
+  std::vector<std::array<double, 3>> intensities;
+};
+
+/// JSON form {"directions": [[x,y,z],...], "intensities": [[r,g,b],...]}.
+nlohmann::json light_set_to_json(const LightSet& lights);
+/// Reads the JSON form; throws UserError naming `source` when it is malformed, the two lists
+/// differ in length, a direction is not unit length (to 1e-6) or an intensity is not > 0.
+LightSet light_set_from_json(const nlohmann::json& j, const std::string& source);
+/// Reads a directions.json file (see light_set_from_json).
+LightSet read_light_set(const std::filesystem::path& path);
+
+/// Stage `light_directions`. Inputs: "directions" (text file), optional "intensities" (text
+/// file). Params: convention (from_object | toward_object, default from_object), count (number
+/// of images, optional). Output: directions.json.
+void run_light_directions(const StageIO& io);
+
+}  // namespace relight::stages

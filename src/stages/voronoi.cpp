@@ -1,0 +1,139 @@
+#include "stages/voronoi.h"
+
+#include <algorithm>
+#include <cassert>
+#include <cmath>
+
+#include "base/error.h"
+#include "io/image_io.h"
+#include "math/latlong.h"
+#include "stages/light_directions.h"
+#include "stages/params.h"
+
+namespace relight::stages {
+
+CellMap voronoi_cells(const std::vector<math::Vec3>& directions, int width, int height,
+                      double u_offset) {
+  assert(!directions.empty() && width >= 1 && height >= 1);
+  const std::size_t n = directions.size();
+  // Structure of arrays in float so the inner loop vectorises; the nearest light only needs
+  // the ordering of dot products, and ties closer than float precision are measure-zero.
+  std::vector<float> dx(n), dy(n), dz(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    dx[i] = static_cast<float>(directions[i].x);
+    dy[i] = static_cast<float>(directions[i].y);
+    dz[i] = static_cast<float>(directions[i].z);
+  }
+  CellMap out;
+  out.width = width;
+  out.height = height;
+  out.cell.resize(static_cast<std::size_t>(width) * height);
+  for (int j = 0; j < height; ++j) {
+    for (int i = 0; i < width; ++i) {
+      math::Vec3 w =
+          math::direction_from_latlong_coord({i + 0.5 + u_offset, j + 0.5}, width, height);
+      const float wx = static_cast<float>(w.x), wy = static_cast<float>(w.y),
+                  wz = static_cast<float>(w.z);
+      float best = -2.0f;
+      std::int32_t best_i = 0;
+      for (std::size_t k = 0; k < n; ++k) {
+        float d = wx * dx[k] + wy * dy[k] + wz * dz[k];
+        if (d > best) {
+          best = d;
+          best_i = static_cast<std::int32_t>(k);
+        }
+      }
+      out.cell[static_cast<std::size_t>(j) * width + i] = best_i;
+    }
+  }
+  return out;
+}
+
+Image draw_cells(const CellMap& cells, const Image& envmap,
+                 const std::vector<math::Vec3>& directions) {
+  assert(cells.width == envmap.width && cells.height == envmap.height);
+  Image out(cells.width, cells.height, 3);
+  // Tone map: scale so the 99th percentile of luminance is 1 (bright sources clip).
+  std::vector<float> lum;
+  lum.reserve(envmap.pixel_count());
+  for (std::size_t p = 0; p < envmap.pixel_count(); ++p) {
+    float s = 0;
+    for (int c = 0; c < std::min(envmap.channels, 3); ++c)
+      s += envmap.data[p * envmap.channels + c];
+    lum.push_back(s / static_cast<float>(std::min(envmap.channels, 3)));
+  }
+  std::vector<float> sorted = lum;
+  std::size_t q = std::min(sorted.size() - 1, sorted.size() * 99 / 100);
+  std::nth_element(sorted.begin(), sorted.begin() + static_cast<std::ptrdiff_t>(q), sorted.end());
+  const float scale = sorted[q] > 0 ? 1.0f / sorted[q] : 1.0f;
+  for (int j = 0; j < cells.height; ++j) {
+    for (int i = 0; i < cells.width; ++i) {
+      const std::int32_t c0 = cells.at(i, j);
+      const bool border = cells.at((i + 1) % cells.width, j) != c0 ||
+                          (j + 1 < cells.height && cells.at(i, j + 1) != c0);
+      for (int c = 0; c < 3; ++c) {
+        float v = envmap.at(i, j, std::min(c, envmap.channels - 1)) * scale;
+        out.at(i, j, c) = border ? 1.0f : std::clamp(v, 0.0f, 1.0f);
+      }
+    }
+  }
+  for (const auto& d : directions) {
+    auto px = math::latlong_pixel_from_direction(d, cells.width, cells.height);
+    out.at(px.i, px.j, 0) = 1.0f;
+    out.at(px.i, px.j, 1) = 0.0f;
+    out.at(px.i, px.j, 2) = 0.0f;
+  }
+  return out;
+}
+
+CellMap read_cell_map(const std::filesystem::path& path, int light_count) {
+  io::MappedArray a(path);
+  if (a.dtype() != io::DType::f32 || a.shape().size() != 2)
+    fail("{}: expected a 2-d f32 array of cell indices", path.string());
+  CellMap m;
+  m.height = static_cast<int>(a.shape()[0]);
+  m.width = static_cast<int>(a.shape()[1]);
+  const float* v = a.f32();
+  m.cell.resize(a.element_count());
+  for (std::size_t p = 0; p < m.cell.size(); ++p) {
+    if (!(v[p] >= 0.0f && v[p] < static_cast<float>(light_count)) || v[p] != std::floor(v[p]))
+      fail("{}: element {} is {}, expected a light index in [0, {})", path.string(), p, v[p],
+           light_count);
+    m.cell[p] = static_cast<std::int32_t>(v[p]);
+  }
+  return m;
+}
+
+void run_voronoi(const StageIO& io) {
+  ParamReader p("voronoi", io.params);
+  const int width = p.integer_in("width", 0, 0, 1 << 15);
+  const int height = p.integer_in("height", 0, 0, 1 << 14);
+  p.finish();
+  if ((width == 0) != (height == 0))
+    fail("voronoi: give both 'width' and 'height' of the working resolution, or neither");
+  const LightSet lights = read_light_set(io.input("lights"));
+  Image env = io::read_image(io.input("envmap"));
+  if (env.channels != 3 && env.channels != 4 && env.channels != 1)
+    fail("{}: expected an RGB env map, found {} channels", io.input("envmap").string(),
+         env.channels);
+  if (width > 0 && (width != env.width || height != env.height))
+    env = math::resample_latlong(env, width, height);
+  if (env.channels != 3) {
+    Image rgb(env.width, env.height, 3);
+    for (std::size_t q = 0; q < env.pixel_count(); ++q)
+      for (int c = 0; c < 3; ++c)
+        rgb.data[q * 3 + c] = env.data[q * env.channels + std::min(c, env.channels - 1)];
+    rgb.attributes = env.attributes;
+    env = std::move(rgb);
+  }
+  CellMap cells = voronoi_cells(lights.directions, env.width, env.height);
+  std::vector<float> v(cells.cell.begin(), cells.cell.end());
+  io::ArrayHeader h{
+      io::DType::f32,
+      {static_cast<std::uint64_t>(env.height), static_cast<std::uint64_t>(env.width)}};
+  io::write_array(io.output("cells.rla"), h, v.data());
+  io::write_image(io.output("envmap.exr"), env);
+  io::write_display_png(io.output("cells.png"), draw_cells(cells, env, lights.directions));
+}
+
+}  // namespace relight::stages

@@ -1,0 +1,181 @@
+#include <doctest/doctest.h>
+
+#include <cmath>
+#include <random>
+
+#include "base/error.h"
+#include "ls_helpers.h"
+#include "math/latlong.h"
+#include "stages/integrate.h"
+#include "stages/relight.h"
+#include "stages/stack.h"
+
+using namespace relight;
+using namespace relight::stages;
+
+namespace {
+
+/// All frames of relight_frames collected into one planar K x 3P buffer.
+std::vector<float> all_frames(const StackView& s, const FrameWeights& fw, std::size_t block) {
+  std::vector<float> out(static_cast<std::size_t>(fw.frames) * s.row_elements(), -1.0f);
+  int next = 0;
+  relight_frames(s, fw, block, [&](int first, int count, const float* f) {
+    CHECK(first == next);
+    next = first + count;
+    std::copy(f, f + static_cast<std::size_t>(count) * s.row_elements(),
+              out.begin() + static_cast<std::ptrdiff_t>(first * s.row_elements()));
+  });
+  CHECK(next == fw.frames);
+  return out;
+}
+
+Stack random_stack(int n, int w, int h, io::DType dtype, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<float> u(0.0f, 1.0f);
+  Stack s = Stack::in_memory(n, w, h, dtype);
+  for (int i = 0; i < n; ++i) {
+    Image img(w, h, 3);
+    for (float& v : img.data) v = u(rng);
+    s.set_image(i, img);
+  }
+  return s;
+}
+
+Weights random_weights(int k, int n, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  Weights w;
+  w.rotations = k;
+  w.lights = n;
+  w.angles_deg.assign(k, 0.0);
+  w.w.resize(static_cast<std::size_t>(k) * n * 3);
+  for (double& v : w.w) v = u(rng);
+  return w;
+}
+
+}  // namespace
+
+TEST_CASE("stack: planar layout and round trip") {
+  Stack s = Stack::in_memory(2, 3, 2, io::DType::f32);
+  Image img(3, 2, 3);
+  for (std::size_t q = 0; q < img.data.size(); ++q) img.data[q] = static_cast<float>(q);
+  s.set_image(1, img);
+  StackView v = s.view();
+  // Element (image 1, channel 2, pixel 4 = (x 1, y 1)) is at (1 * 3 + 2) * 6 + 4.
+  CHECK(v.f32[(1 * 3 + 2) * 6 + 4] == img.at(1, 1, 2));
+  Image back = stack_image(v, 1);
+  CHECK(back.data == img.data);
+  CHECK(v.bytes() == 2u * 3 * 6 * 4);
+}
+
+TEST_CASE("stack: gamma linearisation is (p / 255)^gamma") {
+  Image img(1, 1, 3);
+  img.data = {128.0f / 255.0f, 1.0f, 0.0f};
+  linearise_gamma(img, 2.2);
+  CHECK(img.data[0] == doctest::Approx(std::pow(128.0 / 255.0, 2.2)).epsilon(1e-6));
+  CHECK(img.data[1] == 1.0f);
+  CHECK(img.data[2] == 0.0f);
+}
+
+TEST_CASE("relight: normalisation by the largest channel sum, exposure in f-stops") {
+  Weights w = random_weights(3, 5, 1);
+  for (int i = 0; i < 5; ++i)
+    for (int c = 0; c < 3; ++c) w.w[(2 * 5 + i) * 3 + c] = 0.0;  // frame 2: a black map
+  RelightOptions o;
+  FrameWeights fw = frame_weights(w, o);
+  for (int k = 0; k < 2; ++k) {
+    double sums[3] = {0, 0, 0};
+    for (int i = 0; i < 5; ++i)
+      for (int c = 0; c < 3; ++c) sums[c] += fw.plane[c][k * 5 + i];
+    CHECK(std::max({sums[0], sums[1], sums[2]}) == doctest::Approx(1.0));
+    // Same factor for every channel: ratios between channels are kept (no colour shift).
+    CHECK(fw.plane[0][k * 5] / fw.plane[1][k * 5] ==
+          doctest::Approx(w.at(k, 0, 0) / w.at(k, 0, 1)));
+  }
+  for (int c = 0; c < 3; ++c) CHECK(fw.plane[c][2 * 5 + 3] == 0.0f);
+  o.normalise = Normalisation::none;
+  o.exposure_stops = -2;
+  FrameWeights raw = frame_weights(w, o);
+  CHECK(raw.plane[1][4] == doctest::Approx(w.at(0, 4, 1) / 4.0));
+  o.exposure_stops = 1000;
+  CHECK_THROWS_AS(frame_weights(w, o), UserError);
+}
+
+TEST_CASE("relight: the blocked matrix product equals the per-frame loop, f32 and f16") {
+  const int n = 7, w = 9, h = 5, k = 6;
+  Stack s = random_stack(n, w, h, io::DType::f32, 3);
+  FrameWeights fw = frame_weights(random_weights(k, n, 4), {});
+  const auto row = s.view().row_elements();
+  std::vector<float> loop(k * row);
+  for (int f = 0; f < k; ++f) relight_frame_loop(s.view(), fw, f, loop.data() + f * row);
+  for (std::size_t block : {std::size_t{1}, row * 4 * 4, std::size_t{1} << 30}) {
+    auto gemm = all_frames(s.view(), fw, block);
+    for (std::size_t q = 0; q < gemm.size(); ++q)
+      REQUIRE(gemm[q] == doctest::Approx(loop[q]).epsilon(1e-5));
+  }
+  // A half stack of the same values: within half's 2^-11 relative rounding.
+  Stack s16 = random_stack(n, w, h, io::DType::f16, 3);
+  auto g16 = all_frames(s16.view(), fw, 1);
+  std::vector<float> l16(row);
+  relight_frame_loop(s16.view(), fw, 5, l16.data());
+  double num = 0, den = 0;
+  for (std::size_t q = 0; q < g16.size(); ++q) {
+    num += (g16[q] - loop[q]) * (g16[q] - loop[q]);
+    den += loop[q] * loop[q];
+  }
+  CHECK(std::sqrt(num / den) < 1e-3);
+  CHECK(std::sqrt(num / den) > 0);  // half really rounds
+  for (std::size_t q = 0; q < row; ++q)
+    CHECK(l16[q] == doctest::Approx(g16[5 * row + q]).epsilon(1e-5));
+}
+
+TEST_CASE("relight: point integration converges as the lights go 32 -> 128 -> 512") {
+  auto surfels = ls_test::random_surfels(60, 11);
+  Image env = ls_test::smooth_env(128, 64);
+  std::vector<double> errors;
+  for (int count : {32, 128, 512}) {
+    // Unequal intensities, divided out by the default IntensityUse::divide.
+    std::vector<std::array<double, 3>> inten;
+    for (int i = 0; i < count; ++i) inten.push_back({1.0 + (i % 3), 2.0, 0.5 + (i % 5) * 0.25});
+    auto lights = ls_test::light_set(ls_test::fibonacci_directions(count), inten);
+    Stack stack = ls_test::lambert_stack(surfels, lights);
+    Weights w = integrate_weights(env, lights, {0.0, 90.0}, {});
+    FrameWeights fw = frame_weights(w, {Normalisation::none, 0.0});
+    auto frames = all_frames(stack.view(), fw, 1 << 20);
+    double e0 = ls_test::relative_rmse(frames.data(), ls_test::lambert_truth(surfels, env, 0.0));
+    double e1 = ls_test::relative_rmse(frames.data() + stack.view().row_elements(),
+                                       ls_test::lambert_truth(surfels, env, 90.0));
+    MESSAGE(count << " lights: relative RMSE " << e0 << " (0 deg), " << e1 << " (90 deg)");
+    errors.push_back(std::max(e0, e1));
+  }
+  CHECK(errors[1] < 0.7 * errors[0]);
+  CHECK(errors[2] < 0.7 * errors[1]);
+  CHECK(errors[2] < 0.005);
+}
+
+TEST_CASE("relight: a single light along the map's only bright pixel relights exactly") {
+  const int w = 64, h = 32;
+  Image env(w, h, 3, 0.0f);
+  const int bi = 41, bj = 9;
+  env.at(bi, bj, 0) = 500.0f;
+  env.at(bi, bj, 1) = 300.0f;
+  env.at(bi, bj, 2) = 100.0f;
+  auto dirs = ls_test::fibonacci_directions(20);
+  const int chosen = 7;
+  dirs[chosen] = math::latlong_pixel_direction(bi, bj, w, h);
+  std::vector<std::array<double, 3>> inten(20, {1.0, 1.0, 1.0});
+  inten[chosen] = {2.0, 0.5, 4.0};
+  auto lights = ls_test::light_set(dirs, inten);
+  Stack stack = random_stack(20, 6, 4, io::DType::f32, 9);
+  Weights wt = integrate_weights(env, lights, {0.0}, {});
+  FrameWeights fw = frame_weights(wt, {Normalisation::none, 0.0});
+  auto frame = all_frames(stack.view(), fw, 1 << 20);
+  const double sr = math::latlong_pixel_solid_angle(bj, w, h);
+  Image x = stack_image(stack.view(), chosen);
+  const double v[3] = {500.0, 300.0, 100.0};
+  const std::size_t p = stack.view().pixels();
+  for (std::size_t q = 0; q < p; ++q)
+    for (int c = 0; c < 3; ++c)
+      CHECK(frame[c * p + q] ==
+            doctest::Approx(x.data[q * 3 + c] * v[c] * sr / inten[chosen][c]).epsilon(1e-6));
+}
