@@ -13,6 +13,9 @@ relight_unit_tests(stages   relight_stages)
 relight_unit_tests(synth    relight_synth)
 relight_unit_tests(cli      relight_cli)
 
+# Test-only driver of the executor with toy stages (tests/exec/; used by e2e/executor_*.sh).
+add_subdirectory(exec)
+
 # End-to-end tests: tests/e2e/*.sh run the real executable (label "e2e").
 file(GLOB _e2e CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/e2e/*.sh)
 foreach(_t ${_e2e})

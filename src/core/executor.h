@@ -122,8 +122,9 @@ struct RunSummary {
   int cached = 0;                 ///< nodes found up to date (K)
   int failed = 0;
   int skipped = 0;
-  int would_run = 0;   ///< plan only: nodes that would run (would_run + maybe_run)
-  double seconds = 0;  ///< wall time of the whole run
+  int would_run = 0;       ///< plan only: nodes that would run (would_run + maybe_run)
+  int sources_hashed = 0;  ///< source files read to hash them (the rest came from the stat cache)
+  double seconds = 0;      ///< wall time of the whole run
   bool ok() const { return failed == 0 && skipped == 0; }
   /// "ran N of M nodes (K cached) in T s" (T with one decimal).
   std::string summary_line() const;
