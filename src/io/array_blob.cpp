@@ -1,0 +1,205 @@
+// Array blobs (see image_io.h for the layout) and float <-> half conversion.
+#include <Imath/half.h>
+#include <fcntl.h>
+#include <sys/mman.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <bit>
+#include <cerrno>
+#include <cmath>
+#include <cstring>
+#include <limits>
+#include <string>
+
+#include "base/error.h"
+#include "base/files.h"
+#include "io/image_io.h"
+
+namespace relight::io {
+
+static_assert(std::endian::native == std::endian::little,
+              "array blobs and PFM writes assume a little-endian host");
+
+namespace {
+
+constexpr char kMagic[8] = {'R', 'L', 'A', 'R', 'R', 'A', 'Y', '1'};
+constexpr std::size_t kMaxDims = 4;
+
+template <typename T>
+void put(std::string& out, std::size_t offset, T value) {
+  std::memcpy(out.data() + offset, &value, sizeof(T));
+}
+
+template <typename T>
+T get(const unsigned char* in, std::size_t offset) {
+  T value;
+  std::memcpy(&value, in + offset, sizeof(T));
+  return value;
+}
+
+void check_shape(const std::string& name, const ArrayHeader& header) {
+  if (header.dtype != DType::f32 && header.dtype != DType::f16)
+    fail("{}: unsupported array dtype {}: expected 1 (f32) or 2 (f16)", name,
+         static_cast<std::uint32_t>(header.dtype));
+  if (header.shape.empty() || header.shape.size() > kMaxDims)
+    fail("{}: array must have 1 to 4 dims, got {}", name, header.shape.size());
+  std::uint64_t count = 1;
+  for (std::size_t i = 0; i < header.shape.size(); ++i) {
+    const std::uint64_t d = header.shape[i];
+    if (d == 0) fail("{}: array dim {} is 0: every dim must be at least 1", name, i);
+    if (count > std::numeric_limits<std::uint64_t>::max() / 8 / d)
+      fail("{}: array shape is too large", name);
+    count *= d;
+  }
+}
+
+}  // namespace
+
+std::size_t dtype_size(DType dtype) { return dtype == DType::f16 ? 2 : 4; }
+
+std::uint64_t ArrayHeader::element_count() const {
+  if (shape.empty()) return 0;
+  std::uint64_t count = 1;
+  for (std::uint64_t d : shape) count *= d;
+  return count;
+}
+
+std::uint64_t ArrayHeader::payload_bytes() const { return element_count() * dtype_size(dtype); }
+
+void write_array(const std::filesystem::path& path, const ArrayHeader& header, const void* data) {
+  const std::string name = path.string();
+  check_shape(name, header);
+  const std::uint64_t count = header.element_count();
+  const std::uint64_t payload = header.payload_bytes();
+  if (header.dtype == DType::f32) {
+    const auto* values = static_cast<const float*>(data);
+    for (std::uint64_t i = 0; i < count; ++i)
+      if (!std::isfinite(values[i]))
+        fail("{}: refusing to write {} at array element {}", name,
+             std::isnan(values[i]) ? "NaN" : "Inf", i);
+  }
+  std::string bytes(kArrayPayloadOffset + payload, '\0');
+  std::memcpy(bytes.data(), kMagic, sizeof(kMagic));
+  put<std::uint32_t>(bytes, 8, static_cast<std::uint32_t>(header.dtype));
+  put<std::uint32_t>(bytes, 12, static_cast<std::uint32_t>(header.shape.size()));
+  for (std::size_t i = 0; i < kMaxDims; ++i)
+    put<std::uint64_t>(bytes, 16 + 8 * i, i < header.shape.size() ? header.shape[i] : 1);
+  put<std::uint64_t>(bytes, 48, payload);
+  if (payload) std::memcpy(bytes.data() + kArrayPayloadOffset, data, payload);
+  write_file_atomic(path, bytes);
+}
+
+MappedArray::MappedArray(const std::filesystem::path& path) : path_(path) {
+  const std::string name = path.string();
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0) fail("{}: cannot open array file: {}", name, std::strerror(errno));
+  struct stat st {};
+  if (::fstat(fd, &st) != 0) {
+    const int e = errno;
+    ::close(fd);
+    fail("{}: cannot stat array file: {}", name, std::strerror(e));
+  }
+  const auto size = static_cast<std::uint64_t>(st.st_size);
+  if (size < kArrayPayloadOffset) {
+    ::close(fd);
+    fail("{}: truncated array file: {} bytes, the header alone needs {}", name, size,
+         kArrayPayloadOffset);
+  }
+  void* map = ::mmap(nullptr, static_cast<std::size_t>(size), PROT_READ, MAP_PRIVATE, fd, 0);
+  const int map_errno = errno;
+  ::close(fd);
+  if (map == MAP_FAILED) fail("{}: cannot map array file: {}", name, std::strerror(map_errno));
+  map_ = map;
+  map_size_ = static_cast<std::size_t>(size);
+  try {
+    const auto* bytes = static_cast<const unsigned char*>(map_);
+    if (std::memcmp(bytes, kMagic, sizeof(kMagic)) != 0)
+      fail("{}: not an array file (bad magic, expected 'RLARRAY1')", name);
+    header_.dtype = static_cast<DType>(get<std::uint32_t>(bytes, 8));
+    const auto dims = get<std::uint32_t>(bytes, 12);
+    if (dims == 0 || dims > kMaxDims)
+      fail("{}: corrupt array header: {} dims, expected 1 to 4", name, dims);
+    for (std::size_t i = 0; i < dims; ++i)
+      header_.shape.push_back(get<std::uint64_t>(bytes, 16 + 8 * i));
+    check_shape(name, header_);
+    const auto payload = get<std::uint64_t>(bytes, 48);
+    if (payload != header_.payload_bytes())
+      fail("{}: corrupt array header: payload size {} does not match the shape ({} bytes)", name,
+           payload, header_.payload_bytes());
+    if (size - kArrayPayloadOffset != payload)
+      fail("{}: {}: header says {} payload bytes, file has {}", name,
+           size - kArrayPayloadOffset < payload ? "truncated array file" : "array file too long",
+           payload, size - kArrayPayloadOffset);
+  } catch (...) {
+    release();
+    throw;
+  }
+}
+
+MappedArray::~MappedArray() { release(); }
+
+MappedArray::MappedArray(MappedArray&& other) noexcept
+    : path_(std::move(other.path_)),
+      header_(std::move(other.header_)),
+      map_(other.map_),
+      map_size_(other.map_size_) {
+  other.map_ = nullptr;
+  other.map_size_ = 0;
+}
+
+MappedArray& MappedArray::operator=(MappedArray&& other) noexcept {
+  if (this != &other) {
+    release();
+    path_ = std::move(other.path_);
+    header_ = std::move(other.header_);
+    map_ = other.map_;
+    map_size_ = other.map_size_;
+    other.map_ = nullptr;
+    other.map_size_ = 0;
+  }
+  return *this;
+}
+
+void MappedArray::release() noexcept {
+  if (map_) ::munmap(map_, map_size_);
+  map_ = nullptr;
+  map_size_ = 0;
+}
+
+const void* MappedArray::data() const {
+  return map_ ? static_cast<const unsigned char*>(map_) + kArrayPayloadOffset : nullptr;
+}
+
+const float* MappedArray::f32() const {
+  if (header_.dtype != DType::f32) fail("{}: array holds f16 values, expected f32", path_.string());
+  return static_cast<const float*>(data());
+}
+
+const std::uint16_t* MappedArray::f16() const {
+  if (header_.dtype != DType::f16) fail("{}: array holds f32 values, expected f16", path_.string());
+  return static_cast<const std::uint16_t*>(data());
+}
+
+std::uint16_t half_from_float(float value) {
+  constexpr float kHalfMax = 65504.0f;
+  if (std::isfinite(value)) value = std::clamp(value, -kHalfMax, kHalfMax);
+  return Imath::half(value).bits();
+}
+
+float float_from_half(std::uint16_t bits) {
+  Imath::half h;
+  h.setBits(bits);
+  return static_cast<float>(h);
+}
+
+void halves_from_floats(const float* in, std::uint16_t* out, std::size_t count) {
+  for (std::size_t i = 0; i < count; ++i) out[i] = half_from_float(in[i]);
+}
+
+void floats_from_halves(const std::uint16_t* in, float* out, std::size_t count) {
+  for (std::size_t i = 0; i < count; ++i) out[i] = float_from_half(in[i]);
+}
+
+}  // namespace relight::io

@@ -1,0 +1,219 @@
+// OpenEXR through the OpenEXR 3 C++ API. Library exceptions are caught here and turned into
+// UserErrors naming the file.
+#include <Iex.h>
+#include <ImfChannelList.h>
+#include <ImfFrameBuffer.h>
+#include <ImfHeader.h>
+#include <ImfIO.h>
+#include <ImfInputFile.h>
+#include <ImfOutputFile.h>
+#include <ImfRgbaFile.h>
+#include <ImfStringAttribute.h>
+
+#include <algorithm>
+#include <cstring>
+#include <exception>
+
+#include "base/error.h"
+#include "base/strings.h"
+#include "io/codecs.h"
+
+namespace relight::io::detail {
+namespace {
+
+/// OpenEXR output stream into a string (the file is then written atomically).
+class MemoryOStream : public Imf::OStream {
+ public:
+  explicit MemoryOStream(const char* name) : Imf::OStream(name) {}
+  void write(const char c[], int n) override {
+    const std::size_t end = position_ + static_cast<std::size_t>(n);
+    if (end > bytes_.size()) bytes_.resize(end);
+    std::memcpy(bytes_.data() + position_, c, static_cast<std::size_t>(n));
+    position_ = end;
+  }
+  std::uint64_t tellp() override { return position_; }
+  void seekp(std::uint64_t pos) override { position_ = static_cast<std::size_t>(pos); }
+  std::string take() { return std::move(bytes_); }
+
+ private:
+  std::string bytes_;
+  std::size_t position_ = 0;
+};
+
+enum class Layout { rgb, rgba, luminance_chroma, single };
+
+struct ExrPlan {
+  Layout layout = Layout::rgb;
+  std::string single;  ///< channel name for Layout::single
+  int channels = 3;
+};
+
+ExrPlan plan(const std::string& name, const Imf::Header& header) {
+  const Imf::ChannelList& list = header.channels();
+  std::vector<std::string> names;
+  for (auto it = list.begin(); it != list.end(); ++it) names.emplace_back(it.name());
+  auto has = [&](const char* n) { return list.findChannel(n) != nullptr; };
+  ExrPlan p;
+  if (has("R") && has("G") && has("B")) {
+    p.layout = has("A") ? Layout::rgba : Layout::rgb;
+    p.channels = has("A") ? 4 : 3;
+  } else if (has("Y") && (has("RY") || has("BY"))) {
+    p.layout = Layout::luminance_chroma;
+    p.channels = has("A") ? 4 : 3;
+  } else if (names.size() == 1) {
+    p.layout = Layout::single;
+    p.single = names[0];
+    p.channels = 1;
+  } else if (has("Y") && names.size() == 2 && has("A")) {
+    fail("{}: unsupported EXR channel set {{{}}}: grey with alpha is not read", name,
+         join(names, ", "));
+  } else if (has("Y")) {
+    p.layout = Layout::single;
+    p.single = names[static_cast<std::size_t>(
+        std::find(names.begin(), names.end(), std::string_view("Y")) - names.begin())];
+    p.channels = 1;
+  } else {
+    fail("{}: unsupported EXR channel set {{{}}}: expected R,G,B[,A], Y[,RY,BY] or one channel",
+         name, names.empty() ? "" : join(names, ", "));
+  }
+  if (p.layout != Layout::luminance_chroma) {
+    for (auto it = list.begin(); it != list.end(); ++it) {
+      const bool used = p.layout == Layout::single
+                            ? p.single == it.name()
+                            : std::strcmp(it.name(), "R") == 0 ||
+                                  std::strcmp(it.name(), "G") == 0 ||
+                                  std::strcmp(it.name(), "B") == 0 ||
+                                  (p.layout == Layout::rgba && std::strcmp(it.name(), "A") == 0);
+      if (used && (it.channel().xSampling != 1 || it.channel().ySampling != 1))
+        fail("{}: unsupported EXR: channel '{}' is subsampled", name, it.name());
+    }
+  }
+  return p;
+}
+
+void string_attributes(const Imf::Header& header, Image& image) {
+  for (auto it = header.begin(); it != header.end(); ++it) {
+    if (const auto* s = dynamic_cast<const Imf::StringAttribute*>(&it.attribute()))
+      image.attributes[it.name()] = s->value();
+  }
+}
+
+template <typename Fn>
+auto guarded(const std::string& name, const char* action, Fn&& fn) {
+  try {
+    return fn();
+  } catch (const UserError&) {
+    throw;
+  } catch (const std::exception& e) {
+    fail("{}: cannot {} OpenEXR file: {}", name, action, e.what());
+  }
+}
+
+}  // namespace
+
+ImageInfo exr_info(const std::filesystem::path& path) {
+  const std::string name = path.string();
+  return guarded(name, "read", [&] {
+    Imf::InputFile file(path.c_str());
+    const Imath::Box2i dw = file.header().dataWindow();
+    const long long w = static_cast<long long>(dw.max.x) - dw.min.x + 1;
+    const long long h = static_cast<long long>(dw.max.y) - dw.min.y + 1;
+    check_dimensions(name, w, h);
+    return ImageInfo{static_cast<int>(w), static_cast<int>(h), plan(name, file.header()).channels,
+                     "exr"};
+  });
+}
+
+Image read_exr(const std::filesystem::path& path) {
+  const std::string name = path.string();
+  return guarded(name, "read", [&] {
+    Imf::InputFile file(path.c_str());
+    const Imf::Header& header = file.header();
+    const Imath::Box2i dw = header.dataWindow();
+    const long long w = static_cast<long long>(dw.max.x) - dw.min.x + 1;
+    const long long h = static_cast<long long>(dw.max.y) - dw.min.y + 1;
+    check_dimensions(name, w, h);
+    const ExrPlan p = plan(name, header);
+    if (!file.isComplete())
+      fail("{}: truncated or incomplete OpenEXR file: some pixel data is missing", name);
+    Image image(static_cast<int>(w), static_cast<int>(h), p.channels);
+    if (p.layout == Layout::luminance_chroma) {
+      // Luminance/chroma files need OpenEXR's RGBA interface to reconstruct RGB.
+      Imf::RgbaInputFile rgba(path.c_str());
+      std::vector<Imf::Rgba> pixels(image.pixel_count());
+      rgba.setFrameBuffer(pixels.data() - dw.min.x - dw.min.y * w, 1, static_cast<std::size_t>(w));
+      rgba.readPixels(dw.min.y, dw.max.y);
+      for (std::size_t i = 0; i < pixels.size(); ++i) {
+        float* dst = image.data.data() + i * static_cast<std::size_t>(p.channels);
+        dst[0] = pixels[i].r;
+        dst[1] = pixels[i].g;
+        dst[2] = pixels[i].b;
+        if (p.channels == 4) dst[3] = pixels[i].a;
+      }
+    } else {
+      Imf::FrameBuffer fb;
+      const std::size_t xs = sizeof(float) * static_cast<std::size_t>(p.channels);
+      const std::size_t ys = xs * static_cast<std::size_t>(w);
+      std::vector<std::string> names;
+      if (p.layout == Layout::single) {
+        names = {p.single};
+      } else {
+        names = {"R", "G", "B"};
+        if (p.layout == Layout::rgba) names.emplace_back("A");
+      }
+      for (std::size_t c = 0; c < names.size(); ++c)
+        fb.insert(names[c], Imf::Slice::Make(Imf::FLOAT, image.data.data() + c, dw, xs, ys));
+      file.setFrameBuffer(fb);
+      file.readPixels(dw.min.y, dw.max.y);
+    }
+    string_attributes(header, image);
+    return image;
+  });
+}
+
+std::string encode_exr(const std::string& name, const Image& image, ExrPixelType pixel) {
+  return guarded(name, "write", [&] {
+    Imf::Header header(image.width, image.height);
+    header.compression() = Imf::ZIP_COMPRESSION;
+    for (const auto& [key, value] : image.attributes) {
+      if (header.find(key) != header.end())
+        fail("{}: attribute '{}' clashes with a standard OpenEXR attribute", name, key);
+      header.insert(key, Imf::StringAttribute(value));
+    }
+    const Imf::PixelType type = pixel == ExrPixelType::half ? Imf::HALF : Imf::FLOAT;
+    std::vector<const char*> names;
+    if (image.channels == 1)
+      names = {"Y"};
+    else if (image.channels == 3)
+      names = {"R", "G", "B"};
+    else if (image.channels == 4)
+      names = {"R", "G", "B", "A"};
+    else
+      fail("{}: OpenEXR writes 1, 3 or 4 channels, the image has {}", name, image.channels);
+    for (const char* n : names) header.channels().insert(n, Imf::Channel(type));
+    // Half: saturate to +-65504 first, so large finite values never become Inf.
+    std::vector<std::uint16_t> halves;
+    if (pixel == ExrPixelType::half) {
+      halves.resize(image.data.size());
+      halves_from_floats(image.data.data(), halves.data(), halves.size());
+    }
+    const std::size_t element = pixel == ExrPixelType::half ? 2 : 4;
+    const std::size_t xs = element * static_cast<std::size_t>(image.channels);
+    const std::size_t ys = xs * static_cast<std::size_t>(image.width);
+    const char* base = pixel == ExrPixelType::half
+                           ? reinterpret_cast<const char*>(halves.data())
+                           : reinterpret_cast<const char*>(image.data.data());
+    Imf::FrameBuffer fb;
+    for (std::size_t c = 0; c < names.size(); ++c)
+      fb.insert(names[c], Imf::Slice(type, const_cast<char*>(base + c * element), xs, ys));
+    MemoryOStream stream(name.c_str());
+    {
+      Imf::OutputFile file(stream, header);
+      file.setFrameBuffer(fb);
+      file.writePixels(image.height);
+    }
+    return stream.take();
+  });
+}
+
+}  // namespace relight::io::detail
