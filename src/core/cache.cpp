@@ -77,7 +77,12 @@ void sync_path(const fs::path& path) {
 
 std::string id_record_name(const std::string& id) { return hash_text(id) + ".json"; }
 
-Cache::Cache(fs::path dir, FaultInjector* faults) : dir_(std::move(dir)), faults_(faults) {}
+Cache::Cache(fs::path dir, FaultInjector* faults, bool durable)
+    : dir_(std::move(dir)), faults_(faults), durable_(durable) {}
+
+void Cache::sync_objects() {
+  if (durable_) sync_path(dir_ / "objects");
+}
 
 Cache::~Cache() {
   if (lock_fd_ >= 0) ::close(lock_fd_);  // closing releases the flock
@@ -235,7 +240,7 @@ std::string Cache::commit_object(const fs::path& produced, const std::string& ou
     return name;
   }
   make_read_only(produced, is_dir);
-  sync_tree(produced, is_dir);
+  if (durable_) sync_tree(produced, is_dir);
   fault("object.before_rename");
   fs::rename(produced, dest, ec);
   if (ec) {
@@ -246,7 +251,6 @@ std::string Cache::commit_object(const fs::path& produced, const std::string& ou
     fs::remove_all(produced, ec2);
   }
   fault("object.after_rename");
-  sync_path(dir_ / "objects");
   return name;
 }
 
@@ -355,7 +359,7 @@ void Cache::write_atomic(const fs::path& path, std::string_view bytes, std::stri
   write_all(bytes.substr(0, half));
   fault(p + ".partial");
   write_all(bytes.substr(half));
-  if (::fsync(fd) != 0 || ::close(fd) != 0) {
+  if ((durable_ && ::fsync(fd) != 0) || ::close(fd) != 0) {
     std::error_code ec;
     fs::remove(tmp, ec);
     fail("{}: flush failed: {}", path.string(), std::strerror(errno));
@@ -369,7 +373,6 @@ void Cache::write_atomic(const fs::path& path, std::string_view bytes, std::stri
     fail("{}: cannot rename temporary file into place: {}", path.string(), ec.message());
   }
   fault(p + ".after_rename");
-  sync_path(path.parent_path().empty() ? fs::path(".") : path.parent_path());
 }
 
 void Cache::fault(std::string_view point) {

@@ -45,8 +45,9 @@ struct IdRecord {
 /// A cache folder. Thread-safe where noted (the executor's workers share one Cache).
 class Cache {
  public:
-  /// Opens (without creating) the cache at `dir`. `faults` may be null.
-  Cache(std::filesystem::path dir, FaultInjector* faults);
+  /// Opens (without creating) the cache at `dir`. `faults` may be null. `durable`: fsync files
+  /// before renaming them into place (see ExecutorOptions::durable).
+  Cache(std::filesystem::path dir, FaultInjector* faults, bool durable = true);
   ~Cache();
   Cache(const Cache&) = delete;
   Cache& operator=(const Cache&) = delete;
@@ -91,6 +92,10 @@ class Cache {
   std::string commit_object(const std::filesystem::path& produced, const std::string& output_name,
                             bool is_dir);
 
+  /// Flushes the objects folder (its new entries) to disk when durable; call before writing a
+  /// record that names new objects.
+  void sync_objects();
+
   /// The record of node key `key`, or nullopt when absent or unreadable.
   std::optional<NodeRecord> read_record(const std::string& key) const;
   /// Writes the record of `record.key` atomically (call after its objects are committed).
@@ -103,7 +108,7 @@ class Cache {
   /// A fresh empty folder under tmp/ for a node's outputs.
   std::filesystem::path make_temp_dir(const std::string& key);
 
-  /// Writes `bytes` to `path` atomically (temporary file, fsync, rename, fsync of the folder),
+  /// Writes `bytes` to `path` atomically (temporary file, fsync when durable, rename),
   /// calling the fault hook at "<point>.partial", "<point>.before_rename" and
   /// "<point>.after_rename". Throws UserError on failure.
   void write_atomic(const std::filesystem::path& path, std::string_view bytes,
@@ -119,6 +124,7 @@ class Cache {
   };
   std::filesystem::path dir_;
   FaultInjector* faults_;
+  bool durable_;
   int lock_fd_ = -1;
   mutable std::mutex mutex_;
   std::map<std::string, StatEntry> stat_;

@@ -571,6 +571,7 @@ class Session {
           fail("the stage wrote output '{}' as something other than a regular file", o);
         rec.outputs[o] = cache_.commit_object(produced, o, dir);
       }
+      cache_.sync_objects();
       cache_.write_record(rec);
       cache_.write_id_record(make_id_record(n, r.key, in));
       r.outputs = rec.outputs;
@@ -610,7 +611,7 @@ class Session {
 };
 
 /// Copies `from` (an object file) to `to` atomically unless `to` already holds the same bytes.
-void publish_file(Cache& cache, const fs::path& from, const fs::path& to) {
+void publish_file(Cache& cache, const fs::path& from, const fs::path& to, bool durable) {
   std::error_code ec;
   if (fs::is_regular_file(to, ec) && fs::file_size(to, ec) == fs::file_size(from, ec) &&
       hash_file(to) == hash_file(from))
@@ -624,7 +625,7 @@ void publish_file(Cache& cache, const fs::path& from, const fs::path& to) {
                   fs::perms::owner_read | fs::perms::owner_write | fs::perms::group_read |
                       fs::perms::others_read,
                   ec);
-  sync_path(tmp);
+  if (durable) sync_path(tmp);
   cache.fault("publish.before_rename");
   fs::rename(tmp, to, ec);
   if (ec) {
@@ -635,7 +636,8 @@ void publish_file(Cache& cache, const fs::path& from, const fs::path& to) {
   cache.fault("publish.after_rename");
 }
 
-void publish(const Graph& graph, Cache& cache, const RunSummary& summary, const fs::path& out) {
+void publish(const Graph& graph, Cache& cache, const RunSummary& summary, const fs::path& out,
+             bool durable) {
   for (const auto& p : graph.publications()) {
     const NodeResult* r = nullptr;
     for (const auto& n : summary.nodes)
@@ -646,14 +648,14 @@ void publish(const Graph& graph, Cache& cache, const RunSummary& summary, const 
     const fs::path object = cache.object_path(it->second);
     const fs::path dest = out / p.to;
     if (!is_dir_output(p.from.output)) {
-      publish_file(cache, object, dest);
+      publish_file(cache, object, dest, durable);
       continue;
     }
     std::error_code ec;
     for (auto e = fs::recursive_directory_iterator(object, ec); !ec && e != fs::end(e);
          e.increment(ec))
       if (e->is_regular_file(ec))
-        publish_file(cache, e->path(), dest / e->path().lexically_relative(object));
+        publish_file(cache, e->path(), dest / e->path().lexically_relative(object), durable);
   }
 }
 
@@ -673,7 +675,7 @@ Executor::Executor(const Graph& graph, NodeRunner& runner, ExecutorOptions optio
 RunSummary Executor::run() {
   const auto t0 = std::chrono::steady_clock::now();
   std::FILE* out = options_.status_stream != nullptr ? options_.status_stream : stdout;
-  Cache cache(options_.cache_dir, options_.faults);
+  Cache cache(options_.cache_dir, options_.faults, options_.durable);
   cache.create();
   cache.lock(options_.lock_timeout_seconds, out);
   cache.wipe_debris();
@@ -684,7 +686,11 @@ RunSummary Executor::run() {
   RunSummary s = session.run(printer);
   cache.save_stat_cache();
   if (!options_.out_dir.empty()) {
-    publish(graph_, cache, s, options_.out_dir);
+    std::error_code ec;
+    fs::create_directories(options_.out_dir, ec);
+    if (ec)
+      fail("{}: cannot create the output folder: {}", options_.out_dir.string(), ec.message());
+    publish(graph_, cache, s, options_.out_dir, options_.durable);
     s.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     nlohmann::json doc = s.to_json();
     for (const auto& [k, v] : options_.run_info.items()) doc[k] = v;

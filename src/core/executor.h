@@ -155,6 +155,11 @@ struct ExecutorOptions {
   /// Whether status_stream is an interactive terminal (progress bars, redrawn line). When
   /// unset the executor asks isatty().
   std::optional<bool> status_is_tty;
+  /// Flush every cache file to disk (fsync) before it is renamed into place, and the objects
+  /// folder before a node record names them, so a power cut cannot leave a record whose
+  /// objects are lost. Off only for scratch caches (unit tests): a killed process is still
+  /// safe without it, a power cut may not be.
+  bool durable = true;
   /// Fault-injection hook (test builds only; see FaultInjector). Not owned; may be null.
   FaultInjector* faults = nullptr;
 };
