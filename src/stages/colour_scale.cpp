@@ -1,0 +1,90 @@
+#include "stages/colour_scale.h"
+
+#include <fmt/format.h>
+
+#include <cmath>
+#include <nlohmann/json.hpp>
+
+#include "base/error.h"
+#include "base/files.h"
+#include "io/image_io.h"
+#include "stages/params.h"
+
+namespace relight::stages {
+
+std::array<double, 3> patch_mean(const Image& image, PixelRect r) {
+  if (r.w <= 0 || r.h <= 0 || r.x < 0 || r.y < 0 || r.x + r.w > image.width ||
+      r.y + r.h > image.height)
+    fail(
+        "colour_scale: patch [{}, {}, {}, {}] must be a non-empty rectangle inside the {}x{} "
+        "image",
+        r.x, r.y, r.w, r.h, image.width, image.height);
+  std::array<double, 3> sum{0.0, 0.0, 0.0};
+  for (int y = r.y; y < r.y + r.h; ++y)
+    for (int x = r.x; x < r.x + r.w; ++x)
+      for (int c = 0; c < 3; ++c) {
+        const float v = image.at(x, y, image.channels >= 3 ? c : 0);
+        if (!std::isfinite(v)) fail("colour_scale: patch pixel ({}, {}) is not finite", x, y);
+        sum[static_cast<std::size_t>(c)] += v;
+      }
+  const double n = static_cast<double>(r.w) * r.h;
+  return {sum[0] / n, sum[1] / n, sum[2] / n};
+}
+
+std::array<double, 3> colour_scale_factors(const std::array<double, 3>& reference_mean,
+                                           const std::array<double, 3>& tinted_mean) {
+  static constexpr const char* kNames[3] = {"red", "green", "blue"};
+  std::array<double, 3> alpha{};
+  for (std::size_t c = 0; c < 3; ++c) {
+    if (!(tinted_mean[c] > 0.0))
+      fail(
+          "colour_scale: the wall patch of the tinted condition has mean {} in the {} channel; "
+          "expected a positive value (is the patch on the lit wall?)",
+          tinted_mean[c], kNames[c]);
+    if (reference_mean[c] < 0.0)
+      fail("colour_scale: the reference patch has a negative {} mean ({})", kNames[c],
+           reference_mean[c]);
+    alpha[c] = reference_mean[c] / tinted_mean[c];
+  }
+  return alpha;
+}
+
+void scale_channels(Image& image, const std::array<double, 3>& factors) {
+  const std::size_t ch = static_cast<std::size_t>(image.channels);
+  const float grey = static_cast<float>((factors[0] + factors[1] + factors[2]) / 3.0);
+  for (std::size_t p = 0; p < image.pixel_count(); ++p) {
+    if (ch < 3) {
+      image.data[p * ch] *= grey;
+      continue;
+    }
+    for (std::size_t c = 0; c < 3; ++c) image.data[p * ch + c] *= static_cast<float>(factors[c]);
+  }
+}
+
+void run_colour_scale(const StageIO& io) {
+  ParamReader p("colour_scale", io.params);
+  const nlohmann::json& rect = p.raw("rect");
+  p.finish();
+  if (!rect.is_array() || rect.size() != 4)
+    fail("colour_scale: 'rect' must be [x, y, w, h] in pixels, found {}", rect.dump());
+  PixelRect r;
+  try {
+    r = {rect[0].get<int>(), rect[1].get<int>(), rect[2].get<int>(), rect[3].get<int>()};
+  } catch (const nlohmann::json::exception&) {
+    fail("colour_scale: 'rect' must hold four integers, found {}", rect.dump());
+  }
+  const Image tinted = io::read_image(io.input("tinted"));
+  const Image reference = io::read_image(io.input("reference"));
+  const auto tm = patch_mean(tinted, r), rm = patch_mean(reference, r);
+  const auto alpha = colour_scale_factors(rm, tm);
+  const auto& targets = io.input_list("targets");
+  for (std::size_t k = 0; k < targets.size(); ++k) {
+    Image im = io::read_image(targets[k]);
+    scale_channels(im, alpha);
+    io::write_image(io.output(fmt::format("scaled_{}.exr", k)), im);
+  }
+  const nlohmann::json table = {{"factors", alpha}, {"reference_mean", rm}, {"tinted_mean", tm}};
+  write_file_atomic(io.output("colour_scale.json"), table.dump(2) + "\n");
+}
+
+}  // namespace relight::stages

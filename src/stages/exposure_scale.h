@@ -1,0 +1,49 @@
+#pragma once
+/// Global exposure scaling factors (thesis 5.4.1). A picture's relative exposure is
+/// t (ISO/100) / N^2 (shutter t in seconds, aperture f-number N, ISO speed); one f-stop is a
+/// factor 2. Scaling a picture by reference_exposure / exposure brings it to the reference
+/// condition's exposure, so a capture shot in Program mode (a different shutter per condition)
+/// becomes radiometrically consistent.
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "math/image.h"
+#include "stages/stage.h"
+
+namespace relight::stages {
+
+/// Exposure settings of one picture; any of them may be unknown.
+struct ExposureSettings {
+  std::optional<double> shutter;   ///< seconds
+  std::optional<double> aperture;  ///< f-number N
+  std::optional<double> iso;       ///< ISO speed
+};
+
+/// t (ISO/100) / N^2. Throws UserError naming `where` when a value is not positive and finite.
+double relative_exposure(double shutter_s, double aperture, double iso,
+                         const std::string& where = "exposure");
+
+/// Exposure difference in f-stops, log2(exposure / reference): +1 is twice as bright.
+double stops_between(double exposure, double reference);
+
+/// Factor that brings a picture taken at `exposure` to `reference`: reference / exposure,
+/// i.e. 2^-stops_between. Both must be > 0 and finite (throws UserError naming `where`).
+double exposure_scale_factor(double exposure, double reference,
+                             const std::string& where = "exposure");
+
+/// Combines the manifest's settings with those read from a picture's EXIF block: a value the
+/// manifest omits is taken from EXIF; when both are given and differ by more than 1% the
+/// manifest wins and a warning naming `where` and both values is appended to `warnings`.
+ExposureSettings reconcile_exposure(const ExposureSettings& manifest, const ExposureSettings& exif,
+                                    const std::string& where, std::vector<std::string>& warnings);
+
+/// Multiplies every colour value of `image` by `factor` (alpha, when present, is left alone).
+void scale_image(Image& image, double factor);
+
+/// Stage `exposure_scale`. Inputs: "targets" (images of one condition: object picture, probe).
+/// Params: exposure (the condition's relative exposure, > 0), reference_exposure (> 0).
+/// Outputs: scaled_<k>.exr for each target k, exposure_scale.json {factor, stops}.
+void run_exposure_scale(const StageIO& io);
+
+}  // namespace relight::stages

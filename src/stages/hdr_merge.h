@@ -1,0 +1,87 @@
+#pragma once
+/// HDR assembly from exposure brackets (thesis 2.2.3, eq. 2.1; Debevec and Malik 1997):
+///   ln E = sum_k w(Z_k) (ln f^-1(Z_k) - ln t_k) / sum_k w(Z_k)
+/// per pixel and channel, with the hat weight w, the inverse camera response f^-1 (linear,
+/// gamma, sRGB or calibrated) and each bracket's relative exposure t_k = shutter (ISO/100)/N^2.
+/// Pixels no bracket exposes well are never NaN or 0-divided: saturated in every bracket they
+/// take the shortest exposure's value, dark in every bracket the longest's, and they are
+/// flagged. Invalid pixels (a marker colour or a mask) are left out of the sums and flagged.
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <span>
+
+#include "math/image.h"
+#include "math/response.h"
+#include "stages/stage.h"
+
+namespace relight::stages {
+
+/// One exposure of a bracket.
+struct HdrBracket {
+  const Image* image = nullptr;  ///< stored values in [0, 1] (codes / 255 or / 65535), 1-4 ch
+  double exposure = 1.0;         ///< relative exposure t (ISO/100) / N^2, > 0
+};
+
+/// Whether eq. 2.1 averages logarithms (the thesis) or linear values (lower noise).
+enum class HdrDomain { log, linear };
+
+/// Options of merge_hdr. Defaults follow eq. 2.1 for 8-bit pictures.
+struct HdrMergeOptions {
+  math::CameraResponse response;  ///< inverse response applied to stored values
+  double low = 0.5 / 255.0;       ///< values <= low are dark: weight 0
+  double high = 254.5 / 255.0;    ///< values >= high are saturated: weight 0
+  HdrDomain domain = HdrDomain::log;
+  /// Stored RGB value (in [0, 1]) that marks an invalid pixel in a bracket (e.g. Debevec's
+  /// pure blue (0, 0, 1)); matched within half a code of 8 bits.
+  std::optional<std::array<float, 3>> invalid_colour;
+  /// One-channel mask of the brackets' size: value > 0.5 is valid, else invalid everywhere.
+  const Image* valid_mask = nullptr;
+};
+
+/// Bits of the flags map (stored as exact small integers in a float image).
+enum HdrFlag : int {
+  kHdrSaturated = 1,  ///< some channel was saturated in every bracket (shortest value used)
+  kHdrDark = 2,       ///< some channel was dark in every bracket (longest value used)
+  kHdrExcluded = 4,   ///< at least one bracket was invalid here and left out
+  kHdrInvalid = 8,    ///< every bracket was invalid here: radiance 0, confidence 0
+};
+
+/// What merge_hdr produces.
+struct HdrMergeResult {
+  Image radiance;    ///< linear radiance per unit relative exposure; 1 or 3 channels
+  Image confidence;  ///< 1 channel in [0, 1]: min over channels of min(1, sum of hat weights)
+  Image flags;       ///< 1 channel: OR of HdrFlag bits
+  std::size_t saturated = 0, dark = 0, excluded = 0, invalid = 0;  ///< pixel counts per flag
+
+  /// Counts and the pixel total as JSON (for the stage's table).
+  nlohmann::json summary() const;
+};
+
+/// Merges `brackets` (>= 1, all the same size and channel count, exposures > 0 and finite).
+/// Throws UserError when they are not, naming the bracket index. Alpha channels are dropped.
+/// Every output value is finite (radiances beyond float range are clamped to FLT_MAX).
+HdrMergeResult merge_hdr(std::span<const HdrBracket> brackets, const HdrMergeOptions& options);
+
+/// Calibrates a Debevec-Malik response from the brackets themselves: `samples` pixels chosen
+/// by a generator seeded with `seed` among those valid in every bracket, quantised to 8-bit
+/// codes, solved per channel with smoothness `lambda` (math::solve_debevec_malik). Returns a
+/// ResponseCurve::table response. Throws UserError when fewer than 2 brackets are given or no
+/// pixel is valid in all of them.
+math::CameraResponse calibrate_response(std::span<const HdrBracket> brackets,
+                                        const HdrMergeOptions& options, int samples, double lambda,
+                                        std::uint64_t seed);
+
+/// Stage `hdr_merge`. Inputs: "brackets" (one image per exposure, in the order of the
+/// `exposures` param), optional "valid_mask" (1-channel image, white = valid). Params:
+/// exposures (list of relative exposures, one per bracket, required), response (linear |
+/// gamma | srgb | calibrate, default srgb), gamma (2.2), smoothness (Debevec lambda, 50),
+/// samples (calibration pixels, 200), seed (1), low/high (dark and saturation thresholds on
+/// stored values, 0.5/255 and 254.5/255), domain (log | linear, default log), invalid_colour
+/// ([r, g, b] 8-bit codes, optional). Outputs: radiance.exr, confidence.exr, flags.exr,
+/// hdr_merge.json (flag counts, the response used and, when calibrated, its 3 x 256 curve).
+void run_hdr_merge(const StageIO& io);
+
+}  // namespace relight::stages

@@ -1,0 +1,238 @@
+#include "stages/lighting_basis_masks.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <nlohmann/json.hpp>
+#include <numeric>
+
+#include "base/error.h"
+#include "base/files.h"
+#include "io/image_io.h"
+#include "math/latlong.h"
+#include "stages/integrate.h"
+#include "stages/params.h"
+#include "stages/voronoi.h"
+
+namespace relight::stages {
+
+std::size_t MaskBasis::pixels(int k) const {
+  const std::size_t n = static_cast<std::size_t>(width) * height;
+  const auto begin = member.begin() + static_cast<std::ptrdiff_t>(static_cast<std::size_t>(k) * n);
+  return static_cast<std::size_t>(std::count(begin, begin + static_cast<std::ptrdiff_t>(n), 1));
+}
+
+std::vector<std::uint8_t> mask_membership(const Image& mask, int width, int height,
+                                          bool white_is_light) {
+  std::vector<std::uint8_t> m(static_cast<std::size_t>(width) * height, 0);
+  if (mask.empty()) return m;
+  for (int j = 0; j < height; ++j) {
+    const int mj = std::min(mask.height - 1, static_cast<int>((j + 0.5) * mask.height / height));
+    for (int i = 0; i < width; ++i) {
+      const int mi = std::min(mask.width - 1, static_cast<int>((i + 0.5) * mask.width / width));
+      const bool white = mask.at(mi, mj, 0) > 0.5f;
+      m[static_cast<std::size_t>(j) * width + i] = white == white_is_light ? 1 : 0;
+    }
+  }
+  return m;
+}
+
+std::vector<std::uint8_t> residual_mask(const std::vector<std::vector<std::uint8_t>>& others,
+                                        const std::vector<std::uint8_t>& dark, std::size_t size) {
+  std::vector<std::uint8_t> r(size, 0);
+  for (std::size_t p = 0; p < size; ++p) {
+    bool any = false;  // A of eq. 5.10: every other mask gathered
+    for (const auto& o : others) any = any || o[p] != 0;
+    const bool in_dark = dark.empty() || dark[p] != 0;  // B
+    r[p] = in_dark && !any ? 1 : 0;
+  }
+  return r;
+}
+
+MaskBasis make_mask_basis(std::vector<std::vector<std::uint8_t>> masks, int width, int height,
+                          int dark_index) {
+  const std::size_t n = static_cast<std::size_t>(width) * height;
+  for (std::size_t k = 0; k < masks.size(); ++k)
+    if (masks[k].size() != n)
+      fail("lighting_basis: mask {} has {} pixels; the map has {}x{}", k, masks[k].size(), width,
+           height);
+  if (dark_index >= 0 && static_cast<std::size_t>(dark_index) < masks.size()) {
+    std::vector<std::vector<std::uint8_t>> others;
+    for (std::size_t k = 0; k < masks.size(); ++k)
+      if (static_cast<int>(k) != dark_index) others.push_back(masks[k]);
+    masks[static_cast<std::size_t>(dark_index)] =
+        residual_mask(others, masks[static_cast<std::size_t>(dark_index)], n);
+  }
+  MaskBasis b{width, height, static_cast<int>(masks.size()), {}};
+  b.member.reserve(n * masks.size());
+  for (const auto& m : masks) b.member.insert(b.member.end(), m.begin(), m.end());
+  return b;
+}
+
+MaskBasis masks_from_cells(const std::vector<std::int32_t>& cells, int width, int height,
+                           const std::vector<int>& owner, int conditions) {
+  const std::size_t n = static_cast<std::size_t>(width) * height;
+  MaskBasis b{width, height, conditions, std::vector<std::uint8_t>(n * conditions, 0)};
+  for (std::size_t p = 0; p < n; ++p) {
+    const std::int32_t l = cells[p];
+    if (l < 0 || static_cast<std::size_t>(l) >= owner.size() ||
+        owner[static_cast<std::size_t>(l)] < 0 || owner[static_cast<std::size_t>(l)] >= conditions)
+      fail("lighting_basis: cell {} has no owning condition (lights.json lists {} lights)", l,
+           owner.size());
+    b.member[static_cast<std::size_t>(owner[static_cast<std::size_t>(l)]) * n + p] = 1;
+  }
+  return b;
+}
+
+std::vector<double> integrate_masks(const Image& envmap, const MaskBasis& basis) {
+  if (envmap.width != basis.width || envmap.height != basis.height)
+    fail("lighting_basis: the env map is {}x{}; the masks are {}x{}", envmap.width, envmap.height,
+         basis.width, basis.height);
+  const auto solid = math::latlong_row_solid_angles(basis.width, basis.height);
+  std::vector<double> w(static_cast<std::size_t>(basis.count) * 3, 0.0);
+  for (int k = 0; k < basis.count; ++k)
+    for (int j = 0; j < basis.height; ++j)
+      for (int i = 0; i < basis.width; ++i) {
+        if (!basis.in(k, i, j)) continue;
+        for (int c = 0; c < 3; ++c) {
+          const float v = envmap.at(i, j, envmap.channels >= 3 ? c : 0);
+          w[static_cast<std::size_t>(k) * 3 + c] += v * solid[static_cast<std::size_t>(j)];
+        }
+      }
+  return w;
+}
+
+double bright_energy_fraction(const Image& envmap, double solid_fraction) {
+  const auto solid = math::latlong_row_solid_angles(envmap.width, envmap.height);
+  struct Px {
+    double radiance, omega;
+  };
+  std::vector<Px> px;
+  px.reserve(envmap.pixel_count());
+  double total = 0.0, sphere = 0.0;
+  const int used = std::min(envmap.channels, 3);
+  for (int j = 0; j < envmap.height; ++j)
+    for (int i = 0; i < envmap.width; ++i) {
+      double s = 0.0;
+      for (int c = 0; c < used; ++c) s += std::max(0.0f, envmap.at(i, j, c));
+      const double om = solid[static_cast<std::size_t>(j)];
+      px.push_back({s / used, om});
+      total += s / used * om;
+      sphere += om;
+    }
+  if (!(total > 0.0)) return 0.0;
+  std::sort(px.begin(), px.end(), [](const Px& a, const Px& b) { return a.radiance > b.radiance; });
+  double budget = solid_fraction * sphere, energy = 0.0;
+  for (const Px& p : px) {
+    if (budget <= 0.0) break;
+    const double take = std::min(budget, p.omega);
+    energy += p.radiance * take;
+    budget -= take;
+  }
+  return std::min(1.0, energy / total);
+}
+
+MaskSetChoice choose_mask_set(const Image& envmap, double threshold) {
+  MaskSetChoice c;
+  c.measure = bright_energy_fraction(envmap);
+  c.threshold = threshold;
+  c.chosen = c.measure >= threshold ? "high_freq" : "low_freq";
+  c.reason = fmt::format(
+      "the brightest 1% of the env map's solid angle holds {:.3f} of its energy ({} the "
+      "threshold {:.3f}): {} lighting",
+      c.measure, c.measure >= threshold ? "at or above" : "below", threshold,
+      c.measure >= threshold ? "high-frequency" : "low-frequency");
+  return c;
+}
+
+namespace {
+
+std::vector<std::vector<std::uint8_t>> load_masks(const std::vector<std::filesystem::path>& files,
+                                                  int width, int height, bool white_is_light) {
+  std::vector<std::vector<std::uint8_t>> out;
+  for (const auto& f : files)
+    out.push_back(mask_membership(io::read_image(f), width, height, white_is_light));
+  return out;
+}
+
+}  // namespace
+
+void run_lighting_basis(const StageIO& io) {
+  ParamReader p("lighting_basis", io.params);
+  const int conditions = p.integer_in("conditions", 0, 1, 100000);
+  const bool two_sets = !io.input_list("masks_low").empty() || !io.input_list("masks_high").empty();
+  const std::string mask_set =
+      p.choice("mask_set", two_sets ? "auto" : "given", {"given", "low_freq", "high_freq", "auto"});
+  const double threshold = p.number_in("threshold", 0.3, 0.0, 1.0);
+  const bool white_is_light = p.boolean("white_is_light", true);
+  const int dark_index = p.integer_in("dark_index", -1, -1, 100000);
+  const bool residual = p.boolean("residual", true);
+  const nlohmann::json& rot = p.raw("rotations_deg");
+  p.finish();
+  std::vector<double> angles = {0.0};
+  if (!rot.is_null()) {
+    if (!rot.is_array() || rot.empty())
+      fail("lighting_basis: 'rotations_deg' must be a non-empty list of degrees, found {}",
+           rot.dump());
+    angles = rot.get<std::vector<double>>();
+  }
+  const Image envmap = io::read_image(io.input("envmap"));
+  const int w = envmap.width, h = envmap.height;
+  nlohmann::json info;
+  MaskBasis basis;
+  if (!io.input_list("cells").empty()) {
+    const CellMap cells = read_cell_map(io.input("cells"), 1 << 30);
+    if (cells.width != w || cells.height != h)
+      fail("lighting_basis: cells.rla is {}x{}; the env map is {}x{}", cells.width, cells.height, w,
+           h);
+    const auto lights = nlohmann::json::parse(read_file_text(io.input("lights")));
+    const auto owner = lights.at("condition").get<std::vector<int>>();
+    basis = masks_from_cells(cells.cell, w, h, owner, conditions);
+    info["source"] = "voronoi";
+  } else {
+    std::string chosen = mask_set;
+    if (mask_set == "auto") {
+      if (io.input_list("masks_low").empty() || io.input_list("masks_high").empty())
+        fail("lighting_basis: mask_set 'auto' needs both a low_freq and a high_freq mask set");
+      const MaskSetChoice c = choose_mask_set(envmap, threshold);
+      chosen = c.chosen;
+      info["auto"] = {{"measure", c.measure}, {"threshold", c.threshold}, {"reason", c.reason}};
+    }
+    const char* slot = chosen == "given"      ? "masks"
+                       : chosen == "low_freq" ? "masks_low"
+                                              : "masks_high";
+    const auto& files = io.input_list(slot);
+    if (files.size() != static_cast<std::size_t>(conditions))
+      fail("lighting_basis: the {} mask set holds {} masks; expected one per condition ({})",
+           chosen, files.size(), conditions);
+    basis =
+        make_mask_basis(load_masks(files, w, h, white_is_light), w, h, residual ? dark_index : -1);
+    info["source"] = "masks";
+    info["mask_set"] = chosen;
+  }
+  Weights weights;
+  weights.rotations = static_cast<int>(angles.size());
+  weights.lights = conditions;
+  weights.angles_deg = angles;
+  for (std::size_t r = 0; r < angles.size(); ++r) {
+    const Image rotated =
+        angles[r] == 0.0 ? envmap : math::rotate_latlong_y(envmap, angles[r] * math::kPi / 180.0);
+    const auto wk = integrate_masks(rotated, basis);
+    weights.w.insert(weights.w.end(), wk.begin(), wk.end());
+    io.report(static_cast<double>(r + 1) / static_cast<double>(angles.size()), "rotation");
+  }
+  write_weights(io.output_dir, weights);
+  std::vector<float> member(basis.member.begin(), basis.member.end());
+  io::write_array(io.output("masks.rla"),
+                  {io::DType::f32,
+                   {static_cast<std::uint64_t>(basis.count), static_cast<std::uint64_t>(h),
+                    static_cast<std::uint64_t>(w)}},
+                  member.data());
+  std::vector<std::size_t> pixels;
+  for (int k = 0; k < basis.count; ++k) pixels.push_back(basis.pixels(k));
+  info["pixels"] = pixels;
+  write_file_atomic(io.output("basis.json"), info.dump(2) + "\n");
+}
+
+}  // namespace relight::stages

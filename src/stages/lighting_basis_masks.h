@@ -1,0 +1,88 @@
+#pragma once
+/// The office-room lighting basis made of masks (thesis 5.6): each condition owns a binary mask
+/// on the lat-long map (its light sources), the dark room owns the residual mask (truth table
+/// 5.5: the dark room's mask minus every other mask, so no solid angle is counted twice), and
+/// the weight of condition k is the integral of the env map over its mask (eq. 5.9):
+///   w_k,c = sum over pixels p of mask k of L_c(p) Omega(p).
+/// Two mask sets (low- and high-frequency env maps, thesis 5.7.3) can be given; `auto` picks
+/// one from a measured property of the env map: the fraction of its energy that lies in its
+/// brightest 1% of solid angle (a point-like sun gives ~1, a uniform sky 0.01).
+/// Voronoi cells grouped by condition (find_lights with several lights per condition) are
+/// turned into the same kind of masks, so eq. 5.7 is eq. 5.9 on those masks.
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "math/image.h"
+#include "stages/stage.h"
+
+namespace relight::stages {
+
+/// N binary masks on a W x H lat-long map: member[(k * H + j) * W + i] is 1 when pixel (i, j)
+/// belongs to mask k.
+struct MaskBasis {
+  int width = 0, height = 0, count = 0;
+  std::vector<std::uint8_t> member;
+
+  /// Whether pixel (i, j) is in mask k.
+  bool in(int k, int i, int j) const {
+    return member[(static_cast<std::size_t>(k) * height + j) * width + i] != 0;
+  }
+  /// Number of pixels of mask k.
+  std::size_t pixels(int k) const;
+};
+
+/// Binary membership of a mask image resampled (nearest pixel) to W x H: a pixel is a member
+/// when its first channel is > 0.5 (`white_is_light`) or <= 0.5 (the thesis's black masks).
+std::vector<std::uint8_t> mask_membership(const Image& mask, int width, int height,
+                                          bool white_is_light);
+
+/// The residual mask of truth table 5.5: member where `dark` is a member and no mask of
+/// `others` is. `dark` may be empty, meaning the whole sphere. All masks have `size` entries.
+std::vector<std::uint8_t> residual_mask(const std::vector<std::vector<std::uint8_t>>& others,
+                                        const std::vector<std::uint8_t>& dark, std::size_t size);
+
+/// Assembles a basis from per-condition memberships (each W x H). When `dark_index` is in
+/// range, that condition's mask is replaced by the residual of the others. Throws UserError
+/// when a membership has the wrong size.
+MaskBasis make_mask_basis(std::vector<std::vector<std::uint8_t>> masks, int width, int height,
+                          int dark_index);
+
+/// Masks from Voronoi cells: condition `owner[l]` owns the cell of light l. `cells` holds
+/// W x H light indices. Throws UserError when a cell index has no owner.
+MaskBasis masks_from_cells(const std::vector<std::int32_t>& cells, int width, int height,
+                           const std::vector<int>& owner, int conditions);
+
+/// Eq. 5.9 for every mask: count x 3 weights (radiance x sr), row-major. `envmap` is RGB (a
+/// grey map is repeated) of the basis's size (throws UserError otherwise).
+std::vector<double> integrate_masks(const Image& envmap, const MaskBasis& basis);
+
+/// Fraction of the map's energy (mean channel x solid angle) held by its brightest pixels
+/// that together cover `solid_fraction` of the sphere (the last pixel counted in part).
+/// 0 for an all-black map.
+double bright_energy_fraction(const Image& envmap, double solid_fraction = 0.01);
+
+/// Which mask set `auto` chose and why.
+struct MaskSetChoice {
+  std::string chosen;      ///< "low_freq" or "high_freq"
+  double measure = 0.0;    ///< bright_energy_fraction of the env map
+  double threshold = 0.0;  ///< high_freq when measure >= threshold
+  std::string reason;      ///< one sentence for run.json
+};
+
+/// high_freq when bright_energy_fraction(envmap) >= threshold, else low_freq.
+MaskSetChoice choose_mask_set(const Image& envmap, double threshold);
+
+/// Stage `lighting_basis`. Inputs: "envmap" (working-resolution lat-long map), and either
+/// "masks" (one mask image per condition, in condition order), or "masks_low" and "masks_high"
+/// (two such lists), or "cells" (cells.rla of the voronoi stage) with "lights" (lights.json of
+/// find_lights). Params: conditions (N, required), mask_set (given | low_freq | high_freq |
+/// auto; default given, or auto with two lists), threshold (auto: 0.3), white_is_light (true),
+/// dark_index (condition index of the dark room or -1), residual (true: the dark room gets the
+/// residual mask), rotations_deg ([0]). Outputs: weights.rla, weights.json (K x N x 3, as the
+/// integrate stage writes them), masks.rla (f32 [N, H, W] of 0/1), basis.json (pixels per
+/// mask, the mask set used, the measure and the reason). Throws UserError when a mask set is
+/// missing or its count differs from `conditions`.
+void run_lighting_basis(const StageIO& io);
+
+}  // namespace relight::stages

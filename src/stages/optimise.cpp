@@ -1,0 +1,299 @@
+#include "stages/optimise.h"
+
+#include <fmt/format.h>
+#include <nlopt.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "base/error.h"
+#include "base/files.h"
+#include "io/image_io.h"
+#include "math/latlong.h"
+#include "math/nnls.h"
+#include "math/pca.h"
+#include "stages/integrate.h"
+#include "stages/params.h"
+
+namespace relight::stages {
+
+double QuadraticProblem::value(const std::vector<double>& x) const {
+  const auto un = static_cast<std::size_t>(n);
+  double f = c;
+  for (std::size_t i = 0; i < un; ++i) {
+    double gx = 0.0;
+    for (std::size_t k = 0; k < un; ++k) gx += g[i * un + k] * x[k];
+    f += x[i] * gx - 2.0 * h[i] * x[i];
+  }
+  return f;
+}
+
+QuadraticProblem least_squares_problem(const std::vector<double>& a, const std::vector<double>& y,
+                                       int p, int n) {
+  QuadraticProblem q;
+  q.n = n;
+  math::normal_equations(a, y, p, n, q.g, q.h);
+  for (double v : y) q.c += v * v;
+  return q;
+}
+
+QuadraticProblem problem_in_space(const QuadraticProblem& q, OptimiseSpace space, int components) {
+  if (space == OptimiseSpace::original) return q;
+  const math::PcaNormalEquations pca = math::pca_normal_equations(q.g, q.h, q.n, components);
+  QuadraticProblem out;
+  out.n = q.n;
+  out.g = pca.g;
+  out.h = pca.h;
+  return out;
+}
+
+namespace {
+
+struct Scaled {
+  const std::vector<double>* g;
+  const std::vector<double>* h;
+  std::vector<double> s;
+  double f_scale = 1.0;
+  int evaluations = 0;
+};
+
+double scaled_objective(unsigned n, const double* u, double* grad, void* data) {
+  auto* sc = static_cast<Scaled*>(data);
+  ++sc->evaluations;
+  const auto& g = *sc->g;
+  const auto& h = *sc->h;
+  std::vector<double> x(n);
+  for (unsigned i = 0; i < n; ++i) x[i] = sc->s[i] * u[i];
+  double f = 0.0;
+  for (unsigned i = 0; i < n; ++i) {
+    double gx = 0.0;
+    for (unsigned k = 0; k < n; ++k) gx += g[static_cast<std::size_t>(i) * n + k] * x[k];
+    f += x[i] * gx - 2.0 * h[i] * x[i];
+    if (grad) grad[i] = 2.0 * sc->s[i] * (gx - h[i]) / sc->f_scale;
+  }
+  return f / sc->f_scale;
+}
+
+bool all_finite(const std::vector<double>& v) {
+  return std::all_of(v.begin(), v.end(), [](double x) { return std::isfinite(x); });
+}
+
+}  // namespace
+
+OptimiseResult solve_box_least_squares(const QuadraticProblem& q, const OptimiseOptions& options) {
+  if (!(options.upper > 0.0)) fail("optimise: 'upper' must be > 0, found {}", options.upper);
+  if (options.solver == OptimiseSolver::nnls && std::isfinite(options.upper))
+    fail(
+        "optimise: solver 'nnls' handles only the lower bound 0; an upper bound ({}) needs "
+        "solver 'lbfgs' or 'mma'",
+        options.upper);
+  const auto un = static_cast<std::size_t>(q.n);
+  if (!all_finite(q.g) || !all_finite(q.h))
+    fail("optimise: the problem holds non-finite values (is the env map or a probe NaN/Inf?)");
+  std::vector<double> g = q.g;
+  double mean_diag = 0.0;
+  for (std::size_t i = 0; i < un; ++i) mean_diag += g[i * un + i] / static_cast<double>(un);
+  for (std::size_t i = 0; i < un; ++i) g[i * un + i] += options.ridge * mean_diag;
+  OptimiseResult r;
+  r.status = "ok";
+  const math::NnlsResult exact = math::nnls_normal(g, q.h, q.n);
+  if (options.solver == OptimiseSolver::nnls) {
+    r.x = exact.x;
+    r.evaluations = exact.iterations;
+    if (!exact.converged) r.status = "nnls reached its iteration limit";
+    r.objective = q.value(r.x);
+    return r;
+  }
+  double hmax = 0.0;
+  for (double v : q.h) hmax = std::max(hmax, std::abs(v));
+  r.x.assign(un, 0.0);
+  if (!(hmax > 0.0)) {  // y orthogonal to every column (e.g. a black env map): x = 0
+    r.objective = q.value(r.x);
+    return r;
+  }
+  Scaled sc{&g, &q.h, std::vector<double>(un, 1.0), 0.0, 0};
+  std::vector<double> lower(un, 0.0), upper(un), u(un);
+  for (std::size_t k = 0; k < un; ++k) {
+    const double gkk = g[k * un + k];
+    sc.s[k] = gkk > 0.0 ? std::max(q.h[k], 1e-3 * hmax) / gkk : 1.0;
+    sc.f_scale += gkk > 0.0 ? sc.s[k] * std::max(q.h[k], 1e-3 * hmax) : 0.0;
+    upper[k] = gkk > 0.0 ? options.upper / sc.s[k] : 0.0;  // an empty column stays at 0
+    u[k] = std::min(1.0, upper[k]);
+  }
+  if (!(sc.f_scale > 0.0)) sc.f_scale = 1.0;
+  nlopt_opt opt =
+      nlopt_create(options.solver == OptimiseSolver::lbfgs ? NLOPT_LD_LBFGS : NLOPT_LD_MMA,
+                   static_cast<unsigned>(q.n));
+  nlopt_set_lower_bounds(opt, lower.data());
+  nlopt_set_upper_bounds(opt, upper.data());
+  nlopt_set_min_objective(opt, scaled_objective, &sc);
+  nlopt_set_ftol_rel(opt, options.tolerance);
+  nlopt_set_xtol_rel(opt, 1e-10);
+  nlopt_set_maxeval(opt, options.max_evaluations);
+  double fmin = 0.0;
+  const nlopt_result res = nlopt_optimize(opt, u.data(), &fmin);
+  nlopt_destroy(opt);
+  for (std::size_t k = 0; k < un; ++k) r.x[k] = std::clamp(sc.s[k] * u[k], 0.0, options.upper);
+  r.evaluations = sc.evaluations;
+  if (res < 0 || !all_finite(r.x)) {
+    // NLopt gave up (roundoff, bad input): the exact solution is the safe answer when it fits
+    // the box, and its clamp otherwise.
+    r.status =
+        fmt::format("nlopt returned {}; used the clamped NNLS solution", static_cast<int>(res));
+    for (std::size_t k = 0; k < un; ++k) r.x[k] = std::clamp(exact.x[k], 0.0, options.upper);
+  } else if (res == NLOPT_MAXEVAL_REACHED) {
+    r.status = "nlopt reached max_evaluations";
+  }
+  r.objective = q.value(r.x);
+  return r;
+}
+
+QuadraticProblem mask_problem(const std::vector<float>& masks, int n, const Image& envmap,
+                              const std::vector<double>& weights_rgb) {
+  const int w = envmap.width, h = envmap.height;
+  const std::size_t px = static_cast<std::size_t>(w) * h;
+  if (masks.size() != px * static_cast<std::size_t>(n))
+    fail("optimise: masks.rla holds {} values; expected {} masks of {}x{}", masks.size(), n, w, h);
+  const auto solid = math::latlong_row_solid_angles(w, h);
+  QuadraticProblem q;
+  q.n = n;
+  q.g.assign(static_cast<std::size_t>(n) * n, 0.0);
+  q.h.assign(static_cast<std::size_t>(n), 0.0);
+  std::vector<double> alpha(static_cast<std::size_t>(n));
+  for (std::size_t k = 0; k < alpha.size(); ++k)
+    alpha[k] = (weights_rgb[k * 3] + weights_rgb[k * 3 + 1] + weights_rgb[k * 3 + 2]) / 3.0;
+  std::vector<std::size_t> members;
+  for (int j = 0; j < h; ++j)
+    for (int i = 0; i < w; ++i) {
+      const std::size_t p = static_cast<std::size_t>(j) * w + i;
+      const float* v = envmap.pixel(i, j);
+      const double intensity =
+          envmap.channels >= 3 ? (v[0] + v[1] + v[2]) / 3.0 : static_cast<double>(v[0]);
+      const double y = intensity * solid[static_cast<std::size_t>(j)];
+      members.clear();
+      for (std::size_t k = 0; k < alpha.size(); ++k)
+        if (masks[k * px + p] > 0.5f) members.push_back(k);
+      if (members.empty()) continue;  // eq. 5.12 sums over mask pixels only
+      q.c += y * y;
+      for (std::size_t a : members) {
+        q.h[a] += alpha[a] * y;
+        for (std::size_t b : members)
+          q.g[a * static_cast<std::size_t>(n) + b] += alpha[a] * alpha[b];
+      }
+    }
+  return q;
+}
+
+QuadraticProblem probe_problem(const std::vector<Image>& probes, const Image& envmap, int channel) {
+  const int w = envmap.width, h = envmap.height, n = static_cast<int>(probes.size());
+  const auto solid = math::latlong_row_solid_angles(w, h);
+  QuadraticProblem q;
+  q.n = n;
+  q.g.assign(static_cast<std::size_t>(n) * n, 0.0);
+  q.h.assign(static_cast<std::size_t>(n), 0.0);
+  std::vector<double> a(static_cast<std::size_t>(n));
+  auto value = [channel](const Image& im, int i, int j) {
+    return static_cast<double>(im.at(i, j, im.channels >= 3 ? channel : 0));
+  };
+  for (int j = 0; j < h; ++j) {
+    const double om = solid[static_cast<std::size_t>(j)];
+    for (int i = 0; i < w; ++i) {
+      for (std::size_t k = 0; k < a.size(); ++k) a[k] = value(probes[k], i, j);
+      const double y = value(envmap, i, j);
+      q.c += om * y * y;
+      for (std::size_t k = 0; k < a.size(); ++k) {
+        if (a[k] == 0.0) continue;
+        q.h[k] += om * a[k] * y;
+        for (std::size_t l = 0; l < a.size(); ++l) q.g[k * a.size() + l] += om * a[k] * a[l];
+      }
+    }
+  }
+  return q;
+}
+
+void run_optimise(const StageIO& io) {
+  ParamReader p("optimise", io.params);
+  const std::string basis = p.choice("basis", "masks", {"masks", "probes"});
+  OptimiseOptions options;
+  options.space = p.choice("space", "original", {"original", "pca"}) == "pca"
+                      ? OptimiseSpace::pca
+                      : OptimiseSpace::original;
+  const std::string solver = p.choice("solver", "nnls", {"nnls", "lbfgs", "mma"});
+  options.solver = solver == "nnls"    ? OptimiseSolver::nnls
+                   : solver == "lbfgs" ? OptimiseSolver::lbfgs
+                                       : OptimiseSolver::mma;
+  if (p.has("upper")) options.upper = p.number_in("upper", 1e300, 1e-300, 1e300);
+  options.ridge = p.number_in("ridge", 1e-9, 0.0, 1.0);
+  options.components = p.integer_in("components", 0, 0, 100000);
+  p.finish();
+  const auto& wfiles = io.input_list("weights");
+  if (wfiles.size() != 2)
+    fail("optimise: the 'weights' input must be weights.rla and weights.json, found {} files",
+         wfiles.size());
+  const bool rla_first = wfiles[0].extension() == ".rla";
+  const Weights in =
+      read_weights(rla_first ? wfiles[0] : wfiles[1], rla_first ? wfiles[1] : wfiles[0]);
+  const Image envmap = io::read_image(io.input("envmap"));
+  const int n = in.lights;
+  std::vector<float> masks;
+  std::vector<Image> probes;
+  if (basis == "masks") {
+    const io::MappedArray m(io.input("masks"));
+    if (m.shape().size() != 3 || m.shape()[0] != static_cast<std::uint64_t>(n) ||
+        m.shape()[1] != static_cast<std::uint64_t>(envmap.height) ||
+        m.shape()[2] != static_cast<std::uint64_t>(envmap.width))
+      fail("optimise: {} must be a [{}, {}, {}] mask array", io.input("masks").string(), n,
+           envmap.height, envmap.width);
+    masks.assign(m.f32(), m.f32() + m.element_count());
+  } else {
+    for (const auto& f : io.input_list("probes")) {
+      Image pr = io::read_image(f);
+      if (!pr.same_size(envmap)) pr = math::resample_latlong(pr, envmap.width, envmap.height);
+      probes.push_back(std::move(pr));
+    }
+    if (probes.size() != static_cast<std::size_t>(n))
+      fail("optimise: basis 'probes' needs one probe per condition ({}), found {}", n,
+           probes.size());
+  }
+  Weights out = in;
+  nlohmann::json report = nlohmann::json::array();
+  for (int r = 0; r < in.rotations; ++r) {
+    const double angle = in.angles_deg[static_cast<std::size_t>(r)];
+    const Image rotated =
+        angle == 0.0 ? envmap : math::rotate_latlong_y(envmap, angle * math::kPi / 180.0);
+    nlohmann::json entry = {{"angle_deg", angle}};
+    if (basis == "masks") {
+      std::vector<double> wk(in.w.begin() + static_cast<std::ptrdiff_t>(r) * n * 3,
+                             in.w.begin() + static_cast<std::ptrdiff_t>(r + 1) * n * 3);
+      const QuadraticProblem q =
+          problem_in_space(mask_problem(masks, n, rotated, wk), options.space, options.components);
+      const OptimiseResult res = solve_box_least_squares(q, options);
+      for (int k = 0; k < n; ++k)
+        for (int c = 0; c < 3; ++c)
+          out.w[(static_cast<std::size_t>(r) * n + k) * 3 + c] =
+              res.x[static_cast<std::size_t>(k)] * wk[static_cast<std::size_t>(k) * 3 + c];
+      entry.update({{"x", res.x},
+                    {"objective", res.objective},
+                    {"evaluations", res.evaluations},
+                    {"status", res.status}});
+    } else {
+      for (int c = 0; c < 3; ++c) {
+        const QuadraticProblem q =
+            problem_in_space(probe_problem(probes, rotated, c), options.space, options.components);
+        const OptimiseResult res = solve_box_least_squares(q, options);
+        for (int k = 0; k < n; ++k)
+          out.w[(static_cast<std::size_t>(r) * n + k) * 3 + c] = res.x[static_cast<std::size_t>(k)];
+        entry["channels"].push_back({{"x", res.x},
+                                     {"objective", res.objective},
+                                     {"evaluations", res.evaluations},
+                                     {"status", res.status}});
+      }
+    }
+    report.push_back(entry);
+    io.report(static_cast<double>(r + 1) / in.rotations, fmt::format("rotation {}", r));
+  }
+  write_weights(io.output_dir, out);
+  write_file_atomic(io.output("optimise.json"), report.dump(2) + "\n");
+}
+
+}  // namespace relight::stages

@@ -1,0 +1,160 @@
+// HDR merge (eq. 2.1) against known radiance: brackets are rendered from a radiance map through
+// a camera (response, 8-bit quantisation, clipping), merged, and compared with the truth.
+#include <doctest/doctest.h>
+
+#include <cmath>
+#include <limits>
+#include <vector>
+
+#include "base/error.h"
+#include "math/response.h"
+#include "stages/hdr_merge.h"
+
+using namespace relight;
+using namespace relight::stages;
+
+namespace {
+
+// sRGB encoding (the inverse of CameraResponse::linear for srgb), then 8-bit quantisation.
+float srgb_code(double x) {
+  x = std::clamp(x, 0.0, 1.0);
+  const double v = x <= 0.0031308 ? 12.92 * x : 1.055 * std::pow(x, 1 / 2.4) - 0.055;
+  return static_cast<float>(std::round(v * 255.0) / 255.0);
+}
+
+Image render(const Image& radiance, double exposure) {
+  Image im(radiance.width, radiance.height, 3);
+  for (std::size_t i = 0; i < im.data.size(); ++i)
+    im.data[i] = srgb_code(radiance.data[i] * exposure);
+  return im;
+}
+
+bool all_finite(const Image& im) {
+  for (float v : im.data)
+    if (!std::isfinite(v)) return false;
+  return true;
+}
+
+}  // namespace
+
+TEST_CASE("merge recovers radiance from 1e-6 to 1e6 with shutters from 1/8000 s to 30 s") {
+  // 13 decades of radiance on a 13 x 1 strip; brackets one stop apart at ISO 100, f/1.
+  Image truth(13, 1, 3);
+  for (int i = 0; i < 13; ++i)
+    for (int c = 0; c < 3; ++c)
+      truth.at(i, 0, c) = static_cast<float>(std::pow(10.0, i - 6) * (1 + 0.1 * c));
+  std::vector<Image> images;
+  std::vector<double> exposures;
+  for (double t = 1.0 / 8000; t <= 30.0 * 1.0001; t *= 2.0) exposures.push_back(t);
+  exposures.push_back(30.0);
+  // Radiance 1e6 clips even at 1/8000 s and 1e-6 stays dark at 30 s: both flagged.
+  for (double e : exposures) images.push_back(render(truth, e));
+  std::vector<HdrBracket> br;
+  for (std::size_t k = 0; k < images.size(); ++k) br.push_back({&images[k], exposures[k]});
+  const HdrMergeResult r = merge_hdr(br, {});
+  CHECK(all_finite(r.radiance));
+  CHECK(all_finite(r.confidence));
+  // Radiances a bracket exposes well (1e-3 .. 1e3) are recovered within 2%.
+  for (int i = 3; i <= 9; ++i)
+    for (int c = 0; c < 3; ++c)
+      CHECK(r.radiance.at(i, 0, c) == doctest::Approx(truth.at(i, 0, c)).epsilon(0.02));
+  // 1e6 saturates every bracket: the shortest exposure's value (1 / (1/8000)) and the flag.
+  CHECK((static_cast<int>(r.flags.at(12, 0)) & kHdrSaturated) != 0);
+  CHECK(r.radiance.at(12, 0, 0) == doctest::Approx(8000.0));
+  CHECK(r.confidence.at(12, 0) == 0.0f);
+  // 1e-6 x 30 s = 3e-5 is below half a code everywhere: dark, flagged, never NaN.
+  CHECK((static_cast<int>(r.flags.at(0, 0)) & kHdrDark) != 0);
+  CHECK(r.radiance.at(0, 0, 0) >= 0.0f);
+  CHECK(r.saturated == 3);  // 1e4, 1e5 and 1e6 clip even at 1/8000 s
+  CHECK(r.confidence.at(6, 0) == doctest::Approx(1.0));
+}
+
+TEST_CASE("linear-domain merge agrees with the log-domain merge on well-exposed pixels") {
+  Image truth(4, 2, 3, 0.0f);
+  for (std::size_t i = 0; i < truth.data.size(); ++i)
+    truth.data[i] = 0.05f + 0.1f * static_cast<float>(i % 7);
+  std::vector<Image> im = {render(truth, 0.5), render(truth, 1.0), render(truth, 2.0)};
+  std::vector<HdrBracket> br = {{&im[0], 0.5}, {&im[1], 1.0}, {&im[2], 2.0}};
+  HdrMergeOptions lin;
+  lin.domain = HdrDomain::linear;
+  const auto a = merge_hdr(br, {}), b = merge_hdr(br, lin);
+  for (std::size_t i = 0; i < truth.data.size(); ++i) {
+    CHECK(a.radiance.data[i] == doctest::Approx(truth.data[i]).epsilon(0.03));
+    CHECK(b.radiance.data[i] == doctest::Approx(truth.data[i]).epsilon(0.03));
+  }
+}
+
+TEST_CASE("invalid pixels (pure blue marker or mask) are excluded and flagged") {
+  Image truth(3, 1, 3, 0.2f);
+  std::vector<Image> im = {render(truth, 0.5), render(truth, 1.0), render(truth, 2.0)};
+  // Bracket 2 holds the marker colour at pixel 0; pixel 1 holds it in all brackets. (Pure blue
+  // (0, 0, 1) would get zero hat weight anyway; a mid-blue marker shows the leak.)
+  for (int c = 0; c < 3; ++c) im[2].at(0, 0, c) = c == 2 ? 0.5f : 0.0f;
+  for (auto& b : im)
+    for (int c = 0; c < 3; ++c) b.at(1, 0, c) = c == 2 ? 0.5f : 0.0f;
+  std::vector<HdrBracket> br = {{&im[0], 0.5}, {&im[1], 1.0}, {&im[2], 2.0}};
+  HdrMergeOptions opt;
+  opt.invalid_colour = std::array<float, 3>{0.0f, 0.0f, 0.5f};
+  const auto r = merge_hdr(br, opt);
+  CHECK(r.radiance.at(0, 0, 1) == doctest::Approx(0.2).epsilon(0.03));  // from the other two
+  CHECK((static_cast<int>(r.flags.at(0, 0)) & kHdrExcluded) != 0);
+  CHECK((static_cast<int>(r.flags.at(1, 0)) & kHdrInvalid) != 0);
+  CHECK(r.radiance.at(1, 0, 2) == 0.0f);
+  CHECK(r.confidence.at(1, 0) == 0.0f);
+  CHECK(r.flags.at(2, 0) == 0.0f);
+  CHECK(r.invalid == 1);
+  // Without the rule, the marker leaks into pixel 0's blue channel.
+  const auto leak = merge_hdr(br, {});
+  CHECK(std::abs(leak.radiance.at(0, 0, 2) - 0.2f) > 0.03f);
+  // A mask: pixel 2 invalid everywhere.
+  Image mask(3, 1, 1, 1.0f);
+  mask.at(2, 0) = 0.0f;
+  opt.valid_mask = &mask;
+  CHECK((static_cast<int>(merge_hdr(br, opt).flags.at(2, 0)) & kHdrInvalid) != 0);
+}
+
+TEST_CASE("a calibrated Debevec-Malik response merges gamma brackets correctly") {
+  // Camera with z = X^(1/2.2): the calibrated curve must give radiance ratios like the truth.
+  Image truth(16, 8, 3);
+  for (int y = 0; y < 8; ++y)
+    for (int x = 0; x < 16; ++x)
+      for (int c = 0; c < 3; ++c)
+        truth.at(x, y, c) = static_cast<float>(std::pow(10.0, -2.0 + 3.0 * (y * 16 + x) / 127.0));
+  std::vector<Image> im;
+  std::vector<double> ex;
+  for (int k = 0; k < 8; ++k) {
+    ex.push_back(std::pow(2.0, k - 4));
+    Image b(16, 8, 3);
+    for (std::size_t i = 0; i < b.data.size(); ++i)
+      b.data[i] = static_cast<float>(
+          std::round(255.0 * std::pow(std::min(1.0, truth.data[i] * ex.back() * 0.3), 1 / 2.2)) /
+          255.0);
+    im.push_back(std::move(b));
+  }
+  std::vector<HdrBracket> br;
+  for (std::size_t k = 0; k < im.size(); ++k) br.push_back({&im[k], ex[k]});
+  HdrMergeOptions opt;
+  opt.response = calibrate_response(br, opt, 128, 20.0, 3);
+  CHECK(opt.response.curve == math::ResponseCurve::table);
+  const auto r = merge_hdr(br, opt);
+  // Compare ratios to a mid pixel (the calibrated curve is known up to a scale).
+  const int mid = 64 * 3;
+  const double scale = truth.data[mid] / r.radiance.data[mid];
+  int checked = 0;
+  for (std::size_t i = 0; i < truth.data.size(); ++i) {
+    if (r.confidence.data[i / 3] < 0.5f) continue;
+    CHECK(r.radiance.data[i] * scale == doctest::Approx(truth.data[i]).epsilon(0.08));
+    ++checked;
+  }
+  CHECK(checked > 200);
+}
+
+TEST_CASE("bad brackets are user errors naming the bracket") {
+  Image a(2, 2, 3, 0.5f), b(3, 2, 3, 0.5f);
+  std::vector<HdrBracket> br = {{&a, 1.0}, {&b, 2.0}};
+  CHECK_THROWS_WITH_AS(merge_hdr(br, {}), doctest::Contains("bracket 1 is 3x2"), UserError);
+  std::vector<HdrBracket> zero = {{&a, 0.0}};
+  CHECK_THROWS_WITH_AS(merge_hdr(zero, {}), doctest::Contains("bracket 0 has exposure 0"),
+                       UserError);
+  CHECK_THROWS_AS(merge_hdr(std::vector<HdrBracket>{}, {}), UserError);
+}
