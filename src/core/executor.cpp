@@ -636,9 +636,15 @@ void publish_file(Cache& cache, const fs::path& from, const fs::path& to, bool d
   cache.fault("publish.after_rename");
 }
 
+/// Destinations written by publishing, per folder, to find debris of interrupted publishing.
+using Published = std::map<fs::path, std::set<std::string>>;
+
 void publish(const Graph& graph, Cache& cache, const RunSummary& summary, const fs::path& out,
-             bool durable) {
+             bool durable, Published& published) {
   for (const auto& p : graph.publications()) {
+    const fs::path dest = out / p.to;
+    if (!is_dir_output(p.from.output))
+      published[dest.parent_path()].insert(dest.filename().string());
     const NodeResult* r = nullptr;
     for (const auto& n : summary.nodes)
       if (n.id == p.from.node) r = &n;
@@ -646,7 +652,6 @@ void publish(const Graph& graph, Cache& cache, const RunSummary& summary, const 
     auto it = r->outputs.find(p.from.output);
     if (it == r->outputs.end()) continue;
     const fs::path object = cache.object_path(it->second);
-    const fs::path dest = out / p.to;
     if (!is_dir_output(p.from.output)) {
       publish_file(cache, object, dest, durable);
       continue;
@@ -654,8 +659,26 @@ void publish(const Graph& graph, Cache& cache, const RunSummary& summary, const 
     std::error_code ec;
     for (auto e = fs::recursive_directory_iterator(object, ec); !ec && e != fs::end(e);
          e.increment(ec))
-      if (e->is_regular_file(ec))
-        publish_file(cache, e->path(), dest / e->path().lexically_relative(object), durable);
+      if (e->is_regular_file(ec)) {
+        const fs::path to = dest / e->path().lexically_relative(object);
+        publish_file(cache, e->path(), to, durable);
+        published[to.parent_path()].insert(to.filename().string());
+      }
+  }
+}
+
+/// Removes "NAME.tmp.*" files that an interrupted run left beside published files NAME.
+void remove_publish_debris(const Published& published) {
+  for (const auto& [dir, names] : published) {
+    std::error_code ec;
+    std::vector<fs::path> debris;
+    for (const auto& e : fs::directory_iterator(dir, ec)) {
+      const std::string name = e.path().filename().string();
+      const auto at = name.find(".tmp.");
+      if (at != std::string::npos && names.count(name.substr(0, at)) != 0)
+        debris.push_back(e.path());
+    }
+    for (const auto& d : debris) fs::remove(d, ec);
   }
 }
 
@@ -690,11 +713,14 @@ RunSummary Executor::run() {
     fs::create_directories(options_.out_dir, ec);
     if (ec)
       fail("{}: cannot create the output folder: {}", options_.out_dir.string(), ec.message());
-    publish(graph_, cache, s, options_.out_dir, options_.durable);
+    Published published;
+    publish(graph_, cache, s, options_.out_dir, options_.durable, published);
     s.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     nlohmann::json doc = s.to_json();
     for (const auto& [k, v] : options_.run_info.items()) doc[k] = v;
     cache.write_atomic(options_.out_dir / "run.json", doc.dump(2) + "\n", "runjson");
+    published[options_.out_dir].insert("run.json");
+    remove_publish_debris(published);
   }
   s.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (s.failed > 0 || s.skipped > 0) {

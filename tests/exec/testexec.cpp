@@ -2,7 +2,8 @@
 // real core Executor and cache, so crash, concurrency and invalidation tests need no images.
 //
 //   relight-testexec run|status|dag|clean|verify GRAPH.json --cache DIR [--out DIR] [--jobs N]
-//       [--dry-run] [--force X] [--node ID] [--lock-timeout S] [--format dot|text]
+//       [--dry-run] [--force X] [--node ID] [--lock-timeout S] [--format dot|text] [--no-fsync]
+//       [--verify]   (run: check the cache's consistency before and after; exit 3 if not)
 //
 // GRAPH.json: {"nodes": [{"id", "kind", "version"?, "params"?, "inputs"?: {"slot": [ref...]},
 // "outputs": [name...]}], "publish"?: [{"node", "output", "to"}]}; a ref "@node:output" is a
@@ -89,7 +90,7 @@ int usage() {
   std::fprintf(stderr,
                "usage: relight-testexec run|status|dag|clean|verify GRAPH.json --cache DIR "
                "[--out DIR] [--jobs N] [--dry-run] [--force X] [--node ID] [--lock-timeout S] "
-               "[--format dot|text]\n");
+               "[--format dot|text] [--no-fsync] [--verify]\n");
   return 1;
 }
 
@@ -99,6 +100,7 @@ int run(int argc, char** argv) {
   std::vector<std::string> positional;
   core::ExecutorOptions opt;
   bool dry = false;
+  bool verify = false;  // run: check the cache's consistency before and after the run
   std::string format = "text";
   for (int i = 2; i < argc; ++i) {
     const std::string a = argv[i];
@@ -122,6 +124,10 @@ int run(int argc, char** argv) {
       opt.lock_timeout_seconds = std::stod(value());
     else if (a == "--format")
       format = value();
+    else if (a == "--no-fsync")
+      opt.durable = false;
+    else if (a == "--verify")
+      verify = true;
     else if (!a.empty() && a[0] == '-')
       fail("unknown option '{}'", a);
     else
@@ -157,7 +163,16 @@ int run(int argc, char** argv) {
     return 0;
   }
   if (verb != "run") return usage();
-  return exec.run().ok() ? 0 : 1;
+  auto check = [&](const char* when) {
+    if (!verify) return true;
+    const auto problems = core::verify_cache(opt.cache_dir);
+    for (const auto& p : problems) std::fprintf(stderr, "inconsistent %s: %s\n", when, p.c_str());
+    return problems.empty();
+  };
+  if (!check("before the run")) return 3;
+  const bool ok = exec.run().ok();
+  if (!check("after the run")) return 3;
+  return ok ? 0 : 1;
 }
 
 }  // namespace
