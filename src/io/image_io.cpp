@@ -95,6 +95,18 @@ std::vector<std::uint8_t> read_prefix(const std::filesystem::path& path, std::si
   return bytes;
 }
 
+/// Shape and value checks shared by every writer: nothing is written unless they pass.
+void check_writable(const std::string& name, const Image& image) {
+  if (image.width <= 0 || image.height <= 0 || image.data.empty())
+    fail("{}: refusing to write an empty image ({} x {})", name, image.width, image.height);
+  if (image.channels != 1 && image.channels != 3 && image.channels != 4)
+    fail("{}: cannot write an image with {} channels: expected 1, 3 or 4", name, image.channels);
+  if (image.data.size() != image.pixel_count() * static_cast<std::size_t>(image.channels))
+    fail("{}: image data holds {} values, expected {} x {} x {}", name, image.data.size(),
+         image.width, image.height, image.channels);
+  detail::check_finite(name, image, "refusing to write");
+}
+
 }  // namespace
 
 std::string_view format_name(ImageFormat format) {
@@ -184,14 +196,7 @@ void write_image(const std::filesystem::path& path, const Image& image,
         "{}: cannot write images with extension '{}': expected .exr, .pfm, .hdr, .png, .tif or "
         ".tiff",
         name, ext);
-  if (image.width <= 0 || image.height <= 0 || image.data.empty())
-    fail("{}: refusing to write an empty image ({} x {})", name, image.width, image.height);
-  if (image.channels != 1 && image.channels != 3 && image.channels != 4)
-    fail("{}: cannot write an image with {} channels: expected 1, 3 or 4", name, image.channels);
-  if (image.data.size() != image.pixel_count() * static_cast<std::size_t>(image.channels))
-    fail("{}: image data holds {} values, expected {} x {} x {}", name, image.data.size(),
-         image.width, image.height, image.channels);
-  detail::check_finite(name, image, "refusing to write");
+  check_writable(name, image);
   std::string bytes;
   if (ext == ".exr") {
     bytes = detail::encode_exr(name, image, options.exr_pixel);
@@ -219,9 +224,7 @@ void write_display_png(const std::filesystem::path& path, const Image& linear,
   const std::string name = path.string();
   if (!std::isfinite(exposure_stops))
     fail("{}: exposure must be a finite number of stops, got {}", name, exposure_stops);
-  if (linear.channels != 1 && linear.channels != 3 && linear.channels != 4)
-    fail("{}: cannot write an image with {} channels: expected 1, 3 or 4", name, linear.channels);
-  detail::check_finite(name, linear, "refusing to write");
+  check_writable(name, linear);
   const float scale = static_cast<float>(std::exp2(exposure_stops));
   Image display = linear;
   display.attributes.clear();
@@ -230,8 +233,6 @@ void write_display_png(const std::filesystem::path& path, const Image& linear,
     display.data[i] =
         alpha ? std::clamp(linear.data[i], 0.0f, 1.0f) : srgb_from_linear(linear.data[i] * scale);
   }
-  if (display.width <= 0 || display.height <= 0)
-    fail("{}: refusing to write an empty image ({} x {})", name, display.width, display.height);
   write_file_atomic(path, detail::encode_png(name, display, 8));
 }
 

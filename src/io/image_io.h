@@ -40,18 +40,23 @@ struct ImageInfo {
 
 /// Reads a whole image file (any format listed above) into linear float RGB(A)/grey, top row
 /// first. EXR: half, float or uint channels; R,G,B[,A], luminance/chroma (Y,RY,BY) or a single
-/// channel of any name; string attributes go to Image::attributes (other formats give none).
+/// channel of any name; string attributes go to Image::attributes (of the other formats only
+/// Radiance's EXPOSURE value is kept, see below).
 /// PFM: 'PF' (RGB) and 'Pf' (grey), either byte order, rows flipped to top-first. Radiance:
-/// flat or RLE (old and new) RGBE, "-Y H +X W" only; EXPOSURE= is recorded in the attributes
-/// as "hdr:exposure" but NOT applied (values are returned as stored, as HDRShop and most
-/// readers do). TGA: types 2/3/10/11, 24/32-bit colour or 8-bit grey, either origin.
-/// Throws UserError naming the file on any error (see the file comment).
+/// flat or RLE (old and new) RGBE, "-Y H +X W" (or "+Y H +X W", flipped); EXPOSURE= is recorded in
+/// the attributes as "hdr:exposure" but NOT applied (values are returned as stored, as HDRShop and
+/// most readers do); trailing bytes after the last scanline are ignored. TGA: types 2/3/10/11,
+/// 24/32-bit colour or 8-bit grey, either origin. Float files holding NaN or Inf (EXR, PFM,
+/// float TIFF) are refused, naming the first such pixel. Throws UserError naming the file on
+/// any error (see the file comment).
 Image read_image(const std::filesystem::path& path);
 
-/// Reads only the header (cheap: no pixel decoding except for TIFF files that need it) and
-/// returns the size and channel count read_image() would give. Throws UserError naming the
-/// file when it is missing, not an image, or its header is corrupt or truncated. A file
-/// whose header is fine but whose pixel data is truncated passes here and fails in read_image.
+/// Reads only the header and returns the size and channel count read_image() would give. Never
+/// decodes pixels: EXR reads its header, PFM/HDR/TGA/PNG the first 64 KiB, JPEG and TIFF read
+/// the file's bytes to walk their markers or directory (TIFF also checks that every strip lies
+/// inside the file). Throws UserError naming the file when it is missing, not an image, or its
+/// header is corrupt or truncated. A file whose header is fine but whose pixel data is damaged
+/// may pass here: read_image() is the full check.
 ImageInfo read_image_info(const std::filesystem::path& path);
 
 /// Sample type of EXR channels on write.

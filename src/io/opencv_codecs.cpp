@@ -20,12 +20,20 @@ std::uint32_t be32(Bytes b, std::size_t at) {
          (std::uint32_t{b[at + 2]} << 8) | b[at + 3];
 }
 
+constexpr std::array<std::uint32_t, 256> kCrcTable = [] {
+  std::array<std::uint32_t, 256> table{};
+  for (std::uint32_t n = 0; n < 256; ++n) {
+    std::uint32_t c = n;
+    for (int k = 0; k < 8; ++k) c = (c >> 1) ^ (0xedb88320u & (0u - (c & 1u)));
+    table[n] = c;
+  }
+  return table;
+}();
+
+/// The CRC-32 of PNG chunks (ISO 3309, as in zlib).
 std::uint32_t crc32(const std::uint8_t* data, std::size_t size) {
   std::uint32_t crc = 0xffffffffu;
-  for (std::size_t i = 0; i < size; ++i) {
-    crc ^= data[i];
-    for (int k = 0; k < 8; ++k) crc = (crc >> 1) ^ (0xedb88320u & (0u - (crc & 1u)));
-  }
+  for (std::size_t i = 0; i < size; ++i) crc = kCrcTable[(crc ^ data[i]) & 0xffu] ^ (crc >> 8);
   return crc ^ 0xffffffffu;
 }
 
@@ -52,6 +60,7 @@ ImageInfo check_png(const std::string& name, Bytes b, bool complete) {
       fail("{}: corrupt PNG file: invalid chunk header at byte {}", name, pos);
     if (index == 0 && (type != "IHDR" || length != 13))
       fail("{}: corrupt PNG file: the first chunk is '{}', expected IHDR", name, type);
+    if (type == "IDAT" && !complete && have_header) break;  // header checks stop here
     const std::size_t end = pos + 12 + length;
     if (end > b.size()) {
       if (!complete && have_header) break;
@@ -73,8 +82,6 @@ ImageInfo check_png(const std::string& name, Bytes b, bool complete) {
       have_header = true;
     } else if (type == "tRNS") {
       transparency = true;
-    } else if (type == "IDAT" && !complete) {
-      break;
     } else if (type == "IEND") {
       break;
     }
@@ -363,7 +370,7 @@ std::string encode_integer(const std::string& name, const Image& image, int bit_
 }  // namespace
 
 std::string encode_png(const std::string& name, const Image& image, int bit_depth) {
-  return encode_integer(name, image, bit_depth, ".png", {cv::IMWRITE_PNG_COMPRESSION, 6});
+  return encode_integer(name, image, bit_depth, ".png", {cv::IMWRITE_PNG_COMPRESSION, 3});
 }
 
 std::string encode_tiff16(const std::string& name, const Image& image) {

@@ -3,6 +3,7 @@
 // one scanline per row: flat RGBE pixels, old-style RLE (1,1,1,count repeats), or new-style RLE
 // (2,2,hi,lo then four run-length coded component planes).
 #include <algorithm>
+#include <array>
 #include <charconv>
 #include <cmath>
 #include <sstream>
@@ -88,8 +89,13 @@ HdrHeader parse_header(const std::string& name, Bytes bytes) {
   return h;
 }
 
-float component(std::uint8_t mantissa, int exponent) {
-  return exponent == 0 ? 0.0f : std::ldexp(static_cast<float>(mantissa), exponent - 136);
+/// Value of mantissa 1 for each exponent byte: 2^(e - 136), and 0 for e = 0 (black).
+/// Mantissas are not offset by 0.5 (as stb_image and OpenCV decode, unlike Radiance's own
+/// colr_color), so a stored 0 stays 0.
+std::array<float, 256> exponent_scales() {
+  std::array<float, 256> scale{};
+  for (int e = 1; e < 256; ++e) scale[static_cast<std::size_t>(e)] = std::ldexp(1.0f, e - 136);
+  return scale;
 }
 
 }  // namespace
@@ -106,6 +112,7 @@ Image decode_hdr(const std::string& name, Bytes bytes) {
   Image image(width, height, 3);
   image.attributes = std::move(h.attributes);
   std::vector<std::uint8_t> rgbe(static_cast<std::size_t>(width) * 4);
+  const std::array<float, 256> scale_of_exponent = exponent_scales();
   std::size_t pos = h.data_offset;
   const std::size_t end = bytes.size();
   for (int y = 0; y < height; ++y) {
@@ -174,7 +181,8 @@ Image decode_hdr(const std::string& name, Bytes bytes) {
     float* dst = image.pixel(0, row);
     for (int x = 0; x < width; ++x) {
       const std::uint8_t* p = &rgbe[static_cast<std::size_t>(x) * 4];
-      for (int c = 0; c < 3; ++c) dst[x * 3 + c] = component(p[c], p[3]);
+      const float f = scale_of_exponent[p[3]];
+      for (int c = 0; c < 3; ++c) dst[x * 3 + c] = static_cast<float>(p[c]) * f;
     }
   }
   // Bytes after the last scanline (some writers add a newline) are ignored.

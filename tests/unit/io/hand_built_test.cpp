@@ -1,6 +1,7 @@
 // Files built byte by byte in the tests (independent of our writers): PFM byte orders and row
 // order, Radiance flat/old-RLE/new-RLE scanlines and header quirks, TGA origins and RLE.
 #include <bit>
+#include <cmath>
 #include <cstring>
 #include <string>
 
@@ -62,6 +63,12 @@ TEST_CASE("PFM: big- and little-endian files read the same, bottom-up rows becom
   CHECK(info.width == 3);
   CHECK(info.height == 1);
   CHECK(info.format == "pfm");
+  // A NaN in a float file is refused on read, naming the pixel (x from the left, y from the top).
+  std::string nan = "Pf\n2 2\n-1\n";
+  for (float v : {0.0f, 0.0f, std::nanf(""), 0.0f}) nan += float_bytes(v, false);
+  write_bytes(dir / "nan.pfm", nan);
+  CHECK(user_error([&] { read_image(dir / "nan.pfm"); }) ==
+        (dir / "nan.pfm").string() + ": file holds NaN at pixel (0, 0) channel 0");
 }
 
 TEST_CASE("Radiance: flat scanlines, old-style runs, header lines in any order") {

@@ -78,13 +78,13 @@ TEST_CASE("EXR channel names: 1 channel is Y, RGBA has A; files with other layou
     CHECK(rgba.header().channels().findChannel("A") != nullptr);
     CHECK(rgba.header().compression() == Imf::ZIP_COMPRESSION);
   }
-  // A single channel of any name (a depth map) is read as 1 channel.
+  // A single channel of any name (a depth map, here of uint samples) is read as 1 channel.
   {
     Imf::Header header(2, 2);
-    header.channels().insert("Z", Imf::Channel(Imf::FLOAT));
-    std::vector<float> z = {1, 2, 3, 4};
+    header.channels().insert("Z", Imf::Channel(Imf::UINT));  // uint samples read as floats
+    std::vector<unsigned> z = {1, 2, 3, 4};
     Imf::FrameBuffer fb;
-    fb.insert("Z", Imf::Slice(Imf::FLOAT, reinterpret_cast<char*>(z.data()), 4, 8));
+    fb.insert("Z", Imf::Slice(Imf::UINT, reinterpret_cast<char*>(z.data()), 4, 8));
     Imf::OutputFile out((dir / "z.exr").c_str(), header);
     out.setFrameBuffer(fb);
     out.writePixels(2);
