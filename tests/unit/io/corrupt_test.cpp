@@ -166,6 +166,11 @@ TEST_CASE("JPEG: reads (RGB order), truncated and corrupt") {
   CHECK(info.height == 16);
   CHECK(info.channels == 3);
   CHECK(info.format == "jpeg");
+  cv::Mat grey(8, 8, CV_8UC1, cv::Scalar(128));
+  REQUIRE(cv::imwrite((dir / "grey.jpg").string(), grey));
+  CHECK(read_image(dir / "grey.jpg").channels == 1);
+  CHECK(read_image_info(dir / "grey.jpg").channels == 1);
+  CHECK(read_image(dir / "grey.jpg").at(3, 3, 0) * 255.0f == doctest::Approx(128.0).epsilon(0.02));
   CHECK(read_error(dir, "cut.jpg", good.substr(0, good.size() - 40)) ==
         base + "cut.jpg: truncated JPEG file: the scan data ends without an end-of-image marker");
   std::string bad = good;

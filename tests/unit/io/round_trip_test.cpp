@@ -10,6 +10,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <opencv2/core.hpp>
+#include <opencv2/imgcodecs.hpp>
 
 #include "io/image_io.h"
 #include "io_test_util.h"
@@ -229,6 +231,27 @@ TEST_CASE("TIFF 16-bit round trip") {
   }
 }
 
+TEST_CASE("TIFF 8-bit and float files written by OpenCV read as stored") {
+  ScratchDir dir;
+  cv::Mat u8(2, 3, CV_8UC3);
+  for (int i = 0; i < 18; ++i) u8.data[i] = static_cast<std::uint8_t>(i * 15);
+  cv::imwrite((dir / "u8.tif").string(), u8);
+  const Image a = read_image(dir / "u8.tif");
+  REQUIRE(a.channels == 3);
+  // OpenCV stores B, G, R: channel 0 of the Image is the file's third sample.
+  CHECK(a.at(0, 0, 0) * 255.0f == doctest::Approx(30.0));
+  CHECK(a.at(0, 0, 2) * 255.0f == doctest::Approx(0.0));
+  cv::Mat f32(2, 2, CV_32FC1);
+  f32.at<float>(0, 0) = 1e5f;
+  f32.at<float>(0, 1) = -3.5f;
+  f32.at<float>(1, 0) = 1e-7f;
+  f32.at<float>(1, 1) = 0.0f;
+  cv::imwrite((dir / "f.tif").string(), f32);
+  const Image f = read_image(dir / "f.tif");
+  REQUIRE(f.channels == 1);
+  CHECK(f.data == std::vector<float>{1e5f, -3.5f, 1e-7f, 0.0f});
+}
+
 TEST_CASE("writes refuse NaN and Inf, naming the file and the pixel, and write nothing") {
   ScratchDir dir;
   Image img(3, 2, 3, 0.5f);
@@ -247,6 +270,12 @@ TEST_CASE("writes refuse NaN and Inf, naming the file and the pixel, and write n
             ": cannot write images with extension '.jpg': expected .exr, .pfm, .hdr, .png, .tif "
             "or .tiff");
   CHECK(std::filesystem::is_empty(dir.path()));  // no temporary files left behind
+  // A failed write leaves an existing file as it was.
+  const Image good = pattern(3, 2, 3);
+  write_image(dir / "keep.exr", good);
+  img.at(0, 0, 0) = std::nanf("");
+  CHECK_THROWS_AS(write_image(dir / "keep.exr", img), UserError);
+  CHECK(max_abs_diff(read_image(dir / "keep.exr"), good) == 0.0);
 }
 
 TEST_CASE("display PNG: exposure, clamp and the sRGB curve") {
