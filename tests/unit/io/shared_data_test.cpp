@@ -4,6 +4,8 @@
 #include <cmath>
 #include <fstream>
 #include <map>
+#include <opencv2/core.hpp>
+#include <opencv2/imgcodecs.hpp>
 
 #include "io/image_io.h"
 #include "io_test_util.h"
@@ -65,6 +67,28 @@ TEST_CASE("every image file under the shared data folder loads") {
   CHECK(per_ext[".hdr"] == 8);
   CHECK(per_ext[".exr"] == 1);
   CHECK(per_ext[".tga"] == 52);
+}
+
+TEST_CASE("Radiance decoding agrees with OpenCV's independent RGBE reader on real files") {
+  if (!have_data()) return;
+  for (const char* file :
+       {"envmaps/probulator_ict/grace.hdr", "envmaps/polyhaven_1k/studio_small_03_1k.hdr"}) {
+    CAPTURE(file);
+    const Image ours = read_image(kData / file);
+    const cv::Mat theirs = cv::imread((kData / file).string(), cv::IMREAD_UNCHANGED);
+    REQUIRE(theirs.type() == CV_32FC3);
+    REQUIRE(theirs.cols == ours.width);
+    REQUIRE(theirs.rows == ours.height);
+    double worst = 0;
+    for (int y = 0; y < ours.height; ++y)
+      for (int x = 0; x < ours.width; ++x) {
+        const cv::Vec3f bgr = theirs.at<cv::Vec3f>(y, x);
+        for (int c = 0; c < 3; ++c)
+          worst = std::max(worst, std::abs(static_cast<double>(ours.at(x, y, c)) - bgr[2 - c]) /
+                                      std::max(1e-6, static_cast<double>(bgr[2 - c])));
+      }
+    CHECK(worst < 1e-6);
+  }
 }
 
 TEST_CASE("shared data quirks: peaks, channel order, trailing byte, TGA origin") {
