@@ -1,0 +1,72 @@
+// `relight-pipeline run PIPELINE.yaml --capture CAPTURE.yaml [...]`: plans the stage graph and
+// runs every stale node against the cache, then publishes the outputs under --out.
+#include <CLI/CLI.hpp>
+#include <cstdio>
+#include <memory>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "cli/app.h"
+#include "cli/runner.h"
+
+namespace relight::cli {
+
+void add_run_verb(CLI::App& app, int& exit_code) {
+  struct Options {
+    std::string pipeline, capture, out, cache, node;
+    int jobs = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+    bool dry_run = false;
+    std::vector<std::string> force, overrides;
+    double lock_timeout = 300;
+  };
+  auto o = std::make_shared<Options>();
+  CLI::App* verb = app.add_subcommand(
+      "run",
+      "Run a pipeline on a capture: plan the stage graph, run the nodes whose inputs, params or "
+      "stage version changed (the rest come from the cache), and publish the outputs. The last "
+      "line is 'ran N of M nodes (K cached) in T s'.");
+  verb->add_option("pipeline", o->pipeline, "Pipeline manifest (YAML)")->required();
+  verb->add_option("--capture", o->capture, "Capture manifest (YAML)")->required();
+  verb->add_option("--out", o->out, "Output folder (default: ./out/<capture name>)");
+  verb->add_option("--cache", o->cache,
+                   "Cache folder (default: $RELIGHT_CACHE, else ./.relight-cache)");
+  verb->add_option("-j,--jobs", o->jobs, "Nodes run at once (default: the number of CPUs)")
+      ->check(CLI::PositiveNumber);
+  verb->add_flag("-n,--dry-run", o->dry_run, "Print what would run and why; run nothing");
+  verb->add_option("--force", o->force, "Rerun this stage kind or node id even if cached")
+      ->allow_extra_args(false);
+  verb->add_option("--set", o->overrides,
+                   "Override a pipeline value: key.path=value (e.g. render.rotations=360)")
+      ->allow_extra_args(false);
+  verb->add_option("--node", o->node,
+                   "Run only this node id; its inputs must already be in the cache");
+  verb->add_option("--lock-timeout", o->lock_timeout,
+                   "Seconds to wait for another run holding the cache (default 300)")
+      ->check(CLI::NonNegativeNumber);
+  verb->callback([o, &exit_code] {
+    LoadedPipeline loaded = load_and_plan(o->pipeline, o->capture, o->overrides);
+    core::ExecutorOptions opt;
+    opt.cache_dir = o->cache.empty() ? default_cache_dir() : std::filesystem::path(o->cache);
+    opt.out_dir = o->out.empty() ? default_out_dir(loaded.capture) : std::filesystem::path(o->out);
+    opt.jobs = o->jobs;
+    opt.force = {o->force.begin(), o->force.end()};
+    if (!o->node.empty()) opt.only_node = o->node;
+    opt.lock_timeout_seconds = o->lock_timeout;
+    opt.run_info = {{"pipeline", o->pipeline},
+                    {"capture", o->capture},
+                    {"cache", opt.cache_dir.string()},
+                    {"overrides", o->overrides},
+                    {"decisions", loaded.plan.decisions}};
+    StageRunner runner;
+    core::Executor executor(loaded.plan.graph, runner, opt);
+    if (o->dry_run) {
+      core::print_plan(executor.plan(), stdout);
+      exit_code = 0;
+      return;
+    }
+    exit_code = executor.run().ok() ? 0 : 1;
+  });
+}
+
+}  // namespace relight::cli
