@@ -17,8 +17,9 @@ bool circle_inside_image(const Circle& circle, int width, int height) {
   if (!(circle.r > 0.0) || !std::isfinite(circle.cx) || !std::isfinite(circle.cy) ||
       !std::isfinite(circle.r))
     return false;
-  return circle.cx - circle.r >= 0.0 && circle.cy - circle.r >= 0.0 &&
-         circle.cx + circle.r <= width && circle.cy + circle.r <= height;
+  const double slack = 0.5;
+  return circle.cx - circle.r >= -slack && circle.cy - circle.r >= -slack &&
+         circle.cx + circle.r <= width + slack && circle.cy + circle.r <= height + slack;
 }
 
 namespace {

@@ -33,7 +33,10 @@ struct DiskPoint {
 /// The largest circle centred in a width x height image (r = min(width, height) / 2).
 Circle centred_circle(int width, int height);
 
-/// True when `circle` has r > 0 and lies inside the width x height image (touching allowed).
+/// True when `circle` is finite, has r > 0 and lies inside the width x height image, allowing
+/// it to overhang each edge by at most half a pixel (lookups clamp to the edge pixels; tools
+/// that put pixel centres at integer coordinates, like pfstools, place a full-frame ball's
+/// centre half a pixel off ours).
 bool circle_inside_image(const Circle& circle, int width, int height);
 
 /// Direction shown by mirror-ball disk point p (a^2 + b^2 <= 1; points outside are projected

@@ -100,6 +100,9 @@ TEST_CASE("probe: circles in pixel coordinates") {
   CHECK(c.r == 240.0);
   CHECK(circle_inside_image(c, 640, 480));
   CHECK_FALSE(circle_inside_image({100, 100, 101}, 640, 480));
+  CHECK(circle_inside_image({320.5, 240.5, 240}, 640, 480));  // half a pixel over: allowed
+  CHECK_FALSE(circle_inside_image({320.5, 240.6, 240}, 640, 480));
+  CHECK_FALSE(circle_inside_image({100, 100, 100.6}, 640, 480));
   CHECK_FALSE(circle_inside_image({600, 240, 50}, 640, 480));
   CHECK_FALSE(circle_inside_image({320, 240, 0}, 640, 480));
   CHECK_FALSE(circle_inside_image({320, 240, std::nan("")}, 640, 480));
