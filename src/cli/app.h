@@ -12,5 +12,6 @@ int main(int argc, char** argv);
 /// Each verb lives in its own file (verb_<name>.cpp) and registers itself on the app here.
 /// The callback it installs returns the verb's exit code through `exit_code`.
 // (declarations follow, one per verb)
+void add_probe_verb(CLI::App& app, int& exit_code);  ///< `probe`: light probe -> lat-long map
 
 }  // namespace relight::cli
