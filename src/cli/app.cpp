@@ -27,6 +27,7 @@ int main(int argc, char** argv) {
   int exit_code = 0;
   // Verbs, in the order --help lists them.
   add_probe_verb(app, exit_code);
+  add_validate_verb(app, exit_code);
 
   try {
     app.parse(argc, argv);

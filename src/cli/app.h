@@ -13,5 +13,6 @@ int main(int argc, char** argv);
 /// The callback it installs returns the verb's exit code through `exit_code`.
 // (declarations follow, one per verb)
 void add_probe_verb(CLI::App& app, int& exit_code);  ///< `probe`: light probe -> lat-long map
+void add_validate_verb(CLI::App& app, int& exit_code);  ///< `validate`: check manifests
 
 }  // namespace relight::cli

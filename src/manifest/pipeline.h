@@ -82,10 +82,6 @@ struct PipelineManifest {
   const StageParams* stage(const std::string& kind) const;
 };
 
-/// The stage kinds a pipeline may list, in DESIGN's order (the keys of the schema's
-/// `stages` property).
-const std::vector<std::string>& pipeline_stage_kinds();
-
 /// Decodes and checks the pipeline manifest at `path` after applying `overrides` (each
 /// "key.path=value", as given to --set; see overrides.h). Every problem is added to
 /// `problems`; returns the manifest when none was found. Never throws for user errors.

@@ -1,0 +1,959 @@
+// Decoding and checking of capture manifests. Structure first (what the schema says, with the
+// same bounds), then meaning (files, sizes, references between conditions).
+#include "manifest/capture.h"
+
+#include <fmt/format.h>
+
+#include <cmath>
+#include <fstream>
+#include <map>
+#include <numbers>
+#include <sstream>
+
+#include "base/error.h"
+#include "base/strings.h"
+#include "io/image_io.h"
+#include "manifest/decode.h"
+
+namespace relight::manifest {
+
+using detail::field_index;
+using detail::field_key;
+using detail::Reader;
+using detail::YType;
+using detail::ytype;
+namespace fs = std::filesystem;
+
+const char* response_name(Response response) {
+  switch (response) {
+    case Response::linear:
+      return "linear";
+    case Response::gamma:
+      return "gamma";
+    case Response::srgb:
+      return "srgb";
+    case Response::calibrate:
+      return "calibrate";
+  }
+  return "?";
+}
+
+const char* role_name(Role role) {
+  switch (role) {
+    case Role::normal:
+      return "normal";
+    case Role::reference:
+      return "reference";
+    case Role::dark_room:
+      return "dark_room";
+  }
+  return "?";
+}
+
+const Condition* CaptureManifest::reference() const {
+  for (const auto& c : conditions)
+    if (c.role.value == Role::reference) return &c;
+  return nullptr;
+}
+
+const Condition* CaptureManifest::dark_room() const {
+  for (const auto& c : conditions)
+    if (c.role.value == Role::dark_room) return &c;
+  return nullptr;
+}
+
+const Condition* CaptureManifest::find_condition(const std::string& id) const {
+  for (const auto& c : conditions)
+    if (c.id.value == id) return &c;
+  return nullptr;
+}
+
+namespace {
+
+bool has(const YAML::Node& map, const char* key) { return map.IsMap() && map[key].IsDefined(); }
+
+// The value of `key` in a mapping (undefined node when absent).
+YAML::Node at(const YAML::Node& map, const char* key) { return map[key]; }
+
+class CaptureDecoder {
+ public:
+  CaptureDecoder(Reader& r, CaptureManifest& m) : r_(r), m_(m) {}
+
+  void decode(const YAML::Node& root) {
+    if (!r_.mapping(root, "", "a capture manifest")) return;
+    r_.keys(root, "",
+            {"capture", "description", "camera", "invalid_pixels", "object_mask", "conditions",
+             "colour_patches", "mask_sets", "light_stage", "ground_truth"},
+            {"capture"});
+    if (has(root, "capture")) {
+      if (auto s = r_.string(at(root, "capture"), "capture")) m_.name = *s;
+    }
+    if (has(root, "description")) {
+      if (auto s = r_.string(at(root, "description"), "description", false)) m_.description = *s;
+    }
+    if (has(root, "camera")) camera(at(root, "camera"));
+    if (has(root, "invalid_pixels")) invalid_pixels(at(root, "invalid_pixels"));
+    if (has(root, "object_mask")) m_.object_mask = r_.path(at(root, "object_mask"), "object_mask");
+    bool conds = has(root, "conditions"), stage = has(root, "light_stage");
+    if (conds == stage)
+      r_.problem(root, "",
+                 conds ? "expected either 'conditions' or 'light_stage', found both"
+                       : "expected 'conditions' (an office-room or free-form capture) or "
+                         "'light_stage' (a light-stage capture), found neither");
+    if (conds) conditions(at(root, "conditions"));
+    if (has(root, "colour_patches")) colour_patches(at(root, "colour_patches"));
+    if (has(root, "mask_sets")) mask_sets(at(root, "mask_sets"));
+    if (stage) light_stage(at(root, "light_stage"));
+    if (has(root, "ground_truth")) ground_truth(at(root, "ground_truth"));
+  }
+
+ private:
+  void camera(const YAML::Node& n) {
+    m_.camera.loc = r_.loc(n);
+    if (!r_.mapping(n, "camera", "response and its parameters")) return;
+    r_.keys(n, "camera", {"response", "gamma", "smoothness"}, {"response"});
+    if (has(n, "response")) {
+      if (auto c = r_.choice(at(n, "response"), "camera.response",
+                             {"linear", "gamma", "srgb", "calibrate"}))
+        m_.camera.response = {static_cast<Response>(c->value), c->loc};
+    }
+    if (has(n, "gamma")) {
+      if (auto g = r_.number(at(n, "gamma"), "camera.gamma", 0, 10, true)) m_.camera.gamma = *g;
+    }
+    if (has(n, "smoothness")) {
+      if (auto s = r_.number(at(n, "smoothness"), "camera.smoothness", 0, 1e6))
+        m_.camera.smoothness = *s;
+    }
+    if (!m_.camera.response.loc.known()) return;
+    Response resp = m_.camera.response.value;
+    if (resp == Response::gamma && !has(n, "gamma"))
+      r_.problem(n, "camera", "response gamma needs 'gamma: G' (the exponent), found none");
+    if (resp != Response::gamma && has(n, "gamma"))
+      r_.problem(
+          at(n, "gamma"), "camera.gamma",
+          fmt::format("only allowed with response gamma, found response {}", response_name(resp)));
+    if (resp != Response::calibrate && has(n, "smoothness"))
+      r_.problem(at(n, "smoothness"), "camera.smoothness",
+                 fmt::format("only allowed with response calibrate, found response {}",
+                             response_name(resp)));
+  }
+
+  void invalid_pixels(const YAML::Node& n) {
+    m_.invalid_pixels.loc = r_.loc(n);
+    if (!r_.mapping(n, "invalid_pixels", "color and/or mask")) return;
+    r_.keys(n, "invalid_pixels", {"color", "mask"}, {});
+    if (n.size() == 0)
+      r_.problem(n, "invalid_pixels", "expected 'color' or 'mask' (or both), found neither");
+    if (has(n, "color")) {
+      const YAML::Node c = at(n, "color");
+      if (fixed_list(c, "invalid_pixels.color", 3, "an 8-bit RGB value [r, g, b]")) {
+        std::array<int, 3> rgb{};
+        bool ok = true;
+        for (std::size_t i = 0; i < 3; ++i) {
+          auto v = r_.integer(c[i], field_index("invalid_pixels.color", i), 0, 255);
+          ok = ok && v.has_value();
+          if (v) rgb[i] = static_cast<int>(v->value);
+        }
+        if (ok) m_.invalid_pixels.color = Located<std::array<int, 3>>{rgb, r_.loc(c)};
+      }
+    }
+    if (has(n, "mask")) m_.invalid_pixels.mask = r_.path(at(n, "mask"), "invalid_pixels.mask");
+  }
+
+  // A list of exactly `count` entries.
+  bool fixed_list(const YAML::Node& n, const std::string& field, std::size_t count,
+                  const std::string& what) {
+    if (!n.IsSequence() || n.size() != count) {
+      r_.problem(n, field,
+                 fmt::format(
+                     "expected {}, found {}", what,
+                     n.IsSequence() ? fmt::format("a list of {}", n.size()) : detail::describe(n)));
+      return false;
+    }
+    return true;
+  }
+
+  std::optional<Located<Rect>> rect(const YAML::Node& n, const std::string& field) {
+    if (!fixed_list(n, field, 4, "a rectangle [x, y, w, h] in pixels")) return std::nullopt;
+    const char* names[] = {"x", "y", "w", "h"};
+    long long v[4] = {0, 0, 0, 0};
+    bool ok = true;
+    for (std::size_t i = 0; i < 4; ++i) {
+      auto x = r_.integer(n[i], fmt::format("{} ({})", field_index(field, i), names[i]),
+                          i < 2 ? 0 : 1, 1000000);
+      ok = ok && x.has_value();
+      if (x) v[i] = x->value;
+    }
+    if (!ok) return std::nullopt;
+    return Located<Rect>{Rect{static_cast<int>(v[0]), static_cast<int>(v[1]),
+                              static_cast<int>(v[2]), static_cast<int>(v[3])},
+                         r_.loc(n)};
+  }
+
+  std::optional<Located<double>> shutter(const YAML::Node& n, const std::string& field) {
+    YType t = ytype(n);
+    if (t == YType::integer || t == YType::number)
+      return r_.number(n, field + " (seconds)", 0, 86400, true);
+    if (t == YType::string) {
+      try {
+        return Located<double>{parse_shutter(n.Scalar()), r_.loc(n)};
+      } catch (const UserError& e) {
+        r_.problem(n, field, e.what());
+        return std::nullopt;
+      }
+    }
+    r_.problem(n, field,
+               fmt::format("expected a shutter speed like 1/15, 0.5, 1.3\" or 2s, found {}",
+                           detail::describe(n)));
+    return std::nullopt;
+  }
+
+  std::optional<Located<double>> stops(const YAML::Node& n, const std::string& field) {
+    YType t = ytype(n);
+    if (t == YType::integer || t == YType::number) return r_.number(n, field, -64, 64);
+    if (t == YType::string) {
+      try {
+        return Located<double>{parse_stops(n.Scalar()), r_.loc(n)};
+      } catch (const UserError& e) {
+        r_.problem(n, field, e.what());
+        return std::nullopt;
+      }
+    }
+    r_.problem(n, field,
+               fmt::format("expected an exposure offset in stops like +2/3, -1 or 0, found {}",
+                           detail::describe(n)));
+    return std::nullopt;
+  }
+
+  std::optional<Located<double>> aperture(const YAML::Node& n, const std::string& field) {
+    YType t = ytype(n);
+    if (t == YType::integer || t == YType::number)
+      return r_.number(n, field + " (f-number)", 0, 1000, true);
+    if (t == YType::string) {
+      try {
+        return Located<double>{parse_aperture(n.Scalar()), r_.loc(n)};
+      } catch (const UserError& e) {
+        r_.problem(n, field, e.what());
+        return std::nullopt;
+      }
+    }
+    r_.problem(
+        n, field,
+        fmt::format("expected an aperture like f/5.6 or 5.6, found {}", detail::describe(n)));
+    return std::nullopt;
+  }
+
+  // A bracket mapping {image, shutter | stops}.
+  std::optional<Bracket> bracket(const YAML::Node& n, const std::string& field) {
+    if (!r_.mapping(n, field, "image with shutter or stops")) return std::nullopt;
+    r_.keys(n, field, {"image", "shutter", "stops"}, {"image"});
+    Bracket b;
+    b.loc = r_.loc(n);
+    if (has(n, "image")) {
+      if (auto p = r_.path(at(n, "image"), field_key(field, "image"))) b.image = *p;
+    }
+    bool sh = has(n, "shutter"), st = has(n, "stops");
+    if (sh == st)
+      r_.problem(n, field,
+                 sh ? "expected either 'shutter' or 'stops', found both"
+                    : "expected 'shutter' (like 1/15) or 'stops' (like +2/3), found neither");
+    if (sh) b.shutter = shutter(at(n, "shutter"), field_key(field, "shutter"));
+    if (st) b.stops = stops(at(n, "stops"), field_key(field, "stops"));
+    return b;
+  }
+
+  void conditions(const YAML::Node& n) {
+    if (!r_.sequence(n, "conditions", "lighting conditions")) return;
+    for (std::size_t i = 0; i < n.size(); ++i) condition(n[i], field_index("conditions", i));
+    // Roles: exactly one reference, at most one dark room.
+    std::vector<std::string> refs, darks;
+    const Condition* second_dark = nullptr;
+    for (const auto& c : m_.conditions) {
+      if (c.role.value == Role::reference) refs.push_back("'" + c.id.value + "'");
+      if (c.role.value == Role::dark_room) {
+        darks.push_back("'" + c.id.value + "'");
+        if (darks.size() == 2) second_dark = &c;
+      }
+    }
+    if (refs.empty())
+      r_.problem(n, "conditions",
+                 "expected exactly one condition with 'role: reference', found none");
+    if (refs.size() > 1)
+      r_.problem(n, "conditions",
+                 fmt::format("expected exactly one condition with 'role: reference', found {} "
+                             "({})",
+                             refs.size(), join(refs, ", ")));
+    if (second_dark)
+      r_.problem(second_dark->role.loc, "conditions",
+                 fmt::format("expected at most one condition with 'role: dark_room', found {} "
+                             "({})",
+                             darks.size(), join(darks, ", ")));
+  }
+
+  void condition(const YAML::Node& n, const std::string& field) {
+    if (!r_.mapping(n, field, "a lighting condition")) return;
+    r_.keys(n, field,
+            {"id", "description", "role", "overlap_of", "brackets", "images", "shutters", "stops",
+             "shutter", "aperture", "iso", "probe", "tinted", "lights"},
+            {"id"});
+    Condition c;
+    c.loc = r_.loc(n);
+    if (has(n, "id")) {
+      if (auto s = r_.identifier(at(n, "id"), field_key(field, "id"))) c.id = *s;
+    }
+    if (has(n, "description")) {
+      if (auto s = r_.string(at(n, "description"), field_key(field, "description"), false))
+        c.description = *s;
+    }
+    if (has(n, "role")) {
+      if (auto ch = r_.choice(at(n, "role"), field_key(field, "role"),
+                              {"normal", "reference", "dark_room"}))
+        c.role = {static_cast<Role>(ch->value), ch->loc};
+    }
+    if (has(n, "overlap_of"))
+      c.overlap_of = r_.identifier(at(n, "overlap_of"), field_key(field, "overlap_of"));
+    bool br = has(n, "brackets"), im = has(n, "images");
+    if (br == im) {
+      r_.problem(n, field,
+                 br ? "expected either 'brackets' or 'images' (with shutters or stops), found both"
+                    : "expected 'brackets' (a list of {image, shutter}) or 'images' with "
+                      "'shutters' or 'stops', found neither");
+    }
+    if (br) {
+      if (has(n, "shutters") || has(n, "stops"))
+        r_.problem(n, field, "'shutters' and 'stops' lists go with 'images', not with 'brackets'");
+      const YAML::Node list = at(n, "brackets");
+      std::string f = field_key(field, "brackets");
+      if (r_.sequence(list, f, "exposures of the object")) {
+        for (std::size_t i = 0; i < list.size(); ++i)
+          if (auto b = bracket(list[i], field_index(f, i))) c.brackets.push_back(*b);
+      }
+    }
+    if (im) separate_lists(n, field, c);
+    if (!im && (has(n, "shutters") || has(n, "stops")) && !br)
+      r_.problem(n, field, "'shutters' and 'stops' lists need an 'images' list");
+    if (has(n, "shutter")) c.shutter = shutter(at(n, "shutter"), field_key(field, "shutter"));
+    if (has(n, "aperture")) c.aperture = aperture(at(n, "aperture"), field_key(field, "aperture"));
+    if (has(n, "iso")) c.iso = r_.number(at(n, "iso"), field_key(field, "iso"), 0, 1e7, true);
+    if (has(n, "probe")) c.probe = probe(at(n, "probe"), field_key(field, "probe"));
+    if (has(n, "tinted")) {
+      if (auto b = r_.boolean(at(n, "tinted"), field_key(field, "tinted"))) c.tinted = *b;
+    }
+    if (has(n, "lights")) {
+      const YAML::Node list = at(n, "lights");
+      std::string f = field_key(field, "lights");
+      if (r_.sequence(list, f, "manual light selections")) {
+        for (std::size_t i = 0; i < list.size(); ++i)
+          if (auto l = light(list[i], field_index(f, i))) c.lights.push_back(*l);
+      }
+    }
+    m_.conditions.push_back(std::move(c));
+  }
+
+  // `images:` with `shutters:` or `stops:` of the same length.
+  void separate_lists(const YAML::Node& n, const std::string& field, Condition& c) {
+    const YAML::Node images = at(n, "images");
+    std::string fi = field_key(field, "images");
+    bool sh = has(n, "shutters"), st = has(n, "stops");
+    if (sh == st)
+      r_.problem(n, field,
+                 sh ? "expected either 'shutters' or 'stops' with 'images', found both"
+                    : "expected 'shutters' or 'stops' (one per image) with 'images', found "
+                      "neither");
+    if (!r_.sequence(images, fi, "bracket images")) return;
+    std::vector<std::optional<Located<fs::path>>> paths;
+    for (std::size_t i = 0; i < images.size(); ++i)
+      paths.push_back(r_.path(images[i], field_index(fi, i)));
+    if (sh == st) return;
+    const char* key = sh ? "shutters" : "stops";
+    const YAML::Node values = at(n, key);
+    std::string fv = field_key(field, key);
+    if (!r_.sequence(values, fv, sh ? "shutter speeds" : "exposure offsets in stops")) return;
+    for (std::size_t i = 0; i < values.size(); ++i) {
+      auto v = sh ? shutter(values[i], field_index(fv, i)) : stops(values[i], field_index(fv, i));
+      if (i < paths.size() && paths[i] && v) {
+        Bracket b;
+        b.image = *paths[i];
+        b.loc = paths[i]->loc;
+        (sh ? b.shutter : b.stops) = v;
+        c.brackets.push_back(b);
+      }
+    }
+    if (values.size() != images.size())
+      r_.problem(values, fv,
+                 fmt::format("expected one value per image ({} images), found {}", images.size(),
+                             values.size()));
+  }
+
+  std::optional<Probe> probe(const YAML::Node& n, const std::string& field) {
+    if (!r_.mapping(n, field, "a mirror ball {image, circle} or {latlong}")) return std::nullopt;
+    r_.keys(n, field, {"image", "brackets", "circle", "latlong"}, {});
+    Probe p;
+    p.loc = r_.loc(n);
+    int forms = int(has(n, "image")) + int(has(n, "brackets")) + int(has(n, "latlong"));
+    if (forms != 1)
+      r_.problem(n, field,
+                 fmt::format("expected exactly one of 'image', 'brackets' (a mirror ball) or "
+                             "'latlong' (an unwrapped probe), found {}",
+                             forms == 0 ? "none" : "several"));
+    if (has(n, "image")) {
+      if (auto path = r_.path(at(n, "image"), field_key(field, "image"))) {
+        Bracket b;
+        b.image = *path;
+        b.loc = path->loc;
+        p.brackets.push_back(b);
+      }
+    }
+    if (has(n, "brackets")) {
+      const YAML::Node list = at(n, "brackets");
+      std::string f = field_key(field, "brackets");
+      if (r_.sequence(list, f, "exposures of the mirror ball")) {
+        for (std::size_t i = 0; i < list.size(); ++i)
+          if (auto b = bracket(list[i], field_index(f, i))) p.brackets.push_back(*b);
+      }
+    }
+    if (has(n, "latlong")) {
+      p.format = {ProbeFormat::latlong, r_.loc(at(n, "latlong"))};
+      if (auto path = r_.path(at(n, "latlong"), field_key(field, "latlong"))) {
+        Bracket b;
+        b.image = *path;
+        b.loc = path->loc;
+        p.brackets.push_back(b);
+      }
+      if (has(n, "circle"))
+        r_.problem(at(n, "circle"), field_key(field, "circle"),
+                   "a lat-long probe has no ball circle (remove 'circle' or use 'image')");
+    } else if (forms > 0 && !has(n, "circle")) {
+      r_.problem(n, field, "a mirror-ball probe needs 'circle: [cx, cy, r]', found none");
+    }
+    if (has(n, "circle") && !has(n, "latlong")) {
+      const YAML::Node c = at(n, "circle");
+      std::string f = field_key(field, "circle");
+      if (fixed_list(c, f, 3, "a circle [cx, cy, r] in pixels")) {
+        auto cx = r_.number(c[0], field_index(f, 0) + " (cx)", 0, 1e6);
+        auto cy = r_.number(c[1], field_index(f, 1) + " (cy)", 0, 1e6);
+        auto rad = r_.number(c[2], field_index(f, 2) + " (r)", 0, 1e6, true);
+        if (cx && cy && rad)
+          p.circle = Located<Circle>{{cx->value, cy->value, rad->value}, r_.loc(c)};
+      }
+    }
+    return p;
+  }
+
+  std::optional<LightSelection> light(const YAML::Node& n, const std::string& field) {
+    if (!r_.mapping(n, field, "{theta, phi}, {pixel} or {rect}")) return std::nullopt;
+    r_.keys(n, field, {"name", "theta", "phi", "pixel", "rect"}, {});
+    LightSelection l;
+    l.loc = r_.loc(n);
+    if (has(n, "name")) r_.string(at(n, "name"), field_key(field, "name"), false);
+    bool dir = has(n, "theta") || has(n, "phi");
+    int forms = int(dir) + int(has(n, "pixel")) + int(has(n, "rect"));
+    if (forms != 1) {
+      r_.problem(n, field,
+                 fmt::format("expected exactly one of theta/phi (degrees), 'pixel' or 'rect', "
+                             "found {}",
+                             forms == 0 ? "none" : "several"));
+      return std::nullopt;
+    }
+    if (dir) {
+      if (!has(n, "theta") || !has(n, "phi")) {
+        r_.problem(n, field,
+                   fmt::format("a direction needs both 'theta' and 'phi', found only '{}'",
+                               has(n, "theta") ? "theta" : "phi"));
+        return std::nullopt;
+      }
+      auto t = r_.number(at(n, "theta"), field_key(field, "theta") + " (degrees)", 0, 180);
+      auto p = r_.number(at(n, "phi"), field_key(field, "phi") + " (degrees)", -180, 180);
+      if (!t || !p) return std::nullopt;
+      l.kind = LightSelection::Kind::direction;
+      l.theta = t->value * std::numbers::pi / 180.0;
+      l.phi = p->value * std::numbers::pi / 180.0;
+    } else if (has(n, "pixel")) {
+      const YAML::Node px = at(n, "pixel");
+      std::string f = field_key(field, "pixel");
+      if (!fixed_list(px, f, 2, "a pixel [x, y] of the lat-long probe")) return std::nullopt;
+      auto x = r_.number(px[0], field_index(f, 0), 0, 1e6);
+      auto y = r_.number(px[1], field_index(f, 1), 0, 1e6);
+      if (!x || !y) return std::nullopt;
+      l.kind = LightSelection::Kind::pixel;
+      l.pixel = {x->value, y->value};
+    } else {
+      auto rc = rect(at(n, "rect"), field_key(field, "rect"));
+      if (!rc) return std::nullopt;
+      l.kind = LightSelection::Kind::rect;
+      l.rect = rc->value;
+    }
+    return l;
+  }
+
+  void colour_patches(const YAML::Node& n) {
+    if (!r_.sequence(n, "colour_patches", "white-wall rectangles")) return;
+    for (std::size_t i = 0; i < n.size(); ++i) {
+      std::string f = field_index("colour_patches", i);
+      const YAML::Node e = n[i];
+      if (!r_.mapping(e, f, "{rect: [x, y, w, h]}")) continue;
+      r_.keys(e, f, {"name", "rect"}, {"rect"});
+      ColourPatch p;
+      p.loc = r_.loc(e);
+      if (has(e, "name")) {
+        if (auto s = r_.string(at(e, "name"), field_key(f, "name"), false)) p.name = *s;
+      }
+      if (has(e, "rect")) {
+        auto rc = rect(at(e, "rect"), field_key(f, "rect"));
+        if (!rc) continue;
+        p.rect = *rc;
+        m_.colour_patches.push_back(p);
+      }
+    }
+  }
+
+  void mask_sets(const YAML::Node& n) {
+    if (!r_.mapping(n, "mask_sets", "set name -> {condition id: mask image}")) return;
+    if (n.size() == 0) r_.problem(n, "mask_sets", "expected at least one mask set, found none");
+    r_.keys(n, "mask_sets", key_names(n), {});  // duplicates only
+    for (auto it = n.begin(); it != n.end(); ++it) {
+      auto name = r_.identifier(it->first, "mask_sets");
+      if (!name) continue;
+      std::string f = field_key("mask_sets", name->value);
+      MaskSet set;
+      set.name = *name;
+      set.loc = r_.loc(it->second);
+      if (!r_.mapping(it->second, f, "condition id -> mask image")) continue;
+      if (it->second.size() == 0)
+        r_.problem(it->second, f, "expected at least one mask, found none");
+      r_.keys(it->second, f, key_names(it->second), {});
+      for (auto jt = it->second.begin(); jt != it->second.end(); ++jt) {
+        auto cond = r_.identifier(jt->first, f);
+        if (!cond) continue;
+        auto img = r_.path(jt->second, field_key(f, cond->value));
+        if (img) set.masks.push_back({*cond, *img});
+      }
+      m_.mask_sets.push_back(std::move(set));
+    }
+  }
+
+  static std::vector<std::string> key_names(const YAML::Node& map) {
+    std::vector<std::string> out;
+    for (auto it = map.begin(); it != map.end(); ++it)
+      if (it->first.IsScalar()) out.push_back(it->first.Scalar());
+    return out;
+  }
+
+  void light_stage(const YAML::Node& n) {
+    if (!r_.mapping(n, "light_stage", "directions, images and convention")) return;
+    r_.keys(
+        n, "light_stage",
+        {"directions", "intensities", "convention", "images", "pattern", "count", "start", "gamma"},
+        {"directions"});
+    LightStage ls;
+    ls.loc = r_.loc(n);
+    if (has(n, "directions")) {
+      if (auto p = r_.path(at(n, "directions"), "light_stage.directions")) ls.directions = *p;
+    }
+    if (has(n, "intensities"))
+      ls.intensities = r_.path(at(n, "intensities"), "light_stage.intensities");
+    if (has(n, "convention")) {
+      if (auto c = r_.choice(at(n, "convention"), "light_stage.convention",
+                             {"toward_object", "from_object"}))
+        ls.convention = {static_cast<DirectionConvention>(c->value), c->loc};
+    }
+    if (has(n, "gamma")) {
+      if (auto g = r_.number(at(n, "gamma"), "light_stage.gamma", 0, 10, true)) ls.gamma = *g;
+    }
+    bool im = has(n, "images"), pat = has(n, "pattern");
+    if (im == pat)
+      r_.problem(n, "light_stage",
+                 im ? "expected either 'images' or 'pattern', found both"
+                    : "expected 'images' (a list) or 'pattern' with 'count', found neither");
+    if (!pat && (has(n, "count") || has(n, "start")))
+      r_.problem(n, "light_stage", "'count' and 'start' go with 'pattern'");
+    if (im) {
+      const YAML::Node list = at(n, "images");
+      if (r_.sequence(list, "light_stage.images", "one image per light")) {
+        for (std::size_t i = 0; i < list.size(); ++i)
+          if (auto p = r_.path(list[i], field_index("light_stage.images", i)))
+            ls.images.push_back(*p);
+      }
+    }
+    if (pat) {
+      auto text = r_.string(at(n, "pattern"), "light_stage.pattern");
+      if (text && text->value.find("{i}") == std::string::npos) {
+        r_.problem(at(n, "pattern"), "light_stage.pattern",
+                   fmt::format("expected a path containing '{{i}}', found '{}'", text->value));
+        text.reset();
+      }
+      std::optional<Located<long long>> count, start;
+      if (!has(n, "count"))
+        r_.problem(n, "light_stage", "'pattern' needs 'count' (the number of images), found none");
+      else
+        count = r_.integer(at(n, "count"), "light_stage.count", 1, 100000);
+      if (has(n, "start")) start = r_.integer(at(n, "start"), "light_stage.start", 0, 1000000000);
+      if (text && count) {
+        ls.pattern = text;
+        long long first = start ? start->value : 0;
+        for (long long i = 0; i < count->value; ++i) {
+          std::string p = text->value;
+          std::string index = std::to_string(first + i);
+          for (auto pos = p.find("{i}"); pos != std::string::npos; pos = p.find("{i}", pos))
+            p.replace(pos, 3, index);
+          fs::path path(p);
+          if (path.is_relative()) path = m_.folder / path;
+          ls.images.push_back({path.lexically_normal(), text->loc});
+        }
+      }
+    }
+    m_.light_stage = std::move(ls);
+  }
+
+  void ground_truth(const YAML::Node& n) {
+    if (!r_.mapping(n, "ground_truth", "{scene: file}")) return;
+    r_.keys(n, "ground_truth", {"scene"}, {"scene"});
+    GroundTruth g;
+    g.loc = r_.loc(n);
+    if (has(n, "scene")) {
+      auto p = r_.path(at(n, "scene"), "ground_truth.scene");
+      if (!p) return;
+      g.scene = *p;
+    }
+    m_.ground_truth = g;
+  }
+
+  Reader& r_;
+  CaptureManifest& m_;
+};
+
+// ---------------------------------------------------------------------------------------------
+// Meaning: checks that need the whole manifest or the files it names.
+
+std::string size_text(const io::ImageInfo& i) { return fmt::format("{}x{}", i.width, i.height); }
+
+class CaptureChecker {
+ public:
+  CaptureChecker(Reader& r, const CaptureManifest& m) : r_(r), m_(m) {}
+
+  void check() {
+    ids();
+    bracket_images();
+    probes();
+    masks();
+    patches();
+    light_stage();
+    if (m_.ground_truth) readable(m_.ground_truth->scene, "ground_truth.scene");
+  }
+
+ private:
+  // The header of an image, or nullopt after recording why it cannot be used.
+  std::optional<io::ImageInfo> image(const Located<fs::path>& p, const std::string& field) {
+    auto it = cache_.find(p.value);
+    if (it != cache_.end()) {
+      if (!it->second) r_.problem(p.loc, field, errors_.at(p.value));
+      return it->second;
+    }
+    std::error_code ec;
+    std::optional<io::ImageInfo> info;
+    std::string error;
+    if (!fs::exists(p.value, ec)) {
+      error = fmt::format("file not found: {}", p.value.string());
+    } else {
+      try {
+        info = io::read_image_info(p.value);
+      } catch (const UserError& e) {
+        error = fmt::format("expected a readable image, found: {}", e.what());
+      }
+    }
+    cache_[p.value] = info;
+    if (!info) {
+      errors_[p.value] = error;
+      r_.problem(p.loc, field, error);
+    }
+    return info;
+  }
+
+  bool readable(const Located<fs::path>& p, const std::string& field) {
+    std::ifstream in(p.value);
+    std::error_code ec;
+    if (!fs::is_regular_file(p.value, ec) || !in) {
+      r_.problem(p.loc, field, fmt::format("file not found or unreadable: {}", p.value.string()));
+      return false;
+    }
+    return true;
+  }
+
+  void ids() {
+    std::map<std::string, const Condition*> seen;
+    std::vector<std::string> all;
+    for (const auto& c : m_.conditions) {
+      if (!c.id.loc.known()) continue;
+      auto [it, fresh] = seen.emplace(c.id.value, &c);
+      if (!fresh)
+        r_.problem(c.id.loc, "id",
+                   fmt::format("duplicate condition id '{}' (first defined at line {})", c.id.value,
+                               it->second->id.loc.line));
+      else
+        all.push_back(c.id.value);
+    }
+    for (std::size_t i = 0; i < m_.conditions.size(); ++i) {
+      const auto& c = m_.conditions[i];
+      std::string f = field_key(field_index("conditions", i), "overlap_of");
+      if (!c.overlap_of) continue;
+      const auto& o = c.overlap_of->value;
+      if (o == c.id.value)
+        r_.problem(c.overlap_of->loc, f,
+                   fmt::format("a condition cannot overlap itself ('{}')", o));
+      else if (!seen.count(o))
+        r_.problem(c.overlap_of->loc, f,
+                   fmt::format("expected the id of another condition, found '{}'{}", o,
+                               did_you_mean(o, all)));
+    }
+    for (const auto& set : m_.mask_sets) {
+      for (const auto& mask : set.masks) {
+        if (!seen.count(mask.condition.value))
+          r_.problem(mask.condition.loc, field_key("mask_sets", set.name.value),
+                     fmt::format("expected a condition id, found '{}'{}", mask.condition.value,
+                                 did_you_mean(mask.condition.value, all)));
+      }
+    }
+  }
+
+  void bracket_images() {
+    std::optional<std::pair<io::ImageInfo, std::string>> first;  // size of the object images
+    for (std::size_t i = 0; i < m_.conditions.size(); ++i) {
+      const auto& c = m_.conditions[i];
+      for (std::size_t j = 0; j < c.brackets.size(); ++j) {
+        std::string f = field_index(field_key(field_index("conditions", i), "brackets"), j);
+        if (c.brackets[j].loc.line == c.brackets[j].image.loc.line &&
+            c.brackets[j].loc.col == c.brackets[j].image.loc.col)
+          f = field_index(field_key(field_index("conditions", i), "images"), j);
+        else
+          f = field_key(f, "image");
+        auto info = image(c.brackets[j].image, f);
+        if (!info) continue;
+        if (!first) {
+          first = {{*info, f}};
+        } else if (info->width != first->first.width || info->height != first->first.height) {
+          r_.problem(c.brackets[j].image.loc, f,
+                     fmt::format("expected an image of {} like {}, found {}",
+                                 size_text(first->first), first->second, size_text(*info)));
+        }
+      }
+      if (c.tinted.value && m_.colour_patches.empty())
+        r_.problem(c.tinted.loc, field_key(field_index("conditions", i), "tinted"),
+                   "a tinted condition needs 'colour_patches' (a white-wall rectangle) for its "
+                   "colour factor, found none");
+    }
+    if (first) object_size_ = first->first;
+    if (m_.object_mask) same_size(*m_.object_mask, "object_mask");
+    if (m_.invalid_pixels.mask) same_size(*m_.invalid_pixels.mask, "invalid_pixels.mask");
+  }
+
+  void same_size(const Located<fs::path>& p, const std::string& field) {
+    auto info = image(p, field);
+    if (info && object_size_) {
+      if (info->width != object_size_->width || info->height != object_size_->height)
+        r_.problem(p.loc, field,
+                   fmt::format("expected the size of the object images ({}), found {}",
+                               size_text(*object_size_), size_text(*info)));
+    }
+  }
+
+  void probes() {
+    for (std::size_t i = 0; i < m_.conditions.size(); ++i) {
+      const auto& c = m_.conditions[i];
+      if (!c.probe) continue;
+      std::string f = field_key(field_index("conditions", i), "probe");
+      std::optional<io::ImageInfo> size;
+      for (std::size_t j = 0; j < c.probe->brackets.size(); ++j) {
+        const auto& b = c.probe->brackets[j];
+        // A probe given by `image:` or `latlong:` has one entry with no exposure.
+        std::string fb = field_key(f, "image");
+        if (b.shutter || b.stops)
+          fb = field_key(field_index(field_key(f, "brackets"), j), "image");
+        else if (c.probe->format.value == ProbeFormat::latlong)
+          fb = field_key(f, "latlong");
+        auto info = image(b.image, fb);
+        if (!info) continue;
+        if (!size) {
+          size = info;
+        } else if (info->width != size->width || info->height != size->height) {
+          r_.problem(b.image.loc, fb,
+                     fmt::format("expected an image of {} like the first probe bracket, found {}",
+                                 size_text(*size), size_text(*info)));
+        }
+      }
+      if (!size) continue;
+      if (c.probe->format.value == ProbeFormat::latlong && size->width != 2 * size->height)
+        r_.problem(c.probe->brackets.front().image.loc, field_key(f, "latlong"),
+                   fmt::format("expected a lat-long image with width = 2 x height, found {}",
+                               size_text(*size)));
+      if (c.probe->circle) {
+        const Circle& k = c.probe->circle->value;
+        if (k.cx - k.r < 0 || k.cy - k.r < 0 || k.cx + k.r > size->width ||
+            k.cy + k.r > size->height)
+          r_.problem(c.probe->circle->loc, field_key(f, "circle"),
+                     fmt::format("expected a circle inside the {} probe image, found [{}, {}, {}] "
+                                 "(spans x {}..{}, y {}..{})",
+                                 size_text(*size), k.cx, k.cy, k.r, k.cx - k.r, k.cx + k.r,
+                                 k.cy - k.r, k.cy + k.r));
+      }
+    }
+  }
+
+  void masks() {
+    for (const auto& set : m_.mask_sets) {
+      std::optional<std::pair<io::ImageInfo, std::string>> first;
+      for (const auto& mask : set.masks) {
+        std::string f = field_key(field_key("mask_sets", set.name.value), mask.condition.value);
+        auto info = image(mask.image, f);
+        if (!info) continue;
+        if (!first) {
+          first = {{*info, mask.condition.value}};
+        } else if (info->width != first->first.width || info->height != first->first.height) {
+          r_.problem(mask.image.loc, f,
+                     fmt::format("expected a mask of {} like the mask of '{}', found {}",
+                                 size_text(first->first), first->second, size_text(*info)));
+        }
+      }
+    }
+  }
+
+  void patches() {
+    if (!object_size_) return;
+    for (std::size_t i = 0; i < m_.colour_patches.size(); ++i) {
+      const Rect& rc = m_.colour_patches[i].rect.value;
+      if (rc.x + rc.w > object_size_->width || rc.y + rc.h > object_size_->height)
+        r_.problem(m_.colour_patches[i].rect.loc,
+                   field_key(field_index("colour_patches", i), "rect"),
+                   fmt::format("expected a rectangle inside the {} object images, found [{}, {}, "
+                               "{}, {}]",
+                               size_text(*object_size_), rc.x, rc.y, rc.w, rc.h));
+    }
+  }
+
+  // Reads a whitespace-separated numeric table; records a problem and returns nullopt on error.
+  std::optional<std::vector<std::vector<double>>> table(const Located<fs::path>& p,
+                                                        const std::string& field) {
+    if (!readable(p, field)) return std::nullopt;
+    std::ifstream in(p.value);
+    std::vector<std::vector<double>> rows;
+    std::string line;
+    int number = 0;
+    while (std::getline(in, line)) {
+      ++number;
+      std::istringstream words(line);
+      std::vector<double> row;
+      std::string w;
+      while (words >> w) {
+        char* end = nullptr;
+        double v = std::strtod(w.c_str(), &end);
+        if (end != w.c_str() + w.size() || !std::isfinite(v)) {
+          r_.problem(p.loc, field,
+                     fmt::format("{}:{}: expected a finite number, found '{}'", p.value.string(),
+                                 number, w));
+          return std::nullopt;
+        }
+        row.push_back(v);
+      }
+      if (!row.empty()) rows.push_back(row);
+    }
+    return rows;
+  }
+
+  void light_stage() {
+    if (!m_.light_stage) return;
+    const LightStage& ls = *m_.light_stage;
+    std::optional<std::size_t> lights;
+    if (ls.directions.loc.known()) {
+      if (auto rows = table(ls.directions, "light_stage.directions")) {
+        const auto& t = *rows;
+        bool ok = !t.empty() && t[0].size() == 1 && t[0][0] >= 1 && t[0][0] == std::floor(t[0][0]);
+        std::size_t n = ok ? static_cast<std::size_t>(t[0][0]) : 0;
+        for (std::size_t i = 1; ok && i < t.size(); ++i) ok = t[i].size() == 3;
+        if (!ok || t.size() != n + 1) {
+          r_.problem(ls.directions.loc, "light_stage.directions",
+                     fmt::format("expected a count N then N lines 'x y z' in {}, found {} lines",
+                                 ls.directions.value.string(), t.size()));
+        } else {
+          lights = n;
+        }
+      }
+    }
+    if (ls.intensities) {
+      if (auto rows = table(*ls.intensities, "light_stage.intensities")) {
+        bool ok = true;
+        for (const auto& row : *rows) ok = ok && (row.size() == 1 || row.size() == 3);
+        if (!ok || (lights && rows->size() != *lights))
+          r_.problem(ls.intensities->loc, "light_stage.intensities",
+                     fmt::format("expected {} lines of 'i' or 'r g b' (one per light) in {}, "
+                                 "found {} lines",
+                                 lights ? std::to_string(*lights) : "N",
+                                 ls.intensities->value.string(), rows->size()));
+      }
+    }
+    if (lights && !ls.images.empty() && ls.images.size() != *lights)
+      r_.problem(ls.pattern ? ls.pattern->loc : ls.images.front().loc, "light_stage",
+                 fmt::format("expected one image per light ({} directions), found {} image{}",
+                             *lights, ls.images.size(), ls.images.size() == 1 ? "" : "s"));
+    std::optional<io::ImageInfo> first;
+    for (std::size_t i = 0; i < ls.images.size(); ++i) {
+      std::string f = ls.pattern ? fmt::format("light_stage.pattern (image {})", i)
+                                 : field_index("light_stage.images", i);
+      auto info = image(ls.images[i], f);
+      if (!info) continue;
+      if (!first) {
+        first = info;
+        object_size_ = info;
+      } else if (info->width != first->width || info->height != first->height) {
+        r_.problem(ls.images[i].loc, f,
+                   fmt::format("expected an image of {} like the first, found {}",
+                               size_text(*first), size_text(*info)));
+      }
+    }
+    if (m_.object_mask && first) same_size(*m_.object_mask, "object_mask");
+  }
+
+  Reader& r_;
+  const CaptureManifest& m_;
+  std::optional<io::ImageInfo> object_size_;
+  std::map<fs::path, std::optional<io::ImageInfo>> cache_;
+  std::map<fs::path, std::string> errors_;
+};
+
+}  // namespace
+
+namespace detail {
+
+/// Decodes and checks a capture from an already loaded YAML root (validate and tests use it).
+std::optional<CaptureManifest> check_capture_node(const YAML::Node& root, const fs::path& path,
+                                                  Problems& problems) {
+  CaptureManifest m;
+  m.file = path;
+  m.folder = path.parent_path().empty() ? fs::path(".") : path.parent_path();
+  Reader reader(path.string(), m.folder, problems);
+  std::size_t before = problems.items.size();
+  CaptureDecoder(reader, m).decode(root);
+  // Meaning is checked even after structural problems, so one run reports everything; the
+  // checks skip values that failed to decode.
+  CaptureChecker(reader, m).check();
+  if (problems.items.size() != before) return std::nullopt;
+  return m;
+}
+
+}  // namespace detail
+
+std::optional<CaptureManifest> check_capture(const fs::path& path, Problems& problems) {
+  auto root = detail::load_yaml_file(path, problems);
+  if (!root) return std::nullopt;
+  return detail::check_capture_node(*root, path, problems);
+}
+
+CaptureManifest load_capture(const fs::path& path) {
+  Problems problems;
+  auto m = check_capture(path, problems);
+  if (!m) {
+    problems.sort();
+    throw UserError(problems.str());
+  }
+  return *m;
+}
+
+}  // namespace relight::manifest

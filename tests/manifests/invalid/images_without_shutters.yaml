@@ -1,0 +1,6 @@
+# yaml-language-server: $schema=../../../schemas/capture.schema.json
+capture: x
+conditions:
+  - id: full
+    role: reference
+    images: [../../../captures/sample/images/window_full_0.png]

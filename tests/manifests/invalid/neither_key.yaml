@@ -1,0 +1,2 @@
+# yaml-language-server: $schema=../../../schemas/capture.schema.json
+name: egg

@@ -1,0 +1,6 @@
+# yaml-language-server: $schema=../../../schemas/capture.schema.json
+capture: x
+conditions:
+  - id: full
+    brackets:
+      - {image: ../../../captures/sample/images/window_full_0.png, shutter: 1/60}

@@ -1,0 +1,10 @@
+# yaml-language-server: $schema=../../../schemas/capture.schema.json
+# semantic-only: schema-valid, rejected by the C++ checks
+capture: x
+colour_patches:
+  - {rect: [6, 0, 4, 2]}
+conditions:
+  - id: full
+    role: reference
+    brackets:
+      - {image: ../../../captures/sample/images/window_full_0.png, shutter: 1/60}

@@ -1,0 +1,6 @@
+# yaml-language-server: $schema=../../../schemas/pipeline.schema.json
+pipeline: office
+stages:
+  hdr_merge: {weighting: hat}
+render:
+  envmaps: [../../../captures/sample/masks/window_full.png]

@@ -1,0 +1,15 @@
+# yaml-language-server: $schema=../../../schemas/capture.schema.json
+capture: x
+conditions:
+  - id: full
+    role: reference
+    brackets:
+      - {image: ../../../captures/sample/images/window_full_0.png, shutter: 1/60}
+  - id: dark1
+    role: dark_room
+    brackets:
+      - {image: ../../../captures/sample/images/window_full_0.png, shutter: 1/60}
+  - id: dark2
+    role: dark_room
+    brackets:
+      - {image: ../../../captures/sample/images/window_full_0.png, shutter: 1/60}

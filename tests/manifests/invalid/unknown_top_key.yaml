@@ -1,0 +1,7 @@
+# yaml-language-server: $schema=../../../schemas/capture.schema.json
+capture: x
+condtions:
+  - id: full
+    role: reference
+    brackets:
+      - {image: ../../../captures/sample/images/window_full_0.png, shutter: 1/60}

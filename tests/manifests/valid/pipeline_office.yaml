@@ -1,0 +1,20 @@
+# yaml-language-server: $schema=../../../schemas/pipeline.schema.json
+pipeline: office_room
+description: every section, with non-default values
+stages:
+  hdr_merge: {weighting: hat, saturation: 0.95, samples: 100}
+  exposure_scale:
+  colour_scale: {statistic: median}
+  subtract: {indirect: true, overlaps: true}
+  probe_unwrap: {resolution: [64, 32]}
+  find_lights: {method: masks, mask_set: auto}
+  lighting_basis: {kind: masks}
+  integrate: {kind: gaussian, sigma: auto}
+  optimise: {space: pca, solver: nnls, components: 3}
+render:
+  envmaps: [../../../captures/sample/masks/window_full.png, ../../../captures/sample/masks/lamp.png]
+  working_resolution: [32, 16]
+  rotations: 8
+  exposure_stops: -1.5
+  normalise: none
+outputs: {exr: float, png: false, video: auto, contact_sheet: true}
