@@ -29,6 +29,7 @@ int main(int argc, char** argv) {
   add_executor_verbs(app, exit_code);  // run, status, dag, clean (once a planner exists)
   add_probe_verb(app, exit_code);
   add_validate_verb(app, exit_code);
+  add_synth_verb(app, exit_code);
 
   try {
     app.parse(argc, argv);

@@ -14,6 +14,7 @@ int main(int argc, char** argv);
 // (declarations follow, one per verb)
 void add_probe_verb(CLI::App& app, int& exit_code);  ///< `probe`: light probe -> lat-long map
 void add_validate_verb(CLI::App& app, int& exit_code);  ///< `validate`: check manifests
+void add_synth_verb(CLI::App& app, int& exit_code);  ///< `synth`: synthetic captures, truth
 /// `run`, `status`, `dag`, `clean` (runner.cpp), registered once a pipeline kind can be planned
 void add_executor_verbs(CLI::App& app, int& exit_code);
 

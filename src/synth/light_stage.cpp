@@ -1,0 +1,139 @@
+// The light_stage capture kind: one 8-bit gamma-2.2 image per directional light (thesis 4.1).
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <nlohmann/json.hpp>
+
+#include "base/error.h"
+#include "math/sphere.h"
+#include "synth/capture_util.h"
+#include "synth/captures.h"
+#include "synth/parallel.h"
+#include "synth/random.h"
+#include "synth/shading.h"
+
+namespace relight::synth {
+namespace {
+
+constexpr double kGoldenAngle = 2.399963229728653;  // pi (3 - sqrt 5)
+
+// The brightest value (99.5th percentile of the largest channel over object pixels).
+double bright_value(const Image& img, const SurfaceBuffer& s) {
+  std::vector<float> v;
+  for (std::size_t p = 0; p < s.pixel_count(); ++p) {
+    if (!s.hit(p)) continue;
+    v.push_back(std::max({img.data[3 * p], img.data[3 * p + 1], img.data[3 * p + 2]}));
+  }
+  if (v.empty()) return 0.0;
+  const std::size_t k = std::min(v.size() - 1, static_cast<std::size_t>(0.995 * v.size()));
+  std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(k), v.end());
+  return v[k];
+}
+
+}  // namespace
+
+std::vector<math::Vec3> light_stage_directions(int n, std::uint64_t seed) {
+  std::vector<math::Vec3> dirs;
+  const int upper = static_cast<int>(std::lround(2.0 * n / 3.0));
+  const int lower = n - upper;
+  Random rng(seed, 0x15);
+  const double offset = rng.uniform(0.0, 2.0 * math::kPi);
+  auto spiral = [&](int count, double y_top, double y_bottom) {
+    for (int k = 0; k < count; ++k) {
+      const double y = y_top + (y_bottom - y_top) * (k + 0.5) / count;
+      const double r = std::sqrt(std::max(0.0, 1.0 - y * y));
+      const double phi = offset + kGoldenAngle * k;
+      dirs.push_back(math::Vec3{r * std::sin(phi), y, r * std::cos(phi)});
+    }
+  };
+  spiral(upper, 1.0, 0.0);
+  spiral(lower, 0.0, -1.0);
+  return dirs;
+}
+
+CaptureSummary write_light_stage(const Scene& scene, const CaptureOptions& o,
+                                 const std::filesystem::path& out) {
+  if (o.lights < 1 || o.lights > 100000) {
+    fail("synth --lights: expected a number of lights between 1 and 100000, found {}", o.lights);
+  }
+  const int n = o.lights;
+  const std::vector<math::Vec3> dirs = light_stage_directions(n, scene.seed);
+  std::vector<Rgb> intensity;
+  Random rng(scene.seed, 0x1a);
+  for (int i = 0; i < n; ++i) {
+    const double base = rng.uniform(0.9, 1.1);
+    intensity.push_back(Rgb{base * rng.uniform(0.97, 1.03), base * rng.uniform(0.97, 1.03),
+                            base * rng.uniform(0.97, 1.03)});
+  }
+
+  // Exposure: a low-resolution pass finds the brightest light image, which is then mapped to
+  // code 255 at its 99.5th percentile, so only the sharpest highlights clip.
+  Scene low = scene;
+  const int factor = std::max(1, std::min(scene.width, scene.height) / 64);
+  low.width = std::max(1, scene.width / factor);
+  low.height = std::max(1, scene.height / factor);
+  const SurfaceBuffer low_surface = cast_scene(low);
+  double peak = 0.0;
+  for (int i = 0; i < n; ++i) {
+    peak = std::max(
+        peak, bright_value(shade_directional(low_surface, dirs[i], intensity[i], {}), low_surface));
+  }
+  const double scale = peak > 0.0 ? 1.0 / peak : 1.0;
+
+  const SurfaceBuffer surface = cast_scene(scene);
+  parallel_for(static_cast<std::size_t>(n), 1, [&](std::size_t begin, std::size_t end) {
+    for (std::size_t i = begin; i < end; ++i) {
+      Image img = shade_directional(surface, dirs[i], intensity[i], scene.background);
+      for (float& v : img.data) {
+        const double s = std::clamp(v * scale, 0.0, 1.0);
+        v = static_cast<float>(std::round(std::pow(s, 1.0 / 2.2) * 255.0) / 255.0);
+      }
+      detail::write_png8(out / "images" / fmt::format("light_{}.png", i), img);
+    }
+  });
+
+  std::string directions = fmt::format("{}\n", n);
+  std::string intensities;
+  for (int i = 0; i < n; ++i) {
+    // The public light-stage files point from the light toward the object.
+    directions += fmt::format("{:.9f} {:.9f} {:.9f}\n", -dirs[i].x, -dirs[i].y, -dirs[i].z);
+    intensities +=
+        fmt::format("{:.6f} {:.6f} {:.6f}\n", intensity[i].x, intensity[i].y, intensity[i].z);
+  }
+  detail::write_text(out / "light_directions.txt", directions);
+  detail::write_text(out / "light_intensities.txt", intensities);
+  detail::write_png8(out / "masks" / "object.png", object_mask(surface));
+  const std::string scene_path = detail::write_truth_scene(scene, out);
+  nlohmann::ordered_json truth;
+  truth["kind"] = "light_stage";
+  truth["lights"] = n;
+  truth["linear_scale"] = scale;
+  truth["note"] =
+      "image code p (0..255) decodes to (p/255)^2.2 = linear_scale * radiance; light i has "
+      "irradiance intensities[i] from direction -directions[i]";
+  detail::write_text(out / "truth" / "light_stage.json", truth.dump(2) + "\n");
+
+  std::string y = detail::schema_comment(out);
+  y += "# Synthetic light-stage capture written by `relight-pipeline synth --kind light_stage`.\n";
+  y += fmt::format("capture: {}_light_stage\n", scene.name);
+  y += fmt::format(
+      "description: \"Scene '{}' under {} directional lights ({} above the horizon), 8-bit PNG "
+      "with gamma 2.2, {}x{} pixels.\"\n",
+      scene.name, n, std::lround(2.0 * n / 3.0), scene.width, scene.height);
+  y += "object_mask: masks/object.png\n";
+  y += "light_stage:\n";
+  y += "  directions: light_directions.txt\n";
+  y += "  intensities: light_intensities.txt\n";
+  y += "  convention: toward_object\n";
+  y += "  pattern: images/light_{i}.png\n";
+  y += fmt::format("  count: {}\n", n);
+  y += "  gamma: 2.2\n";
+  y += "ground_truth:\n";
+  y += fmt::format("  scene: {}\n", scene_path);
+  detail::write_text(out / "capture.yaml", y);
+  return {out / "capture.yaml", n + 1,
+          fmt::format("light_stage: {} images of {}x{}", n, scene.width, scene.height)};
+}
+
+}  // namespace relight::synth

@@ -1,0 +1,323 @@
+// The office_room capture kind: the nine lighting conditions of thesis 5.3.1.
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <nlohmann/json.hpp>
+
+#include "base/error.h"
+#include "math/latlong.h"
+#include "math/probe.h"
+#include "math/sphere.h"
+#include "synth/camera.h"
+#include "synth/capture_util.h"
+#include "synth/captures.h"
+#include "synth/shading.h"
+
+namespace relight::synth {
+namespace {
+
+constexpr double kDeg = math::kPi / 180.0;
+constexpr double kCardAlbedo = 0.8;   // a white painted wall
+constexpr double kHighFreqPad = 3.0;  // degrees around each light (high-frequency masks)
+constexpr double kLowFreqPad = 25.0;  // degrees around each light (low-frequency masks)
+
+AreaLight window(double th0, double th1, double ph0, double ph1, Rgb radiance) {
+  AreaLight l;
+  l.kind = AreaLight::Kind::rect;
+  l.theta0 = th0 * kDeg;
+  l.theta1 = th1 * kDeg;
+  l.phi0 = ph0 * kDeg;
+  l.phi1 = ph1 * kDeg;
+  l.radiance = radiance;
+  return l;
+}
+
+AreaLight disc(double theta, double phi, double radius, Rgb radiance) {
+  AreaLight l;
+  l.kind = AreaLight::Kind::disc;
+  l.theta = theta * kDeg;
+  l.phi = phi * kDeg;
+  l.radius = radius * kDeg;
+  l.radiance = radiance;
+  return l;
+}
+
+AreaLight padded(AreaLight l, double pad_deg) {
+  const double pad = pad_deg * kDeg;
+  if (l.kind == AreaLight::Kind::disc) {
+    l.radius += pad;
+    return l;
+  }
+  const double mid = 0.5 * (l.theta0 + l.theta1);
+  const double phi_pad = pad / std::max(0.2, std::sin(mid));
+  l.theta0 = std::max(0.0, l.theta0 - pad);
+  l.theta1 = std::min(math::kPi, l.theta1 + pad);
+  l.phi0 -= phi_pad;
+  l.phi1 += phi_pad;
+  return l;
+}
+
+Image mask_of(const std::vector<AreaLight>& lights, double pad, int width) {
+  const int height = width / 2;
+  Image m(width, height, 1, 0.0f);
+  for (const AreaLight& l : lights) {
+    const AreaLight p = padded(l, pad);
+    for (int j = 0; j < height; ++j) {
+      for (int i = 0; i < width; ++i) {
+        if (area_light_coverage(p, i, j, width, height, 1) > 0.0) m.at(i, j) = 1.0f;
+      }
+    }
+  }
+  return m;
+}
+
+// Light centre (theta, phi) in degrees, for the manifest's manual light selections.
+void light_centre(const AreaLight& l, double& theta, double& phi) {
+  if (l.kind == AreaLight::Kind::disc) {
+    theta = l.theta / kDeg;
+    phi = l.phi / kDeg;
+    return;
+  }
+  theta = 0.5 * (l.theta0 + l.theta1) / kDeg;
+  phi = std::remainder(0.5 * (l.phi0 + l.phi1), 2.0 * math::kPi) / kDeg;
+}
+
+}  // namespace
+
+Rgb office_indirect_radiance(const math::Vec3& d) {
+  const double v = 0.4 * (1.0 + 0.4 * d.y + 0.3 * d.x);
+  return Rgb{v * 1.0, v * 0.97, v * 0.92};
+}
+
+std::vector<OfficeCondition> office_conditions() {
+  // Radiances make the reference meter near 1/10 s at f/8, ISO 100 (thesis table 5.2: 1/15).
+  const Rgb daylight{144.0, 148.0, 156.0};
+  const Rgb daylight_left{104.0, 107.0, 114.0};
+  const Rgb orange = 960.0 * Rgb{1.0, 0.6, 0.28};
+  const Rgb torch{12000.0, 12000.0, 11700.0};
+  std::vector<OfficeCondition> c;
+  c.push_back({"right_window_full",
+               "Right window fully open (the reference)",
+               "reference",
+               "right_window_half",
+               false,
+               {window(45, 100, 65, 120, daylight)}});
+  c.push_back({"right_window_half",
+               "Right window half open (its bottom half is the light)",
+               "normal",
+               "",
+               false,
+               {window(72.5, 100, 65, 120, daylight)}});
+  c.push_back({"left_window_full",
+               "Left window fully open",
+               "normal",
+               "left_window_half",
+               false,
+               {window(50, 98, -112, -78, daylight_left)}});
+  c.push_back({"left_window_half",
+               "Left window half open (its bottom half is the light)",
+               "normal",
+               "",
+               false,
+               {window(74, 98, -112, -78, daylight_left)}});
+  c.push_back({"dark_room",
+               "Windows closed and no light on: indirect light only",
+               "dark_room",
+               "",
+               false,
+               {}});
+  c.push_back({"house_front",
+               "The two front house lights (orange)",
+               "normal",
+               "",
+               true,
+               {disc(28, -35, 5, orange), disc(28, 35, 5, orange)}});
+  c.push_back({"house_back",
+               "The two back house lights (orange)",
+               "normal",
+               "",
+               true,
+               {disc(32, -140, 5, orange), disc(32, 140, 5, orange)}});
+  c.push_back({"torch_left",
+               "Smartphone torch on the left",
+               "normal",
+               "",
+               false,
+               {disc(85, -75, 2.5, torch)}});
+  c.push_back({"torch_right",
+               "Smartphone torch on the right",
+               "normal",
+               "",
+               false,
+               {disc(85, 75, 2.5, torch)}});
+  return c;
+}
+
+Image office_probe(const OfficeCondition& condition, int width) {
+  const int height = width / 2;
+  Image map(width, height, 3, 0.0f);
+  for (int j = 0; j < height; ++j) {
+    for (int i = 0; i < width; ++i) {
+      const Rgb v = office_indirect_radiance(math::latlong_pixel_direction(i, j, width, height));
+      float* px = map.pixel(i, j);
+      px[0] = static_cast<float>(v.x);
+      px[1] = static_cast<float>(v.y);
+      px[2] = static_cast<float>(v.z);
+    }
+  }
+  for (const AreaLight& l : condition.lights) add_area_light(map, l);
+  map.attributes["relight:condition"] = condition.id;
+  return map;
+}
+
+CaptureSummary write_office_room(const Scene& scene, const CaptureOptions& o,
+                                 const std::filesystem::path& out) {
+  if (o.probe_width < 8 || o.probe_width % 2 != 0 || o.probe_width > 8192) {
+    fail("synth --probe-width: expected an even width between 8 and 8192, found {}", o.probe_width);
+  }
+  if (o.ball_size < 8 || o.ball_size > 8192) {
+    fail("synth --ball-size: expected a size between 8 and 8192 pixels, found {}", o.ball_size);
+  }
+  const SurfaceBuffer surface = cast_scene(scene);
+  const int side = std::max(2, std::min(scene.width, scene.height) / 10);
+  const int margin = std::max(1, std::min(scene.width, scene.height) / 40);
+  const auto card = detail::free_corner(surface, side, margin, false);
+  if (!card) {
+    fail(
+        "scene '{}': no free corner of {}x{} pixels for the white wall patch: the object fills "
+        "the frame (make camera.width larger)",
+        scene.name, side, side);
+  }
+  const std::vector<OfficeCondition> conditions = office_conditions();
+  const auto& ladder = shutter_ladder();
+  ExposureSettings settings;
+  settings.noise = o.noise;
+  settings.encoding = Encoding::srgb;
+  const float card_normal[3] = {0.0f, 0.0f, 1.0f};
+
+  std::string conds;
+  std::string low_masks, high_masks;
+  nlohmann::ordered_json truth;
+  truth["kind"] = "office_room";
+  truth["card_albedo"] = kCardAlbedo;
+  truth["sensor"] = "s = L t (ISO/100) (8/N)^2, noise: shot (s/full_well) + read; sRGB, 8-bit";
+  truth["full_well"] = settings.full_well;
+  truth["read_noise"] = settings.read_noise;
+  std::vector<Image> high_set, low_set;
+  int images = 1;
+  for (std::size_t c = 0; c < conditions.size(); ++c) {
+    const OfficeCondition& cond = conditions[c];
+    const Image probe = office_probe(cond, o.probe_width);
+    const EnvLighting env(probe, 0.0, "office probe " + cond.id);
+    EnvShadeOptions so;
+    so.background = scene.background;
+    Image radiance = shade_env(surface, env, so);
+    std::vector<float> e;
+    std::vector<std::vector<float>> unused;
+    integrate_normals(env, card_normal, 1, {}, e, unused);
+    for (int y = card->y; y < card->y + card->h; ++y) {
+      for (int x = card->x; x < card->x + card->w; ++x) {
+        for (int ch = 0; ch < 3; ++ch) {
+          radiance.at(x, y, ch) = static_cast<float>(kCardAlbedo / math::kPi * e[ch]);
+        }
+      }
+    }
+    detail::write_exr(out / "truth" / "probes" / (cond.id + ".exr"), probe);
+    detail::write_exr(out / "truth" / "radiance" / (cond.id + ".exr"), radiance);
+    const Image ball = math::ball_from_latlong(probe, o.ball_size);
+    detail::write_exr(out / "probes" / (cond.id + "_ball.exr"), ball);
+    images += 1;
+
+    // AEB needs two stops of ladder on either side of the metered exposure.
+    const int middle = std::clamp(program_shutter_index(radiance, settings), 6,
+                                  static_cast<int>(ladder.size()) - 7);
+    std::string brackets;
+    nlohmann::ordered_json shutters = nlohmann::ordered_json::array();
+    for (int b = 0; b < 3; ++b) {
+      const int idx = middle + 6 * (b - 1);
+      ExposureSettings s = settings;
+      s.shutter = ladder[static_cast<std::size_t>(idx)].seconds;
+      const Image ldr = expose_ldr(radiance, s, scene.seed, 1000 * (c + 1) + b);
+      const std::string name = fmt::format("images/{}_{}.png", cond.id, b);
+      detail::write_png8(out / name, ldr);
+      ++images;
+      brackets += fmt::format("      - {{image: {}, shutter: '{}'}}\n", name,
+                              ladder[static_cast<std::size_t>(idx)].label);
+      shutters.push_back(ladder[static_cast<std::size_t>(idx)].label);
+    }
+    truth["conditions"][cond.id]["shutters"] = shutters;
+    truth["conditions"][cond.id]["probe"] = "truth/probes/" + cond.id + ".exr";
+    truth["conditions"][cond.id]["radiance"] = "truth/radiance/" + cond.id + ".exr";
+
+    conds += fmt::format("  - id: {}\n", cond.id);
+    conds += fmt::format("    description: {}\n", detail::yaml_quote(cond.description));
+    if (cond.role != "normal") conds += fmt::format("    role: {}\n", cond.role);
+    if (!cond.overlap_of.empty()) conds += fmt::format("    overlap_of: {}\n", cond.overlap_of);
+    if (cond.tinted) conds += "    tinted: true\n";
+    conds += "    brackets:\n" + brackets;
+    conds += "    aperture: f/8\n    iso: 100\n";
+    const double r = 0.5 * o.ball_size;
+    conds += fmt::format("    probe: {{image: probes/{}_ball.exr, circle: [{}, {}, {}]}}\n",
+                         cond.id, detail::num(r), detail::num(r), detail::num(r));
+    if (!cond.lights.empty()) {
+      conds += "    lights:\n";
+      for (const AreaLight& l : cond.lights) {
+        double th = 0, ph = 0;
+        light_centre(l, th, ph);
+        conds += fmt::format("      - {{theta: {:.4f}, phi: {:.4f}}}\n", th, ph);
+      }
+    }
+    high_set.push_back(mask_of(cond.lights, kHighFreqPad, o.probe_width));
+    low_set.push_back(mask_of(cond.lights, kLowFreqPad, o.probe_width));
+  }
+  // The dark room's mask is the residual: every direction no other condition's mask covers.
+  for (auto* set : {&high_set, &low_set}) {
+    for (std::size_t c = 0; c < conditions.size(); ++c) {
+      if (conditions[c].role != "dark_room") continue;
+      Image& residual = (*set)[c];
+      for (std::size_t p = 0; p < residual.data.size(); ++p) {
+        bool covered = false;
+        for (std::size_t k = 0; k < conditions.size(); ++k) {
+          if (k != c && (*set)[k].data[p] > 0.0f) covered = true;
+        }
+        residual.data[p] = covered ? 0.0f : 1.0f;
+      }
+    }
+  }
+  for (std::size_t c = 0; c < conditions.size(); ++c) {
+    const std::string& id = conditions[c].id;
+    detail::write_png8(out / "masks" / "high" / (id + ".png"), high_set[c]);
+    detail::write_png8(out / "masks" / "low" / (id + ".png"), low_set[c]);
+    high_masks += fmt::format("    {}: masks/high/{}.png\n", id, id);
+    low_masks += fmt::format("    {}: masks/low/{}.png\n", id, id);
+    images += 2;
+  }
+  detail::write_png8(out / "masks" / "object.png", object_mask(surface));
+  truth["card_rect"] = {card->x, card->y, card->w, card->h};
+  const std::string scene_path = detail::write_truth_scene(scene, out);
+  detail::write_text(out / "truth" / "office_room.json", truth.dump(2) + "\n");
+
+  std::string y = detail::schema_comment(out);
+  y += "# Synthetic office-room capture written by `relight-pipeline synth --kind office_room`\n";
+  y += "# (thesis 5.3.1): AEB -2/0/+2 stops at Program-mode shutter speeds, mirror-ball probes.\n";
+  y += fmt::format("capture: {}_office_room\n", scene.name);
+  y += fmt::format(
+      "description: \"Scene '{}' under the nine office conditions of thesis 5.3.1, {}x{} "
+      "pixels, sRGB 8-bit brackets with noise.\"\n",
+      scene.name, scene.width, scene.height);
+  y += "camera:\n  response: srgb\n";
+  y += "object_mask: masks/object.png\n";
+  y += "colour_patches:\n";
+  y += fmt::format("  - {{name: white_wall, rect: [{}, {}, {}, {}]}}\n", card->x, card->y, card->w,
+                   card->h);
+  y += "conditions:\n" + conds;
+  y += "mask_sets:\n  low_freq:\n" + low_masks + "  high_freq:\n" + high_masks;
+  y += fmt::format("ground_truth:\n  scene: {}\n", scene_path);
+  detail::write_text(out / "capture.yaml", y);
+  return {out / "capture.yaml", images,
+          fmt::format("office_room: 9 conditions x 3 brackets of {}x{}, probes {}x{}", scene.width,
+                      scene.height, o.probe_width, o.probe_width / 2)};
+}
+
+}  // namespace relight::synth
