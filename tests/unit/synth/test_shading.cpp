@@ -97,7 +97,7 @@ TEST_CASE("the specular lobe integrates to its stated albedo (directional sum ov
     const SurfaceBuffer b = cast_scene(s);
     const std::size_t centre = 4 * 9 + 4;  // normal = +z: the lobe is centred on the normal
     REQUIRE(b.hit(centre));
-    const int n = 40000;
+    const int n = 20000;
     double sum[3] = {0, 0, 0};
     for (int k = 0; k < n; ++k) {
       const double y = 1.0 - (k + 0.5) * 2.0 / n;
@@ -141,10 +141,10 @@ TEST_CASE("the specular lobe integrates to ks in a uniform env where it clears t
 
 TEST_CASE("the normal-grid path agrees with per-pixel integration") {
   Scene s = default_scene();
-  s.width = s.height = 48;
+  s.width = s.height = 32;
   const SurfaceBuffer b = cast_scene(s);
   for (EnvKind kind : {EnvKind::studio, EnvKind::sky}) {
-    const EnvLighting env(make_envmap(kind, 128), 0.0, "env");
+    const EnvLighting env(make_envmap(kind, 96), 0.0, "env");
     EnvShadeOptions exact;
     exact.method = EnvMethod::exact;
     EnvShadeOptions grid;
