@@ -14,19 +14,20 @@
 namespace relight {
 
 std::vector<std::uint8_t> read_file_bytes(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
+  std::ifstream in(path, std::ios::binary | std::ios::ate);
   if (!in) fail("{}: cannot open file: {}", path.string(), std::strerror(errno));
-  std::vector<std::uint8_t> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  if (in.bad()) fail("{}: read error", path.string());
+  const std::streamoff size = in.tellg();
+  if (size < 0) fail("{}: cannot read file (not a regular file?)", path.string());
+  std::vector<std::uint8_t> bytes(static_cast<std::size_t>(size));
+  in.seekg(0);
+  if (size > 0 && !in.read(reinterpret_cast<char*>(bytes.data()), size))
+    fail("{}: read error", path.string());
   return bytes;
 }
 
 std::string read_file_text(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) fail("{}: cannot open file: {}", path.string(), std::strerror(errno));
-  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  if (in.bad()) fail("{}: read error", path.string());
-  return text;
+  auto bytes = read_file_bytes(path);
+  return std::string(bytes.begin(), bytes.end());
 }
 
 std::filesystem::path temporary_path_beside(const std::filesystem::path& path) {
