@@ -30,6 +30,7 @@ int main(int argc, char** argv) {
   add_probe_verb(app, exit_code);
   add_validate_verb(app, exit_code);
   add_synth_verb(app, exit_code);
+  add_bench_verb(app, exit_code);
 
   try {
     app.parse(argc, argv);

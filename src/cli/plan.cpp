@@ -11,10 +11,12 @@ namespace relight::cli {
 // Each planner file (plan_<kind>.cpp) defines its entry point; declare it here and add one
 // row to the table below. (declarations: Plan plan_<kind>(const manifest::PipelineManifest&,
 // const manifest::CaptureManifest&);)
+Plan plan_light_stage(const manifest::PipelineManifest&, const manifest::CaptureManifest&);
 
 namespace {
 constexpr PipelinePlanner kPlanners[] = {
     {manifest::PipelineKind::light_stage, nullptr},  // sentinel so the table is never empty
+    {manifest::PipelineKind::light_stage, plan_light_stage},
 };
 }  // namespace
 

@@ -22,4 +22,9 @@ void gemm_f32(int m, int n, int k, float alpha, const float* a, std::ptrdiff_t l
 
 int blas_thread_count() { return openblas_get_num_threads(); }
 
+void set_blas_thread_count(int threads) {
+  assert(threads >= 1);
+  openblas_set_num_threads(threads);
+}
+
 }  // namespace relight::math

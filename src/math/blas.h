@@ -16,4 +16,8 @@ void gemm_f32(int m, int n, int k, float alpha, const float* a, std::ptrdiff_t l
 /// The number of threads the BLAS uses for one product.
 int blas_thread_count();
 
+/// Sets the number of threads the BLAS uses (>= 1; asserted). Process-wide BLAS setting:
+/// meant for the command line (benchmarks), not for stages.
+void set_blas_thread_count(int threads);
+
 }  // namespace relight::math

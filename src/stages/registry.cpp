@@ -14,6 +14,14 @@ void run_subtract(const StageIO&);
 void run_find_lights(const StageIO&);
 void run_lighting_basis(const StageIO&);
 void run_optimise(const StageIO&);
+void run_light_directions(const StageIO&);
+void run_stack(const StageIO&);
+void run_voronoi(const StageIO&);
+void run_integrate(const StageIO&);
+void run_relight(const StageIO&);
+void run_background(const StageIO&);
+void run_frames(const StageIO&);
+void run_evaluate(const StageIO&);
 
 namespace {
 // Bump a kind's version whenever its output for the same inputs changes.
@@ -26,6 +34,14 @@ constexpr StageKind kKinds[] = {
     {"find_lights", 1, run_find_lights},
     {"lighting_basis", 1, run_lighting_basis},
     {"optimise", 1, run_optimise},
+    {"light_directions", 1, run_light_directions},
+    {"stack", 1, run_stack},
+    {"voronoi", 1, run_voronoi},
+    {"integrate", 1, run_integrate},
+    {"relight", 1, run_relight},
+    {"background", 1, run_background},
+    {"frames", 1, run_frames},
+    {"evaluate", 1, run_evaluate},
 };
 }  // namespace
 

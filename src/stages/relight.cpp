@@ -6,13 +6,41 @@
 #include <cassert>
 #include <cmath>
 
+#if defined(__x86_64__)
+#include <immintrin.h>
+#endif
+
 #include "base/error.h"
 #include "base/files.h"
 #include "io/image_io.h"
 #include "math/blas.h"
+#include "stages/frames.h"
 #include "stages/params.h"
 
 namespace relight::stages {
+namespace {
+
+#if defined(__x86_64__) && defined(__GNUC__)
+__attribute__((target("avx2,f16c"))) void widen_halves_f16c(const std::uint16_t* in, float* out,
+                                                            std::size_t count) {
+  std::size_t q = 0;
+  for (; q + 8 <= count; q += 8) {
+    __m128i h = _mm_loadu_si128(reinterpret_cast<const __m128i*>(in + q));
+    _mm256_storeu_ps(out + q, _mm256_cvtph_ps(h));
+  }
+  if (q < count) io::floats_from_halves(in + q, out + q, count - q);
+}
+#endif
+
+}  // namespace
+
+void widen_halves(const std::uint16_t* in, float* out, std::size_t count) {
+#if defined(__x86_64__) && defined(__GNUC__)
+  if (__builtin_cpu_supports("f16c") && __builtin_cpu_supports("avx2"))
+    return widen_halves_f16c(in, out, count);
+#endif
+  io::floats_from_halves(in, out, count);
+}
 
 FrameWeights frame_weights(const Weights& weights, const RelightOptions& options) {
   FrameWeights fw;
@@ -59,7 +87,7 @@ void relight_frames(const StackView& stack, const FrameWeights& weights, std::si
                               static_cast<std::size_t>(std::max(weights.frames, 1))));
   std::vector<float> out(static_cast<std::size_t>(per_block) * row);
   // Half stacks: a tile of every image's planes is converted to float, then multiplied.
-  const std::size_t tile = std::min<std::size_t>(p, 16384);
+  const std::size_t tile = std::min<std::size_t>(p, 4096);
   std::vector<float> tile_buf(stack.dtype == io::DType::f16 ? static_cast<std::size_t>(n) * 3 * tile
                                                             : 0);
   for (int k0 = 0; k0 < weights.frames; k0 += per_block) {
@@ -75,8 +103,8 @@ void relight_frames(const StackView& stack, const FrameWeights& weights, std::si
         const std::size_t t = std::min(tile, p - p0);
         for (int i = 0; i < n; ++i)
           for (int c = 0; c < 3; ++c)
-            io::floats_from_halves(stack.f16 + static_cast<std::size_t>(i) * row + c * p + p0,
-                                   tile_buf.data() + (static_cast<std::size_t>(i) * 3 + c) * t, t);
+            widen_halves(stack.f16 + static_cast<std::size_t>(i) * row + c * p + p0,
+                         tile_buf.data() + (static_cast<std::size_t>(i) * 3 + c) * t, t);
         for (int c = 0; c < 3; ++c)
           math::gemm_f32(kb, static_cast<int>(t), n, 1.0f,
                          weights.plane[c].data() + static_cast<std::size_t>(k0) * n, n,
@@ -98,7 +126,7 @@ void relight_frame_loop(const StackView& stack, const FrameWeights& weights, int
     if (stack.dtype == io::DType::f32) {
       src = stack.f32 + static_cast<std::size_t>(i) * row;
     } else {
-      io::floats_from_halves(stack.f16 + static_cast<std::size_t>(i) * row, conv.data(), row);
+      widen_halves(stack.f16 + static_cast<std::size_t>(i) * row, conv.data(), row);
       src = conv.data();
     }
     for (int c = 0; c < 3; ++c) {
@@ -131,14 +159,12 @@ void run_relight(const StageIO& io) {
     for (int b = 0; b < count; ++b) {
       Image img = image_from_planar(frames + static_cast<std::size_t>(b) * v.row_elements(),
                                     v.width, v.height);
-      io::write_image(dir / fmt::format("{:04d}.exr", first + b), img);
+      io::write_image(dir / frame_file_name(first + b, ".exr"), img);
       io.report(static_cast<double>(first + b + 1) / fw.frames,
                 fmt::format("frame {}/{}", first + b + 1, fw.frames));
     }
   });
-  nlohmann::json j;
-  j["angles_deg"] = w.angles_deg;
-  write_file_atomic(dir / "frames.json", j.dump(1));
+  write_frame_set_index(dir, w.angles_deg);
 }
 
 }  // namespace relight::stages

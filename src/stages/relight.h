@@ -7,6 +7,7 @@
 /// inside each block, so memory stays near the half-size stack.
 #include <array>
 #include <cstddef>
+#include <cstdint>
 #include <functional>
 #include <vector>
 
@@ -57,6 +58,13 @@ std::size_t default_block_bytes(const StackView& stack);
 /// The baseline: frame k by the straightforward loop over images (for each image, add its
 /// weighted planes to the frame), single-threaded. `out` receives 3P floats (planar).
 void relight_frame_loop(const StackView& stack, const FrameWeights& weights, int k, float* out);
+
+/// Widens `count` IEEE half values to float: the same values as io::floats_from_halves for
+/// every bit pattern (Inf included; NaN payloads may be quietened, NaN stays NaN), but with
+/// the CPU's F16C instructions when it has them (about 25x faster than the per-element
+/// library call, which would otherwise dominate relighting a half stack). Falls back to
+/// io::floats_from_halves on other CPUs.
+void widen_halves(const std::uint16_t* in, float* out, std::size_t count);
 
 /// Stage `relight`. Inputs: "stack" (stack.rla), "weights" (weights.rla), "angles"
 /// (weights.json). Params: normalise (max_channel_sum | none), exposure_stops. Output: "relit/"

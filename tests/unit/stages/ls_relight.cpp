@@ -179,3 +179,19 @@ TEST_CASE("relight: a single light along the map's only bright pixel relights ex
       CHECK(frame[c * p + q] ==
             doctest::Approx(x.data[q * 3 + c] * v[c] * sr / inten[chosen][c]).epsilon(1e-6));
 }
+
+TEST_CASE("relight: widen_halves gives io's values for every half bit pattern") {
+  std::vector<std::uint16_t> bits(65536 + 5);
+  for (std::size_t q = 0; q < bits.size(); ++q) bits[q] = static_cast<std::uint16_t>(q);
+  std::vector<float> fast(bits.size()), ref(bits.size());
+  widen_halves(bits.data(), fast.data(), bits.size());  // 65541: exercises the scalar tail
+  io::floats_from_halves(bits.data(), ref.data(), bits.size());
+  int mismatches = 0;
+  for (std::size_t q = 0; q < bits.size(); ++q) {
+    const bool same = std::isnan(ref[q])
+                          ? std::isnan(fast[q])
+                          : (fast[q] == ref[q] && std::signbit(fast[q]) == std::signbit(ref[q]));
+    if (!same) ++mismatches;
+  }
+  CHECK(mismatches == 0);
+}

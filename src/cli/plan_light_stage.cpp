@@ -1,0 +1,205 @@
+// The light-stage planner (thesis chapter 4): turns a light-stage capture and a light_stage
+// pipeline into the stage graph
+//
+//   directions ─┬─────────────── cells/<env> ── weights/<env> ── relight/<env> ── background/<env>
+//   stack ──────┼──────────────────────────────────────────────┘                      │
+//               └── evaluate/leave_one_light_out                              frames/<env>
+//
+// split so that what a change touches is what reruns: the rotation count is a param of
+// weights/<env> only, so changing it recomputes weights, relit frames, background and frames,
+// but neither the stack nor the cells (issue 5, item 6).
+#include <fmt/format.h>
+
+#include <set>
+#include <string>
+#include <vector>
+
+#include "base/error.h"
+#include "cli/plan.h"
+
+namespace relight::cli {
+namespace {
+
+using nlohmann::json;
+
+std::string env_name(const std::filesystem::path& p, std::set<std::string>& used) {
+  std::string base = p.stem().string();
+  for (char& c : base)
+    if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-' || c == '.')) c = '_';
+  std::string name = base;
+  for (int k = 2; used.count(name); ++k) name = fmt::format("{}_{}", base, k);
+  used.insert(name);
+  return name;
+}
+
+/// Copies pipeline-level params of `kind` into `out`, translating the schema's names.
+json stage_params(const manifest::PipelineManifest& pipeline, const std::string& kind) {
+  const manifest::StageParams* sp = pipeline.stage(kind);
+  if (!sp || !sp->params.is_object()) return json::object();
+  return sp->params;
+}
+
+std::string where(const manifest::PipelineManifest& pipeline, const std::string& kind) {
+  const manifest::StageParams* sp = pipeline.stage(kind);
+  return sp ? sp->loc.str() : pipeline.file.string();
+}
+
+}  // namespace
+
+Plan plan_light_stage(const manifest::PipelineManifest& pipeline,
+                      const manifest::CaptureManifest& capture) {
+  if (!capture.light_stage)
+    fail("{}: a light_stage pipeline needs a capture with a light_stage section, but {} has none",
+         pipeline.kind.loc.str(), capture.file.string());
+  const manifest::LightStage& ls = *capture.light_stage;
+  Plan plan;
+  core::Graph& g = plan.graph;
+  const std::string ls_loc = ls.loc.str();
+
+  // Light directions and intensities.
+  {
+    core::Node n =
+        stage_node("directions", "light_directions",
+                   {{"convention", ls.convention.value == manifest::DirectionConvention::from_object
+                                       ? "from_object"
+                                       : "toward_object"},
+                    {"count", static_cast<int>(ls.images.size())}},
+                   ls_loc);
+    n.inputs.push_back({"directions", {core::source(ls.directions.value)}});
+    if (ls.intensities) n.inputs.push_back({"intensities", {core::source(ls.intensities->value)}});
+    n.outputs = {"directions.json"};
+    g.add(std::move(n));
+  }
+
+  // The stack: one linearised, channel-planar array of every image.
+  {
+    json p = stage_params(pipeline, "stack");
+    json params = {{"precision", p.value("precision", "f32")},
+                   {"linearise", p.value("linearise", "auto")},
+                   {"gamma", ls.gamma.value}};
+    core::Node n = stage_node("stack", "stack", params, ls_loc);
+    std::vector<core::InputRef> images;
+    for (const auto& im : ls.images) images.push_back(core::source(im.value));
+    n.inputs.push_back({"images", std::move(images)});
+    n.outputs = {"stack.rla"};
+    g.add(std::move(n));
+  }
+
+  // Rotations, degrees.
+  json rotations = json::array();
+  for (double a : pipeline.render.rotations.value) rotations.push_back(a);
+
+  // Integration params: the schema's `kind: gaussian` + `sigma` (degrees) is the angular
+  // Gaussian; gaussian_pixel takes the thesis's pixel variance.
+  json integ = {{"rotations_deg", rotations}};
+  {
+    json p = stage_params(pipeline, "integrate");
+    std::string kind = p.value("kind", "point");
+    if (kind == "gaussian") kind = "gaussian_angular";
+    integ["kind"] = kind;
+    if (p.contains("sigma")) {
+      if (!p["sigma"].is_number())
+        fail(
+            "{}: integrate.sigma must be a number of degrees for the light-stage pipeline "
+            "(auto is for office rooms), found {}",
+            where(pipeline, "integrate"), p["sigma"].dump());
+      integ["sigma_deg"] = p["sigma"];
+    }
+    if (p.contains("variance")) integ["variance"] = p["variance"];
+    if (p.contains("intensities")) integ["intensities"] = p["intensities"];
+  }
+  json voronoi_params = json::object();
+  if (pipeline.render.working_resolution) {
+    voronoi_params["width"] = pipeline.render.working_resolution->value[0];
+    voronoi_params["height"] = pipeline.render.working_resolution->value[1];
+  }
+  const json relight_params = {
+      {"normalise",
+       pipeline.render.normalise.value == manifest::Normalise::none ? "none" : "max_channel_sum"},
+      {"exposure_stops", pipeline.render.exposure_stops.value}};
+  json bg = stage_params(pipeline, "background");
+  const bool background = capture.object_mask && bg.value("enabled", true);
+  json frames_params = {
+      {"exr", pipeline.outputs.exr.value == manifest::ExrOutput::half ? "half" : "float"},
+      {"png", pipeline.outputs.png.value},
+      {"contact_sheet", pipeline.outputs.contact_sheet.value},
+      {"video", pipeline.outputs.video.value == manifest::VideoOutput::yes  ? "yes"
+                : pipeline.outputs.video.value == manifest::VideoOutput::no ? "no"
+                                                                            : "auto"}};
+  {
+    json p = stage_params(pipeline, "frames");
+    if (p.contains("fps")) frames_params["fps"] = p["fps"];
+  }
+
+  if (pipeline.render.envmaps.empty())
+    fail("{}: render.envmaps is empty: give at least one lat-long env map",
+         pipeline.render.loc.str());
+  std::set<std::string> used;
+  for (const auto& env : pipeline.render.envmaps) {
+    const std::string e = env_name(env.value, used);
+    const std::string loc = env.loc.str();
+    core::Node cells = stage_node("cells/" + e, "voronoi", voronoi_params, loc);
+    cells.inputs = {{"lights", {core::output_of("directions", "directions.json")}},
+                    {"envmap", {core::source(env.value)}}};
+    cells.outputs = {"cells.rla", "envmap.exr", "cells.png"};
+    g.add(std::move(cells));
+
+    core::Node w = stage_node("weights/" + e, "integrate", integ, where(pipeline, "integrate"));
+    w.inputs = {{"lights", {core::output_of("directions", "directions.json")}},
+                {"cells", {core::output_of("cells/" + e, "cells.rla")}},
+                {"envmap", {core::output_of("cells/" + e, "envmap.exr")}}};
+    w.outputs = {"weights.rla", "weights.json"};
+    g.add(std::move(w));
+
+    core::Node r = stage_node("relight/" + e, "relight", relight_params, loc);
+    r.inputs = {{"stack", {core::output_of("stack", "stack.rla")}},
+                {"weights", {core::output_of("weights/" + e, "weights.rla")}},
+                {"angles", {core::output_of("weights/" + e, "weights.json")}}};
+    r.outputs = {"relit/"};
+    g.add(std::move(r));
+
+    core::InputRef shown = core::output_of("relight/" + e, "relit/");
+    if (background) {
+      json bp = json::object();
+      if (bg.contains("fov_deg")) bp["fov_deg"] = bg["fov_deg"];
+      core::Node b = stage_node("background/" + e, "background", bp, loc);
+      b.inputs = {{"relit", {shown}},
+                  {"envmap", {core::output_of("cells/" + e, "envmap.exr")}},
+                  {"mask", {core::source(capture.object_mask->value)}}};
+      b.outputs = {"frames/"};
+      g.add(std::move(b));
+      shown = core::output_of("background/" + e, "frames/");
+    }
+    core::Node f = stage_node("frames/" + e, "frames", frames_params, loc);
+    f.inputs = {{"frames", {shown}}};
+    f.outputs = {"frames/"};
+    g.add(std::move(f));
+    g.publish("frames/" + e, "frames/", "frames/" + e);
+    g.publish("cells/" + e, "cells.png", "cells/" + e + ".png");
+  }
+  if (!background)
+    plan.decisions["background"] = {
+        {"value", false},
+        {"reason",
+         capture.object_mask ? "background.enabled is false" : "the capture has no object_mask"}};
+
+  // Leave-one-light-out works on any light-stage capture (no ground truth needed).
+  json ev = stage_params(pipeline, "evaluate");
+  if (pipeline.stage("evaluate") != nullptr && ls.images.size() >= 2) {
+    json p = {{"mode", "leave_one_light_out"}};
+    if (ev.contains("interpolation")) p["interpolation"] = ev["interpolation"];
+    if (ev.contains("sigma_deg")) p["sigma_deg"] = ev["sigma_deg"];
+    core::Node n =
+        stage_node("evaluate/leave_one_light_out", "evaluate", p, where(pipeline, "evaluate"));
+    n.inputs = {{"stack", {core::output_of("stack", "stack.rla")}},
+                {"lights", {core::output_of("directions", "directions.json")}}};
+    if (capture.object_mask)
+      n.inputs.push_back({"mask", {core::source(capture.object_mask->value)}});
+    n.outputs = {"metrics.json"};
+    g.add(std::move(n));
+    g.publish("evaluate/leave_one_light_out", "metrics.json", "leave_one_light_out.json");
+  }
+  return plan;
+}
+
+}  // namespace relight::cli

@@ -1,0 +1,183 @@
+#include "stages/evaluate.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cassert>
+#include <cmath>
+
+#include "base/error.h"
+#include "base/files.h"
+#include "io/image_io.h"
+#include "math/sphere.h"
+#include "stages/background.h"
+#include "stages/frames.h"
+#include "stages/params.h"
+
+namespace relight::stages {
+
+ImageError compare_images(const Image& image, const Image& reference, const Image* mask) {
+  assert(image.same_size(reference) && image.channels == reference.channels);
+  double se = 0, ref2 = 0, peak = 0;
+  std::size_t count = 0;
+  for (std::size_t q = 0; q < image.pixel_count(); ++q) {
+    if (mask && mask->data[q] <= 0.5f) continue;
+    for (int c = 0; c < image.channels; ++c) {
+      const double a = image.data[q * image.channels + c];
+      const double r = reference.data[q * image.channels + c];
+      se += (a - r) * (a - r);
+      ref2 += r * r;
+      peak = std::max(peak, r);
+      ++count;
+    }
+  }
+  ImageError e;
+  const double mse = count ? se / static_cast<double>(count) : 0.0;
+  e.rmse = std::sqrt(mse);
+  e.relative_rmse = ref2 > 0 ? std::sqrt(se / ref2) : e.rmse;
+  e.psnr_db = mse > 0 && peak > 0 ? std::min(200.0, 10.0 * std::log10(peak * peak / mse)) : 200.0;
+  return e;
+}
+
+Image predict_left_out(const StackView& stack, const LightSet& lights, int k,
+                       LooInterpolation interpolation, double sigma_rad) {
+  assert(stack.images >= 2 && k >= 0 && k < stack.images);
+  const math::Vec3 dk = lights.directions[k];
+  std::vector<double> w(stack.images, 0.0);
+  if (interpolation == LooInterpolation::nearest) {
+    int best = -1;
+    double best_dot = -2;
+    for (int j = 0; j < stack.images; ++j)
+      if (j != k && math::dot(lights.directions[j], dk) > best_dot) {
+        best_dot = math::dot(lights.directions[j], dk);
+        best = j;
+      }
+    w[best] = 1.0;
+  } else {
+    double sum = 0;
+    for (int j = 0; j < stack.images; ++j) {
+      if (j == k) continue;
+      // Relative to the best dot product so at least one weight is 1 (no underflow to 0/0).
+      w[j] = math::dot(lights.directions[j], dk);
+    }
+    double top = -2;
+    for (int j = 0; j < stack.images; ++j)
+      if (j != k) top = std::max(top, w[j]);
+    for (int j = 0; j < stack.images; ++j) {
+      if (j == k) continue;
+      w[j] = std::exp((w[j] - top) / (sigma_rad * sigma_rad));
+      sum += w[j];
+    }
+    for (double& v : w) v /= sum;
+  }
+  Image out(stack.width, stack.height, 3, 0.0f);
+  for (int j = 0; j < stack.images; ++j) {
+    if (w[j] < 1e-12) continue;
+    const Image x = stack_image(stack, j);
+    for (std::size_t q = 0; q < out.pixel_count(); ++q)
+      for (int c = 0; c < 3; ++c)
+        out.data[q * 3 + c] += static_cast<float>(
+            w[j] * x.data[q * 3 + c] * lights.intensities[k][c] / lights.intensities[j][c]);
+  }
+  return out;
+}
+
+namespace {
+
+nlohmann::json error_json(const ImageError& e) {
+  return {{"relative_rmse", e.relative_rmse}, {"psnr_db", e.psnr_db}, {"rmse", e.rmse}};
+}
+
+nlohmann::json summary(const std::vector<ImageError>& errors) {
+  double rel = 0, psnr = 0, worst = 0;
+  for (const auto& e : errors) {
+    rel += e.relative_rmse;
+    psnr += e.psnr_db;
+    worst = std::max(worst, e.relative_rmse);
+  }
+  const double n = static_cast<double>(std::max<std::size_t>(errors.size(), 1));
+  return {{"mean_relative_rmse", rel / n},
+          {"mean_psnr_db", psnr / n},
+          {"max_relative_rmse", worst},
+          {"count", errors.size()}};
+}
+
+}  // namespace
+
+void run_evaluate(const StageIO& io) {
+  ParamReader p("evaluate", io.params);
+  const std::string mode = p.choice("mode", "truth", {"truth", "leave_one_light_out"});
+  nlohmann::json out;
+  out["mode"] = mode;
+  auto load_mask = [&](int w, int h) {
+    if (io.input_list("mask").empty()) return Image();
+    return object_mask_from_image(io::read_image(io.input("mask")), w, h,
+                                  io.input("mask").string());
+  };
+  if (mode == "truth") {
+    p.finish();
+    const FrameSet frames = read_frame_set(io.input("frames"));
+    const auto& truth = io.input_list("truth");
+    if (truth.size() != frames.files.size())
+      fail("evaluate: {} ground-truth images for {} frames", truth.size(), frames.files.size());
+    std::vector<ImageError> errors;
+    Image mask;
+    out["frames"] = nlohmann::json::array();
+    for (std::size_t k = 0; k < truth.size(); ++k) {
+      const Image a = io::read_image(frames.files[k]);
+      Image r = io::read_image(truth[k]);
+      if (!a.same_size(r) || a.channels != r.channels)
+        fail("{}: ground truth is {}x{}x{}, the frame {} is {}x{}x{}", truth[k].string(), r.width,
+             r.height, r.channels, frames.files[k].string(), a.width, a.height, a.channels);
+      if (k == 0) mask = load_mask(a.width, a.height);
+      errors.push_back(compare_images(a, r, mask.empty() ? nullptr : &mask));
+      auto j = error_json(errors.back());
+      j["frame"] = k;
+      j["angle_deg"] = frames.angles_deg[k];
+      out["frames"].push_back(j);
+    }
+    out["summary"] = summary(errors);
+  } else {
+    std::vector<std::string> methods = {"nearest", "gaussian"};
+    const auto& m = p.raw("interpolation");
+    if (!m.is_null()) {
+      methods.clear();
+      if (!m.is_array() || m.empty())
+        fail("evaluate: 'interpolation' must be a list of nearest, gaussian; found {}", m.dump());
+      for (const auto& v : m) {
+        if (!v.is_string() || (v != "nearest" && v != "gaussian"))
+          fail("evaluate: 'interpolation' entries must be nearest or gaussian, found {}", v.dump());
+        methods.push_back(v.get<std::string>());
+      }
+    }
+    const double sigma = p.number_in("sigma_deg", 10.0, 0.01, 180.0) * math::kPi / 180.0;
+    p.finish();
+    const Stack stack = Stack::map_file(io.input("stack"));
+    const StackView v = stack.view();
+    const LightSet lights = read_light_set(io.input("lights"));
+    if (static_cast<int>(lights.directions.size()) != v.images)
+      fail("{}: {} lights for a stack of {} images", io.input("lights").string(),
+           lights.directions.size(), v.images);
+    if (v.images < 2) fail("evaluate: leave-one-light-out needs at least 2 lights");
+    const Image mask = load_mask(v.width, v.height);
+    out["sigma_deg"] = sigma * 180.0 / math::kPi;
+    for (const auto& method : methods) {
+      std::vector<ImageError> errors;
+      nlohmann::json per = nlohmann::json::array();
+      for (int k = 0; k < v.images; ++k) {
+        const Image pred = predict_left_out(
+            v, lights, k,
+            method == "nearest" ? LooInterpolation::nearest : LooInterpolation::gaussian, sigma);
+        errors.push_back(compare_images(pred, stack_image(v, k), mask.empty() ? nullptr : &mask));
+        auto j = error_json(errors.back());
+        j["light"] = k;
+        per.push_back(j);
+        io.report(static_cast<double>(k + 1) / v.images, fmt::format("{} light {}", method, k));
+      }
+      out["leave_one_light_out"][method] = {{"lights", per}, {"summary", summary(errors)}};
+    }
+  }
+  write_file_atomic(io.output("metrics.json"), out.dump(1));
+}
+
+}  // namespace relight::stages

@@ -1,0 +1,51 @@
+#pragma once
+/// Accuracy of relit frames (DESIGN "evaluate"): relative RMSE and PSNR per frame against
+/// ground truth, and, for captures without ground truth, leave-one-light-out: the image under
+/// light k is predicted from the other lights (relighting with a directional env map toward
+/// light k) and compared with the real photograph k.
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "math/image.h"
+#include "stages/light_directions.h"
+#include "stages/stack.h"
+#include "stages/stage.h"
+
+namespace relight::stages {
+
+/// Error of an image against its reference, over the pixels where `mask` (1 channel, same
+/// size) is > 0.5, or all pixels when `mask` is null.
+struct ImageError {
+  double relative_rmse = 0;  ///< sqrt(sum (a - r)^2 / sum r^2) over all channels
+  double psnr_db = 0;        ///< 10 log10(peak^2 / MSE), peak = the reference's maximum;
+                             ///< capped at 200 dB for identical images (never Inf)
+  double rmse = 0;           ///< sqrt(MSE), linear radiance
+};
+
+/// Compares `image` with `reference` (same size and channels; asserted). A black reference
+/// gives relative_rmse = rmse (never a division by zero).
+ImageError compare_images(const Image& image, const Image& reference, const Image* mask);
+
+/// How leave-one-light-out predicts the missing image from the other lights.
+enum class LooInterpolation {
+  nearest,   ///< point integration: the directional env falls in the Voronoi cell of the
+             ///< nearest remaining light, whose image is used (scaled by the intensities)
+  gaussian,  ///< an angular-Gaussian blend of the remaining lights,
+             ///< w_j ~ exp((d_j . d_k - 1) / sigma^2), weights summing to 1
+};
+
+/// The leave-one-light-out prediction of image k of `stack` (linear RGB, intensities divided
+/// out and the missing light's multiplied back in). `sigma_rad` is used by gaussian. Needs at
+/// least 2 lights (asserted).
+Image predict_left_out(const StackView& stack, const LightSet& lights, int k,
+                       LooInterpolation interpolation, double sigma_rad);
+
+/// Stage `evaluate`. Params: mode (truth | leave_one_light_out). truth: inputs "frames" (a
+/// frame set) and "truth" (one image per frame, in order), optional "mask"; leave_one_light_out:
+/// inputs "stack", "lights", optional "mask", params interpolation (list of nearest, gaussian;
+/// default both), sigma_deg (default 10). Output: metrics.json with per-frame (or per-light)
+/// relative RMSE and PSNR and their means.
+void run_evaluate(const StageIO& io);
+
+}  // namespace relight::stages
