@@ -12,11 +12,13 @@ namespace relight::cli {
 // row to the table below. (declarations: Plan plan_<kind>(const manifest::PipelineManifest&,
 // const manifest::CaptureManifest&);)
 Plan plan_light_stage(const manifest::PipelineManifest&, const manifest::CaptureManifest&);
+Plan plan_office_room(const manifest::PipelineManifest&, const manifest::CaptureManifest&);
 
 namespace {
 constexpr PipelinePlanner kPlanners[] = {
     {manifest::PipelineKind::light_stage, nullptr},  // sentinel so the table is never empty
     {manifest::PipelineKind::light_stage, plan_light_stage},
+    {manifest::PipelineKind::office_room, plan_office_room},
 };
 }  // namespace
 

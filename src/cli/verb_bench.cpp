@@ -24,6 +24,7 @@ struct Benchmark {
 constexpr Benchmark kBenchmarks[] = {
     {"relight", "light-stage relighting: one BLAS product for all rotations vs the per-frame loop",
      bench_relight},
+    {"hdr", "HDR merge: ours vs OpenCV MergeDebevec/CalibrateDebevec and pfstools", bench_hdr},
 };
 
 std::string benchmark_list() {

@@ -169,6 +169,9 @@ void run_lighting_basis(const StageIO& io) {
   const int dark_index = p.integer_in("dark_index", -1, -1, 100000);
   const bool residual = p.boolean("residual", true);
   const nlohmann::json& rot = p.raw("rotations_deg");
+  const int width = p.integer_in("width", 0, 0, 1 << 16);
+  const int height = p.integer_in("height", 0, 0, 1 << 16);
+  const nlohmann::json& mask_of = p.raw("mask_of");
   p.finish();
   std::vector<double> angles = {0.0};
   if (!rot.is_null()) {
@@ -177,7 +180,9 @@ void run_lighting_basis(const StageIO& io) {
            rot.dump());
     angles = rot.get<std::vector<double>>();
   }
-  const Image envmap = io::read_image(io.input("envmap"));
+  Image envmap = io::read_image(io.input("envmap"));
+  if (width > 0 && height > 0 && (envmap.width != width || envmap.height != height))
+    envmap = math::resample_latlong(envmap, width, height);
   const int w = envmap.width, h = envmap.height;
   nlohmann::json info;
   MaskBasis basis;
@@ -203,11 +208,28 @@ void run_lighting_basis(const StageIO& io) {
                        : chosen == "low_freq" ? "masks_low"
                                               : "masks_high";
     const auto& files = io.input_list(slot);
-    if (files.size() != static_cast<std::size_t>(conditions))
-      fail("lighting_basis: the {} mask set holds {} masks; expected one per condition ({})",
-           chosen, files.size(), conditions);
-    basis =
-        make_mask_basis(load_masks(files, w, h, white_is_light), w, h, residual ? dark_index : -1);
+    // Mask k of the list belongs to condition mask_of[k]; a condition without a mask (the dark
+    // room, whose light comes from everywhere) gets the whole sphere before the residual.
+    std::vector<int> owner(files.size());
+    for (std::size_t k = 0; k < owner.size(); ++k) owner[k] = static_cast<int>(k);
+    if (!mask_of.is_null()) owner = mask_of.get<std::vector<int>>();
+    if (owner.size() != files.size())
+      fail("lighting_basis: the {} mask set holds {} masks but 'mask_of' names {} conditions",
+           chosen, files.size(), owner.size());
+    const auto loaded = load_masks(files, w, h, white_is_light);
+    std::vector<std::vector<std::uint8_t>> masks(static_cast<std::size_t>(conditions));
+    for (std::size_t k = 0; k < owner.size(); ++k) {
+      if (owner[k] < 0 || owner[k] >= conditions)
+        fail("lighting_basis: 'mask_of' names condition {}; there are {}", owner[k], conditions);
+      masks[static_cast<std::size_t>(owner[k])] = loaded[k];
+    }
+    for (std::size_t c = 0; c < masks.size(); ++c)
+      if (masks[c].empty()) {
+        if (static_cast<int>(c) != dark_index)
+          fail("lighting_basis: condition {} has no mask in the {} mask set", c, chosen);
+        masks[c].assign(static_cast<std::size_t>(w) * h, 1);
+      }
+    basis = make_mask_basis(std::move(masks), w, h, residual ? dark_index : -1);
     info["source"] = "masks";
     info["mask_set"] = chosen;
   }
@@ -223,6 +245,7 @@ void run_lighting_basis(const StageIO& io) {
     io.report(static_cast<double>(r + 1) / static_cast<double>(angles.size()), "rotation");
   }
   write_weights(io.output_dir, weights);
+  io::write_image(io.output("envmap.exr"), envmap);
   std::vector<float> member(basis.member.begin(), basis.member.end());
   io::write_array(io.output("masks.rla"),
                   {io::DType::f32,

@@ -79,9 +79,12 @@ MaskSetChoice choose_mask_set(const Image& envmap, double threshold);
 /// find_lights). Params: conditions (N, required), mask_set (given | low_freq | high_freq |
 /// auto; default given, or auto with two lists), threshold (auto: 0.3), white_is_light (true),
 /// dark_index (condition index of the dark room or -1), residual (true: the dark room gets the
-/// residual mask), rotations_deg ([0]). Outputs: weights.rla, weights.json (K x N x 3, as the
-/// integrate stage writes them), masks.rla (f32 [N, H, W] of 0/1), basis.json (pixels per
-/// mask, the mask set used, the measure and the reason). Throws UserError when a mask set is
+/// residual mask), rotations_deg ([0]), width/height (working resolution the env map is
+/// resampled to, energy preserving; default its own), mask_of (condition index of each mask in
+/// the list; default 0..N-1; a dark room without a mask gets the whole sphere). Outputs:
+/// weights.rla, weights.json (K x N x 3, as the integrate stage writes them), envmap.exr (the
+/// working-resolution map), masks.rla (f32 [N, H, W] of 0/1), basis.json (pixels per mask,
+/// the mask set used, the measure and the reason). Throws UserError when a mask set is
 /// missing or its count differs from `conditions`.
 void run_lighting_basis(const StageIO& io);
 

@@ -225,6 +225,7 @@ void run_optimise(const StageIO& io) {
   if (p.has("upper")) options.upper = p.number_in("upper", 1e300, 1e-300, 1e300);
   options.ridge = p.number_in("ridge", 1e-9, 0.0, 1.0);
   options.components = p.integer_in("components", 0, 0, 100000);
+  options.max_evaluations = p.integer_in("max_evaluations", 5000, 1, 100000000);
   p.finish();
   const auto& wfiles = io.input_list("weights");
   if (wfiles.size() != 2)

@@ -90,8 +90,9 @@ QuadraticProblem probe_problem(const std::vector<Image>& probes, const Image& en
 /// weights.json of lighting_basis or integrate), and "masks" (masks.rla; basis masks) or
 /// "probes" (one lat-long probe per condition; basis probes). Params: basis (masks | probes,
 /// default masks), space (original | pca), solver (nnls | lbfgs | mma), upper (bound, default
-/// none), ridge (1e-9), components (0). Outputs: weights.rla, weights.json (optimised, same
-/// shape and angles) and optimise.json (per rotation: x, objective, evaluations, status).
+/// none), ridge (1e-9), components (0), max_evaluations (NLopt, 5000). Outputs: weights.rla,
+/// weights.json (optimised, same shape and angles) and optimise.json (per rotation: x, objective,
+/// evaluations, status).
 void run_optimise(const StageIO& io);
 
 }  // namespace relight::stages

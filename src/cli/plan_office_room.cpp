@@ -1,0 +1,499 @@
+// The office-room planner (thesis chapter 5): turns an office-room capture and an office_room
+// pipeline into the stage graph
+//
+//   hdr/<c> ──┬─ colour/<c> (tinted) ─┬─ sub/<c>/object ───────────── stack ── relight/<env> ─
+//   frames probe/<c> ┘ (merge, unwrap)      └─ sub/<c>/probe ─┬─ lights ── cells/<env> ─┐       │
+//                                                      └──────────── basis/<env> ── optimise/<env>
+//
+// Only what the capture needs is planned ("model only what a scene requires"): no colour node
+// without a tinted condition, no subtraction without a dark room or an overlap, no relighting
+// without probes and env maps (a capture of brackets alone, like captures/memorial_debevec,
+// just merges and publishes hdr/<c>.exr), no optimise node unless the pipeline lists it.
+// Exposures: every bracket's relative exposure t (ISO/100) / N^2 is divided by the reference
+// condition's, so merged radiances are in the reference picture's units (thesis 5.4.1; this is
+// what makes a Program-mode capture consistent). Aperture and ISO the manifest leaves out are
+// read from the first bracket's EXIF block; a disagreement is a warning and the manifest wins.
+#include <fmt/format.h>
+#include <spdlog/spdlog.h>
+
+#include <cmath>
+#include <optional>
+#include <set>
+#include <string>
+#include <vector>
+
+#include "base/error.h"
+#include "cli/plan.h"
+#include "stages/exif.h"
+#include "stages/exposure_scale.h"
+
+namespace relight::cli {
+namespace {
+
+using manifest::CaptureManifest;
+using manifest::Condition;
+using manifest::PipelineManifest;
+using nlohmann::json;
+
+json stage_params(const PipelineManifest& pipeline, const std::string& kind) {
+  const manifest::StageParams* sp = pipeline.stage(kind);
+  if (!sp || !sp->params.is_object()) return json::object();
+  return sp->params;
+}
+
+std::string where(const PipelineManifest& pipeline, const std::string& kind) {
+  const manifest::StageParams* sp = pipeline.stage(kind);
+  return sp ? sp->loc.str() : pipeline.file.string();
+}
+
+std::string env_name(const std::filesystem::path& p, std::set<std::string>& used) {
+  std::string base = p.stem().string();
+  for (char& c : base)
+    if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-' || c == '.')) c = '_';
+  std::string name = base;
+  for (int k = 2; used.count(name); ++k) name = fmt::format("{}_{}", base, k);
+  used.insert(name);
+  return name;
+}
+
+/// Aperture and ISO of a condition: the manifest's, else EXIF's, else f/1 and ISO 100 (the
+/// same for every condition, so they cancel in the ratios).
+stages::ExposureSettings condition_settings(const Condition& c, json& decisions) {
+  stages::ExposureSettings m;
+  if (c.aperture) m.aperture = c.aperture->value;
+  if (c.iso) m.iso = c.iso->value;
+  stages::ExposureSettings exif;
+  if (!c.brackets.empty()) {
+    try {
+      exif = stages::read_exif_exposure(c.brackets[0].image.value);
+    } catch (const UserError&) {
+      // No readable EXIF block: the manifest (or the defaults) decide.
+    }
+  }
+  std::vector<std::string> warnings;
+  stages::ExposureSettings s = stages::reconcile_exposure(m, exif, c.loc.str(), warnings);
+  for (const auto& w : warnings) {
+    spdlog::warn("{}", w);
+    decisions["exposure." + c.id.value + ".warnings"].push_back(w);
+  }
+  if (!m.aperture && exif.aperture)
+    decisions["exposure." + c.id.value + ".aperture"] = {{"value", *exif.aperture},
+                                                         {"reason", "read from EXIF"}};
+  if (!m.iso && exif.iso)
+    decisions["exposure." + c.id.value + ".iso"] = {{"value", *exif.iso},
+                                                    {"reason", "read from EXIF"}};
+  if (!s.aperture) s.aperture = 1.0;
+  if (!s.iso) s.iso = 100.0;
+  return s;
+}
+
+/// Relative exposure of every bracket of a list (shutter, or base shutter x 2^stops).
+std::vector<double> bracket_exposures(const std::vector<manifest::Bracket>& brackets,
+                                      const Condition& c, const stages::ExposureSettings& s) {
+  std::vector<double> out;
+  for (const auto& b : brackets) {
+    double t = 0.0;
+    if (b.shutter) {
+      t = b.shutter->value;
+    } else if (b.stops) {
+      t = (c.shutter ? c.shutter->value : 1.0) * std::exp2(b.stops->value);
+    } else if (c.shutter) {
+      t = c.shutter->value;
+    } else {
+      t = 1.0;  // a single HDR picture: radiance as stored
+    }
+    out.push_back(stages::relative_exposure(t, *s.aperture, *s.iso, b.loc.str()));
+  }
+  return out;
+}
+
+json hdr_params(const PipelineManifest& pipeline, const CaptureManifest& capture,
+                const std::vector<double>& exposures, double reference) {
+  json p = {{"response", manifest::response_name(capture.camera.response.value)},
+            {"gamma", capture.camera.gamma.value},
+            {"smoothness", capture.camera.smoothness.value}};
+  json ex = json::array();
+  for (double e : exposures) ex.push_back(e / reference);
+  p["exposures"] = ex;
+  if (capture.invalid_pixels.color) {
+    const auto& c = capture.invalid_pixels.color->value;
+    p["invalid_colour"] = {c[0], c[1], c[2]};
+  }
+  const json user = stage_params(pipeline, "hdr_merge");
+  if (user.contains("saturation")) p["high"] = user["saturation"];
+  if (user.contains("darkness")) p["low"] = user["darkness"];
+  if (user.contains("samples")) p["samples"] = user["samples"];
+  if (user.contains("domain")) p["domain"] = user["domain"];
+  if (user.contains("weighting") && user["weighting"] != "hat")
+    fail("{}: hdr_merge.weighting '{}' is not implemented by the office-room pipeline; use hat",
+         where(pipeline, "hdr_merge"), user["weighting"].get<std::string>());
+  if (exposures.size() == 1 && capture.camera.response.value == manifest::Response::calibrate)
+    p["response"] = "linear";  // one picture cannot calibrate a curve: taken as linear HDR
+  return p;
+}
+
+bool is_float_image(const std::filesystem::path& p) {
+  std::string e = p.extension().string();
+  for (char& ch : e) ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
+  return e == ".exr" || e == ".hdr" || e == ".pfm";
+}
+
+}  // namespace
+
+Plan plan_office_room(const PipelineManifest& pipeline, const CaptureManifest& capture) {
+  if (capture.conditions.empty())
+    fail("{}: an office_room pipeline needs a capture with conditions, but {} has none",
+         pipeline.kind.loc.str(), capture.file.string());
+  Plan plan;
+  core::Graph& g = plan.graph;
+  const Condition* ref = capture.reference();
+  if (ref == nullptr) fail("{}: the capture has no reference condition", capture.file.string());
+  const Condition* dark = capture.dark_room();
+  const auto ref_settings = condition_settings(*ref, plan.decisions);
+  const double ref_exposure = bracket_exposures(ref->brackets, *ref, ref_settings).front();
+
+  // 1. HDR of the object and the probe of every condition, in reference units.
+  struct Planned {
+    const Condition* c;
+    core::InputRef object;
+    std::optional<core::InputRef> probe;
+  };
+  std::vector<Planned> conds;
+  bool any_probe = false;
+  for (const Condition& c : capture.conditions) {
+    const auto s = condition_settings(c, plan.decisions);
+    const std::string id = c.id.value;
+    core::Node n =
+        stage_node("hdr/" + id, "hdr_merge",
+                   hdr_params(pipeline, capture, bracket_exposures(c.brackets, c, s), ref_exposure),
+                   c.loc.str());
+    std::vector<core::InputRef> files;
+    for (const auto& b : c.brackets) files.push_back(core::source(b.image.value));
+    n.inputs.push_back({"brackets", std::move(files)});
+    if (capture.invalid_pixels.mask)
+      n.inputs.push_back({"valid_mask", {core::source(capture.invalid_pixels.mask->value)}});
+    n.outputs = {"radiance.exr", "confidence.exr", "flags.exr", "hdr_merge.json"};
+    g.add(std::move(n));
+    g.publish("hdr/" + id, "radiance.exr", "hdr/" + id + ".exr");
+    g.publish("hdr/" + id, "confidence.exr", "hdr/" + id + ".confidence.exr");
+    g.publish("hdr/" + id, "hdr_merge.json", "hdr/" + id + ".json");
+    Planned pc{&c, core::output_of("hdr/" + id, "radiance.exr"), std::nullopt};
+    if (c.probe) {
+      any_probe = true;
+      const manifest::Probe& pr = *c.probe;
+      core::InputRef merged = core::source(pr.brackets.front().image.value);
+      const bool single_hdr = pr.brackets.size() == 1 && is_float_image(pr.brackets[0].image.value);
+      if (!single_hdr || pr.brackets.front().shutter || pr.brackets.front().stops) {
+        core::Node h = stage_node(
+            "hdr_probe/" + id, "hdr_merge",
+            hdr_params(pipeline, capture, bracket_exposures(pr.brackets, c, s), ref_exposure),
+            pr.loc.str());
+        std::vector<core::InputRef> pf;
+        for (const auto& b : pr.brackets) pf.push_back(core::source(b.image.value));
+        h.inputs.push_back({"brackets", std::move(pf)});
+        h.outputs = {"radiance.exr", "confidence.exr", "flags.exr", "hdr_merge.json"};
+        g.add(std::move(h));
+        merged = core::output_of("hdr_probe/" + id, "radiance.exr");
+      }
+      if (pr.format.value == manifest::ProbeFormat::mirror_ball) {
+        json up = stage_params(pipeline, "probe_unwrap");
+        up["circle"] = {pr.circle->value.cx, pr.circle->value.cy, pr.circle->value.r};
+        core::Node u = stage_node("probe/" + id, "probe_unwrap", up, pr.loc.str());
+        u.inputs = {{"ball", {merged}}};
+        u.outputs = {"latlong.exr"};
+        g.add(std::move(u));
+        merged = core::output_of("probe/" + id, "latlong.exr");
+      }
+      pc.probe = merged;
+    }
+    conds.push_back(pc);
+  }
+
+  // 2. Colour scaling of tinted conditions from the wall patch (5.4.2).
+  const json colour_user = stage_params(pipeline, "colour_scale");
+  for (Planned& pc : conds) {
+    if (!pc.c->tinted.value) continue;
+    if (capture.colour_patches.empty())
+      fail(
+          "{}: condition '{}' is tinted but the capture has no colour_patches to derive its "
+          "colour scaling from",
+          pc.c->tinted.loc.str(), pc.c->id.value);
+    const manifest::ColourPatch* patch = &capture.colour_patches.front();
+    if (colour_user.contains("patch")) {
+      patch = nullptr;
+      for (const auto& cp : capture.colour_patches)
+        if (cp.name.value == colour_user["patch"].get<std::string>()) patch = &cp;
+      if (patch == nullptr)
+        fail("{}: colour_scale.patch '{}' is not a colour patch of {}",
+             where(pipeline, "colour_scale"), colour_user["patch"].get<std::string>(),
+             capture.file.string());
+    }
+    const auto& r = patch->rect.value;
+    const std::string id = "colour/" + pc.c->id.value;
+    core::Node n =
+        stage_node(id, "colour_scale", {{"rect", {r.x, r.y, r.w, r.h}}}, pc.c->tinted.loc.str());
+    std::vector<core::InputRef> targets = {pc.object};
+    if (pc.probe) targets.push_back(*pc.probe);
+    n.inputs = {{"tinted", {pc.object}},
+                {"reference", {core::output_of("hdr/" + ref->id.value, "radiance.exr")}},
+                {"targets", targets}};
+    n.outputs = {"scaled_0.exr", "colour_scale.json"};
+    if (pc.probe) n.outputs.push_back("scaled_1.exr");
+    g.add(std::move(n));
+    pc.object = core::output_of(id, "scaled_0.exr");
+    if (pc.probe) pc.probe = core::output_of(id, "scaled_1.exr");
+  }
+
+  // 3. Overlap (full - half) and indirect-light (- dark room) removal, after scaling.
+  const json sub_user = stage_params(pipeline, "subtract");
+  const bool indirect = sub_user.value("indirect", true);
+  const bool overlaps = sub_user.value("overlaps", true);
+  std::vector<Planned> scaled = conds;  // before subtraction: the subtrahends
+  auto find = [&](const std::string& cid) -> const Planned* {
+    for (const Planned& p : scaled)
+      if (p.c->id.value == cid) return &p;
+    return nullptr;
+  };
+  for (Planned& pc : conds) {
+    const Planned* minus = nullptr;
+    if (overlaps && pc.c->overlap_of)
+      minus = find(pc.c->overlap_of->value);  // dark cancels
+    else if (indirect && dark != nullptr && pc.c != dark)
+      minus = find(dark->id.value);
+    if (minus == nullptr) continue;
+    const std::string id = "sub/" + pc.c->id.value;
+    core::Node o = stage_node(id + "/object", "subtract", json::object(), pc.c->loc.str());
+    o.inputs = {{"minuend", {pc.object}}, {"subtrahends", {minus->object}}};
+    o.outputs = {"difference.exr", "subtract.json"};
+    g.add(std::move(o));
+    pc.object = core::output_of(id + "/object", "difference.exr");
+    if (pc.probe && minus->probe) {
+      core::Node p = stage_node(id + "/probe", "subtract", json::object(), pc.c->loc.str());
+      p.inputs = {{"minuend", {*pc.probe}}, {"subtrahends", {*minus->probe}}};
+      p.outputs = {"difference.exr", "subtract.json"};
+      g.add(std::move(p));
+      pc.probe = core::output_of(id + "/probe", "difference.exr");
+    }
+  }
+
+  if (!any_probe || pipeline.render.envmaps.empty()) {
+    plan.decisions["relight"] = {
+        {"value", false},
+        {"reason", any_probe ? "render.envmaps is empty" : "the capture has no light probes"}};
+    return plan;
+  }
+  for (const Planned& pc : conds)
+    if (!pc.probe)
+      fail("{}: condition '{}' has no probe; relighting needs every condition's probe",
+           pc.c->loc.str(), pc.c->id.value);
+
+  // 4. The reflectance field: the processed object images, in condition order.
+  {
+    core::Node n = stage_node("stack", "stack", {{"linearise", "none"}}, capture.file.string());
+    std::vector<core::InputRef> images;
+    for (const Planned& pc : conds) images.push_back(pc.object);
+    n.inputs = {{"images", images}};
+    n.outputs = {"stack.rla"};
+    g.add(std::move(n));
+  }
+
+  // 5. Lighting basis: Voronoi cells of found directions, or masks (one set, or two with auto).
+  const json fl = stage_params(pipeline, "find_lights");
+  std::string method = fl.value("method", "masks");
+  if (method == "file")
+    fail("{}: find_lights.method 'file' is for light-stage captures",
+         where(pipeline, "find_lights"));
+  const std::string direction = fl.value("direction", "centroid");
+  const int n_cond = static_cast<int>(conds.size());
+  int dark_index = -1;
+  for (int k = 0; k < n_cond; ++k)
+    if (conds[static_cast<std::size_t>(k)].c == dark) dark_index = k;
+  json rotations = json::array();
+  for (double a : pipeline.render.rotations.value) rotations.push_back(a);
+  json res = json::object();
+  if (pipeline.render.working_resolution) {
+    res["width"] = pipeline.render.working_resolution->value[0];
+    res["height"] = pipeline.render.working_resolution->value[1];
+  }
+  std::vector<core::InputRef> probes;
+  for (const Planned& pc : conds) probes.push_back(*pc.probe);
+  if (method != "masks" || capture.mask_sets.empty()) {
+    if (method == "masks")
+      plan.decisions["find_lights.method"] = {{"value", direction},
+                                              {"reason",
+                                               "the capture has no mask_sets: Voronoi cells of the "
+                                               "energy " +
+                                                   direction + " of each probe"}};
+    json conditions = json::array();
+    for (const Planned& pc : conds) {
+      json lights = json::array();
+      for (const auto& l : pc.c->lights) {
+        using K = manifest::LightSelection::Kind;
+        if (l.kind == K::direction) lights.push_back({{"theta", l.theta}, {"phi", l.phi}});
+        if (l.kind == K::pixel) lights.push_back({{"pixel", {l.pixel[0], l.pixel[1]}}});
+        if (l.kind == K::rect)
+          lights.push_back({{"rect", {l.rect.x, l.rect.y, l.rect.w, l.rect.h}}});
+      }
+      conditions.push_back({{"id", pc.c->id.value}, {"lights", lights}});
+    }
+    const bool energy = method == "masks" || method == "energy";
+    json p = {{"method", energy ? direction : method}, {"conditions", conditions}};
+    for (const char* k : {"samples", "clusters", "seed"})
+      if (fl.contains(k)) p[k] = fl[k];
+    core::Node n = stage_node("lights", "find_lights", p, where(pipeline, "find_lights"));
+    n.inputs = {{"probes", probes}};
+    n.outputs = {"directions.json", "lights.json"};
+    g.add(std::move(n));
+    method = "voronoi";
+  }
+  const json opt_user = stage_params(pipeline, "optimise");
+  const bool optimise = pipeline.stage("optimise") != nullptr;
+  const json relight_params = {
+      {"normalise",
+       pipeline.render.normalise.value == manifest::Normalise::none ? "none" : "max_channel_sum"},
+      {"exposure_stops", pipeline.render.exposure_stops.value}};
+  json frames_params = {
+      {"exr", pipeline.outputs.exr.value == manifest::ExrOutput::half ? "half" : "float"},
+      {"png", pipeline.outputs.png.value},
+      {"contact_sheet", pipeline.outputs.contact_sheet.value},
+      {"video", pipeline.outputs.video.value == manifest::VideoOutput::yes  ? "yes"
+                : pipeline.outputs.video.value == manifest::VideoOutput::no ? "no"
+                                                                            : "auto"}};
+  std::set<std::string> used;
+  for (const auto& env : pipeline.render.envmaps) {
+    const std::string e = env_name(env.value, used);
+    const std::string loc = env.loc.str();
+    json bp = res;
+    bp["conditions"] = n_cond;
+    bp["dark_index"] = dark_index;
+    bp["rotations_deg"] = rotations;
+    const json lb_user = stage_params(pipeline, "lighting_basis");
+    for (const char* k : {"threshold", "residual", "white_is_light"})
+      if (lb_user.contains(k)) bp[k] = lb_user[k];
+    core::Node b =
+        stage_node("basis/" + e, "lighting_basis", bp, where(pipeline, "lighting_basis"));
+    core::InputRef envmap = core::source(env.value);
+    if (method == "voronoi") {
+      core::Node cells = stage_node("cells/" + e, "voronoi", res, loc);
+      cells.inputs = {{"lights", {core::output_of("lights", "directions.json")}},
+                      {"envmap", {envmap}}};
+      cells.outputs = {"cells.rla", "envmap.exr", "cells.png"};
+      g.add(std::move(cells));
+      g.publish("cells/" + e, "cells.png", "cells/" + e + ".png");
+      b.inputs = {{"envmap", {core::output_of("cells/" + e, "envmap.exr")}},
+                  {"cells", {core::output_of("cells/" + e, "cells.rla")}},
+                  {"lights", {core::output_of("lights", "lights.json")}}};
+    } else {
+      // Mask sets: the one asked for, or low_freq/high_freq with auto (decided per env map by
+      // the lighting_basis stage from the map's measured bright-energy fraction).
+      const std::string want =
+          fl.value("mask_set", capture.mask_sets.size() == 1 ? capture.mask_sets.front().name.value
+                                                             : std::string("auto"));
+      auto set_inputs = [&](const manifest::MaskSet& set, json& mask_of) {
+        std::vector<core::InputRef> files;
+        mask_of = json::array();
+        for (int k = 0; k < n_cond; ++k)
+          for (const auto& m : set.masks)
+            if (m.condition.value == conds[static_cast<std::size_t>(k)].c->id.value) {
+              files.push_back(core::source(m.image.value));
+              mask_of.push_back(k);
+            }
+        return files;
+      };
+      auto find_set = [&](const std::string& name) -> const manifest::MaskSet* {
+        for (const auto& s : capture.mask_sets)
+          if (s.name.value == name) return &s;
+        return nullptr;
+      };
+      b.inputs = {{"envmap", {envmap}}};
+      std::string chosen = want;
+      if (want == "auto" && (!find_set("low_freq") || !find_set("high_freq"))) {
+        if (capture.mask_sets.size() != 1)
+          fail("{}: find_lights.mask_set auto needs mask sets named low_freq and high_freq in {}",
+               where(pipeline, "find_lights"), capture.file.string());
+        chosen = capture.mask_sets.front().name.value;
+        plan.decisions["find_lights.mask_set"] = {
+            {"value", chosen}, {"reason", "auto, but the capture has only this mask set"}};
+      }
+      if (chosen == "auto") {
+        const auto* lo = find_set("low_freq");
+        const auto* hi = find_set("high_freq");
+        if (!lo || !hi)
+          fail("{}: find_lights.mask_set auto needs mask sets named low_freq and high_freq in {}",
+               where(pipeline, "find_lights"), capture.file.string());
+        json mo_lo, mo_hi;
+        b.inputs.push_back({"masks_low", set_inputs(*lo, mo_lo)});
+        b.inputs.push_back({"masks_high", set_inputs(*hi, mo_hi)});
+        if (mo_lo != mo_hi)
+          fail("{}: the low_freq and high_freq mask sets must cover the same conditions",
+               capture.file.string());
+        b.params["mask_of"] = mo_lo;
+        b.params["mask_set"] = "auto";
+      } else {
+        const auto* set = find_set(chosen);
+        if (!set)
+          fail("{}: find_lights.mask_set '{}' is not a mask set of {}",
+               where(pipeline, "find_lights"), chosen, capture.file.string());
+        json mo;
+        b.inputs.push_back({"masks", set_inputs(*set, mo)});
+        b.params["mask_of"] = mo;
+      }
+    }
+    b.outputs = {"weights.rla", "weights.json", "envmap.exr", "masks.rla", "basis.json"};
+    g.add(std::move(b));
+    g.publish("basis/" + e, "basis.json", "basis/" + e + ".json");
+    std::string wnode = "basis/" + e;
+    if (optimise) {
+      json op = json::object();
+      for (const char* k : {"space", "components", "upper", "basis", "ridge"})
+        if (opt_user.contains(k)) op[k] = opt_user[k];
+      if (opt_user.contains("max_iterations")) op["max_evaluations"] = opt_user["max_iterations"];
+      if (opt_user.value("lower", 0.0) != 0.0)
+        fail("{}: optimise.lower must be 0 (weights are non-negative), found {}",
+             where(pipeline, "optimise"), opt_user["lower"].dump());
+      if (opt_user.contains("solver"))
+        op["solver"] = opt_user["solver"] == "nlopt" ? json(opt_user.value("algorithm", "lbfgs"))
+                                                     : opt_user["solver"];
+      core::Node o = stage_node("optimise/" + e, "optimise", op, where(pipeline, "optimise"));
+      o.inputs = {
+          {"envmap", {core::output_of(wnode, "envmap.exr")}},
+          {"weights",
+           {core::output_of(wnode, "weights.rla"), core::output_of(wnode, "weights.json")}}};
+      if (op.value("basis", "masks") == "probes")
+        o.inputs.push_back({"probes", probes});
+      else
+        o.inputs.push_back({"masks", {core::output_of(wnode, "masks.rla")}});
+      o.outputs = {"weights.rla", "weights.json", "optimise.json"};
+      g.add(std::move(o));
+      g.publish("optimise/" + e, "optimise.json", "optimise/" + e + ".json");
+      wnode = "optimise/" + e;
+    }
+    core::Node r = stage_node("relight/" + e, "relight", relight_params, loc);
+    r.inputs = {{"stack", {core::output_of("stack", "stack.rla")}},
+                {"weights", {core::output_of(wnode, "weights.rla")}},
+                {"angles", {core::output_of(wnode, "weights.json")}}};
+    r.outputs = {"relit/"};
+    g.add(std::move(r));
+    core::InputRef shown = core::output_of("relight/" + e, "relit/");
+    const json bg = stage_params(pipeline, "background");
+    if (capture.object_mask && bg.value("enabled", true)) {
+      json bgp = json::object();
+      if (bg.contains("fov_deg")) bgp["fov_deg"] = bg["fov_deg"];
+      core::Node bn = stage_node("background/" + e, "background", bgp, loc);
+      bn.inputs = {{"relit", {shown}},
+                   {"envmap", {core::output_of("basis/" + e, "envmap.exr")}},
+                   {"mask", {core::source(capture.object_mask->value)}}};
+      bn.outputs = {"frames/"};
+      g.add(std::move(bn));
+      shown = core::output_of("background/" + e, "frames/");
+    }
+    core::Node f = stage_node("frames/" + e, "frames", frames_params, loc);
+    f.inputs = {{"frames", {shown}}};
+    f.outputs = {"frames/"};
+    g.add(std::move(f));
+    g.publish("frames/" + e, "frames/", "frames/" + e);
+  }
+  return plan;
+}
+
+}  // namespace relight::cli
