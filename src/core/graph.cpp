@@ -205,7 +205,11 @@ std::string Graph::to_text() const {
     out += "\n";
     for (const auto& slot : n.inputs) {
       out += fmt::format("    {}:", slot.name);
-      for (const auto& ref : slot.refs) out += fmt::format(" {}", describe(ref));
+      // Long slots (253 light-stage images) are abbreviated so each node stays readable.
+      const std::size_t shown = slot.refs.size() > 6 ? 3 : slot.refs.size();
+      for (std::size_t k = 0; k < shown; ++k) out += fmt::format(" {}", describe(slot.refs[k]));
+      if (shown < slot.refs.size())
+        out += fmt::format(" ... {} ({} inputs)", describe(slot.refs.back()), slot.refs.size());
       out += "\n";
     }
   }

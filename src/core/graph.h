@@ -123,7 +123,9 @@ class Graph {
   /// Graphviz DOT text of the graph: one box per node (id and kind), one edge per input ref
   /// labelled "slot" (source files as ellipses).
   std::string to_dot() const;
-  /// Plain text: one line per node in topological order, "id (kind) <- slot: refs...".
+  /// Plain text, in topological order: "id (kind) -> outputs", then one indented line per slot
+  /// "slot: refs..." (a slot of more than 6 refs shows the first 3, "...", the last and the
+  /// count).
   std::string to_text() const;
 
  private:

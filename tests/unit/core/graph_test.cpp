@@ -122,6 +122,16 @@ TEST_CASE("graph: dot and text name every node and edge") {
         "probe/c1 (toy) -> out.txt\n    radiance: hdr/c1:out.txt\n");
 }
 
+TEST_CASE("graph: text abbreviates long slots") {
+  Graph g;
+  std::vector<InputRef> refs;
+  for (int k = 0; k < 8; ++k) refs.push_back(source("img/" + std::to_string(k) + ".png"));
+  g.add(node("stack", {{"images", refs}}));
+  CHECK(g.to_text() ==
+        "stack (toy) -> out.txt\n    images: img/0.png img/1.png img/2.png ... img/7.png (8 "
+        "inputs)\n");
+}
+
 TEST_CASE("hash: xxh3-128 matches the reference value of the empty input") {
   // XXH3_128bits("") from xxHash's own test vectors.
   CHECK(hash_text("") == "99aa06d3014798d86001c324468d497f");
