@@ -1,3 +1,10 @@
+// GCC 12 reports -Wmaybe-uninitialized inside libstdc++'s <regex> automaton (std::function
+// moved in _State) when optimising with sanitizers: a known false positive in the library's
+// code, not ours. It must be silenced before any header is seen (the warning's location is
+// in std_function.h).
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#endif
 #include "manifest/decode.h"
 
 #include <fmt/format.h>
