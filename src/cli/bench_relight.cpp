@@ -67,7 +67,8 @@ struct RelightBenchOptions {
   double loop_budget = 120.0;
   int env_width = 512;
   std::string envmap;
-  int blas_threads = 0;  // 0: the BLAS default
+  int blas_threads = 0;      // 0: the BLAS default
+  double block_percent = 0;  // 0: stages::default_block_bytes
 };
 
 /// The synthetic object: per pixel a unit normal (or none: background) and an RGB albedo.
@@ -223,7 +224,12 @@ int run(const RelightBenchOptions& o) {
   double checksum = 0;
 
   // (a) the GEMM path.
-  const std::size_t block = stages::default_block_bytes(view);
+  const std::size_t block =
+      o.block_percent > 0
+          ? std::max<std::size_t>(static_cast<std::size_t>(o.block_percent / 100.0 *
+                                                           static_cast<double>(view.bytes())),
+                                  row * 4)
+          : stages::default_block_bytes(view);
   const int per_block =
       static_cast<int>(std::clamp<std::size_t>(block / (row * 4), 1, o.rotations));
   t0 = Clock::now();
@@ -370,6 +376,11 @@ int bench_relight(const BenchArgs& args) {
   app.add_option("--envmap", o.envmap, "Lat-long env map (default: a procedural sky with a sun)");
   app.add_option("--blas-threads", o.blas_threads, "BLAS threads (0: OpenBLAS's default)")
       ->check(CLI::Range(0, 256))
+      ->capture_default_str();
+  app.add_option("--block-percent", o.block_percent,
+                 "Frames per product as a share of the stack's bytes, percent (0: the "
+                 "pipeline's default, 15)")
+      ->check(CLI::Range(0.0, 1000.0))
       ->capture_default_str();
   const int rc = parse_bench_args(app, args);
   if (rc >= 0) return rc;
