@@ -14,6 +14,7 @@ void run_subtract(const StageIO&);
 void run_find_lights(const StageIO&);
 void run_lighting_basis(const StageIO&);
 void run_optimise(const StageIO&);
+void run_probe_unwrap(const StageIO&);
 void run_light_directions(const StageIO&);
 void run_stack(const StageIO&);
 void run_voronoi(const StageIO&);
@@ -34,6 +35,7 @@ constexpr StageKind kKinds[] = {
     {"find_lights", 1, run_find_lights},
     {"lighting_basis", 1, run_lighting_basis},
     {"optimise", 1, run_optimise},
+    {"probe_unwrap", 1, run_probe_unwrap},
     {"light_directions", 1, run_light_directions},
     {"stack", 1, run_stack},
     {"voronoi", 1, run_voronoi},
