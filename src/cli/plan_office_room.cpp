@@ -211,6 +211,9 @@ Plan plan_office_room(const PipelineManifest& pipeline, const CaptureManifest& c
 
   // 2. Colour scaling of tinted conditions from the wall patch (5.4.2).
   const json colour_user = stage_params(pipeline, "colour_scale");
+  if (colour_user.value("statistic", "mean") != "mean")
+    fail("{}: colour_scale.statistic '{}' is not implemented; the patch mean (eq. 5.1-5.3) is",
+         where(pipeline, "colour_scale"), colour_user["statistic"].get<std::string>());
   for (Planned& pc : conds) {
     if (!pc.c->tinted.value) continue;
     if (capture.colour_patches.empty())
