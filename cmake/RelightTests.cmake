@@ -5,12 +5,16 @@ include(/usr/lib/cmake/doctest/doctest.cmake)
 get_filename_component(_shared ${CMAKE_SOURCE_DIR}/../shared/data ABSOLUTE)
 set(RELIGHT_SHARED_DATA ${_shared} CACHE PATH "Folder of real test data (optional)")
 
+# `unit_tests` builds every unit-test binary (the sanitizer build needs nothing else).
+add_custom_target(unit_tests)
+
 function(relight_unit_tests area lib)
   file(GLOB _src CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/${area}/*.cpp)
   if(NOT _src)
     return()
   endif()
   add_executable(test_${area} ${_src} $<TARGET_OBJECTS:relight_doctest_main>)
+  add_dependencies(unit_tests test_${area})
   target_link_libraries(test_${area} PRIVATE ${lib} doctest::doctest relight_options)
   target_compile_definitions(test_${area} PRIVATE
     RELIGHT_SHARED_DATA="${RELIGHT_SHARED_DATA}"

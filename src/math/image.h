@@ -12,7 +12,7 @@ namespace relight {
 struct Image {
   int width = 0;
   int height = 0;
-  int channels = 0;  ///< 1 (grey/mask), 3 (RGB) or 4 (RGBA)
+  int channels = 0;         ///< 1 (grey/mask), 3 (RGB) or 4 (RGBA)
   std::vector<float> data;  ///< width * height * channels values, row-major, top row first
   /// String attributes carried through EXR files (provenance); other formats drop them.
   std::map<std::string, std::string> attributes;
