@@ -4,6 +4,7 @@
 
 #include "base/error.h"
 #include "base/strings.h"
+#include "cli/stage_truth.h"
 #include "stages/stage.h"
 
 namespace relight::cli {
@@ -46,7 +47,7 @@ Plan plan_pipeline(const manifest::PipelineManifest& pipeline,
 
 core::Node stage_node(std::string id, std::string_view kind, nlohmann::json params,
                       std::string location) {
-  const stages::StageKind* k = stages::find_stage_kind(kind);
+  const stages::StageKind* k = find_pipeline_stage_kind(kind);
   if (k == nullptr) {
     std::vector<std::string> names;
     for (const auto& s : stages::stage_kinds()) names.emplace_back(s.name);

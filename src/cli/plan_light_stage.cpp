@@ -5,6 +5,9 @@
 //   stack ──────┼──────────────────────────────────────────────┘                      │
 //               └── evaluate/leave_one_light_out                              frames/<env>
 //
+// plus, for synthetic captures with ground_truth, truth/<env> (cli stage `truth`: the analytic
+// scene under cells/<env>'s envmap.exr, rotated by weights/<env>'s angles) and
+// evaluate/truth/<env> (relight/<env> vs truth within the object mask -> metrics.json),
 // split so that what a change touches is what reruns: the rotation count is a param of
 // weights/<env> only, so changing it recomputes weights, relit frames, background and frames,
 // but neither the stack nor the cells (issue 5, item 6).
@@ -16,6 +19,7 @@
 
 #include "base/error.h"
 #include "cli/plan.h"
+#include "stages/frames.h"
 
 namespace relight::cli {
 namespace {
@@ -176,6 +180,40 @@ Plan plan_light_stage(const manifest::PipelineManifest& pipeline,
     g.add(std::move(f));
     g.publish("frames/" + e, "frames/", "frames/" + e);
     g.publish("cells/" + e, "cells.png", "cells/" + e + ".png");
+
+    // Synthetic captures: ground-truth frames (cli stage `truth`, which renders the analytic
+    // scene) in the relit frames' units, compared with the object-only relit frames (before
+    // background compositing) within the object mask.
+    if (capture.ground_truth) {
+      const std::filesystem::path& scene = capture.ground_truth->scene.value;
+      const std::string gt_loc = capture.ground_truth->loc.str();
+      core::Node t = stage_node("truth/" + e, "truth", relight_params, gt_loc);
+      t.inputs = {{"scene", {core::source(scene)}},
+                  {"envmap", {core::output_of("cells/" + e, "envmap.exr")}},
+                  {"weights", {core::output_of("weights/" + e, "weights.rla")}},
+                  {"angles", {core::output_of("weights/" + e, "weights.json")}}};
+      // The synth light stage records the radiance -> image scale next to the scene.
+      const auto scale_file = scene.parent_path() / "light_stage.json";
+      if (std::filesystem::exists(scale_file))
+        t.inputs.push_back({"light_stage", {core::source(scale_file)}});
+      std::vector<core::InputRef> truth_frames;
+      const int count = static_cast<int>(pipeline.render.rotations.value.size());
+      for (int k = 0; k < count; ++k) {
+        const std::string name = "truth_" + stages::frame_file_name(k, ".exr");
+        t.outputs.push_back(name);
+        truth_frames.push_back(core::output_of("truth/" + e, name));
+      }
+      g.add(std::move(t));
+      core::Node ev_t = stage_node("evaluate/truth/" + e, "evaluate", {{"mode", "truth"}}, gt_loc);
+      ev_t.inputs = {{"frames", {core::output_of("relight/" + e, "relit/")}},
+                     {"truth", std::move(truth_frames)}};
+      if (capture.object_mask)
+        ev_t.inputs.push_back({"mask", {core::source(capture.object_mask->value)}});
+      ev_t.outputs = {"metrics.json"};
+      g.add(std::move(ev_t));
+      g.publish("evaluate/truth/" + e, "metrics.json",
+                pipeline.render.envmaps.size() == 1 ? "metrics.json" : "metrics_" + e + ".json");
+    }
   }
   if (!background)
     plan.decisions["background"] = {

@@ -13,6 +13,8 @@ cd "$src"
 fail() { echo "FAIL: $*" >&2; exit 1; }
 
 "$bin" synth --kind light_stage --lights 48 --size 64x48 --out "$tmp/cap" > /dev/null
+# Node counts below are without the ground-truth nodes (covered by light_stage_truth.sh).
+sed -i '/^ground_truth:/,/^  scene:/d' "$tmp/cap/capture.yaml"
 "$bin" validate pipelines/light_stage.yaml "$tmp/cap/capture.yaml" > /dev/null
 run() {
   "$bin" run pipelines/light_stage.yaml --capture "$tmp/cap/capture.yaml" --out "$tmp/out" \

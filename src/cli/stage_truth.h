@@ -1,0 +1,30 @@
+#pragma once
+/// Stage kinds that live in the cli library because they need src/synth, which the stages
+/// library must not depend on: `truth`, the ground-truth frames of a synthetic capture.
+#include <string_view>
+
+#include "stages/stage.h"
+
+namespace relight::cli {
+
+/// The stage kind called `name`: the stages library's (stages::find_stage_kind) first, then
+/// the cli-level kinds of a constant table (`truth`); nullptr when neither knows it.
+const stages::StageKind* find_pipeline_stage_kind(std::string_view name);
+
+/// Stage `truth`: ground-truth relit frames of a synthetic light-stage capture, in the units
+/// of the relight stage's frames so that evaluate (mode truth) can compare them directly.
+/// Inputs: "scene" (the synth scene file of capture.yaml's ground_truth), "envmap" (the
+/// working-resolution envmap.exr of the voronoi stage, linear radiance), "weights" and
+/// "angles" (weights.rla and weights.json of the integrate stage: the rotations, degrees
+/// about +y, and the per-frame normalisation), optional "light_stage" (truth/light_stage.json
+/// of the synth capture, whose linear_scale maps radiance to the capture's linear image
+/// units; 1 without it). Params: normalise (max_channel_sum | none) and exposure_stops, the
+/// same values as the relight node's. Frame k is
+///   truth_k = TruthRenderer::render(envmap, angle_k) * linear_scale * 2^exposure / alpha_k
+/// with alpha_k the largest per-channel sum of frame k's weights under max_channel_sum (the
+/// very factor relight divides by) and 1 under none; 0 outside the object mask. Outputs
+/// truth_<kkkk>.exr (frame_file_name numbering). Throws UserError naming the file when an
+/// input is malformed or a value is not finite.
+void run_truth(const stages::StageIO& io);
+
+}  // namespace relight::cli
