@@ -125,7 +125,7 @@ json hdr_params(const PipelineManifest& pipeline, const CaptureManifest& capture
   if (user.contains("samples")) p["samples"] = user["samples"];
   if (user.contains("domain")) p["domain"] = user["domain"];
   if (user.contains("weighting") && user["weighting"] != "hat")
-    fail("{}: hdr_merge.weighting '{}' is not implemented by the office-room pipeline; use hat",
+    fail("{}: hdr_merge.weighting '{}' is not supported by the office-room pipeline; use hat",
          where(pipeline, "hdr_merge"), user["weighting"].get<std::string>());
   if (exposures.size() == 1 && capture.camera.response.value == manifest::Response::calibrate)
     p["response"] = "linear";  // one picture cannot calibrate a curve: taken as linear HDR
@@ -212,7 +212,7 @@ Plan plan_office_room(const PipelineManifest& pipeline, const CaptureManifest& c
   // 2. Colour scaling of tinted conditions from the wall patch (5.4.2).
   const json colour_user = stage_params(pipeline, "colour_scale");
   if (colour_user.value("statistic", "mean") != "mean")
-    fail("{}: colour_scale.statistic '{}' is not implemented; the patch mean (eq. 5.1-5.3) is",
+    fail("{}: colour_scale.statistic '{}' is not supported; the patch mean (eq. 5.1-5.3) is",
          where(pipeline, "colour_scale"), colour_user["statistic"].get<std::string>());
   for (Planned& pc : conds) {
     if (!pc.c->tinted.value) continue;
