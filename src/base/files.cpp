@@ -3,11 +3,12 @@
 #include <fcntl.h>
 #include <unistd.h>
 
-#include <atomic>
 #include <cerrno>
 #include <cstring>
 #include <fstream>
 #include <random>
+
+#include <fmt/format.h>
 
 #include "base/error.h"
 
@@ -31,10 +32,11 @@ std::string read_file_text(const std::filesystem::path& path) {
 }
 
 std::filesystem::path temporary_path_beside(const std::filesystem::path& path) {
-  static std::atomic<unsigned> counter{0};
+  // 64 random bits per call (no shared counter): two writers never pick the same name.
   std::random_device rd;
+  const unsigned long long bits = (static_cast<unsigned long long>(rd()) << 32) ^ rd();
   auto name = path.filename().string() + ".tmp." + std::to_string(::getpid()) + "." +
-              std::to_string(counter++) + "." + std::to_string(rd() % 100000);
+              fmt::format("{:016x}", bits);
   return path.parent_path() / name;
 }
 
