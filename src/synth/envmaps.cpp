@@ -67,7 +67,9 @@ AreaLight sun_light() {
   return l;
 }
 
-AreaLight rect(double th0, double th1, double ph0, double ph1, Rgb radiance) {
+}  // namespace
+
+AreaLight rect_light_deg(double th0, double th1, double ph0, double ph1, Rgb radiance) {
   AreaLight l;
   l.kind = AreaLight::Kind::rect;
   l.theta0 = th0 * kDeg;
@@ -77,8 +79,6 @@ AreaLight rect(double th0, double th1, double ph0, double ph1, Rgb radiance) {
   l.radiance = radiance;
   return l;
 }
-
-}  // namespace
 
 double area_light_coverage(const AreaLight& light, int i, int j, int width, int height,
                            int samples) {
@@ -162,9 +162,10 @@ Image make_envmap(EnvKind kind, int width) {
       break;
     case EnvKind::studio:
       add_uniform(map, {0.02, 0.02, 0.02});
-      add_area_light(map, rect(35, 60, -70, -35, {8.0, 7.8, 7.4}));  // key: upper left front
-      add_area_light(map, rect(65, 95, 45, 85, {1.5, 1.6, 1.8}));    // fill: right, low
-      add_area_light(map, rect(20, 40, 150, 210, {6.0, 6.0, 6.0}));  // rim: behind, high
+      add_area_light(map,
+                     rect_light_deg(35, 60, -70, -35, {8.0, 7.8, 7.4}));  // key: upper left front
+      add_area_light(map, rect_light_deg(65, 95, 45, 85, {1.5, 1.6, 1.8}));    // fill: right, low
+      add_area_light(map, rect_light_deg(20, 40, 150, 210, {6.0, 6.0, 6.0}));  // rim: behind, high
       break;
     case EnvKind::single_pixel: {
       const math::LatLongPixel p = math::latlong_pixel_from_direction(

@@ -27,6 +27,10 @@ struct AreaLight {
   Rgb radiance{1.0, 1.0, 1.0};        ///< linear radiance inside the light
 };
 
+/// A rectangular area light: theta in [th0, th1], phi in [ph0, ph1], all in DEGREES (converted
+/// to the radians AreaLight stores), with linear radiance `radiance`.
+AreaLight rect_light_deg(double th0, double th1, double ph0, double ph1, Rgb radiance);
+
 /// Adds `light` to a 3-channel lat-long map: each pixel gains radiance times the fraction of
 /// its area the light covers (samples x samples points per pixel). samples >= 1.
 void add_area_light(Image& map, const AreaLight& light, int samples = 8);

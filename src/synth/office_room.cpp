@@ -22,17 +22,6 @@ constexpr double kCardAlbedo = 0.8;   // a white painted wall
 constexpr double kHighFreqPad = 3.0;  // degrees around each light (high-frequency masks)
 constexpr double kLowFreqPad = 25.0;  // degrees around each light (low-frequency masks)
 
-AreaLight window(double th0, double th1, double ph0, double ph1, Rgb radiance) {
-  AreaLight l;
-  l.kind = AreaLight::Kind::rect;
-  l.theta0 = th0 * kDeg;
-  l.theta1 = th1 * kDeg;
-  l.phi0 = ph0 * kDeg;
-  l.phi1 = ph1 * kDeg;
-  l.radiance = radiance;
-  return l;
-}
-
 AreaLight disc(double theta, double phi, double radius, Rgb radiance) {
   AreaLight l;
   l.kind = AreaLight::Kind::disc;
@@ -102,25 +91,25 @@ std::vector<OfficeCondition> office_conditions() {
                "reference",
                "right_window_half",
                false,
-               {window(45, 100, 65, 120, daylight)}});
+               {rect_light_deg(45, 100, 65, 120, daylight)}});
   c.push_back({"right_window_half",
                "Right window half open (its bottom half is the light)",
                "normal",
                "",
                false,
-               {window(72.5, 100, 65, 120, daylight)}});
+               {rect_light_deg(72.5, 100, 65, 120, daylight)}});
   c.push_back({"left_window_full",
                "Left window fully open",
                "normal",
                "left_window_half",
                false,
-               {window(50, 98, -112, -78, daylight_left)}});
+               {rect_light_deg(50, 98, -112, -78, daylight_left)}});
   c.push_back({"left_window_half",
                "Left window half open (its bottom half is the light)",
                "normal",
                "",
                false,
-               {window(74, 98, -112, -78, daylight_left)}});
+               {rect_light_deg(74, 98, -112, -78, daylight_left)}});
   c.push_back({"dark_room",
                "Windows closed and no light on: indirect light only",
                "dark_room",
