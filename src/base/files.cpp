@@ -1,14 +1,13 @@
 #include "base/files.h"
 
 #include <fcntl.h>
+#include <fmt/format.h>
 #include <unistd.h>
 
 #include <cerrno>
 #include <cstring>
 #include <fstream>
 #include <random>
-
-#include <fmt/format.h>
 
 #include "base/error.h"
 
@@ -39,6 +38,8 @@ std::filesystem::path temporary_path_beside(const std::filesystem::path& path) {
               fmt::format("{:016x}", bits);
   return path.parent_path() / name;
 }
+
+bool is_temporary_name(const std::string& name) { return name.find(".tmp.") != std::string::npos; }
 
 void write_file_atomic(const std::filesystem::path& path, std::string_view bytes) {
   std::error_code ec;

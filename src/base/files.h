@@ -22,4 +22,8 @@ void write_file_atomic(const std::filesystem::path& path, std::string_view bytes
 /// A unique temporary path beside `path` (same folder, so a rename is atomic).
 std::filesystem::path temporary_path_beside(const std::filesystem::path& path);
 
+/// True when a file name is one that temporary_path_beside() makes ("NAME.tmp.PID.BITS"):
+/// debris of an interrupted write, never a finished file.
+bool is_temporary_name(const std::string& name);
+
 }  // namespace relight

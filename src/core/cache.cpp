@@ -32,8 +32,6 @@ std::int64_t now_ns() {
       .count();
 }
 
-bool is_temporary_name(const std::string& name) { return name.find(".tmp.") != std::string::npos; }
-
 void make_read_only(const fs::path& path, bool is_dir) {
   std::error_code ec;
   if (!is_dir) {

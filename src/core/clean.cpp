@@ -14,8 +14,6 @@ namespace fs = std::filesystem;
 
 namespace {
 
-bool is_temporary_name(const std::string& name) { return name.find(".tmp.") != std::string::npos; }
-
 /// Keys of node records in nodes/ (temporary files excluded).
 std::vector<std::string> record_keys(const fs::path& dir) {
   std::vector<std::string> keys;
