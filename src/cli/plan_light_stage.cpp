@@ -13,42 +13,18 @@
 // but neither the stack nor the cells (issue 5, item 6).
 #include <fmt/format.h>
 
+#include <optional>
 #include <set>
 #include <string>
 #include <vector>
 
 #include "base/error.h"
 #include "cli/plan.h"
-#include "stages/frames.h"
+#include "cli/plan_common.h"
 
 namespace relight::cli {
-namespace {
 
 using nlohmann::json;
-
-std::string env_name(const std::filesystem::path& p, std::set<std::string>& used) {
-  std::string base = p.stem().string();
-  for (char& c : base)
-    if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-' || c == '.')) c = '_';
-  std::string name = base;
-  for (int k = 2; used.count(name); ++k) name = fmt::format("{}_{}", base, k);
-  used.insert(name);
-  return name;
-}
-
-/// Copies pipeline-level params of `kind` into `out`, translating the schema's names.
-json stage_params(const manifest::PipelineManifest& pipeline, const std::string& kind) {
-  const manifest::StageParams* sp = pipeline.stage(kind);
-  if (!sp || !sp->params.is_object()) return json::object();
-  return sp->params;
-}
-
-std::string where(const manifest::PipelineManifest& pipeline, const std::string& kind) {
-  const manifest::StageParams* sp = pipeline.stage(kind);
-  return sp ? sp->loc.str() : pipeline.file.string();
-}
-
-}  // namespace
 
 Plan plan_light_stage(const manifest::PipelineManifest& pipeline,
                       const manifest::CaptureManifest& capture) {
@@ -117,23 +93,7 @@ Plan plan_light_stage(const manifest::PipelineManifest& pipeline,
     voronoi_params["width"] = pipeline.render.working_resolution->value[0];
     voronoi_params["height"] = pipeline.render.working_resolution->value[1];
   }
-  const json relight_params = {
-      {"normalise",
-       pipeline.render.normalise.value == manifest::Normalise::none ? "none" : "max_channel_sum"},
-      {"exposure_stops", pipeline.render.exposure_stops.value}};
-  json bg = stage_params(pipeline, "background");
-  const bool background = capture.object_mask && bg.value("enabled", true);
-  json frames_params = {
-      {"exr", pipeline.outputs.exr.value == manifest::ExrOutput::half ? "half" : "float"},
-      {"png", pipeline.outputs.png.value},
-      {"contact_sheet", pipeline.outputs.contact_sheet.value},
-      {"video", pipeline.outputs.video.value == manifest::VideoOutput::yes  ? "yes"
-                : pipeline.outputs.video.value == manifest::VideoOutput::no ? "no"
-                                                                            : "auto"}};
-  {
-    json p = stage_params(pipeline, "frames");
-    if (p.contains("fps")) frames_params["fps"] = p["fps"];
-  }
+  const json relight = relight_params(pipeline);
 
   if (pipeline.render.envmaps.empty())
     fail("{}: render.envmaps is empty: give at least one lat-long env map",
@@ -155,71 +115,28 @@ Plan plan_light_stage(const manifest::PipelineManifest& pipeline,
     w.outputs = {"weights.rla", "weights.json"};
     g.add(std::move(w));
 
-    core::Node r = stage_node("relight/" + e, "relight", relight_params, loc);
+    core::Node r = stage_node("relight/" + e, "relight", relight, loc);
     r.inputs = {{"stack", {core::output_of("stack", "stack.rla")}},
                 {"weights", {core::output_of("weights/" + e, "weights.rla")}},
                 {"angles", {core::output_of("weights/" + e, "weights.json")}}};
     r.outputs = {"relit/"};
     g.add(std::move(r));
 
-    core::InputRef shown = core::output_of("relight/" + e, "relit/");
-    if (background) {
-      json bp = json::object();
-      if (bg.contains("fov_deg")) bp["fov_deg"] = bg["fov_deg"];
-      core::Node b = stage_node("background/" + e, "background", bp, loc);
-      b.inputs = {{"relit", {shown}},
-                  {"envmap", {core::output_of("cells/" + e, "envmap.exr")}},
-                  {"mask", {core::source(capture.object_mask->value)}}};
-      b.outputs = {"frames/"};
-      g.add(std::move(b));
-      shown = core::output_of("background/" + e, "frames/");
-    }
-    core::Node f = stage_node("frames/" + e, "frames", frames_params, loc);
-    f.inputs = {{"frames", {shown}}};
-    f.outputs = {"frames/"};
-    g.add(std::move(f));
-    g.publish("frames/" + e, "frames/", "frames/" + e);
+    add_display_nodes(plan, pipeline, capture, e, loc, core::output_of("cells/" + e, "envmap.exr"));
     g.publish("cells/" + e, "cells.png", "cells/" + e + ".png");
 
     // Synthetic captures: ground-truth frames (cli stage `truth`, which renders the analytic
     // scene) in the relit frames' units, compared with the object-only relit frames (before
-    // background compositing) within the object mask.
+    // background compositing) within the object mask. The synth light stage records the
+    // radiance -> image scale next to the scene.
+    std::optional<std::filesystem::path> scale_file;
     if (capture.ground_truth) {
-      const std::filesystem::path& scene = capture.ground_truth->scene.value;
-      const std::string gt_loc = capture.ground_truth->loc.str();
-      core::Node t = stage_node("truth/" + e, "truth", relight_params, gt_loc);
-      t.inputs = {{"scene", {core::source(scene)}},
-                  {"envmap", {core::output_of("cells/" + e, "envmap.exr")}},
-                  {"weights", {core::output_of("weights/" + e, "weights.rla")}},
-                  {"angles", {core::output_of("weights/" + e, "weights.json")}}};
-      // The synth light stage records the radiance -> image scale next to the scene.
-      const auto scale_file = scene.parent_path() / "light_stage.json";
-      if (std::filesystem::exists(scale_file))
-        t.inputs.push_back({"light_stage", {core::source(scale_file)}});
-      std::vector<core::InputRef> truth_frames;
-      const int count = static_cast<int>(pipeline.render.rotations.value.size());
-      for (int k = 0; k < count; ++k) {
-        const std::string name = "truth_" + stages::frame_file_name(k, ".exr");
-        t.outputs.push_back(name);
-        truth_frames.push_back(core::output_of("truth/" + e, name));
-      }
-      g.add(std::move(t));
-      core::Node ev_t = stage_node("evaluate/truth/" + e, "evaluate", {{"mode", "truth"}}, gt_loc);
-      ev_t.inputs = {{"frames", {core::output_of("relight/" + e, "relit/")}},
-                     {"truth", std::move(truth_frames)}};
-      if (capture.object_mask)
-        ev_t.inputs.push_back({"mask", {core::source(capture.object_mask->value)}});
-      ev_t.outputs = {"metrics.json"};
-      g.add(std::move(ev_t));
-      g.publish("evaluate/truth/" + e, "metrics.json",
-                pipeline.render.envmaps.size() == 1 ? "metrics.json" : "metrics_" + e + ".json");
+      const auto f = capture.ground_truth->scene.value.parent_path() / "light_stage.json";
+      if (std::filesystem::exists(f)) scale_file = f;
     }
+    add_truth_nodes(plan, pipeline, capture, e, core::output_of("cells/" + e, "envmap.exr"),
+                    "weights/" + e, scale_file);
   }
-  if (!background)
-    plan.decisions["background"] = {
-        {"value", false},
-        {"reason",
-         capture.object_mask ? "background.enabled is false" : "the capture has no object_mask"}};
 
   // Leave-one-light-out works on any light-stage capture (no ground truth needed).
   json ev = stage_params(pipeline, "evaluate");

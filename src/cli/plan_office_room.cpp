@@ -24,6 +24,7 @@
 
 #include "base/error.h"
 #include "cli/plan.h"
+#include "cli/plan_common.h"
 #include "stages/exif.h"
 #include "stages/exposure_scale.h"
 
@@ -34,27 +35,6 @@ using manifest::CaptureManifest;
 using manifest::Condition;
 using manifest::PipelineManifest;
 using nlohmann::json;
-
-json stage_params(const PipelineManifest& pipeline, const std::string& kind) {
-  const manifest::StageParams* sp = pipeline.stage(kind);
-  if (!sp || !sp->params.is_object()) return json::object();
-  return sp->params;
-}
-
-std::string where(const PipelineManifest& pipeline, const std::string& kind) {
-  const manifest::StageParams* sp = pipeline.stage(kind);
-  return sp ? sp->loc.str() : pipeline.file.string();
-}
-
-std::string env_name(const std::filesystem::path& p, std::set<std::string>& used) {
-  std::string base = p.stem().string();
-  for (char& c : base)
-    if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-' || c == '.')) c = '_';
-  std::string name = base;
-  for (int k = 2; used.count(name); ++k) name = fmt::format("{}_{}", base, k);
-  used.insert(name);
-  return name;
-}
 
 /// Aperture and ISO of a condition: the manifest's, else EXIF's, else f/1 and ISO 100 (the
 /// same for every condition, so they cancel in the ratios).
@@ -351,17 +331,7 @@ Plan plan_office_room(const PipelineManifest& pipeline, const CaptureManifest& c
   }
   const json opt_user = stage_params(pipeline, "optimise");
   const bool optimise = pipeline.stage("optimise") != nullptr;
-  const json relight_params = {
-      {"normalise",
-       pipeline.render.normalise.value == manifest::Normalise::none ? "none" : "max_channel_sum"},
-      {"exposure_stops", pipeline.render.exposure_stops.value}};
-  json frames_params = {
-      {"exr", pipeline.outputs.exr.value == manifest::ExrOutput::half ? "half" : "float"},
-      {"png", pipeline.outputs.png.value},
-      {"contact_sheet", pipeline.outputs.contact_sheet.value},
-      {"video", pipeline.outputs.video.value == manifest::VideoOutput::yes  ? "yes"
-                : pipeline.outputs.video.value == manifest::VideoOutput::no ? "no"
-                                                                            : "auto"}};
+  const json relight = relight_params(pipeline);
   std::set<std::string> used;
   for (const auto& env : pipeline.render.envmaps) {
     const std::string e = env_name(env.value, used);
@@ -471,30 +441,13 @@ Plan plan_office_room(const PipelineManifest& pipeline, const CaptureManifest& c
       g.publish("optimise/" + e, "optimise.json", "optimise/" + e + ".json");
       wnode = "optimise/" + e;
     }
-    core::Node r = stage_node("relight/" + e, "relight", relight_params, loc);
+    core::Node r = stage_node("relight/" + e, "relight", relight, loc);
     r.inputs = {{"stack", {core::output_of("stack", "stack.rla")}},
                 {"weights", {core::output_of(wnode, "weights.rla")}},
                 {"angles", {core::output_of(wnode, "weights.json")}}};
     r.outputs = {"relit/"};
     g.add(std::move(r));
-    core::InputRef shown = core::output_of("relight/" + e, "relit/");
-    const json bg = stage_params(pipeline, "background");
-    if (capture.object_mask && bg.value("enabled", true)) {
-      json bgp = json::object();
-      if (bg.contains("fov_deg")) bgp["fov_deg"] = bg["fov_deg"];
-      core::Node bn = stage_node("background/" + e, "background", bgp, loc);
-      bn.inputs = {{"relit", {shown}},
-                   {"envmap", {core::output_of("basis/" + e, "envmap.exr")}},
-                   {"mask", {core::source(capture.object_mask->value)}}};
-      bn.outputs = {"frames/"};
-      g.add(std::move(bn));
-      shown = core::output_of("background/" + e, "frames/");
-    }
-    core::Node f = stage_node("frames/" + e, "frames", frames_params, loc);
-    f.inputs = {{"frames", {shown}}};
-    f.outputs = {"frames/"};
-    g.add(std::move(f));
-    g.publish("frames/" + e, "frames/", "frames/" + e);
+    add_display_nodes(plan, pipeline, capture, e, loc, core::output_of("basis/" + e, "envmap.exr"));
   }
   return plan;
 }

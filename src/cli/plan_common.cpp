@@ -1,0 +1,117 @@
+#include "cli/plan_common.h"
+
+#include <fmt/format.h>
+
+#include <cctype>
+#include <vector>
+
+#include "stages/frames.h"
+
+namespace relight::cli {
+
+using nlohmann::json;
+
+json stage_params(const manifest::PipelineManifest& pipeline, const std::string& kind) {
+  const manifest::StageParams* sp = pipeline.stage(kind);
+  if (!sp || !sp->params.is_object()) return json::object();
+  return sp->params;
+}
+
+std::string where(const manifest::PipelineManifest& pipeline, const std::string& kind) {
+  const manifest::StageParams* sp = pipeline.stage(kind);
+  return sp ? sp->loc.str() : pipeline.file.string();
+}
+
+std::string env_name(const std::filesystem::path& p, std::set<std::string>& used) {
+  std::string base = p.stem().string();
+  for (char& c : base)
+    if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-' || c == '.')) c = '_';
+  std::string name = base;
+  for (int k = 2; used.count(name); ++k) name = fmt::format("{}_{}", base, k);
+  used.insert(name);
+  return name;
+}
+
+json relight_params(const manifest::PipelineManifest& pipeline) {
+  return {
+      {"normalise",
+       pipeline.render.normalise.value == manifest::Normalise::none ? "none" : "max_channel_sum"},
+      {"exposure_stops", pipeline.render.exposure_stops.value}};
+}
+
+json frames_params(const manifest::PipelineManifest& pipeline) {
+  json p = {{"exr", pipeline.outputs.exr.value == manifest::ExrOutput::half ? "half" : "float"},
+            {"png", pipeline.outputs.png.value},
+            {"contact_sheet", pipeline.outputs.contact_sheet.value},
+            {"video", pipeline.outputs.video.value == manifest::VideoOutput::yes  ? "yes"
+                      : pipeline.outputs.video.value == manifest::VideoOutput::no ? "no"
+                                                                                  : "auto"}};
+  const json user = stage_params(pipeline, "frames");
+  if (user.contains("fps")) p["fps"] = user["fps"];
+  return p;
+}
+
+void add_display_nodes(Plan& plan, const manifest::PipelineManifest& pipeline,
+                       const manifest::CaptureManifest& capture, const std::string& e,
+                       const std::string& loc, const core::InputRef& envmap) {
+  core::Graph& g = plan.graph;
+  core::InputRef shown = core::output_of("relight/" + e, "relit/");
+  const json bg = stage_params(pipeline, "background");
+  const bool background = capture.object_mask && bg.value("enabled", true);
+  if (background) {
+    json bp = json::object();
+    if (bg.contains("fov_deg")) bp["fov_deg"] = bg["fov_deg"];
+    core::Node b = stage_node("background/" + e, "background", bp, loc);
+    b.inputs = {{"relit", {shown}},
+                {"envmap", {envmap}},
+                {"mask", {core::source(capture.object_mask->value)}}};
+    b.outputs = {"frames/"};
+    g.add(std::move(b));
+    shown = core::output_of("background/" + e, "frames/");
+  } else {
+    plan.decisions["background"] = {
+        {"value", false},
+        {"reason",
+         capture.object_mask ? "background.enabled is false" : "the capture has no object_mask"}};
+  }
+  core::Node f = stage_node("frames/" + e, "frames", frames_params(pipeline), loc);
+  f.inputs = {{"frames", {shown}}};
+  f.outputs = {"frames/"};
+  g.add(std::move(f));
+  g.publish("frames/" + e, "frames/", "frames/" + e);
+}
+
+void add_truth_nodes(Plan& plan, const manifest::PipelineManifest& pipeline,
+                     const manifest::CaptureManifest& capture, const std::string& e,
+                     const core::InputRef& envmap, const std::string& weights_node,
+                     const std::optional<std::filesystem::path>& scale_file) {
+  if (!capture.ground_truth) return;
+  core::Graph& g = plan.graph;
+  const std::filesystem::path& scene = capture.ground_truth->scene.value;
+  const std::string gt_loc = capture.ground_truth->loc.str();
+  core::Node t = stage_node("truth/" + e, "truth", relight_params(pipeline), gt_loc);
+  t.inputs = {{"scene", {core::source(scene)}},
+              {"envmap", {envmap}},
+              {"weights", {core::output_of(weights_node, "weights.rla")}},
+              {"angles", {core::output_of(weights_node, "weights.json")}}};
+  if (scale_file) t.inputs.push_back({"light_stage", {core::source(*scale_file)}});
+  std::vector<core::InputRef> truth_frames;
+  const int count = static_cast<int>(pipeline.render.rotations.value.size());
+  for (int k = 0; k < count; ++k) {
+    const std::string name = "truth_" + stages::frame_file_name(k, ".exr");
+    t.outputs.push_back(name);
+    truth_frames.push_back(core::output_of("truth/" + e, name));
+  }
+  g.add(std::move(t));
+  core::Node ev = stage_node("evaluate/truth/" + e, "evaluate", {{"mode", "truth"}}, gt_loc);
+  ev.inputs = {{"frames", {core::output_of("relight/" + e, "relit/")}},
+               {"truth", std::move(truth_frames)}};
+  if (capture.object_mask)
+    ev.inputs.push_back({"mask", {core::source(capture.object_mask->value)}});
+  ev.outputs = {"metrics.json"};
+  g.add(std::move(ev));
+  g.publish("evaluate/truth/" + e, "metrics.json",
+            pipeline.render.envmaps.size() == 1 ? "metrics.json" : "metrics_" + e + ".json");
+}
+
+}  // namespace relight::cli
