@@ -109,14 +109,14 @@ void Cache::create() {
   if (!exists()) write_file_atomic(dir_ / "CACHEDIR.TAG", kTag);
 }
 
-void Cache::lock(double timeout_seconds, std::FILE* status) {
+void Cache::lock(double timeout_seconds, std::FILE* status, bool shared) {
   const fs::path path = dir_ / "lock";
   lock_fd_ = ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
   if (lock_fd_ < 0) fail("{}: cannot open the cache lock: {}", path.string(), std::strerror(errno));
   const auto start = std::chrono::steady_clock::now();
   bool told = false;
   for (;;) {
-    if (::flock(lock_fd_, LOCK_EX | LOCK_NB) == 0) break;
+    if (::flock(lock_fd_, (shared ? LOCK_SH : LOCK_EX) | LOCK_NB) == 0) break;
     if (errno != EWOULDBLOCK && errno != EINTR)
       fail("{}: cannot lock the cache: {}", path.string(), std::strerror(errno));
     std::string holder = "another process";
@@ -142,6 +142,11 @@ void Cache::lock(double timeout_seconds, std::FILE* status) {
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(50));
   }
+  // Shared holders are many: they clear the pid so a waiting whole run says "another process".
+  if (shared) {
+    (void)::ftruncate(lock_fd_, 0);
+    return;
+  }
   const std::string pid = std::to_string(::getpid()) + "\n";
   if (::ftruncate(lock_fd_, 0) == 0) (void)::pwrite(lock_fd_, pid.data(), pid.size(), 0);
 }
@@ -156,24 +161,48 @@ void Cache::wipe_debris() {
   }
 }
 
-void Cache::load_stat_cache() {
-  std::lock_guard<std::mutex> guard(mutex_);
-  stat_.clear();
+namespace {
+
+/// The "files" object of the stat cache file at `path` (empty when missing or unreadable).
+nlohmann::json read_stat_files(const fs::path& path) {
   std::error_code ec;
-  if (!fs::exists(dir_ / "stat-cache.json", ec)) return;
+  if (!fs::exists(path, ec)) return nlohmann::json::object();
   try {
-    const auto j = nlohmann::json::parse(read_file_text(dir_ / "stat-cache.json"));
-    for (const auto& [path, e] : j.at("files").items())
-      stat_[path] = {e.at("size").get<std::uint64_t>(), e.at("mtime_ns").get<std::int64_t>(),
-                     e.at("hash").get<std::string>()};
+    auto j = nlohmann::json::parse(read_file_text(path));
+    if (j.at("files").is_object()) return j.at("files");
   } catch (const std::exception&) {
-    stat_.clear();  // an unreadable stat cache only costs rehashing
   }
+  return nlohmann::json::object();  // an unreadable stat cache only costs rehashing
 }
 
-void Cache::save_stat_cache() {
+}  // namespace
+
+std::map<std::string, Cache::StatEntry> Cache::read_stat_cache() const {
+  std::map<std::string, StatEntry> entries;
+  try {
+    for (const auto& [path, e] : read_stat_files(dir_ / "stat-cache.json").items())
+      entries[path] = {e.at("size").get<std::uint64_t>(), e.at("mtime_ns").get<std::int64_t>(),
+                       e.at("hash").get<std::string>()};
+  } catch (const std::exception&) {
+    entries.clear();
+  }
+  return entries;
+}
+
+void Cache::load_stat_cache() {
+  auto entries = read_stat_cache();
+  std::lock_guard<std::mutex> guard(mutex_);
+  stat_ = std::move(entries);
+}
+
+void Cache::save_stat_cache(bool merge) {
   nlohmann::json files = nlohmann::json::object();
   const std::int64_t limit = now_ns() - 1000000000LL;
+  if (merge) {
+    auto saved = read_stat_cache();
+    std::lock_guard<std::mutex> guard(mutex_);
+    for (auto& [path, e] : saved) stat_.try_emplace(path, std::move(e));
+  }
   {
     std::lock_guard<std::mutex> guard(mutex_);
     for (const auto& [path, e] : stat_)

@@ -60,11 +60,14 @@ class Cache {
   /// True when `dir` looks like a relight cache (holds CACHEDIR.TAG written by create()).
   bool exists() const;
 
-  /// Takes the exclusive lock (flock on dir/lock) for this object's lifetime. When another
-  /// process holds it, prints one "waiting" line to `status` and retries until
-  /// `timeout_seconds` have passed, then throws UserError naming the lock file and the holder's
-  /// pid. Released by the destructor or by the kernel when the process dies.
-  void lock(double timeout_seconds, std::FILE* status);
+  /// Takes the lock (flock on dir/lock) for this object's lifetime: exclusive for whole runs
+  /// and `clean`, shared for `run --node` (one-node runs started by a workflow engine run side
+  /// by side; they never wipe debris, and every write they make is atomic with a unique
+  /// temporary name). When another process holds it in a conflicting mode, prints one
+  /// "waiting" line to `status` and retries until `timeout_seconds` have passed, then throws
+  /// UserError naming the lock file and the holder's pid. Released by the destructor or by the
+  /// kernel when the process dies.
+  void lock(double timeout_seconds, std::FILE* status, bool shared = false);
 
   /// Removes debris of interrupted runs: tmp/ contents and temporary files beside records.
   /// Call only while holding the lock.
@@ -74,7 +77,8 @@ class Cache {
   void load_stat_cache();
   /// Writes the stat cache atomically (only entries for files not modified within the last
   /// second are kept, so a file rewritten within the clock's granularity is rehashed).
-  void save_stat_cache();
+  /// `merge`: first adds the entries another process saved meanwhile (for shared-lock runs).
+  void save_stat_cache(bool merge = false);
   /// Content hash of a source file, from the stat cache when path, size and mtime (ns) match,
   /// else by reading it. Thread-safe. Throws UserError naming the file when it is missing or
   /// unreadable. `update` = false leaves the stat cache untouched (plans).
@@ -122,6 +126,8 @@ class Cache {
     std::int64_t mtime_ns = 0;
     std::string hash;
   };
+  /// The entries of dir/stat-cache.json (empty when missing or unreadable).
+  std::map<std::string, StatEntry> read_stat_cache() const;
   std::filesystem::path dir_;
   FaultInjector* faults_;
   bool durable_;

@@ -162,6 +162,14 @@ struct ExecutorOptions {
   bool durable = true;
   /// Fault-injection hook (test builds only; see FaultInjector). Not owned; may be null.
   FaultInjector* faults = nullptr;
+  /// With only_node, for workflow engines that track files (Snakemake, `export`): once the
+  /// node is in the cache (ran or cached), its outputs are also placed at
+  /// materialise_dir/<node id>/<output name> (a directory output as a folder), as hard links
+  /// to the cache objects (copies where links fail), each replaced atomically and left as it
+  /// is when it already holds the object. When materialise_dir/<node id>/.params exists it
+  /// must hold node_declaration(node), else UserError: the workflow was exported from another
+  /// plan and must be exported again.
+  std::filesystem::path materialise_dir;
 };
 
 /// Runs graphs against one cache. Not copyable; one Executor per run.
@@ -174,7 +182,8 @@ class Executor {
   /// Runs every stale node (or just options.only_node), keeps going after a failure (its
   /// dependents are skipped, independent branches finish), commits outputs to the cache,
   /// publishes, writes run.json, and prints status lines, FAILED blocks, "no work to do." when
-  /// nothing was stale, and last the summary line. Takes the cache lock for the whole run.
+  /// nothing was stale, and last the summary line. Takes the cache lock for the whole run
+  /// (exclusive; shared for a --node run, which leaves debris of other runs alone).
   /// Returns the summary (check ok()); throws UserError for problems that stop the run
   /// before any node (lock timeout, unreadable source file is a node failure instead).
   RunSummary run();
@@ -190,6 +199,20 @@ class Executor {
   NodeRunner& runner_;
   ExecutorOptions options_;
 };
+
+/// A node's declaration as text (JSON with a trailing newline): its kind, version, params,
+/// declared outputs and input refs (slot names, source paths made absolute, upstream
+/// node:output), and their hash. A node's key changes only when its declaration or the content
+/// of an input changes, so a file-tracking workflow engine that reruns a node when this text
+/// changes (`export` writes it to <dir>/<node id>/.params, rewriting it only when it differs)
+/// or when an input file changes reruns a superset of what the executor reruns: the difference
+/// is the nodes the executor finds cached (early cut-off), which then return at once.
+std::string node_declaration(const Node& node);
+
+/// Path of node `id`'s materialised output `output` under `dir` ("frames/" -> dir/ID/frames).
+/// Throws UserError when the id has an empty, "." or ".." component.
+std::filesystem::path materialised_path(const std::filesystem::path& dir, const std::string& id,
+                                        const std::string& output);
 
 /// Prints a plan (Executor::plan) as `status` and `--dry-run` do: one line per stale node,
 /// "would run hdr_merge hdr/c3: params changed (weighting: \"hat\" -> \"tent\")", then
