@@ -1,8 +1,11 @@
 // `relight-pipeline bench relight`: relights a light-stage-sized stack for every rotation of an
-// env map twice in one run, (a) as blocked BLAS matrix products (stages::relight_frames, the
+// env map in one run (a) as blocked BLAS matrix products (stages::relight_frames, the
 // pipeline's path) and (b) by the straightforward per-frame loop over images
-// (stages::relight_frame_loop), and prints both times, their ratio, frames per second, peak
-// memory against the stack's size and, for a half stack, what half precision costs.
+// (stages::relight_frame_loop), each on the compacted stack (the object mask's pixels only,
+// what the pipeline stores for a capture with an object_mask) and on full images, and prints
+// the times, the ratios (against the loop over full images, the issue's baseline, and like
+// for like), frames per second, peak memory against the stack's size and, for a half stack,
+// what half precision costs.
 //
 // The stack is synthetic but shaped like a real capture: two textured Lambertian + Blinn-Phong
 // spheres on black, lit by N directional lights spread over the sphere (Fibonacci lattice) with
@@ -69,6 +72,7 @@ struct RelightBenchOptions {
   std::string envmap;
   int blas_threads = 0;      // 0: the BLAS default
   double block_percent = 0;  // 0: stages::default_block_bytes
+  bool mask = true;          // the pipeline path uses the scene's object mask
 };
 
 /// The synthetic object: per pixel a unit normal (or none: background) and an RGB albedo.
@@ -176,36 +180,116 @@ double relative_rmse(const float* a, const float* ref, std::size_t n) {
   return den > 0 ? std::sqrt(num / den) : std::sqrt(num);
 }
 
+/// The object mask of the scene (1 where a sphere is): what a capture's object_mask is.
+Image scene_mask(const Scene& s) {
+  Image m(s.width, s.height, 1, 0.0f);
+  for (std::size_t q = 0; q < m.pixel_count(); ++q)
+    if (s.normal[q * 3] != 0.0f || s.normal[q * 3 + 1] != 0.0f || s.normal[q * 3 + 2] != 0.0f)
+      m.data[q] = 1.0f;
+  return m;
+}
+
+/// One relighting path's measurements.
+struct PathResult {
+  double wall = 0, cpu = 0;
+  int done = 0;         // frames computed (the loop may do fewer, then extrapolates)
+  double measured = 0;  // wall seconds of those frames
+  double checksum = 0;  // sum of every 97th element of every computed frame
+  std::vector<std::vector<float>> kept;  // the kept frames, full planar
+};
+
+/// The pipeline's path: stages::relight_frames over `view`.
+PathResult run_gemm(const stages::StackView& view, const stages::FrameWeights& fw,
+                    std::size_t block, const std::vector<int>& kept) {
+  PathResult r;
+  r.kept.resize(kept.size());
+  const std::size_t row = view.row_elements();
+  const auto t0 = Clock::now();
+  const double c0 = cpu_seconds();
+  stages::relight_frames(view, fw, block, [&](int first, int count, const float* frames) {
+    for (int b = 0; b < count; ++b) {
+      const float* f = frames + static_cast<std::size_t>(b) * row;
+      for (std::size_t q = 0; q < row; q += 97) r.checksum += f[q];
+      for (std::size_t s = 0; s < kept.size(); ++s)
+        if (kept[s] == first + b) r.kept[s].assign(f, f + row);
+    }
+  });
+  r.wall = r.measured = seconds_since(t0);
+  r.cpu = cpu_seconds() - c0;
+  r.done = fw.frames;
+  return r;
+}
+
+/// The baseline: stages::relight_frame_loop frame by frame, the kept frames first; when
+/// `frames` is 0 and all frames are estimated to take longer than `budget`, as many as fit in
+/// half of it, and the times are extrapolated to all frames.
+PathResult run_loop(const stages::StackView& view, const stages::FrameWeights& fw,
+                    const std::vector<int>& kept, int frames, double budget) {
+  PathResult r;
+  r.kept.resize(kept.size());
+  const std::size_t row = view.row_elements();
+  std::vector<float> frame(row);
+  std::vector<int> order = kept;
+  for (int k = 0; k < fw.frames; ++k)
+    if (std::find(kept.begin(), kept.end(), k) == kept.end()) order.push_back(k);
+  int target = frames > 0 ? std::min(frames, fw.frames) : fw.frames;
+  const auto t0 = Clock::now();
+  const double c0 = cpu_seconds();
+  for (int k : order) {
+    if (r.done >= target) break;
+    stages::relight_frame_loop(view, fw, k, frame.data());
+    for (std::size_t q = 0; q < row; q += 97) r.checksum += frame[q];
+    for (std::size_t s = 0; s < kept.size(); ++s)
+      if (kept[s] == k) r.kept[s] = frame;
+    ++r.done;
+    if (frames == 0 && r.done == 1) {
+      const double per = seconds_since(t0);
+      if (per * fw.frames > budget)
+        target = std::max(static_cast<int>(kept.size()),
+                          std::min(fw.frames, static_cast<int>(budget / 2 / per)));
+    }
+  }
+  r.measured = seconds_since(t0);
+  r.wall = r.measured * fw.frames / r.done;
+  r.cpu = (cpu_seconds() - c0) * fw.frames / r.done;
+  return r;
+}
+
+/// The worst relative RMSE between the kept frames of two paths.
+double kept_difference(const PathResult& a, const PathResult& b) {
+  double worst = 0;
+  for (std::size_t s = 0; s < a.kept.size(); ++s)
+    if (!a.kept[s].empty() && !b.kept[s].empty())
+      worst = std::max(worst, relative_rmse(a.kept[s].data(), b.kept[s].data(), a.kept[s].size()));
+  return worst;
+}
+
+/// Renders every light's image of `scene` into `stack` (compacting / rounding as it stores).
+void fill_stack(stages::Stack& stack, const Scene& scene, const stages::LightSet& lights) {
+  std::vector<float> planar(3 * static_cast<std::size_t>(scene.width) * scene.height);
+  for (int i = 0; i < static_cast<int>(lights.directions.size()); ++i) {
+    render_light(scene, lights.directions[i], lights.intensities[i], planar.data());
+    stack.set_planar(i, planar.data());
+  }
+}
+
 int run(const RelightBenchOptions& o) {
   if (o.blas_threads > 0) math::set_blas_thread_count(o.blas_threads);
   const io::DType dtype = o.precision == "f16" ? io::DType::f16 : io::DType::f32;
   const std::size_t p = static_cast<std::size_t>(o.width) * o.height;
   const std::size_t row = 3 * p;
 
-  // Lights, stack, weights.
+  // Lights, scene, object mask, weights.
   stages::LightSet lights;
   lights.directions = fibonacci_lights(o.lights);
   std::mt19937 rng(11);
   std::uniform_real_distribution<double> u(0.8, 1.2);
   for (int i = 0; i < o.lights; ++i) lights.intensities.push_back({u(rng), u(rng), u(rng)});
-  auto t0 = Clock::now();
   const Scene scene = make_scene(o.width, o.height);
-  stages::Stack stack = stages::Stack::in_memory(o.lights, o.width, o.height, dtype);
-  {
-    std::vector<float> planar(dtype == io::DType::f16 ? row : 0);
-    for (int i = 0; i < o.lights; ++i) {
-      if (dtype == io::DType::f32) {
-        render_light(scene, lights.directions[i], lights.intensities[i], stack.f32_row(i));
-      } else {
-        render_light(scene, lights.directions[i], lights.intensities[i], planar.data());
-        io::halves_from_floats(planar.data(), stack.f16_row(i), row);
-      }
-    }
-  }
-  const double t_stack = seconds_since(t0);
-  const stages::StackView view = stack.view();
+  std::vector<std::uint32_t> object = stages::object_pixels(scene_mask(scene), "bench scene");
+  const std::size_t object_count = object.size();
 
-  t0 = Clock::now();
+  auto t0 = Clock::now();
   Image env =
       o.envmap.empty() ? procedural_sky(o.env_width, o.env_width / 2) : io::read_image(o.envmap);
   if (env.channels != 3)
@@ -220,59 +304,51 @@ int run(const RelightBenchOptions& o) {
   // Frames kept to compare the paths: first, middle, last.
   std::vector<int> kept = {0, o.rotations / 2, o.rotations - 1};
   kept.erase(std::unique(kept.begin(), kept.end()), kept.end());
-  std::vector<std::vector<float>> gemm_kept(kept.size());
-  double checksum = 0;
+  auto block_for = [&](const stages::StackView& v) {
+    return o.block_percent > 0
+               ? std::max<std::size_t>(static_cast<std::size_t>(o.block_percent / 100.0 *
+                                                                static_cast<double>(v.bytes())),
+                                       v.stored_row_elements() * 4)
+               : stages::default_block_bytes(v);
+  };
+  auto frames_per_block = [&](const stages::StackView& v) {
+    return static_cast<int>(std::clamp<std::size_t>(block_for(v) / (v.stored_row_elements() * 4), 1,
+                                                    static_cast<std::size_t>(o.rotations)));
+  };
 
-  // (a) the GEMM path.
-  const std::size_t block =
-      o.block_percent > 0
-          ? std::max<std::size_t>(static_cast<std::size_t>(o.block_percent / 100.0 *
-                                                           static_cast<double>(view.bytes())),
-                                  row * 4)
-          : stages::default_block_bytes(view);
-  const int per_block =
-      static_cast<int>(std::clamp<std::size_t>(block / (row * 4), 1, o.rotations));
-  t0 = Clock::now();
-  double c0 = cpu_seconds();
-  stages::relight_frames(view, fw, block, [&](int first, int count, const float* frames) {
-    for (int b = 0; b < count; ++b) {
-      const float* f = frames + static_cast<std::size_t>(b) * row;
-      for (std::size_t q = 0; q < row; q += 97) checksum += f[q];
-      for (std::size_t s = 0; s < kept.size(); ++s)
-        if (kept[s] == first + b) gemm_kept[s].assign(f, f + row);
-    }
-  });
-  const double t_gemm = seconds_since(t0);
-  const double cpu_gemm = cpu_seconds() - c0;
-
-  // (b) the per-frame loop over images, single-threaded.
-  std::vector<float> frame(row);
-  double max_diff = 0;
-  int loop_done = 0;
-  t0 = Clock::now();
-  c0 = cpu_seconds();
-  int loop_target = o.loop_frames > 0 ? std::min(o.loop_frames, o.rotations) : o.rotations;
-  std::vector<int> order;  // kept frames first, so the comparison never depends on the subset
-  for (int k : kept) order.push_back(k);
-  for (int k = 0; k < o.rotations; ++k)
-    if (std::find(kept.begin(), kept.end(), k) == kept.end()) order.push_back(k);
-  for (int k : order) {
-    if (loop_done >= loop_target) break;
-    stages::relight_frame_loop(view, fw, k, frame.data());
-    for (std::size_t s = 0; s < kept.size(); ++s)
-      if (kept[s] == k)
-        max_diff = std::max(max_diff, relative_rmse(gemm_kept[s].data(), frame.data(), row));
-    ++loop_done;
-    if (o.loop_frames == 0 && loop_done == 1) {
-      const double per = seconds_since(t0);
-      if (per * o.rotations > o.loop_budget)
-        loop_target = std::max(static_cast<int>(kept.size()),
-                               std::min(o.rotations, static_cast<int>(o.loop_budget / 2 / per)));
-    }
+  // (1) The pipeline's path on the compacted stack (object pixels only), then the loop over
+  // the same pixels. The peak memory of the pipeline's path is read before anything else big
+  // exists.
+  double t_stack_masked = 0, peak_masked = 0, masked_bytes = 0;
+  int per_block_masked = 0;
+  PathResult gemm_masked, loop_masked;
+  if (o.mask) {
+    t0 = Clock::now();
+    stages::Stack stack = stages::Stack::in_memory(o.lights, o.width, o.height, dtype, object);
+    fill_stack(stack, scene, lights);
+    t_stack_masked = seconds_since(t0);
+    const stages::StackView view = stack.view();
+    masked_bytes = static_cast<double>(view.bytes());
+    per_block_masked = frames_per_block(view);
+    gemm_masked = run_gemm(view, fw, block_for(view), kept);
+    peak_masked = peak_rss_bytes();
+    loop_masked = run_loop(view, fw, kept, o.loop_frames, o.loop_budget);
   }
-  const double t_loop_measured = seconds_since(t0);
-  const double t_loop = t_loop_measured * o.rotations / loop_done;
-  const double cpu_loop = (cpu_seconds() - c0) * o.rotations / loop_done;
+  object.clear();
+  object.shrink_to_fit();
+
+  // (2) Full images: the matrix product without the mask, and the loop the issue compares
+  // with (every pixel of every image, per frame).
+  t0 = Clock::now();
+  stages::Stack full = stages::Stack::in_memory(o.lights, o.width, o.height, dtype);
+  fill_stack(full, scene, lights);
+  const double t_stack_full = seconds_since(t0);
+  const stages::StackView fview = full.view();
+  const double full_bytes = static_cast<double>(fview.bytes());
+  const int per_block_full = frames_per_block(fview);
+  PathResult gemm_full = run_gemm(fview, fw, block_for(fview), kept);
+  const double peak_after_full_gemm = peak_rss_bytes();
+  PathResult loop_full = run_loop(fview, fw, kept, o.loop_frames, o.loop_budget);
 
   // Half precision: what storing the stack as half costs, against float frames computed from
   // the unrounded images.
@@ -288,54 +364,89 @@ int run(const RelightBenchOptions& o) {
           for (std::size_t q = 0; q < p; ++q) ref[s][c * p + q] += w * planar[c * p + q];
         }
     }
+    const PathResult& pipeline = o.mask ? gemm_masked : gemm_full;
     double worst = 0;
     for (std::size_t s = 0; s < kept.size(); ++s) {
       std::vector<float> r(ref[s].begin(), ref[s].end());
-      worst = std::max(worst, relative_rmse(gemm_kept[s].data(), r.data(), row));
+      worst = std::max(worst, relative_rmse(pipeline.kept[s].data(), r.data(), row));
     }
     f16_error = worst;
   }
 
-  const double peak = peak_rss_bytes();
-  const double stack_bytes = static_cast<double>(view.bytes());
+  const double peak_end = peak_rss_bytes();
   fmt::print(
-      "bench relight: {} lights, {}x{} pixels, {} rotations, {} stack of {} "
-      "(channel-planar N x 3P), BLAS threads {}\n",
-      o.lights, o.width, o.height, o.rotations, o.precision, gigabytes(stack_bytes),
-      math::blas_thread_count());
-  double load[3] = {0, 0, 0};
-  const bool have_load = getloadavg(load, 3) == 3;
-  const std::string extrapolated =
-      loop_done < o.rotations ? fmt::format("   (extrapolated: {} of {} frames took {:.2f} s)",
-                                            loop_done, o.rotations, t_loop_measured)
-                              : std::string();
+      "bench relight: {} lights, {}x{} pixels, {} rotations, {} stack (channel-planar N x 3P), "
+      "{}\n",
+      o.lights, o.width, o.height, o.rotations, o.precision, math::blas_description());
   auto line = [](const std::string& label, const std::string& value) {
-    fmt::print("  {:<46} {}\n", label, value);
+    fmt::print("  {:<50} {}\n", label, value);
   };
-  if (have_load)
+  double load[3] = {0, 0, 0};
+  if (getloadavg(load, 3) == 3)
     line("machine load (1-min average, at the end)",
          fmt::format("{:9.2f}   on {} CPUs: wall times above ~1 load per CPU include waiting",
                      load[0], std::thread::hardware_concurrency()));
-  line("build synthetic stack", fmt::format("{:9.2f} s", t_stack));
+  if (o.mask)
+    line("object mask (the scene's spheres)",
+         fmt::format("{:9.1f}%  of the pixels ({} of {})", 100.0 * object_count / p, object_count,
+                     p));
   line(fmt::format("weights, {} rotations of a {}x{} map", o.rotations, env.width, env.height),
        fmt::format("{:9.2f} s   (Voronoi cells + point integration, rotating the directions)",
                    t_weights));
+  if (o.mask)
+    line("stack, compacted (object pixels only)",
+         fmt::format("{:>9}   built in {:.2f} s", gigabytes(masked_bytes), t_stack_masked));
+  line("stack, full images",
+       fmt::format("{:>9}   built in {:.2f} s", gigabytes(full_bytes), t_stack_full));
   line("path", fmt::format("{:>9}   {:>10}   {:>9}", "wall (s)", "frames/s", "CPU (s)"));
-  line(fmt::format("gemm: (K x N)(N x 3P), {} frames/block", per_block),
-       fmt::format("{:9.2f}   {:10.2f}   {:9.2f}", t_gemm, o.rotations / t_gemm, cpu_gemm));
-  line("loop: per frame over images, 1 thread",
-       fmt::format("{:9.2f}   {:10.2f}   {:9.2f}{}", t_loop, o.rotations / t_loop, cpu_loop,
-                   extrapolated));
-  line("speed-up loop / gemm",
-       fmt::format("{:9.1f}x wall, {:.1f}x CPU time", t_loop / t_gemm, cpu_loop / cpu_gemm));
-  line("peak memory (ru_maxrss)", fmt::format("{:>9} = {:.2f} x the stack ({})", gigabytes(peak),
-                                              peak / stack_bytes, gigabytes(stack_bytes)));
-  line("gemm vs loop, relative RMSE",
-       fmt::format("{:9.2e}   (frames {})", max_diff, fmt::join(kept, ", ")));
+  auto path_line = [&](const std::string& label, const PathResult& r) {
+    const std::string extrapolated =
+        r.done < o.rotations ? fmt::format("   (extrapolated: {} of {} frames took {:.2f} s)",
+                                           r.done, o.rotations, r.measured)
+                             : std::string();
+    line(label, fmt::format("{:9.2f}   {:10.2f}   {:9.2f}{}", r.wall, o.rotations / r.wall, r.cpu,
+                            extrapolated));
+  };
+  if (o.mask)
+    path_line(fmt::format("gemm, compacted stack ({} frames/block): PIPELINE", per_block_masked),
+              gemm_masked);
+  path_line(fmt::format("gemm, full images ({} frames/block)", per_block_full), gemm_full);
+  if (o.mask) path_line("loop, compacted stack, 1 thread", loop_masked);
+  path_line("loop, full images, 1 thread: BASELINE", loop_full);
+  auto ratio = [&](const std::string& label, const PathResult& loop, const PathResult& gemm) {
+    line(label, fmt::format("{:9.1f}x wall, {:.1f}x CPU time", loop.wall / gemm.wall,
+                            loop.cpu / gemm.cpu));
+  };
+  if (o.mask) {
+    ratio("speed-up: loop full images / gemm compacted", loop_full, gemm_masked);
+    ratio("speed-up like for like: loop / gemm, compacted", loop_masked, gemm_masked);
+  }
+  ratio("speed-up like for like: loop / gemm, full images", loop_full, gemm_full);
+  if (o.mask)
+    line("peak memory, pipeline path (ru_maxrss)",
+         fmt::format("{:>9} = {:.2f} x the compacted stack ({}, {})", gigabytes(peak_masked),
+                     peak_masked / masked_bytes, gigabytes(masked_bytes), o.precision));
+  else
+    line("peak memory, pipeline path (ru_maxrss)",
+         fmt::format("{:>9} = {:.2f} x the stack ({}, {})", gigabytes(peak_after_full_gemm),
+                     peak_after_full_gemm / full_bytes, gigabytes(full_bytes), o.precision));
+  line("peak memory, whole bench (both stacks)", fmt::format("{:>9}", gigabytes(peak_end)));
+  std::vector<std::string> diffs;
+  if (o.mask) {
+    diffs.push_back(
+        fmt::format("compacted gemm/loop {:.2e}", kept_difference(gemm_masked, loop_masked)));
+    diffs.push_back(
+        fmt::format("compacted/full gemm {:.2e}", kept_difference(gemm_masked, gemm_full)));
+  }
+  diffs.push_back(fmt::format("full gemm/loop {:.2e}", kept_difference(gemm_full, loop_full)));
+  line(fmt::format("relative RMSE between paths (frames {})", fmt::join(kept, ", ")),
+       fmt::format("{}", fmt::join(diffs, ", ")));
   if (f16_error >= 0)
     line("f16 storage cost, relative RMSE",
-         fmt::format("{:9.2e}   (vs f32 frames of the unrounded images)", f16_error));
-  line("checksum", fmt::format("{:9.6g}", checksum));
+         fmt::format("{:9.2e}   (pipeline path vs f32 frames of the unrounded images)", f16_error));
+  line("checksums (pipeline, full gemm)",
+       fmt::format("{:.6g}, {:.6g}", (o.mask ? gemm_masked : gemm_full).checksum,
+                   gemm_full.checksum));
   return 0;
 }
 
@@ -382,7 +493,12 @@ int bench_relight(const BenchArgs& args) {
                  "pipeline's default, 15)")
       ->check(CLI::Range(0.0, 1000.0))
       ->capture_default_str();
+  bool no_mask = false;
+  app.add_flag("--no-mask", no_mask,
+               "Relight full images only (no compacted stack): what a capture without an "
+               "object mask runs");
   const int rc = parse_bench_args(app, args);
+  o.mask = !no_mask;
   if (rc >= 0) return rc;
   if (o.env_width % 2 != 0) fail("bench relight: --env-width must be even, found {}", o.env_width);
   return run(o);

@@ -10,7 +10,9 @@
 // evaluate/truth/<env> (relight/<env> vs truth within the object mask -> metrics.json),
 // split so that what a change touches is what reruns: the rotation count is a param of
 // weights/<env> only, so changing it recomputes weights, relit frames, background and frames,
-// but neither the stack nor the cells (issue 5, item 6).
+// but neither the stack nor the cells (issue 5, item 6). With an object mask (and the
+// background composited, which replaces every other pixel) the stack stores only the object's
+// pixels: its pixels.rla goes with stack.rla to relight and evaluate (input "pixels").
 #include <fmt/format.h>
 
 #include <optional>
@@ -51,7 +53,19 @@ Plan plan_light_stage(const manifest::PipelineManifest& pipeline,
     g.add(std::move(n));
   }
 
-  // The stack: one linearised, channel-planar array of every image.
+  // The stack: one linearised, channel-planar array of every image. When the capture has an
+  // object mask and the background is composited (which replaces every pixel outside the
+  // mask), the stack holds only the object's pixels (a compacted stack + its pixel list):
+  // less memory, and relighting multiplies only those pixels.
+  const bool compact =
+      capture.object_mask && stage_params(pipeline, "background").value("enabled", true);
+  plan.decisions["stack_object_pixels_only"] = {
+      {"value", compact},
+      {"reason", compact ? "the capture has an object_mask and the background replaces the rest"
+                 : capture.object_mask ? "background.enabled is false"
+                                       : "the capture has no object_mask"}};
+  std::vector<core::InputRef> pixels;  // the pixel list input of the stack's readers
+  if (compact) pixels.push_back(core::output_of("stack", "pixels.rla"));
   {
     json p = stage_params(pipeline, "stack");
     json params = {{"precision", p.value("precision", "f32")},
@@ -62,6 +76,10 @@ Plan plan_light_stage(const manifest::PipelineManifest& pipeline,
     for (const auto& im : ls.images) images.push_back(core::source(im.value));
     n.inputs.push_back({"images", std::move(images)});
     n.outputs = {"stack.rla"};
+    if (compact) {
+      n.inputs.push_back({"mask", {core::source(capture.object_mask->value)}});
+      n.outputs.push_back("pixels.rla");
+    }
     g.add(std::move(n));
   }
 
@@ -119,6 +137,7 @@ Plan plan_light_stage(const manifest::PipelineManifest& pipeline,
     r.inputs = {{"stack", {core::output_of("stack", "stack.rla")}},
                 {"weights", {core::output_of("weights/" + e, "weights.rla")}},
                 {"angles", {core::output_of("weights/" + e, "weights.json")}}};
+    if (compact) r.inputs.push_back({"pixels", pixels});
     r.outputs = {"relit/"};
     g.add(std::move(r));
 
@@ -148,6 +167,7 @@ Plan plan_light_stage(const manifest::PipelineManifest& pipeline,
         stage_node("evaluate/leave_one_light_out", "evaluate", p, where(pipeline, "evaluate"));
     n.inputs = {{"stack", {core::output_of("stack", "stack.rla")}},
                 {"lights", {core::output_of("directions", "directions.json")}}};
+    if (compact) n.inputs.push_back({"pixels", pixels});
     if (capture.object_mask)
       n.inputs.push_back({"mask", {core::source(capture.object_mask->value)}});
     n.outputs = {"metrics.json"};

@@ -3,6 +3,7 @@
 #include <cblas.h>
 
 #include <cassert>
+#include <cstdlib>
 #include <limits>
 
 namespace relight::math {
@@ -25,6 +26,52 @@ int blas_thread_count() { return openblas_get_num_threads(); }
 void set_blas_thread_count(int threads) {
   assert(threads >= 1);
   openblas_set_num_threads(threads);
+}
+
+std::string blas_core_name() {
+  const char* name = openblas_get_corename();
+  return name ? std::string(name) : std::string("unknown");
+}
+
+namespace {
+
+bool cpu_has_avx512_fbwdqvl() {
+#if defined(__x86_64__) && defined(__GNUC__)
+  return __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512bw") &&
+         __builtin_cpu_supports("avx512dq") && __builtin_cpu_supports("avx512vl");
+#else
+  return false;
+#endif
+}
+
+bool avx512_core(const std::string& name) {
+  std::string lower;
+  for (char c : name) lower += static_cast<char>(c >= 'A' && c <= 'Z' ? c - 'A' + 'a' : c);
+  for (const char* n : {"skylakex", "cooperlake", "sapphirerapids"})
+    if (lower == n) return true;
+  return false;
+}
+
+}  // namespace
+
+std::string openblas_coretype_to_choose() {
+  if (std::getenv("OPENBLAS_CORETYPE") != nullptr) return "";
+  if (!cpu_has_avx512_fbwdqvl()) return "";
+  if (avx512_core(blas_core_name())) return "";
+  return "SkylakeX";
+}
+
+std::string blas_description() {
+  std::string s =
+      "OpenBLAS core " + blas_core_name() + ", " + std::to_string(blas_thread_count()) + " threads";
+  const char* chosen = std::getenv(kChosenCoretypeVariable);
+  const char* user = std::getenv("OPENBLAS_CORETYPE");
+  if (chosen && user && std::string(chosen) == user)
+    s += std::string(", OPENBLAS_CORETYPE=") + user +
+         " chosen by relight-pipeline for this AVX-512 CPU (set OPENBLAS_CORETYPE to override)";
+  else if (user)
+    s += std::string(", OPENBLAS_CORETYPE=") + user + " from the environment";
+  return s;
 }
 
 }  // namespace relight::math

@@ -3,6 +3,7 @@
 /// pipeline needs: single-precision matrix products on row-major matrices with strides, so a
 /// caller can multiply sub-blocks (e.g. one colour plane of a channel-planar stack) in place.
 #include <cstddef>
+#include <string>
 
 namespace relight::math {
 
@@ -19,5 +20,24 @@ int blas_thread_count();
 /// Sets the number of threads the BLAS uses (>= 1; asserted). Process-wide BLAS setting:
 /// meant for the command line (benchmarks), not for stages.
 void set_blas_thread_count(int threads);
+
+/// The kernel family OpenBLAS picked when it loaded (e.g. "Zen", "Haswell", "SkylakeX").
+std::string blas_core_name();
+
+/// The environment variable that records that relight-pipeline itself chose the OpenBLAS core
+/// type (see openblas_coretype_to_choose); its value is the choice.
+inline constexpr const char* kChosenCoretypeVariable = "RELIGHT_CHOSEN_OPENBLAS_CORETYPE";
+
+/// The OPENBLAS_CORETYPE this process should be restarted with, or "" to keep what it has.
+/// OpenBLAS builds with DYNAMIC_ARCH (Debian's 0.3.21) treat AMD Zen 4 as Zen and run its
+/// AVX2 (Haswell) kernels, although the CPU has AVX-512; the SkylakeX kernels are about 20%
+/// faster there. So: "SkylakeX" when the CPU has AVX-512 F, BW, DQ and VL, the user has not set
+/// OPENBLAS_CORETYPE, and OpenBLAS did not already pick an AVX-512 kernel; else "". The core
+/// type is read only when libopenblas loads, before main, hence a restart (main re-executes
+/// itself once with the variable set: relight-pipeline's main.cpp).
+std::string openblas_coretype_to_choose();
+
+/// One line for debug logs: the BLAS kernel, its thread count and who chose the core type.
+std::string blas_description();
 
 }  // namespace relight::math

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cassert>
 #include <cmath>
+#include <nlohmann/json.hpp>
 
 #include "base/error.h"
 #include "base/files.h"
@@ -61,6 +62,29 @@ Image object_mask_from_image(const Image& mask, int width, int height, const std
   return m;
 }
 
+std::vector<double> read_frame_scales(const std::filesystem::path& dir, std::size_t count) {
+  const auto index = dir / "frames.json";
+  nlohmann::json j;
+  try {
+    j = nlohmann::json::parse(read_file_text(index));
+  } catch (const nlohmann::json::exception& e) {
+    fail("{}: not JSON: {}", index.string(), e.what());
+  }
+  std::vector<double> scale(count, 1.0);
+  if (!j.is_object() || !j.contains("scale")) return scale;
+  const auto& s = j["scale"];
+  if (!s.is_array() || s.size() != count)
+    fail("{}: 'scale' must be a list of {} numbers (one per frame), found {}", index.string(),
+         count, s.dump().substr(0, 80));
+  for (std::size_t k = 0; k < count; ++k) {
+    if (!s[k].is_number() || !std::isfinite(s[k].get<double>()) || s[k].get<double>() <= 0)
+      fail("{}: scale of frame {} must be a finite positive number, found {}", index.string(), k,
+           s[k].dump());
+    scale[k] = s[k].get<double>();
+  }
+  return scale;
+}
+
 void run_background(const StageIO& io) {
   ParamReader p("background", io.params);
   const double fov = p.number_in("fov_deg", kThesisBackgroundFovDeg, 1.0, 179.0);
@@ -72,6 +96,7 @@ void run_background(const StageIO& io) {
          env.channels);
   const auto dir = io.output("frames");
   std::filesystem::create_directories(dir);
+  const std::vector<double> scale = read_frame_scales(io.input("relit"), in.files.size());
   Image mask;
   for (std::size_t k = 0; k < in.files.size(); ++k) {
     const Image relit = io::read_image(in.files[k]);
@@ -81,7 +106,9 @@ void run_background(const StageIO& io) {
     if (!relit.same_size(mask))
       fail("{}: frame is {}x{}, expected {}x{}", in.files[k].string(), relit.width, relit.height,
            mask.width, mask.height);
-    const Image bg = render_background(env, in.angles_deg[k], relit.width, relit.height, fov);
+    Image bg = render_background(env, in.angles_deg[k], relit.width, relit.height, fov);
+    const float f = static_cast<float>(scale[k]);
+    for (float& v : bg.data) v *= f;
     io::write_image(dir / in.files[k].filename(), composite_background(relit, bg, mask));
     io.report(static_cast<double>(k + 1) / in.files.size(),
               fmt::format("frame {}/{}", k + 1, in.files.size()));

@@ -12,6 +12,10 @@
 /// to [-0.5, 0.5]^2 at focal length 1) is fov = 2 atan(1/2) = 53.13 degrees, the default.
 /// The env map rotated by a shows L(rotate_y(d, -a)), consistent with L_a(theta, phi) =
 /// L(theta, phi - a).
+#include <filesystem>
+#include <string>
+#include <vector>
+
 #include "math/image.h"
 #include "math/vec.h"
 #include "stages/stage.h"
@@ -41,9 +45,18 @@ Image composite_background(const Image& relit, const Image& background, const Im
 /// not width x height.
 Image object_mask_from_image(const Image& mask, int width, int height, const std::string& source);
 
+/// The per-frame scale of a frame set's frames.json ("scale": one positive number per frame,
+/// what relight multiplied its weights by: 2^exposure_stops / alpha_k), or all 1 when the
+/// set has none (frames not made by relight). Throws UserError naming the file when "scale"
+/// is not `count` finite positive numbers.
+std::vector<double> read_frame_scales(const std::filesystem::path& dir, std::size_t count);
+
 /// Stage `background`. Inputs: "relit" (a relit/ folder of NNNN.exr + frames.json), "envmap"
 /// (working-resolution lat-long map), "mask" (the capture's object mask). Params: fov_deg
-/// (default 53.13, the thesis's). Output: "frames/" with NNNN.exr (float) and frames.json.
+/// (default 53.13, the thesis's). The env map behind frame k is multiplied by the frame's
+/// scale (read_frame_scales), so object and background are in the same units in every frame
+/// whatever the normalisation and exposure. Output: "frames/" with NNNN.exr (float) and
+/// frames.json.
 void run_background(const StageIO& io);
 
 }  // namespace relight::stages

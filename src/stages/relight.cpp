@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cassert>
 #include <cmath>
+#include <nlohmann/json.hpp>
 
 #if defined(__x86_64__)
 #include <immintrin.h>
@@ -48,6 +49,7 @@ FrameWeights frame_weights(const Weights& weights, const RelightOptions& options
   fw.lights = weights.lights;
   const std::size_t kn = static_cast<std::size_t>(fw.frames) * fw.lights;
   for (auto& p : fw.plane) p.assign(kn, 0.0f);
+  fw.scale.assign(static_cast<std::size_t>(fw.frames), 1.0);
   const double exposure = std::exp2(options.exposure_stops);
   for (int k = 0; k < fw.frames; ++k) {
     double scale = exposure;
@@ -58,6 +60,7 @@ FrameWeights frame_weights(const Weights& weights, const RelightOptions& options
       const double alpha = std::max({sum[0], sum[1], sum[2]});
       if (alpha > 0) scale /= alpha;
     }
+    fw.scale[static_cast<std::size_t>(k)] = scale;
     for (int i = 0; i < fw.lights; ++i)
       for (int c = 0; c < 3; ++c) {
         const float v = static_cast<float>(weights.at(k, i, c) * scale);
@@ -73,53 +76,69 @@ FrameWeights frame_weights(const Weights& weights, const RelightOptions& options
 }
 
 std::size_t default_block_bytes(const StackView& stack) {
-  return std::max<std::size_t>(stack.bytes() * 15 / 100, stack.row_elements() * sizeof(float));
+  return std::max<std::size_t>(stack.bytes() * 15 / 100,
+                               stack.stored_row_elements() * sizeof(float));
 }
 
 void relight_frames(const StackView& stack, const FrameWeights& weights, std::size_t block_bytes,
                     const FrameSink& sink) {
   assert(weights.lights == stack.images);
   const int n = stack.images;
-  const std::size_t p = stack.pixels();
-  const std::size_t row = stack.row_elements();
+  const std::size_t s = stack.stored_pixels();
+  const std::size_t row = stack.stored_row_elements();
   const int per_block = static_cast<int>(
       std::clamp<std::size_t>(block_bytes / (row * sizeof(float)), 1,
                               static_cast<std::size_t>(std::max(weights.frames, 1))));
   std::vector<float> out(static_cast<std::size_t>(per_block) * row);
+  // Compacted stacks: each frame of the block is scattered into one full frame (0 outside the
+  // stored pixels, written once) and handed over alone.
+  std::vector<float> full(stack.compacted() ? stack.row_elements() : 0, 0.0f);
   // Half stacks: a tile of every image's planes is converted to float, then multiplied.
-  const std::size_t tile = std::min<std::size_t>(p, 4096);
+  const std::size_t tile = std::min<std::size_t>(s, 4096);
   std::vector<float> tile_buf(stack.dtype == io::DType::f16 ? static_cast<std::size_t>(n) * 3 * tile
                                                             : 0);
   for (int k0 = 0; k0 < weights.frames; k0 += per_block) {
     const int kb = std::min(per_block, weights.frames - k0);
     if (stack.dtype == io::DType::f32) {
       for (int c = 0; c < 3; ++c)
-        math::gemm_f32(kb, static_cast<int>(p), n, 1.0f,
+        math::gemm_f32(kb, static_cast<int>(s), n, 1.0f,
                        weights.plane[c].data() + static_cast<std::size_t>(k0) * n, n,
-                       stack.f32 + c * p, static_cast<std::ptrdiff_t>(row), 0.0f,
-                       out.data() + c * p, static_cast<std::ptrdiff_t>(row));
+                       stack.f32 + c * s, static_cast<std::ptrdiff_t>(row), 0.0f,
+                       out.data() + c * s, static_cast<std::ptrdiff_t>(row));
     } else {
-      for (std::size_t p0 = 0; p0 < p; p0 += tile) {
-        const std::size_t t = std::min(tile, p - p0);
+      for (std::size_t p0 = 0; p0 < s; p0 += tile) {
+        const std::size_t t = std::min(tile, s - p0);
         for (int i = 0; i < n; ++i)
           for (int c = 0; c < 3; ++c)
-            widen_halves(stack.f16 + static_cast<std::size_t>(i) * row + c * p + p0,
+            widen_halves(stack.f16 + static_cast<std::size_t>(i) * row + c * s + p0,
                          tile_buf.data() + (static_cast<std::size_t>(i) * 3 + c) * t, t);
         for (int c = 0; c < 3; ++c)
           math::gemm_f32(kb, static_cast<int>(t), n, 1.0f,
                          weights.plane[c].data() + static_cast<std::size_t>(k0) * n, n,
                          tile_buf.data() + c * t, static_cast<std::ptrdiff_t>(3 * t), 0.0f,
-                         out.data() + c * p + p0, static_cast<std::ptrdiff_t>(row));
+                         out.data() + c * s + p0, static_cast<std::ptrdiff_t>(row));
       }
     }
-    sink(k0, kb, out.data());
+    if (!stack.compacted()) {
+      sink(k0, kb, out.data());
+      continue;
+    }
+    for (int b = 0; b < kb; ++b) {
+      scatter_planar(stack, out.data() + static_cast<std::size_t>(b) * row, full.data());
+      sink(k0 + b, 1, full.data());
+    }
   }
 }
 
 void relight_frame_loop(const StackView& stack, const FrameWeights& weights, int k, float* out) {
-  const std::size_t p = stack.pixels();
-  const std::size_t row = stack.row_elements();
-  std::fill(out, out + row, 0.0f);
+  const std::size_t s = stack.stored_pixels();
+  const std::size_t row = stack.stored_row_elements();
+  std::vector<float> compact(stack.compacted() ? row : 0, 0.0f);
+  float* acc = stack.compacted() ? compact.data() : out;
+  if (stack.compacted())
+    std::fill(out, out + stack.row_elements(), 0.0f);
+  else
+    std::fill(out, out + row, 0.0f);
   std::vector<float> conv(stack.dtype == io::DType::f16 ? row : 0);
   for (int i = 0; i < stack.images; ++i) {
     const float* src = nullptr;
@@ -131,11 +150,12 @@ void relight_frame_loop(const StackView& stack, const FrameWeights& weights, int
     }
     for (int c = 0; c < 3; ++c) {
       const float w = weights.plane[c][static_cast<std::size_t>(k) * weights.lights + i];
-      const float* s = src + c * p;
-      float* o = out + c * p;
-      for (std::size_t q = 0; q < p; ++q) o[q] += w * s[q];
+      const float* x = src + c * s;
+      float* o = acc + c * s;
+      for (std::size_t q = 0; q < s; ++q) o[q] += w * x[q];
     }
   }
+  if (stack.compacted()) scatter_planar(stack, compact.data(), out);
 }
 
 void run_relight(const StageIO& io) {
@@ -146,7 +166,7 @@ void run_relight(const StageIO& io) {
                     : Normalisation::max_channel_sum;
   o.exposure_stops = pr.number_in("exposure_stops", 0.0, -64.0, 64.0);
   pr.finish();
-  const Stack stack = Stack::map_file(io.input("stack"));
+  const Stack stack = map_stack_input(io);
   const StackView v = stack.view();
   const Weights w = read_weights(io.input("weights"), io.input("angles"));
   if (w.lights != v.images)
@@ -164,7 +184,10 @@ void run_relight(const StageIO& io) {
                 fmt::format("frame {}/{}", first + b + 1, fw.frames));
     }
   });
-  write_frame_set_index(dir, w.angles_deg);
+  nlohmann::json index;
+  index["angles_deg"] = w.angles_deg;
+  index["scale"] = fw.scale;
+  write_file_atomic(dir / "frames.json", index.dump(1));
 }
 
 }  // namespace relight::stages

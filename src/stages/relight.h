@@ -35,6 +35,10 @@ struct FrameWeights {
   int frames = 0;
   int lights = 0;
   std::array<std::vector<float>, 3> plane;
+  /// Per frame, the factor the integrated weights were multiplied by: 2^exposure_stops /
+  /// alpha_k (alpha_k the largest channel sum, eq. 4.10-4.13; 1 for none or a black frame).
+  /// Anything shown beside the object (the background) must be scaled by it too.
+  std::vector<double> scale;
 };
 
 /// Applies normalisation and exposure to `weights`. A frame whose weight sums are all 0 (a
@@ -42,21 +46,25 @@ struct FrameWeights {
 /// weight is not finite (e.g. an exposure of +1000 stops).
 FrameWeights frame_weights(const Weights& weights, const RelightOptions& options);
 
-/// Receives frames [first, first + count) as `count` planar rows of 3P floats each.
+/// Receives frames [first, first + count) as `count` planar rows of 3P floats each (full
+/// frames: a compacted stack's frames are 0 outside its pixels).
 using FrameSink = std::function<void(int first, int count, const float* frames)>;
 
 /// Relights every frame of `weights` from `stack` as blocked matrix products on the BLAS and
 /// hands them to `sink` in order. Output blocks hold at most `block_bytes` bytes (at least one
-/// frame). The weights' light count must equal the stack's image count (asserted).
+/// frame of the stored pixels). A compacted stack multiplies its stored pixels only and
+/// scatters each frame into a full frame (one extra frame of memory), handed over one at a
+/// time. The weights' light count must equal the stack's image count (asserted).
 void relight_frames(const StackView& stack, const FrameWeights& weights, std::size_t block_bytes,
                     const FrameSink& sink);
 
 /// The output block size relight_frames uses by default: 15% of the stack's size in its stored
-/// precision (at least one frame), which keeps the peak near 1.15 x the stack.
+/// precision (at least one stored frame), which keeps the peak near 1.15 x the stack.
 std::size_t default_block_bytes(const StackView& stack);
 
 /// The baseline: frame k by the straightforward loop over images (for each image, add its
-/// weighted planes to the frame), single-threaded. `out` receives 3P floats (planar).
+/// weighted planes to the frame), single-threaded. `out` receives 3P floats (planar; for a
+/// compacted stack the loop runs over the stored pixels and scatters, 0 elsewhere).
 void relight_frame_loop(const StackView& stack, const FrameWeights& weights, int k, float* out);
 
 /// Widens `count` IEEE half values to float: the same values as io::floats_from_halves for
@@ -66,9 +74,10 @@ void relight_frame_loop(const StackView& stack, const FrameWeights& weights, int
 /// io::floats_from_halves on other CPUs.
 void widen_halves(const std::uint16_t* in, float* out, std::size_t count);
 
-/// Stage `relight`. Inputs: "stack" (stack.rla), "weights" (weights.rla), "angles"
-/// (weights.json). Params: normalise (max_channel_sum | none), exposure_stops. Output: "relit/"
-/// holding NNNN.exr (float, linear) per frame and frames.json ({"angles_deg": [...]}).
+/// Stage `relight`. Inputs: "stack" (stack.rla), "pixels" (pixels.rla, for a compacted stack
+/// only), "weights" (weights.rla), "angles" (weights.json). Params: normalise (max_channel_sum
+/// | none), exposure_stops. Output: "relit/" holding NNNN.exr (float, linear) per frame and
+/// frames.json ({"angles_deg": [...], "scale": [...]}, scale = FrameWeights::scale).
 void run_relight(const StageIO& io);
 
 }  // namespace relight::stages
