@@ -7,6 +7,7 @@
 #include <exception>
 
 #include "base/error.h"
+#include "math/blas.h"
 
 namespace relight::cli {
 
@@ -22,7 +23,10 @@ int main(int argc, char** argv) {
   bool verbose = false;
   app.add_flag("-v,--verbose", verbose, "Debug logging on stderr");
   app.parse_complete_callback(
-      [&] { spdlog::set_level(verbose ? spdlog::level::debug : spdlog::level::info); });
+      [&] {
+        spdlog::set_level(verbose ? spdlog::level::debug : spdlog::level::info);
+        spdlog::debug("BLAS: {}", math::blas_description());
+      });
 
   int exit_code = 0;
   // Verbs, in the order --help lists them.

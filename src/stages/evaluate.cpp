@@ -152,7 +152,7 @@ void run_evaluate(const StageIO& io) {
     }
     const double sigma = p.number_in("sigma_deg", 10.0, 0.01, 180.0) * math::kPi / 180.0;
     p.finish();
-    const Stack stack = Stack::map_file(io.input("stack"));
+    const Stack stack = map_stack_input(io);
     const StackView v = stack.view();
     const LightSet lights = read_light_set(io.input("lights"));
     if (static_cast<int>(lights.directions.size()) != v.images)
