@@ -14,12 +14,14 @@ namespace relight::cli {
 // const manifest::CaptureManifest&);)
 Plan plan_light_stage(const manifest::PipelineManifest&, const manifest::CaptureManifest&);
 Plan plan_office_room(const manifest::PipelineManifest&, const manifest::CaptureManifest&);
+Plan plan_free_form(const manifest::PipelineManifest&, const manifest::CaptureManifest&);
 
 namespace {
 constexpr PipelinePlanner kPlanners[] = {
     {manifest::PipelineKind::light_stage, nullptr},  // sentinel so the table is never empty
     {manifest::PipelineKind::light_stage, plan_light_stage},
     {manifest::PipelineKind::office_room, plan_office_room},
+    {manifest::PipelineKind::free_form, plan_free_form},
 };
 }  // namespace
 

@@ -441,17 +441,17 @@ class CaptureDecoder {
   }
 
   std::optional<LightSelection> light(const YAML::Node& n, const std::string& field) {
-    if (!r_.mapping(n, field, "{theta, phi}, {pixel} or {rect}")) return std::nullopt;
-    r_.keys(n, field, {"name", "theta", "phi", "pixel", "rect"}, {});
+    if (!r_.mapping(n, field, "{theta, phi}, {pixel}, {rect} or {ball_pixel}")) return std::nullopt;
+    r_.keys(n, field, {"name", "theta", "phi", "pixel", "rect", "ball_pixel"}, {});
     LightSelection l;
     l.loc = r_.loc(n);
     if (has(n, "name")) r_.string(at(n, "name"), field_key(field, "name"), false);
     bool dir = has(n, "theta") || has(n, "phi");
-    int forms = int(dir) + int(has(n, "pixel")) + int(has(n, "rect"));
+    int forms = int(dir) + int(has(n, "pixel")) + int(has(n, "rect")) + int(has(n, "ball_pixel"));
     if (forms != 1) {
       r_.problem(n, field,
-                 fmt::format("expected exactly one of theta/phi (degrees), 'pixel' or 'rect', "
-                             "found {}",
+                 fmt::format("expected exactly one of theta/phi (degrees), 'pixel', 'rect' or "
+                             "'ball_pixel', found {}",
                              forms == 0 ? "none" : "several"));
       return std::nullopt;
     }
@@ -468,6 +468,16 @@ class CaptureDecoder {
       l.kind = LightSelection::Kind::direction;
       l.theta = t->value * std::numbers::pi / 180.0;
       l.phi = p->value * std::numbers::pi / 180.0;
+    } else if (has(n, "ball_pixel")) {
+      const YAML::Node px = at(n, "ball_pixel");
+      std::string f = field_key(field, "ball_pixel");
+      if (!fixed_list(px, f, 2, "a pixel [x, y] of the mirror-ball probe image"))
+        return std::nullopt;
+      auto x = r_.number(px[0], field_index(f, 0), 0, 1e6);
+      auto y = r_.number(px[1], field_index(f, 1), 0, 1e6);
+      if (!x || !y) return std::nullopt;
+      l.kind = LightSelection::Kind::ball_pixel;
+      l.pixel = {x->value, y->value};
     } else if (has(n, "pixel")) {
       const YAML::Node px = at(n, "pixel");
       std::string f = field_key(field, "pixel");

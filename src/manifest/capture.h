@@ -87,11 +87,14 @@ struct LightSelection {
     direction,  ///< theta/phi (written in degrees, stored in radians; DESIGN's spherical frame)
     pixel,      ///< a pixel (x, y) of the lat-long probe, top row 0
     rect,       ///< a rectangle of the lat-long probe
+    /// a pixel (x, y) of the mirror-ball probe IMAGE (integer = pixel centre, top row 0): the
+    /// highlight of a free-form condition (thesis 6.1.2); the probe needs a circle
+    ball_pixel,
   };
   Kind kind = Kind::direction;
   double theta = 0;               ///< radians from +y, in [0, pi]   (Kind::direction)
   double phi = 0;                 ///< radians, atan2(x, z), in [-pi, pi] (Kind::direction)
-  std::array<double, 2> pixel{};  ///< (x, y) pixels (Kind::pixel)
+  std::array<double, 2> pixel{};  ///< (x, y) pixels (Kind::pixel, Kind::ball_pixel)
   Rect rect;                      ///< (Kind::rect)
   Loc loc;
 };

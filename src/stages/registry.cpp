@@ -23,6 +23,8 @@ void run_relight(const StageIO&);
 void run_background(const StageIO&);
 void run_frames(const StageIO&);
 void run_evaluate(const StageIO&);
+void run_highlight_direction(const StageIO&);
+void run_collect_directions(const StageIO&);
 
 namespace {
 // Bump a kind's version whenever its output for the same inputs changes.
@@ -44,6 +46,8 @@ constexpr StageKind kKinds[] = {
     {"background", 1, run_background},
     {"frames", 1, run_frames},
     {"evaluate", 1, run_evaluate},
+    {"highlight_direction", 1, run_highlight_direction},
+    {"collect_directions", 1, run_collect_directions},
 };
 }  // namespace
 

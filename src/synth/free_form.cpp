@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <nlohmann/json.hpp>
+#include <optional>
 
 #include "base/error.h"
 #include "math/latlong.h"
@@ -25,12 +26,40 @@ constexpr double kTorchRadius = 3.0 * kDeg;  // angular radius of the hand-held 
 constexpr double kTorchIrradiance = 6.0;     // at normal incidence
 constexpr int kEnvWidth = 256;               // lat-long resolution the light is rasterised at
 constexpr int kBallSamples = 4;              // per-axis supersampling of the ball
+// The ball is shiny, not a perfect mirror (thesis 6.1.2: "the torchlight creates a widespread
+// illuminated area on the mirror ball"): a wide glossy lobe around the mirror direction holds
+// kGlareShare of the light's irradiance, and the light's reflection in the (glossy) table top
+// shows as a second, smaller spot at the light's direction mirrored in the horizontal plane.
+// Both reach the ball only: the object images see the light itself. Exposed for the object,
+// the lobe saturates far beyond the light's own reflection, so the brightest pixel is wherever
+// the saturated blob starts, not where the light is.
+constexpr double kGlareSigma = 12.0 * kDeg;  // angular standard deviation of the glossy lobe
+constexpr double kGlareShare = 0.5;
+constexpr double kTableSigma = 4.0 * kDeg;  // the table top's reflection of the light
+constexpr double kTableShare = 0.15;
 
 bool in_phi(double phi, double lo, double hi) { return phi >= lo * kDeg && phi <= hi * kDeg; }
 
-// Mirror ball rendered into `frame` at `circle` (pixels) from a lat-long map, each pixel the
-// mean of kBallSamples^2 rays so that a light smaller than a pixel of the ball still shows.
-void draw_ball(Image& frame, const math::Circle& circle, const Image& map) {
+// Radiance of a normalised angular Gaussian lobe of standard deviation `sigma` around `axis`
+// holding irradiance `power` (so that its integral over the sphere is about `power`).
+double lobe(const math::Vec3& r, const math::Vec3& axis, double sigma, double power) {
+  const double c = std::clamp(math::dot(r, axis), -1.0, 1.0);
+  const double a = std::acos(c);
+  return power / (2.0 * math::kPi * sigma * sigma) * std::exp(-0.5 * a * a / (sigma * sigma));
+}
+
+// Shiny (glare) part of the ball's reflection of the light at `d`: radiance seen along r.
+double ball_glare(const math::Vec3& r, const math::Vec3& d) {
+  const math::Vec3 table{d.x, -d.y, d.z};
+  return lobe(r, d, kGlareSigma, kGlareShare * kTorchIrradiance) +
+         lobe(r, table, kTableSigma, kTableShare * kTorchIrradiance);
+}
+
+// Mirror ball rendered into `frame` at `circle` (pixels) from a lat-long map plus the glare of
+// the light at `light`, each pixel the mean of kBallSamples^2 rays so that a light smaller
+// than a pixel of the ball still shows.
+void draw_ball(Image& frame, const math::Circle& circle, const Image& map,
+               const math::Vec3& light) {
   const int x0 = static_cast<int>(std::floor(circle.cx - circle.r));
   const int x1 = static_cast<int>(std::ceil(circle.cx + circle.r));
   const int y0 = static_cast<int>(std::floor(circle.cy - circle.r));
@@ -45,8 +74,10 @@ void draw_ball(Image& frame, const math::Circle& circle, const Image& map) {
               circle, x + (a + 0.5) / kBallSamples, y + (b + 0.5) / kBallSamples);
           if (p.a * p.a + p.b * p.b > 1.0) continue;
           float v[3];
-          math::sample_latlong(map, math::ball_direction(p), v);
-          for (int c = 0; c < 3; ++c) acc[c] += v[c];
+          const math::Vec3 r = math::ball_direction(p);
+          math::sample_latlong(map, r, v);
+          const double glare = ball_glare(r, light);
+          for (int c = 0; c < 3; ++c) acc[c] += v[c] + glare;
           ++inside;
         }
       }
@@ -111,9 +142,15 @@ CaptureSummary write_free_form(const Scene& scene, const CaptureOptions& o,
     fail("synth --conditions: expected between 1 and 10000 conditions, found {}", o.conditions);
   }
   const SurfaceBuffer surface = cast_scene(scene);
-  const int side = std::max(8, std::min(scene.width, scene.height) / 5);
+  // The largest ball (a third of the short side, down to a fifth) that fits a free corner:
+  // the light's direction is read from it, and a bigger ball reads it more finely.
   const int margin = std::max(1, std::min(scene.width, scene.height) / 40);
-  const auto square = detail::free_corner(surface, side, margin, true);
+  int side = 0;
+  std::optional<detail::PixelRect> square;
+  for (int div = 3; div <= 5 && !square; ++div) {
+    side = std::max(8, std::min(scene.width, scene.height) / div);
+    square = detail::free_corner(surface, side, margin, true);
+  }
   if (!square) {
     fail(
         "scene '{}': no free corner of {}x{} pixels for the mirror ball: the object fills the "
@@ -147,7 +184,7 @@ CaptureSummary write_free_form(const Scene& scene, const CaptureOptions& o,
     so.background = scene.background;
     so.method = EnvMethod::exact;  // the light covers a few dozen pixels: exact is cheap
     Image frame = shade_env(surface, env, so);
-    draw_ball(frame, circle, map);
+    draw_ball(frame, circle, map, dirs[c]);
     const Image ldr = expose_ldr(frame, settings, scene.seed, 500000 + c);
     const std::string id = fmt::format("light_{:03}", c);
     detail::write_png8(out / "images" / (id + ".png"), ldr);
@@ -169,6 +206,14 @@ CaptureSummary write_free_form(const Scene& scene, const CaptureOptions& o,
   truth["light_irradiance"] = kTorchIrradiance;
   truth["shutter"] = label;
   truth["ball_circle"] = {circle.cx, circle.cy, circle.r};
+  truth["ball_glare"] = {{"sigma_deg", kGlareSigma / kDeg},
+                         {"share", kGlareShare},
+                         {"table_sigma_deg", kTableSigma / kDeg},
+                         {"table_share", kTableShare}};
+  // Relit frames are sums of images in linear code units (p/255)^2.2 with all lights of
+  // intensity 1: the truth renderer's radiance times the exposure gain times the light's
+  // irradiance is in those units.
+  truth["linear_scale"] = exposure_gain(settings) * kTorchIrradiance;
   detail::write_text(out / "truth" / "free_form.json", truth.dump(2) + "\n");
   const std::string scene_path = detail::write_truth_scene(scene, out);
 
