@@ -31,6 +31,7 @@ int main(int argc, char** argv) {
   int exit_code = 0;
   // Verbs, in the order --help lists them.
   add_executor_verbs(app, exit_code);  // run, status, dag, clean (once a planner exists)
+  add_export_verb(app, exit_code);     // export (once a planner exists)
   add_probe_verb(app, exit_code);
   add_validate_verb(app, exit_code);
   add_synth_verb(app, exit_code);

@@ -18,5 +18,7 @@ void add_synth_verb(CLI::App& app, int& exit_code);  ///< `synth`: synthetic cap
 void add_bench_verb(CLI::App& app, int& exit_code);  ///< `bench`: benchmarks with ratios
 /// `run`, `status`, `dag`, `clean` (runner.cpp), registered once a pipeline kind can be planned
 void add_executor_verbs(CLI::App& app, int& exit_code);
+/// `export`: the stage graph as a Snakefile (verb_export.cpp), registered once a planner exists
+void add_export_verb(CLI::App& app, int& exit_code);
 
 }  // namespace relight::cli

@@ -7,6 +7,7 @@
 #include <thread>
 #include <vector>
 
+#include "base/error.h"
 #include "cli/app.h"
 #include "cli/runner.h"
 
@@ -14,7 +15,7 @@ namespace relight::cli {
 
 void add_run_verb(CLI::App& app, int& exit_code) {
   struct Options {
-    std::string pipeline, capture, out, cache, node;
+    std::string pipeline, capture, out, cache, node, materialise;
     int jobs = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
     bool dry_run = false;
     std::vector<std::string> force, overrides;
@@ -41,6 +42,9 @@ void add_run_verb(CLI::App& app, int& exit_code) {
       ->allow_extra_args(false);
   verb->add_option("--node", o->node,
                    "Run only this node id; its inputs must already be in the cache");
+  verb->add_option("--materialise", o->materialise,
+                   "With --node (for workflow engines, see 'export'): also place the node's "
+                   "outputs at DIR/<node id>/<output>; publishes nothing unless --out is given");
   verb->add_option("--lock-timeout", o->lock_timeout,
                    "Seconds to wait for another run holding the cache (default 300)")
       ->check(CLI::NonNegativeNumber);
@@ -52,6 +56,11 @@ void add_run_verb(CLI::App& app, int& exit_code) {
     opt.jobs = o->jobs;
     opt.force = {o->force.begin(), o->force.end()};
     if (!o->node.empty()) opt.only_node = o->node;
+    if (!o->materialise.empty()) {
+      if (o->node.empty()) fail("--materialise needs --node ID");
+      opt.materialise_dir = std::filesystem::absolute(o->materialise);
+      if (o->out.empty()) opt.out_dir.clear();
+    }
     opt.lock_timeout_seconds = o->lock_timeout;
     opt.run_info = {{"pipeline", o->pipeline},
                     {"capture", o->capture},
