@@ -130,7 +130,7 @@ TEST_CASE("highlight: within 2 degrees on a glare-y ball, where the brightest pi
   CHECK(naive > 3.0 * 2.0);
 }
 
-TEST_CASE("highlight: the table's secondary reflection does not win; confidence reflects it") {
+TEST_CASE("highlight: the table's secondary reflection does not win, confidence reflects it") {
   const int w = 40;
   const math::Circle c{w / 2.0, w / 2.0, 16.0};
   const Vec3 d = math::direction_from_angles(40 * kDeg, 30 * kDeg);
@@ -247,7 +247,7 @@ TEST_CASE("direction_from_ball_pixel: integer pixels are centres, round trip wit
   }
 }
 
-TEST_CASE("collect_directions: light.json files -> directions.json voronoi reads; duplicates") {
+TEST_CASE("collect_directions: light.json files -> directions.json, duplicate directions fail") {
   const fs::path dir = fresh_dir("collect");
   auto light = [&](const std::string& id, Vec3 d, double conf, const char* source) {
     const fs::path p = dir / (id + ".json");
