@@ -9,6 +9,7 @@
 
 #include "base/error.h"
 #include "cli/app.h"
+#include "cli/report.h"
 #include "cli/runner.h"
 
 namespace relight::cli {
@@ -17,7 +18,7 @@ void add_run_verb(CLI::App& app, int& exit_code) {
   struct Options {
     std::string pipeline, capture, out, cache, node, materialise;
     int jobs = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-    bool dry_run = false;
+    bool dry_run = false, no_report = false;
     std::vector<std::string> force, overrides;
     double lock_timeout = 300;
   };
@@ -35,6 +36,8 @@ void add_run_verb(CLI::App& app, int& exit_code) {
   verb->add_option("-j,--jobs", o->jobs, "Nodes run at once (default: the number of CPUs)")
       ->check(CLI::PositiveNumber);
   verb->add_flag("-n,--dry-run", o->dry_run, "Print what would run and why; run nothing");
+  verb->add_flag("--no-report", o->no_report,
+                 "Do not write OUT/report.html (the self-contained page of what the run made)");
   verb->add_option("--force", o->force, "Rerun this stage kind or node id even if cached")
       ->allow_extra_args(false);
   verb->add_option("--set", o->overrides,
@@ -74,7 +77,9 @@ void add_run_verb(CLI::App& app, int& exit_code) {
       exit_code = 0;
       return;
     }
-    exit_code = executor.run().ok() ? 0 : 1;
+    const bool ok = executor.run().ok();
+    if (!o->no_report) write_report_or_warn({opt.out_dir, opt.cache_dir, &loaded.plan.graph});
+    exit_code = ok ? 0 : 1;
   });
 }
 

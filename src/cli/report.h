@@ -1,0 +1,47 @@
+#pragma once
+/// report.html: one self-contained page per `run`, written to <out>/report.html after the
+/// executor has published the outputs and run.json. Everything is discovered generically from
+/// run.json (every node, its state, reason, timing and output objects), the stage graph (which
+/// node feeds which, what is published where) and the cache's objects, so a new pipeline that
+/// publishes the usual kinds of outputs gets a report without any change here:
+///   - one section per `frames` node: the working-resolution env map (the nearest upstream
+///     envmap.exr) with its Voronoi cells (cells.rla) or light masks (masks.rla) drawn over it,
+///     the light directions (directions.json) as dots, the per-light weights of the first
+///     rotation as an inline SVG bar chart and as the cells/masks coloured by weight, the
+///     contact sheet and the video of the frames, and every metrics.json computed downstream of
+///     its relight node (table + per-frame plot);
+///   - metrics not tied to one result (leave-one-light-out), the planner's decisions (run.json
+///     "decisions" and the "auto" blocks of published JSON files), per-node and per-stage
+///     timings with cache hits, the failed and skipped nodes of a failed run, and the list of
+///     published outputs.
+/// Every image is embedded as a data: URI (PNG, scaled down when large); the video is embedded
+/// when it is small enough, else linked relative to the page. A missing or corrupt artefact is
+/// shown as a placeholder saying what is missing and why; the page never holds a broken image
+/// and no external URL. The report only reads: no cache key or published output changes.
+#include <filesystem>
+#include <string>
+
+#include "core/graph.h"
+
+namespace relight::cli {
+
+/// What the report reads.
+struct ReportInputs {
+  std::filesystem::path out_dir;       ///< the run's --out folder (holds run.json)
+  std::filesystem::path cache_dir;     ///< the run's cache (objects named by run.json)
+  const core::Graph* graph = nullptr;  ///< the planned graph (edges, publications); required
+};
+
+/// The report's HTML text. Never throws for missing or corrupt artefacts (they become
+/// placeholders); a missing run.json gives a page saying so.
+std::string render_run_report(const ReportInputs& in);
+
+/// Writes render_run_report(in) to in.out_dir / "report.html" atomically and returns its path.
+/// Throws UserError when the file cannot be written.
+std::filesystem::path write_run_report(const ReportInputs& in);
+
+/// What `run` calls after the executor: write_run_report when in.out_dir is set; a failure to
+/// write the page is a warning on stderr (the run's outputs and exit code stand).
+void write_report_or_warn(const ReportInputs& in);
+
+}  // namespace relight::cli
