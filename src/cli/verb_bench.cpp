@@ -25,6 +25,9 @@ constexpr Benchmark kBenchmarks[] = {
     {"relight", "light-stage relighting: one BLAS product for all rotations vs the per-frame loop",
      bench_relight},
     {"hdr", "HDR merge: ours vs OpenCV MergeDebevec/CalibrateDebevec and pfstools", bench_hdr},
+    {"tradeoff",
+     "quality presets draft/standard/final: time, peak memory and error vs truth (CSV, SVG)",
+     bench_tradeoff},
 };
 
 std::string benchmark_list() {

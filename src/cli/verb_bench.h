@@ -29,6 +29,10 @@ int bench_relight(const BenchArgs& args);
 /// `bench hdr`: HDR merging (bench_hdr.cpp, by the office-room pipeline).
 int bench_hdr(const BenchArgs& args);
 
+/// `bench tradeoff`: the quality presets (pipelines/presets/) run as child processes on
+/// synthetic captures: time, peak memory and error against truth, CSV + SVG (bench_tradeoff.cpp).
+int bench_tradeoff(const BenchArgs& args);
+
 /// Parses `args.args` (in order) with `app`, which the benchmark has set up with its options.
 /// Returns -1 when parsing succeeded and the benchmark should run, else the exit code to
 /// return: 0 after --help (printed), 1 for a usage error (its message printed on stderr).

@@ -1,0 +1,24 @@
+# yaml-language-server: $schema=../../schemas/pipeline.schema.json
+# Quality preset "final" of pipelines/light_stage.yaml: for delivery.
+#   relight-pipeline run pipelines/presets/light_stage_final.yaml --capture CAPTURE.yaml
+# Env maps integrated at 512x256: finer than the bundled 256x128 maps, because the Voronoi
+# cells' borders are drawn on this grid (measured: a 64x32 map integrated at 128x64 beats it
+# integrated at 64x32; cheap, as weights cost pixels x rotations), float stack, point integration,
+# float EXR + PNG frames, contact sheet, video when ffmpeg is installed, leave-one-light-out
+# evaluation. Measured against draft and standard by
+# `relight-pipeline bench tradeoff` (README, "Quality presets").
+pipeline: light_stage
+description: Light-stage relighting, final quality (512x256 env map, float stack and frames).
+stages:
+  stack: {precision: f32, linearise: auto}
+  integrate: {kind: point, intensities: divide}
+  background: {enabled: true, fov_deg: 53.13}
+  frames: {fps: 30}
+  evaluate: {interpolation: [nearest, gaussian], sigma_deg: 10}
+render:
+  envmaps: [../envmaps/tiny_sky.hdr]
+  working_resolution: [512, 256]
+  rotations: 24
+  exposure_stops: 0
+  normalise: max_channel_sum
+outputs: {exr: float, png: true, video: auto, contact_sheet: true}

@@ -1,0 +1,22 @@
+# yaml-language-server: $schema=../../schemas/pipeline.schema.json
+# Quality preset "standard" of pipelines/office_room.yaml (the same settings): for review.
+#   relight-pipeline run pipelines/presets/office_room_standard.yaml --capture CAPTURE.yaml
+# Probes unwrapped to 128x64, env maps projected at 128x64, weights optimised in original space
+# (eq. 5.12, exact non-negative least squares), half EXR + PNG frames, contact sheet, video
+# when ffmpeg is installed. Measured against draft and final by `relight-pipeline bench
+# tradeoff` (README, "Quality presets").
+pipeline: office_room
+description: Office-room relighting, standard quality (128x64 probes and env map, optimised).
+stages:
+  hdr_merge: {weighting: hat, domain: log}
+  probe_unwrap: {resolution: [128, 64]}
+  find_lights: {method: masks, mask_set: auto, direction: centroid, samples: 4096, clusters: 1}
+  lighting_basis: {threshold: 0.3, residual: true}
+  optimise: {space: original, solver: nnls}
+render:
+  envmaps: [../envmaps/tiny_sky.hdr]
+  working_resolution: [128, 64]
+  rotations: 8
+  exposure_stops: 0
+  normalise: max_channel_sum
+outputs: {exr: half, png: true, video: auto, contact_sheet: true}
