@@ -179,8 +179,9 @@ nlohmann::json read_stat_files(const fs::path& path) {
 
 std::map<std::string, Cache::StatEntry> Cache::read_stat_cache() const {
   std::map<std::string, StatEntry> entries;
+  const nlohmann::json files = read_stat_files(dir_ / "stat-cache.json");
   try {
-    for (const auto& [path, e] : read_stat_files(dir_ / "stat-cache.json").items())
+    for (const auto& [path, e] : files.items())
       entries[path] = {e.at("size").get<std::uint64_t>(), e.at("mtime_ns").get<std::int64_t>(),
                        e.at("hash").get<std::string>()};
   } catch (const std::exception&) {
