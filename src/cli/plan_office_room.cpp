@@ -5,6 +5,13 @@
 //   frames probe/<c> ┘ (merge, unwrap)      └─ sub/<c>/probe ─┬─ lights ── cells/<env> ─┐       │
 //                                                      └──────────── basis/<env> ── optimise/<env>
 //
+// plus, for synthetic captures with ground_truth, truth/<env> (the analytic scene times synth's
+// recorded radiance -> merged-image scale, truth/office_room.json's linear_scale) and
+// evaluate/truth/<env> (-> metrics.json). Everything after subtraction is
+// plan_office_relighting (plan_office_room.h), for planners that reuse the office method.
+// Weights are in probe units by default (lighting_basis.units): each mask's env-map energy
+// over the condition's own probe energy in it, so relit frames are in the capture's radiance
+// units and comparable with ground truth; `units: envmap` is eq. 5.9 as the thesis wrote it.
 // Only what the capture needs is planned ("model only what a scene requires"): no colour node
 // without a tinted condition, no subtraction without a dark room or an overlap, no relighting
 // without probes and env maps (a capture of brackets alone, like captures/memorial_debevec,
@@ -12,11 +19,16 @@
 // Exposures: every bracket's relative exposure t (ISO/100) / N^2 is divided by the reference
 // condition's, so merged radiances are in the reference picture's units (thesis 5.4.1; this is
 // what makes a Program-mode capture consistent). Aperture and ISO the manifest leaves out are
-// read from the first bracket's EXIF block; a disagreement is a warning and the manifest wins.
+// read from the first bracket's EXIF block (a bracket's missing shutter is filled from its
+// EXIF exposure time by the manifest loader); a disagreement is a warning and the manifest
+// wins.
+#include "cli/plan_office_room.h"
+
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
 
 #include <cmath>
+#include <filesystem>
 #include <optional>
 #include <set>
 #include <string>
@@ -67,12 +79,35 @@ stages::ExposureSettings condition_settings(const Condition& c, json& decisions)
   return s;
 }
 
+/// A bracket's shutter from the manifest checked against its EXIF exposure time: more than 1%
+/// apart is a warning (recorded in `decisions`) and the manifest wins.
+void check_shutter_against_exif(const manifest::Bracket& b, const Condition& c, json& decisions) {
+  if (!b.shutter || b.shutter_from_exif) return;
+  stages::ExposureSettings exif;
+  try {
+    exif = stages::read_exif_exposure(b.image.value);
+  } catch (const UserError&) {
+    return;  // no readable EXIF block: nothing to compare
+  }
+  if (!exif.shutter) return;
+  const double m = b.shutter->value, e = *exif.shutter;
+  if (std::abs(m - e) <= 0.01 * std::max(m, e)) return;
+  const std::string w = fmt::format(
+      "{}: the manifest's shutter {} s disagrees with {}'s EXIF exposure time {} s; using the "
+      "manifest's",
+      b.shutter->loc.str(), m, b.image.value.string(), e);
+  spdlog::warn("{}", w);
+  decisions["exposure." + c.id.value + ".warnings"].push_back(w);
+}
+
 /// Relative exposure of every bracket of a list (shutter, or base shutter x 2^stops).
 std::vector<double> bracket_exposures(const std::vector<manifest::Bracket>& brackets,
-                                      const Condition& c, const stages::ExposureSettings& s) {
+                                      const Condition& c, const stages::ExposureSettings& s,
+                                      json* decisions = nullptr) {
   std::vector<double> out;
   for (const auto& b : brackets) {
     double t = 0.0;
+    if (decisions != nullptr) check_shutter_against_exif(b, c, *decisions);
     if (b.shutter) {
       t = b.shutter->value;
     } else if (b.stops) {
@@ -145,7 +180,8 @@ Plan plan_office_room(const PipelineManifest& pipeline, const CaptureManifest& c
     const std::string id = c.id.value;
     core::Node n =
         stage_node("hdr/" + id, "hdr_merge",
-                   hdr_params(pipeline, capture, bracket_exposures(c.brackets, c, s), ref_exposure),
+                   hdr_params(pipeline, capture,
+                              bracket_exposures(c.brackets, c, s, &plan.decisions), ref_exposure),
                    c.loc.str());
     std::vector<core::InputRef> files;
     for (const auto& b : c.brackets) files.push_back(core::source(b.image.value));
@@ -270,12 +306,30 @@ Plan plan_office_room(const PipelineManifest& pipeline, const CaptureManifest& c
       fail("{}: condition '{}' has no probe; relighting needs every condition's probe",
            pc.c->loc.str(), pc.c->id.value);
 
+  OfficeRelightInputs in;
+  for (const Planned& pc : conds) {
+    in.conditions.push_back(pc.c);
+    in.objects.push_back(pc.object);
+    in.probes.push_back(*pc.probe);
+    if (pc.c == dark) in.dark_index = static_cast<int>(in.conditions.size()) - 1;
+  }
+  plan_office_relighting(plan, pipeline, capture, in);
+  return plan;
+}
+
+void plan_office_relighting(Plan& plan, const PipelineManifest& pipeline,
+                            const CaptureManifest& capture, const OfficeRelightInputs& in) {
+  core::Graph& g = plan.graph;
+  if (in.conditions.size() != in.objects.size() || in.conditions.size() != in.probes.size() ||
+      in.conditions.empty())
+    fail(
+        "{}: office relighting needs one object image and one probe per condition ({} "
+        "conditions, {} images, {} probes)",
+        capture.file.string(), in.conditions.size(), in.objects.size(), in.probes.size());
   // 4. The reflectance field: the processed object images, in condition order.
   {
     core::Node n = stage_node("stack", "stack", {{"linearise", "none"}}, capture.file.string());
-    std::vector<core::InputRef> images;
-    for (const Planned& pc : conds) images.push_back(pc.object);
-    n.inputs = {{"images", images}};
+    n.inputs = {{"images", in.objects}};
     n.outputs = {"stack.rla"};
     g.add(std::move(n));
   }
@@ -287,10 +341,8 @@ Plan plan_office_room(const PipelineManifest& pipeline, const CaptureManifest& c
     fail("{}: find_lights.method 'file' is for light-stage captures",
          where(pipeline, "find_lights"));
   const std::string direction = fl.value("direction", "centroid");
-  const int n_cond = static_cast<int>(conds.size());
-  int dark_index = -1;
-  for (int k = 0; k < n_cond; ++k)
-    if (conds[static_cast<std::size_t>(k)].c == dark) dark_index = k;
+  const int n_cond = static_cast<int>(in.conditions.size());
+  const int dark_index = in.dark_index;
   json rotations = json::array();
   for (double a : pipeline.render.rotations.value) rotations.push_back(a);
   json res = json::object();
@@ -298,8 +350,7 @@ Plan plan_office_room(const PipelineManifest& pipeline, const CaptureManifest& c
     res["width"] = pipeline.render.working_resolution->value[0];
     res["height"] = pipeline.render.working_resolution->value[1];
   }
-  std::vector<core::InputRef> probes;
-  for (const Planned& pc : conds) probes.push_back(*pc.probe);
+  const std::vector<core::InputRef>& probes = in.probes;
   if (method != "masks" || capture.mask_sets.empty()) {
     if (method == "masks")
       plan.decisions["find_lights.method"] = {{"value", direction},
@@ -308,16 +359,16 @@ Plan plan_office_room(const PipelineManifest& pipeline, const CaptureManifest& c
                                                "energy " +
                                                    direction + " of each probe"}};
     json conditions = json::array();
-    for (const Planned& pc : conds) {
+    for (const Condition* cond : in.conditions) {
       json lights = json::array();
-      for (const auto& l : pc.c->lights) {
+      for (const auto& l : cond->lights) {
         using K = manifest::LightSelection::Kind;
         if (l.kind == K::direction) lights.push_back({{"theta", l.theta}, {"phi", l.phi}});
         if (l.kind == K::pixel) lights.push_back({{"pixel", {l.pixel[0], l.pixel[1]}}});
         if (l.kind == K::rect)
           lights.push_back({{"rect", {l.rect.x, l.rect.y, l.rect.w, l.rect.h}}});
       }
-      conditions.push_back({{"id", pc.c->id.value}, {"lights", lights}});
+      conditions.push_back({{"id", cond->id.value}, {"lights", lights}});
     }
     const bool energy = method == "masks" || method == "energy";
     json p = {{"method", energy ? direction : method}, {"conditions", conditions}};
@@ -329,6 +380,13 @@ Plan plan_office_room(const PipelineManifest& pipeline, const CaptureManifest& c
     g.add(std::move(n));
     method = "voronoi";
   }
+  // Weights in probe units (each mask's env energy over the condition's own probe energy in it)
+  // make relit frames physical; envmap is eq. 5.9 as the thesis wrote it.
+  const json lb_user = stage_params(pipeline, "lighting_basis");
+  const std::string units = lb_user.value("units", "probe");
+  if (units != "probe" && units != "envmap")
+    fail("{}: lighting_basis.units must be probe or envmap, found '{}'",
+         where(pipeline, "lighting_basis"), units);
   const json opt_user = stage_params(pipeline, "optimise");
   const bool optimise = pipeline.stage("optimise") != nullptr;
   const json relight = relight_params(pipeline);
@@ -340,9 +398,9 @@ Plan plan_office_room(const PipelineManifest& pipeline, const CaptureManifest& c
     bp["conditions"] = n_cond;
     bp["dark_index"] = dark_index;
     bp["rotations_deg"] = rotations;
-    const json lb_user = stage_params(pipeline, "lighting_basis");
     for (const char* k : {"threshold", "residual", "white_is_light"})
       if (lb_user.contains(k)) bp[k] = lb_user[k];
+    bp["units"] = units;
     core::Node b =
         stage_node("basis/" + e, "lighting_basis", bp, where(pipeline, "lighting_basis"));
     core::InputRef envmap = core::source(env.value);
@@ -357,6 +415,19 @@ Plan plan_office_room(const PipelineManifest& pipeline, const CaptureManifest& c
                   {"cells", {core::output_of("cells/" + e, "cells.rla")}},
                   {"lights", {core::output_of("lights", "lights.json")}}};
     } else {
+      // Overlapping conditions (full - half window) keep only their own part of the mask.
+      const json sub_user = stage_params(pipeline, "subtract");
+      if (sub_user.value("overlaps", true)) {
+        json pairs = json::array();
+        for (int k = 0; k < n_cond; ++k) {
+          const Condition* c = in.conditions[static_cast<std::size_t>(k)];
+          if (!c->overlap_of) continue;
+          for (int j = 0; j < n_cond; ++j)
+            if (in.conditions[static_cast<std::size_t>(j)]->id.value == c->overlap_of->value)
+              pairs.push_back({k, j});
+        }
+        if (!pairs.empty()) b.params["overlaps"] = pairs;
+      }
       // Mask sets: the one asked for, or low_freq/high_freq with auto (decided per env map by
       // the lighting_basis stage from the map's measured bright-energy fraction).
       const std::string want =
@@ -367,7 +438,7 @@ Plan plan_office_room(const PipelineManifest& pipeline, const CaptureManifest& c
         mask_of = json::array();
         for (int k = 0; k < n_cond; ++k)
           for (const auto& m : set.masks)
-            if (m.condition.value == conds[static_cast<std::size_t>(k)].c->id.value) {
+            if (m.condition.value == in.conditions[static_cast<std::size_t>(k)]->id.value) {
               files.push_back(core::source(m.image.value));
               mask_of.push_back(k);
             }
@@ -412,13 +483,14 @@ Plan plan_office_room(const PipelineManifest& pipeline, const CaptureManifest& c
         b.params["mask_of"] = mo;
       }
     }
+    if (units == "probe") b.inputs.push_back({"probes", probes});
     b.outputs = {"weights.rla", "weights.json", "envmap.exr", "masks.rla", "basis.json"};
     g.add(std::move(b));
     g.publish("basis/" + e, "basis.json", "basis/" + e + ".json");
     std::string wnode = "basis/" + e;
     if (optimise) {
       json op = json::object();
-      for (const char* k : {"space", "components", "upper", "basis", "ridge"})
+      for (const char* k : {"space", "components", "upper", "basis", "ridge", "rescale"})
         if (opt_user.contains(k)) op[k] = opt_user[k];
       if (opt_user.contains("max_iterations")) op["max_evaluations"] = opt_user["max_iterations"];
       if (opt_user.value("lower", 0.0) != 0.0)
@@ -448,8 +520,24 @@ Plan plan_office_room(const PipelineManifest& pipeline, const CaptureManifest& c
     r.outputs = {"relit/"};
     g.add(std::move(r));
     add_display_nodes(plan, pipeline, capture, e, loc, core::output_of("basis/" + e, "envmap.exr"));
+
+    // Synthetic captures: the analytic scene under the same working-resolution map and
+    // rotations, times synth's recorded radiance -> merged-image scale (the reference
+    // condition's first bracket), against the relit frames within the object mask.
+    std::optional<std::filesystem::path> scale_file;
+    if (capture.ground_truth) {
+      const auto f = capture.ground_truth->scene.value.parent_path() / "office_room.json";
+      if (std::filesystem::exists(f)) scale_file = f;
+      if (units != "probe")
+        plan.decisions["truth.units"] = {
+            {"value", units},
+            {"reason",
+             "lighting_basis.units is envmap (eq. 5.9 as written): relit frames are in radiance x "
+             "sr x image units, so metrics against truth measure the scale, not the method"}};
+    }
+    add_truth_nodes(plan, pipeline, capture, e, core::output_of("basis/" + e, "envmap.exr"), wnode,
+                    scale_file);
   }
-  return plan;
 }
 
 }  // namespace relight::cli

@@ -25,6 +25,8 @@ constexpr Benchmark kBenchmarks[] = {
     {"relight", "light-stage relighting: one BLAS product for all rotations vs the per-frame loop",
      bench_relight},
     {"hdr", "HDR merge: ours vs OpenCV MergeDebevec/CalibrateDebevec and pfstools", bench_hdr},
+    {"office", "office room: every method against ground truth in several env maps (table + CSV)",
+     bench_office},
     {"tradeoff",
      "quality presets draft/standard/final: time, peak memory and error vs truth (CSV, SVG)",
      bench_tradeoff},

@@ -29,6 +29,10 @@ int bench_relight(const BenchArgs& args);
 /// `bench hdr`: HDR merging (bench_hdr.cpp, by the office-room pipeline).
 int bench_hdr(const BenchArgs& args);
 
+/// `bench office`: the office-room methods against ground truth on a synthetic capture, in
+/// several env maps, through the planner and executor (bench_office.cpp).
+int bench_office(const BenchArgs& args);
+
 /// `bench tradeoff`: the quality presets (pipelines/presets/) run as child processes on
 /// synthetic captures: time, peak memory and error against truth, CSV + SVG (bench_tradeoff.cpp).
 int bench_tradeoff(const BenchArgs& args);

@@ -12,6 +12,7 @@
 
 #include "base/error.h"
 #include "base/strings.h"
+#include "io/exif.h"
 #include "io/image_io.h"
 #include "manifest/decode.h"
 
@@ -253,10 +254,9 @@ class CaptureDecoder {
       if (auto p = r_.path(at(n, "image"), field_key(field, "image"))) b.image = *p;
     }
     bool sh = has(n, "shutter"), st = has(n, "stops");
-    if (sh == st)
-      r_.problem(n, field,
-                 sh ? "expected either 'shutter' or 'stops', found both"
-                    : "expected 'shutter' (like 1/15) or 'stops' (like +2/3), found neither");
+    // Neither: the shutter comes from the picture's EXIF block (exif_shutters, below).
+    if (sh && st) r_.problem(n, field, "expected either 'shutter' or 'stops', found both");
+    b.shutter_from_exif = !sh && !st;  // filled (or refused) by exif_shutters
     if (sh) b.shutter = shutter(at(n, "shutter"), field_key(field, "shutter"));
     if (st) b.stops = stops(at(n, "stops"), field_key(field, "stops"));
     return b;
@@ -930,6 +930,60 @@ class CaptureChecker {
 
 }  // namespace
 
+namespace {
+
+// Brackets that give neither 'shutter' nor 'stops' take the picture's EXIF exposure time; a
+// picture without one is a problem naming the bracket's field and the file.
+void exif_shutters(Reader& r, CaptureManifest& m) {
+  auto fill = [&](Bracket& b, const std::string& field, bool base_shutter) {
+    if (!b.shutter_from_exif || b.shutter || b.stops || b.image.value.empty()) return;
+    std::error_code ec;
+    if (!fs::exists(b.image.value, ec)) return;  // the checker reports the missing file
+    std::optional<double> t;
+    std::string why = "has no EXIF exposure time (Exif.Photo.ExposureTime)";
+    try {
+      t = io::read_exif(b.image.value).exposure_time;
+    } catch (const UserError& e) {
+      why = fmt::format("has no readable EXIF block ({})", e.what());
+    }
+    if (!t) {
+      // The picture as seen from the manifest's folder (how the manifest names it).
+      fs::path shown = fs::absolute(b.image.value)
+                           .lexically_normal()
+                           .lexically_relative(fs::absolute(m.folder).lexically_normal());
+      if (shown.empty()) shown = b.image.value;
+      if (base_shutter) {  // a condition's one picture at its 'shutter'
+        b.shutter_from_exif = false;
+        return;
+      }
+      r.problem(b.loc, field_key(field, "shutter"),
+                fmt::format("expected 'shutter' (like 1/15) or 'stops' (like +2/3), or a picture "
+                            "carrying its exposure time in EXIF; found neither: {} {}",
+                            shown.string(), why));
+      return;
+    }
+    b.shutter = Located<double>{*t, b.loc};
+    b.shutter_from_exif = true;
+  };
+  for (std::size_t i = 0; i < m.conditions.size(); ++i) {
+    Condition& c = m.conditions[i];
+    const std::string f = field_key(field_index("conditions", i), "brackets");
+    // Without EXIF, a condition's single picture may take the condition's own 'shutter'.
+    const bool base = c.shutter.has_value() && c.brackets.size() == 1;
+    for (std::size_t j = 0; j < c.brackets.size(); ++j)
+      fill(c.brackets[j], field_index(f, j), base);
+    // A probe given as one picture (image:, latlong:) has no exposure: only bracket lists.
+    if (c.probe && c.probe->brackets.size() > 1)
+      for (std::size_t j = 0; j < c.probe->brackets.size(); ++j)
+        fill(
+            c.probe->brackets[j],
+            field_index(field_key(field_key(field_index("conditions", i), "probe"), "brackets"), j),
+            false);
+  }
+}
+
+}  // namespace
+
 namespace detail {
 
 /// Decodes and checks a capture from an already loaded YAML root (validate and tests use it).
@@ -941,6 +995,7 @@ std::optional<CaptureManifest> check_capture_node(const YAML::Node& root, const 
   Reader reader(path.string(), m.folder, problems);
   std::size_t before = problems.items.size();
   CaptureDecoder(reader, m).decode(root);
+  exif_shutters(reader, m);
   // Meaning is checked even after structural problems, so one run reports everything; the
   // checks skip values that failed to decode.
   CaptureChecker(reader, m).check();

@@ -39,11 +39,17 @@ struct Camera {
   Loc loc;                               ///< the `camera:` mapping
 };
 
-/// One exposure of a bracket. Exactly one of `shutter` and `stops` is set.
+/// One exposure of a bracket. Exactly one of `shutter` and `stops` is set (a bracket that
+/// gives neither takes its shutter from the picture's EXIF exposure time, or the manifest is
+/// refused naming the file and field).
 struct Bracket {
   Located<std::filesystem::path> image;  ///< resolved path of the picture
-  /// Exposure time in seconds (> 0, finite), parsed from "1/15", "0.5", "1.3\"", "2s", 30.
+  /// Exposure time in seconds (> 0, finite), parsed from "1/15", "0.5", "1.3\"", "2s", 30,
+  /// or read from EXIF (shutter_from_exif; its location is the bracket's).
   std::optional<Located<double>> shutter;
+  /// The bracket gives neither shutter nor stops: shutter is the picture's
+  /// Exif.Photo.ExposureTime (a picture without one makes the manifest invalid).
+  bool shutter_from_exif = false;
   /// Exposure offset in stops (factor 2 per stop) from the condition's base exposure
   /// (Condition::shutter when given), parsed from "+2/3", "-1", 0.
   std::optional<Located<double>> stops;

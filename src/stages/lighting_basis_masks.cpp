@@ -172,6 +172,8 @@ void run_lighting_basis(const StageIO& io) {
   const int width = p.integer_in("width", 0, 0, 1 << 16);
   const int height = p.integer_in("height", 0, 0, 1 << 16);
   const nlohmann::json& mask_of = p.raw("mask_of");
+  const nlohmann::json& overlaps = p.raw("overlaps");
+  const bool probe_units = p.choice("units", "envmap", {"envmap", "probe"}) == "probe";
   p.finish();
   std::vector<double> angles = {0.0};
   if (!rot.is_null()) {
@@ -229,9 +231,75 @@ void run_lighting_basis(const StageIO& io) {
           fail("lighting_basis: condition {} has no mask in the {} mask set", c, chosen);
         masks[c].assign(static_cast<std::size_t>(w) * h, 1);
       }
+    // Overlap removal (5.4.3) left condition k with only the part of its light that condition
+    // j lacks (full window - half window), so its mask loses j's mask: the masks stay
+    // disjoint and no solid angle is counted twice.
+    if (!overlaps.is_null()) {
+      if (!overlaps.is_array())
+        fail("lighting_basis: 'overlaps' must be a list of [k, j] condition pairs, found {}",
+             overlaps.dump());
+      for (const auto& pair : overlaps) {
+        if (!pair.is_array() || pair.size() != 2 || !pair[0].is_number_integer() ||
+            !pair[1].is_number_integer())
+          fail("lighting_basis: 'overlaps' entries must be [k, j] condition indices, found {}",
+               pair.dump());
+        const int k = pair[0].get<int>(), j = pair[1].get<int>();
+        if (k < 0 || j < 0 || k >= conditions || j >= conditions || k == j)
+          fail("lighting_basis: 'overlaps' names conditions {} and {}; there are {}", k, j,
+               conditions);
+        auto& mk = masks[static_cast<std::size_t>(k)];
+        const auto& mj = masks[static_cast<std::size_t>(j)];
+        if (mk.size() == mj.size())
+          for (std::size_t q = 0; q < mk.size(); ++q)
+            if (mj[q]) mk[q] = 0;
+      }
+      info["overlaps"] = overlaps;
+    }
     basis = make_mask_basis(std::move(masks), w, h, residual ? dark_index : -1);
     info["source"] = "masks";
     info["mask_set"] = chosen;
+  }
+  // units probe: each mask's env-map integral is divided by the same mask's integral of the
+  // condition's own (processed) probe, per channel, so that weight x image is the object under
+  // the env map's light in that mask, in the capture's radiance units (what ground truth is in).
+  std::vector<double> probe_energy;
+  if (probe_units) {
+    const auto& pf = io.input_list("probes");
+    if (pf.size() != static_cast<std::size_t>(conditions))
+      fail("lighting_basis: units 'probe' needs one probe per condition ({}), found {}", conditions,
+           pf.size());
+    nlohmann::json unlit = nlohmann::json::array();
+    for (int k = 0; k < conditions; ++k) {
+      Image pr = io::read_image(pf[static_cast<std::size_t>(k)]);
+      if (pr.width != w || pr.height != h) pr = math::resample_latlong(pr, w, h);
+      const auto e = integrate_masks(pr, basis);
+      double peak = 0.0;
+      for (int c = 0; c < 3; ++c) {
+        const double v = e[static_cast<std::size_t>(k) * 3 + c];
+        if (!std::isfinite(v))
+          fail("{}: the probe integrates to a non-finite value over its mask",
+               pf[static_cast<std::size_t>(k)].string());
+        probe_energy.push_back(v);
+        peak = std::max(peak, v);
+      }
+      if (!(peak > 0.0)) unlit.push_back(k);
+    }
+    info["units"] = "probe";
+    info["probe_energy"] = probe_energy;
+    if (static_cast<int>(unlit.size()) == conditions)
+      fail(
+          "lighting_basis: no condition's probe holds any light inside its mask ({} probes, "
+          "first {}): the capture cannot be relit in probe units (check the probes and masks, "
+          "or use lighting_basis.units envmap)",
+          conditions, pf.front().string());
+    if (!unlit.empty()) {
+      info["unlit_conditions"] = unlit;
+      info["unlit_reason"] =
+          "these conditions' probes hold no light inside their masks: weight 0 (their images "
+          "cannot be scaled to the env map)";
+    }
+  } else {
+    info["units"] = "envmap";
   }
   Weights weights;
   weights.rotations = static_cast<int>(angles.size());
@@ -240,7 +308,17 @@ void run_lighting_basis(const StageIO& io) {
   for (std::size_t r = 0; r < angles.size(); ++r) {
     const Image rotated =
         angles[r] == 0.0 ? envmap : math::rotate_latlong_y(envmap, angles[r] * math::kPi / 180.0);
-    const auto wk = integrate_masks(rotated, basis);
+    auto wk = integrate_masks(rotated, basis);
+    if (probe_units) {
+      for (std::size_t q = 0; q < wk.size(); ++q) {
+        // A channel with (almost) no probe light in the mask contributes nothing rather than
+        // dividing by ~0; 1e-9 of the condition's brightest channel is the cut-off.
+        const std::size_t k = q / 3;
+        const double peak =
+            std::max({probe_energy[3 * k], probe_energy[3 * k + 1], probe_energy[3 * k + 2]});
+        wk[q] = probe_energy[q] > 1e-9 * peak && peak > 0.0 ? wk[q] / probe_energy[q] : 0.0;
+      }
+    }
     weights.w.insert(weights.w.end(), wk.begin(), wk.end());
     io.report(static_cast<double>(r + 1) / static_cast<double>(angles.size()), "rotation");
   }

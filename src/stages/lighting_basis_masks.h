@@ -81,7 +81,13 @@ MaskSetChoice choose_mask_set(const Image& envmap, double threshold);
 /// dark_index (condition index of the dark room or -1), residual (true: the dark room gets the
 /// residual mask), rotations_deg ([0]), width/height (working resolution the env map is
 /// resampled to, energy preserving; default its own), mask_of (condition index of each mask in
-/// the list; default 0..N-1; a dark room without a mask gets the whole sphere). Outputs:
+/// the list; default 0..N-1; a dark room without a mask gets the whole sphere), overlaps
+/// ([[k, j], ...]: condition k's images had condition j's subtracted, so mask k loses mask j's
+/// pixels), units (envmap:
+/// eq. 5.9 as the thesis wrote it, radiance x sr; probe: eq. 5.9 divided per channel by the
+/// same mask's integral of the condition's own probe, input "probes" (one processed lat-long
+/// probe per condition), which puts relit frames in the capture's radiance units; a condition
+/// without probe light in its mask gets weight 0 and is named in basis.json). Outputs:
 /// weights.rla, weights.json (K x N x 3, as the integrate stage writes them), envmap.exr (the
 /// working-resolution map), masks.rla (f32 [N, H, W] of 0/1), basis.json (pixels per mask,
 /// the mask set used, the measure and the reason). Throws UserError when a mask set is

@@ -13,6 +13,7 @@
 #include "math/nnls.h"
 #include "math/pca.h"
 #include "stages/integrate.h"
+#include "stages/lighting_basis_masks.h"
 #include "stages/params.h"
 
 namespace relight::stages {
@@ -226,6 +227,8 @@ void run_optimise(const StageIO& io) {
   options.ridge = p.number_in("ridge", 1e-9, 0.0, 1.0);
   options.components = p.integer_in("components", 0, 0, 100000);
   options.max_evaluations = p.integer_in("max_evaluations", 5000, 1, 100000000);
+  const bool rescale_by_size =
+      p.choice("rescale", "mask_size", {"mask_size", "none"}) == "mask_size";
   p.finish();
   const auto& wfiles = io.input_list("weights");
   if (wfiles.size() != 2)
@@ -238,6 +241,8 @@ void run_optimise(const StageIO& io) {
   const int n = in.lights;
   std::vector<float> masks;
   std::vector<Image> probes;
+  MaskBasis mask_basis;
+  std::vector<double> mask_pixels;
   if (basis == "masks") {
     const io::MappedArray m(io.input("masks"));
     if (m.shape().size() != 3 || m.shape()[0] != static_cast<std::uint64_t>(n) ||
@@ -246,6 +251,12 @@ void run_optimise(const StageIO& io) {
       fail("optimise: {} must be a [{}, {}, {}] mask array", io.input("masks").string(), n,
            envmap.height, envmap.width);
     masks.assign(m.f32(), m.f32() + m.element_count());
+    mask_basis.width = envmap.width;
+    mask_basis.height = envmap.height;
+    mask_basis.count = n;
+    mask_basis.member.resize(masks.size());
+    for (std::size_t q = 0; q < masks.size(); ++q) mask_basis.member[q] = masks[q] > 0.5f ? 1 : 0;
+    for (int k = 0; k < n; ++k) mask_pixels.push_back(static_cast<double>(mask_basis.pixels(k)));
   } else {
     for (const auto& f : io.input_list("probes")) {
       Image pr = io::read_image(f);
@@ -266,13 +277,25 @@ void run_optimise(const StageIO& io) {
     if (basis == "masks") {
       std::vector<double> wk(in.w.begin() + static_cast<std::ptrdiff_t>(r) * n * 3,
                              in.w.begin() + static_cast<std::ptrdiff_t>(r + 1) * n * 3);
-      const QuadraticProblem q =
-          problem_in_space(mask_problem(masks, n, rotated, wk), options.space, options.components);
+      // alpha_k of eq. 5.12 is the env map's own integral over mask k (eq. 5.9), whatever units
+      // the incoming weights are in (lighting_basis units: probe divides them by the probes).
+      const std::vector<double> alpha_rgb = integrate_masks(rotated, mask_basis);
+      const QuadraticProblem q = problem_in_space(mask_problem(masks, n, rotated, alpha_rgb),
+                                                  options.space, options.components);
       const OptimiseResult res = solve_box_least_squares(q, options);
+      // x_k alpha_k approximates the map per pixel, so x_k |M_k| is the share of mask k's energy
+      // the fit keeps: 1 for disjoint masks (nothing to correct), < 1 where masks overlap.
+      std::vector<double> factor(static_cast<std::size_t>(n));
+      for (int k = 0; k < n; ++k) {
+        const auto kk = static_cast<std::size_t>(k);
+        factor[kk] = rescale_by_size ? res.x[kk] * mask_pixels[kk] : res.x[kk];
+        if (!std::isfinite(factor[kk])) factor[kk] = 0.0;
+      }
       for (int k = 0; k < n; ++k)
         for (int c = 0; c < 3; ++c)
           out.w[(static_cast<std::size_t>(r) * n + k) * 3 + c] =
-              res.x[static_cast<std::size_t>(k)] * wk[static_cast<std::size_t>(k) * 3 + c];
+              factor[static_cast<std::size_t>(k)] * wk[static_cast<std::size_t>(k) * 3 + c];
+      entry["factor"] = factor;
       entry.update({{"x", res.x},
                     {"objective", res.objective},
                     {"evaluations", res.evaluations},

@@ -9,7 +9,11 @@
 /// Two designs of A are offered:
 ///  - `masks` (the thesis's eq. 5.12): column k is alpha_k (the mean-channel weight of mask k
 ///    after integration) on the pixels of mask k, y = I sin(theta) (intensity x solid angle),
-///    and the optimised weight of condition k is x_k times its integrated RGB weight;
+///    and the optimised weight of condition k is x_k |M_k| times its incoming RGB weight
+///    (rescale mask_size, the default: x_k alpha_k approximates the map per pixel, so x_k |M_k|
+///    is the share of mask k's energy kept, 1 for disjoint masks; the incoming weight may be in
+///    any units, e.g. lighting_basis units probe) or x_k times it (rescale none: the thesis's
+///    literal weights, of order 1/|M_k|);
 ///  - `probes`: column k is condition k's own lat-long probe, y the env map, both times
 ///    sqrt(solid angle) so the norm is the L2 norm on the sphere; solved per colour channel,
 ///    the optimised weight of condition k in channel c is x_kc. This is the projection of the
@@ -89,7 +93,8 @@ QuadraticProblem probe_problem(const std::vector<Image>& probes, const Image& en
 /// Stage `optimise`. Inputs: "envmap" (working-resolution map), "weights" (weights.rla and
 /// weights.json of lighting_basis or integrate), and "masks" (masks.rla; basis masks) or
 /// "probes" (one lat-long probe per condition; basis probes). Params: basis (masks | probes,
-/// default masks), space (original | pca), solver (nnls | lbfgs | mma), upper (bound, default
+/// default masks), rescale (mask_size | none, masks basis), space (original | pca), solver
+/// (nnls | lbfgs | mma), upper (bound, default
 /// none), ridge (1e-9), components (0), max_evaluations (NLopt, 5000). Outputs: weights.rla,
 /// weights.json (optimised, same shape and angles) and optimise.json (per rotation: x, objective,
 /// evaluations, status).

@@ -235,6 +235,17 @@ CaptureSummary write_office_room(const Scene& scene, const CaptureOptions& o,
                               ladder[static_cast<std::size_t>(idx)].label);
       shutters.push_back(ladder[static_cast<std::size_t>(idx)].label);
     }
+    if (cond.role == "reference") {
+      // The pipeline merges every condition in the reference condition's units: sensor value
+      // of its first listed bracket per unit radiance (t ISO/100 (8/N)^2). The truth stage
+      // multiplies the analytic scene's radiance by this to compare with relit frames.
+      ExposureSettings first = settings;
+      first.shutter = ladder[static_cast<std::size_t>(middle - 6)].seconds;
+      truth["linear_scale"] = exposure_gain(first);
+      truth["linear_scale_meaning"] =
+          "radiance -> merged image units: the reference condition's first bracket, t ISO/100 "
+          "(8/N)^2";
+    }
     truth["conditions"][cond.id]["shutters"] = shutters;
     truth["conditions"][cond.id]["probe"] = "truth/probes/" + cond.id + ".exr";
     truth["conditions"][cond.id]["radiance"] = "truth/radiance/" + cond.id + ".exr";
@@ -256,6 +267,12 @@ CaptureSummary write_office_room(const Scene& scene, const CaptureOptions& o,
         light_centre(l, th, ph);
         conds += fmt::format("      - {{theta: {:.4f}, phi: {:.4f}}}\n", th, ph);
       }
+    } else {
+      // The dark room's light is the indirect wall light: a user picks its brightest direction
+      // (the gradient of office_indirect_radiance), so manual Voronoi cells work too.
+      const math::SphericalAngles a = math::angles_from_direction(math::Vec3{0.6, 0.8, 0.0});
+      conds += fmt::format("    lights:\n      - {{theta: {:.4f}, phi: {:.4f}}}\n", a.theta / kDeg,
+                           a.phi / kDeg);
     }
     high_set.push_back(mask_of(cond.lights, kHighFreqPad, o.probe_width));
     low_set.push_back(mask_of(cond.lights, kLowFreqPad, o.probe_width));

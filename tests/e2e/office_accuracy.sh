@@ -1,0 +1,81 @@
+#!/usr/bin/env bash
+# Office-room methods against ground truth (issue 6, items 1 and 3), through `bench office`
+# (synthetic office capture with ground truth -> pipelines planned and run by the real planner
+# and executor -> metrics against the analytic scene). Small: a 48x36 capture, 64x32 working
+# map, the real studio env map, rotations 0 and 2 degrees. Pins:
+#  - the default method (masks + original-space optimisation) stays within 0.5 relative RMSE
+#    (measured 0.36; nine conditions cannot resolve the studio's softboxes) and within 5% of
+#    masks without optimisation (measured 2.6% worse: "never worse" does not hold here);
+#  - a deliberately wrong input (eq. 5.9 weights without the probe units) is far off (> 5x);
+#  - masks with and without original-space optimisation change under a 2-degree rotation by at
+#    most 3x the true change + 0.02 (bench office reports every method's change, PCA's too);
+#  - under an env map that is the reference condition's own probe, the probe projection
+#    relights the reference picture within 5% (the truth units are right).
+set -euo pipefail
+src="${RELIGHT_SOURCE_DIR:?}"
+bin="${RELIGHT_BIN:?}"
+tmp="$(mktemp -d)"
+trap 'rm -rf "$tmp"' EXIT
+if ! "$bin" bench --help 2>/dev/null | grep -q '^ *office '; then
+  echo "skipped: this build has no bench office"
+  exit 0
+fi
+env="$src/captures/envmaps/studio_small_03_256.hdr"
+cd "$src"
+"$bin" bench office --size 48x36 --probe-width 64 --ball-size 64 --working-width 64 \
+  --angles 0 2 --envmaps "$env" --methods masks masks_original masks_thesis_units \
+  --csv "$tmp/acc.csv" --work "$tmp/work" > "$tmp/table.md" 2> "$tmp/err.txt" ||
+  { cat "$tmp/table.md" "$tmp/err.txt"; tail -n 40 "$tmp/work/runs.log" || true; exit 1; }
+cat "$tmp/table.md"
+/usr/bin/python3 - "$tmp/acc.csv" <<'PY'
+import csv, math, sys
+rows = list(csv.DictReader(open(sys.argv[1])))
+by = {(r["method"], r["env"]): r for r in rows}
+envs = sorted({r["env"] for r in rows})
+assert len(envs) == 1, envs
+f = lambda m, e, k: float(by[(m, e)][k])
+for r in rows:
+    assert not r["error"], r
+    for k in ("mean_relative_rmse", "max_relative_rmse", "change_2deg", "true_change_2deg"):
+        assert math.isfinite(float(r[k])), (r["method"], r["env"], k, r[k])
+for e in envs:
+    none, orig = f("masks", e, "mean_relative_rmse"), f("masks_original", e, "mean_relative_rmse")
+    wrong = f("masks_thesis_units", e, "mean_relative_rmse")
+    print(f"{e}: masks {none:.4f}, + original-space optimisation {orig:.4f}, "
+          f"eq. 5.9 as written {wrong:.4f}")
+    assert orig < 0.5, (e, orig)
+    # Measured: +2.6% (0.358 vs 0.349). Eq. 5.12 fits the map's intensity on the masks without
+    # seeing the probes, so it is not guaranteed to help; it must stay within 5% of none.
+    assert orig <= none * 1.05, f"{e}: original-space optimisation {orig} vs none {none}"
+    assert wrong > 5 * orig, f"{e}: wrong units {wrong} not far from {orig}"
+    true = f("masks", e, "true_change_2deg")
+    for m in ("masks", "masks_original"):
+        c = f(m, e, "change_2deg")
+        print(f"  {m}: change at 2 deg {c:.4f} (truth {true:.4f})")
+        assert c <= 3 * true + 0.02, f"{e}: {m} changes {c} under 2 degrees (truth {true})"
+PY
+# Units: under an env map that IS the reference condition's true probe, the probe projection
+# (optimise basis probes) must relight the reference picture: the truth chain (merged units,
+# synth's linear_scale, the normalisation) is right only if this error is small; eq. 5.9 weights
+# without the probe units are far off.
+cap="$tmp/work/capture"
+ref_env="$cap/truth/probes/right_window_full.exr"
+for v in probes envmap; do
+  extra=()
+  if [ "$v" = probes ]; then extra=(--set stages.optimise.basis=probes); fi
+  if [ "$v" = envmap ]; then extra=(--set stages.lighting_basis.units=envmap); fi
+  "$bin" run pipelines/office_room.yaml --capture "$cap/capture.yaml" --out "$tmp/ref_$v" \
+    --cache "$tmp/work/cache" --set "render.envmaps=[$ref_env]" --set 'render.rotations=[0]' \
+    --set render.working_resolution=[64,32] --set outputs.video=no "${extra[@]}" \
+    > "$tmp/ref_$v.txt" 2>&1 || { cat "$tmp/ref_$v.txt"; exit 1; }
+done
+/usr/bin/python3 - "$tmp" <<'PY'
+import json, sys
+t = sys.argv[1]
+good = json.load(open(f"{t}/ref_probes/metrics.json"))["summary"]["mean_relative_rmse"]
+bad = json.load(open(f"{t}/ref_envmap/metrics.json"))["summary"]["mean_relative_rmse"]
+print(f"reference probe as env map: probe projection {good:.4f}, eq. 5.9 as written {bad:.4f}")
+assert good < 0.05, good
+assert bad > 0.5, bad
+PY
+echo ok
