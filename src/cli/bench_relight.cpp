@@ -320,6 +320,8 @@ int run(const RelightBenchOptions& o) {
   // the same pixels. The peak memory of the pipeline's path is read before anything else big
   // exists.
   double t_stack_masked = 0, peak_masked = 0, masked_bytes = 0;
+  // What the process holds before any stack: libraries, the scene, the weights.
+  const double peak_before = peak_rss_bytes();
   int per_block_masked = 0;
   PathResult gemm_masked, loop_masked;
   if (o.mask) {
@@ -422,14 +424,16 @@ int run(const RelightBenchOptions& o) {
     ratio("speed-up like for like: loop / gemm, compacted", loop_masked, gemm_masked);
   }
   ratio("speed-up like for like: loop / gemm, full images", loop_full, gemm_full);
-  if (o.mask)
-    line("peak memory, pipeline path (ru_maxrss)",
-         fmt::format("{:>9} = {:.2f} x the compacted stack ({}, {})", gigabytes(peak_masked),
-                     peak_masked / masked_bytes, gigabytes(masked_bytes), o.precision));
-  else
-    line("peak memory, pipeline path (ru_maxrss)",
-         fmt::format("{:>9} = {:.2f} x the stack ({}, {})", gigabytes(peak_after_full_gemm),
-                     peak_after_full_gemm / full_bytes, gigabytes(full_bytes), o.precision));
+  const double peak_path = o.mask ? peak_masked : peak_after_full_gemm;
+  const double path_bytes = o.mask ? masked_bytes : full_bytes;
+  line("peak memory, pipeline path (ru_maxrss)",
+       fmt::format("{:>9} = {:.2f} x the {}stack ({}, {})", gigabytes(peak_path),
+                   peak_path / path_bytes, o.mask ? "compacted " : "", gigabytes(path_bytes),
+                   o.precision));
+  line("  of which above the process before the stack",
+       fmt::format("{:>9} = {:.2f} x the stack   (before: {} for libraries, scene, weights)",
+                   gigabytes(peak_path - peak_before), (peak_path - peak_before) / path_bytes,
+                   gigabytes(peak_before)));
   line("peak memory, whole bench (both stacks)", fmt::format("{:>9}", gigabytes(peak_end)));
   std::vector<std::string> diffs;
   if (o.mask) {
