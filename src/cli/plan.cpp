@@ -15,6 +15,7 @@ namespace relight::cli {
 Plan plan_light_stage(const manifest::PipelineManifest&, const manifest::CaptureManifest&);
 Plan plan_office_room(const manifest::PipelineManifest&, const manifest::CaptureManifest&);
 Plan plan_free_form(const manifest::PipelineManifest&, const manifest::CaptureManifest&);
+Plan plan_simulated_office(const manifest::PipelineManifest&, const manifest::CaptureManifest&);
 
 namespace {
 constexpr PipelinePlanner kPlanners[] = {
@@ -22,6 +23,7 @@ constexpr PipelinePlanner kPlanners[] = {
     {manifest::PipelineKind::light_stage, plan_light_stage},
     {manifest::PipelineKind::office_room, plan_office_room},
     {manifest::PipelineKind::free_form, plan_free_form},
+    {manifest::PipelineKind::simulated_office, plan_simulated_office},
 };
 }  // namespace
 

@@ -117,7 +117,11 @@ void run_evaluate(const StageIO& io) {
   if (mode == "truth") {
     p.finish();
     const FrameSet frames = read_frame_set(io.input("frames"));
-    const auto& truth = io.input_list("truth");
+    // The reference: one image per frame, or another frame set (a folder such as relight's
+    // relit/, e.g. the dense method's frames in the simulated office room).
+    std::vector<std::filesystem::path> truth = io.input_list("truth");
+    if (truth.size() == 1 && std::filesystem::is_directory(truth[0]))
+      truth = read_frame_set(truth[0]).files;
     if (truth.size() != frames.files.size())
       fail("evaluate: {} ground-truth images for {} frames", truth.size(), frames.files.size());
     std::vector<ImageError> errors;

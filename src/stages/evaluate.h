@@ -42,9 +42,10 @@ Image predict_left_out(const StackView& stack, const LightSet& lights, int k,
                        LooInterpolation interpolation, double sigma_rad);
 
 /// Stage `evaluate`. Params: mode (truth | leave_one_light_out). truth: inputs "frames" (a
-/// frame set) and "truth" (one image per frame, in order), optional "mask"; leave_one_light_out:
-/// inputs "stack", "lights", optional "mask", params interpolation (list of nearest, gaussian;
-/// default both), sigma_deg (default 10). Output: metrics.json with per-frame (or per-light)
+/// frame set) and "truth" (one image per frame, in order, or one frame-set folder such as
+/// another relight node's relit/), optional "mask"; leave_one_light_out: inputs "stack",
+/// "lights", optional "mask", params interpolation (list of nearest, gaussian; default both),
+/// sigma_deg (default 10). Output: metrics.json with per-frame (or per-light)
 /// relative RMSE and PSNR and their means.
 void run_evaluate(const StageIO& io);
 

@@ -23,6 +23,7 @@ void run_relight(const StageIO&);
 void run_background(const StageIO&);
 void run_frames(const StageIO&);
 void run_evaluate(const StageIO&);
+void run_simulate(const StageIO&);
 void run_highlight_direction(const StageIO&);
 void run_collect_directions(const StageIO&);
 
@@ -46,6 +47,7 @@ constexpr StageKind kKinds[] = {
     {"background", 1, run_background},
     {"frames", 1, run_frames},
     {"evaluate", 1, run_evaluate},
+    {"simulate", 1, run_simulate},
     {"highlight_direction", 1, run_highlight_direction},
     {"collect_directions", 1, run_collect_directions},
 };
