@@ -178,7 +178,7 @@ std::string bar_chart(const std::vector<double>& values, const std::vector<std::
   }
   // Axis labels: the names when few and short, else every few indices (names in tooltips).
   bool names = values.size() <= 16;
-  for (const auto& l : labels) names = names && l.size() * 6.0 < bw * 1.8;
+  for (const auto& l : labels) names = names && l.size() * 6.5 < bw;
   const std::size_t step = names ? 1 : std::max<std::size_t>(1, values.size() / 16);
   for (std::size_t i = 0; i < values.size(); i += step)
     s += fmt::format(
