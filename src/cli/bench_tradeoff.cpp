@@ -305,18 +305,25 @@ std::string xml_escape(const std::string& t) {
 std::string svg(const std::vector<Result>& results, const std::string& title) {
   const double W = 760, H = 460, left = 80, right = 190, top = 50, bottom = 60;
   const double pw = W - left - right, ph = H - top - bottom;
-  double tmin = std::numeric_limits<double>::max(), tmax = 0, emax = 0;
+  double tmin = std::numeric_limits<double>::max(), tmax = 0;
+  double emin = std::numeric_limits<double>::max(), emax = 0;
   for (const Result& r : results) {
     tmin = std::min(tmin, r.wall_s);
     tmax = std::max(tmax, r.wall_s);
-    emax = std::max(emax, r.mean_rel_rmse);
+    emin = std::min(emin, std::max(r.mean_rel_rmse, 1e-6));
+    emax = std::max(emax, std::max(r.mean_rel_rmse, 1e-6));
   }
+  // Both axes logarithmic: times and errors of different captures span decades.
   double lx0 = std::floor(std::log10(std::max(tmin, 1e-3) / 1.2));
   double lx1 = std::ceil(std::log10(std::max(tmax, 1e-3) * 1.2));
   if (lx1 <= lx0) lx1 = lx0 + 1;
-  const double ey = emax > 0 ? emax * 1.15 : 1.0;
+  double ly0 = std::floor(std::log10(emin / 1.2));
+  double ly1 = std::ceil(std::log10(emax * 1.2));
+  if (ly1 <= ly0) ly1 = ly0 + 1;
   auto X = [&](double t) { return left + (std::log10(t) - lx0) / (lx1 - lx0) * pw; };
-  auto Y = [&](double e) { return top + ph - e / ey * ph; };
+  auto Y = [&](double e) {
+    return top + ph - (std::log10(std::max(e, 1e-6)) - ly0) / (ly1 - ly0) * ph;
+  };
   std::string s = fmt::format(
       "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
       "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{0}\" height=\"{1}\" viewBox=\"0 0 {0} "
@@ -340,18 +347,21 @@ std::string svg(const std::vector<Result>& results, const std::string& title) {
           x, top, top + ph, top + ph + 16, t);
     }
   }
-  for (int k = 0; k <= 5; ++k) {
-    const double e = ey * k / 5.0;
-    s += fmt::format(
-        "<line x1=\"{0}\" y1=\"{1:.1f}\" x2=\"{2}\" y2=\"{1:.1f}\" stroke=\"#ddd\"/>"
-        "<text x=\"{3}\" y=\"{4:.1f}\" text-anchor=\"end\">{5:.3g}</text>\n",
-        left, Y(e), left + pw, left - 6, Y(e) + 4, e);
+  for (double d = ly0; d <= ly1 + 1e-9; d += 1) {
+    for (double m : {1.0, 2.0, 5.0}) {
+      const double e = m * std::pow(10.0, d);
+      if (std::log10(e) > ly1 + 1e-9) break;
+      s += fmt::format(
+          "<line x1=\"{0}\" y1=\"{1:.1f}\" x2=\"{2}\" y2=\"{1:.1f}\" stroke=\"#ddd\"/>"
+          "<text x=\"{3}\" y=\"{4:.1f}\" text-anchor=\"end\">{5:g}</text>\n",
+          left, Y(e), left + pw, left - 6, Y(e) + 4, e);
+    }
   }
   s += fmt::format(
       "<text x=\"{}\" y=\"{}\" text-anchor=\"middle\">wall time per run, s (log scale, cold "
       "cache)</text>\n"
       "<text x=\"18\" y=\"{}\" text-anchor=\"middle\" transform=\"rotate(-90 18 {})\">mean "
-      "relative RMSE against truth</text>\n",
+      "relative RMSE against truth (log scale)</text>\n",
       left + pw / 2, H - 18, top + ph / 2, top + ph / 2);
   const char* colours[] = {"#1f77b4", "#d62728", "#2ca02c", "#9467bd"};
   std::vector<std::string> caps;
