@@ -11,7 +11,9 @@
 # Outputs: metrics.json (office vs dense), dense/frames/<env>, office/frames/<env>,
 # simulated/<condition>.exr, and for synthetic captures dense/metrics.json and
 # office/metrics.json (each against ground truth). Relative paths here are from this folder.
-# Frames are radiometric (normalise: none) so the two methods are compared in the same units.
+# Frames are radiometric (normalise: none) so the two methods are compared in the same units;
+# the office weights are the projection of the env map on the conditions' probes (optimise
+# basis: probes), stable where the masks basis is not (--set stages.optimise.basis=masks).
 pipeline: simulated_office
 description: Light-stage relighting vs the office method on a simulated office capture of the same object.
 stages:
@@ -21,7 +23,7 @@ stages:
   probe_unwrap: {resolution: [128, 64]}
   find_lights: {method: masks, mask_set: auto, direction: centroid}
   lighting_basis: {threshold: 0.3, residual: true}
-  optimise: {space: original, solver: nnls}
+  optimise: {space: original, solver: nnls, basis: probes}
   background: {enabled: true, fov_deg: 53.13}
   frames: {fps: 30}
 render:

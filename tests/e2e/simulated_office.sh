@@ -5,14 +5,15 @@
 # office's nine unwrapped mirror-ball probes (the simulated office capture), relights that with
 # the office method and compares the two frame by frame in metrics.json.
 # Asserts: nine simulated images; 4 frames per method; the office method's relative RMSE against
-# the dense method below OFFICE_TOL on every frame (measured 0.28-0.52 on tiny_sky: nine
+# the dense method below OFFICE_TOL on every frame (measured 0.35-0.51 on tiny_sky: nine
 # conditions do what the light stage does with 64 lights, so the office method is far from
-# exact, as thesis 6.2 found; images lit by the next condition's probe gave 3.8 to 53); both
+# exact, as thesis 6.2 found; with the masks basis, images lit by the next condition's probe
+# gave 3.8 to 53); both
 # methods against ground truth (dense/metrics.json, office/metrics.json): the dense method within
 # 8% and closer to truth than the office method; and the simulation is faithful: the office
 # method on the simulated capture is as far from truth as the office pipeline on the real
 # (synthetic) office capture of the same scene, whose images are lit by their probes by
-# construction (mean relative RMSE within 0.1 of each other).
+# construction (mean relative RMSE within 0.05 of each other; measured 0.439 vs 0.443).
 set -euo pipefail
 src="${RELIGHT_SOURCE_DIR:?}"
 bin="${RELIGHT_BIN:?}"
@@ -43,7 +44,8 @@ done
 # The office pipeline on the office capture itself (its own truth, in its own units).
 "$bin" run pipelines/office_room.yaml --capture "$tmp/office/capture.yaml" --out "$tmp/real" \
   --cache "$tmp/cache" --set render.rotations=4 --set render.working_resolution=[64,32] \
-  --set stages.probe_unwrap.resolution=[64,32] > "$tmp/real.txt" 2>&1 ||
+  --set stages.probe_unwrap.resolution=[64,32] --set stages.optimise.basis=probes \
+  > "$tmp/real.txt" 2>&1 ||
   { cat "$tmp/real.txt"; fail "office_room run"; }
 
 /usr/bin/python3 - "$tmp/out" "$OFFICE_TOL" "$tmp/real/metrics.json" <<'PY'
@@ -71,7 +73,7 @@ import os
 if os.path.exists(real_path):
     real = json.load(open(real_path))["summary"]["mean_relative_rmse"]
     print(f"office method against truth: simulated capture {o:.4f}, real office capture {real:.4f}")
-    assert abs(o - real) < 0.1, (o, real)
+    assert abs(o - real) < 0.05, (o, real)
 else:
     print("office_room pipeline wrote no metrics.json: simulated-vs-real check skipped")
 sim = json.load(open(f"{out}/simulated/simulate.json"))
