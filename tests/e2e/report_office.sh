@@ -13,7 +13,8 @@ cd "$src"
 fail() { echo "FAIL: $*" >&2; exit 1; }
 check() { python3 tests/e2e/report_check.py "$@" || fail "report_check $*"; }
 
-"$bin" synth --kind office_room --size 48x32 --out "$tmp/cap" > /dev/null
+"$bin" synth --kind office_room --size 48x32 --probe-width 64 --ball-size 64 --out "$tmp/cap" \
+  > /dev/null
 "$bin" run pipelines/office_room.yaml --capture "$tmp/cap/capture.yaml" --out "$tmp/out" \
   --cache "$tmp/cache" --set render.rotations=2 --set 'render.working_resolution=[64,32]' \
   > "$tmp/log.txt" 2>&1 || { cat "$tmp/log.txt"; fail "run"; }
