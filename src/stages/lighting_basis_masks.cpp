@@ -50,6 +50,26 @@ std::vector<std::uint8_t> residual_mask(const std::vector<std::vector<std::uint8
   return r;
 }
 
+void remove_overlap(std::vector<std::uint8_t>& mask_k, std::vector<std::uint8_t>& mask_j,
+                    const Image& probe_k, const Image& probe_j) {
+  if (mask_k.size() != mask_j.size()) return;
+  const bool by_probe = !probe_k.empty() && !probe_j.empty() && probe_k.same_size(probe_j) &&
+                        probe_k.pixel_count() == mask_k.size();
+  auto intensity = [](const Image& im, std::size_t q) {
+    const float* v = im.pixel(static_cast<int>(q % static_cast<std::size_t>(im.width)),
+                              static_cast<int>(q / static_cast<std::size_t>(im.width)));
+    return im.channels >= 3 ? (static_cast<double>(v[0]) + v[1] + v[2]) / 3.0
+                            : static_cast<double>(v[0]);
+  };
+  for (std::size_t q = 0; q < mask_k.size(); ++q) {
+    if (!mask_k[q] || !mask_j[q]) continue;
+    if (by_probe && intensity(probe_k, q) > intensity(probe_j, q))
+      mask_j[q] = 0;
+    else
+      mask_k[q] = 0;
+  }
+}
+
 MaskBasis make_mask_basis(std::vector<std::vector<std::uint8_t>> masks, int width, int height,
                           int dark_index) {
   const std::size_t n = static_cast<std::size_t>(width) * height;
@@ -187,6 +207,19 @@ void run_lighting_basis(const StageIO& io) {
     envmap = math::resample_latlong(envmap, width, height);
   const int w = envmap.width, h = envmap.height;
   nlohmann::json info;
+  // units probe: the conditions' (processed) probes at the map's size, one per condition.
+  std::vector<Image> probes;
+  if (probe_units) {
+    const auto& pf = io.input_list("probes");
+    if (pf.size() != static_cast<std::size_t>(conditions))
+      fail("lighting_basis: units 'probe' needs one probe per condition ({}), found {}", conditions,
+           pf.size());
+    for (const auto& f : pf) {
+      Image pr = io::read_image(f);
+      if (pr.width != w || pr.height != h) pr = math::resample_latlong(pr, w, h);
+      probes.push_back(std::move(pr));
+    }
+  }
   MaskBasis basis;
   if (!io.input_list("cells").empty()) {
     const CellMap cells = read_cell_map(io.input("cells"), 1 << 30);
@@ -232,8 +265,9 @@ void run_lighting_basis(const StageIO& io) {
         masks[c].assign(static_cast<std::size_t>(w) * h, 1);
       }
     // Overlap removal (5.4.3) left condition k with only the part of its light that condition
-    // j lacks (full window - half window), so its mask loses j's mask: the masks stay
-    // disjoint and no solid angle is counted twice.
+    // j lacks (full window - half window), so the pixels of both masks go to the one whose
+    // probe is brighter there: the masks stay disjoint, no solid angle is counted twice, and a
+    // mask drawn wider than its window (low_freq sets) keeps k's light.
     if (!overlaps.is_null()) {
       if (!overlaps.is_array())
         fail("lighting_basis: 'overlaps' must be a list of [k, j] condition pairs, found {}",
@@ -247,11 +281,9 @@ void run_lighting_basis(const StageIO& io) {
         if (k < 0 || j < 0 || k >= conditions || j >= conditions || k == j)
           fail("lighting_basis: 'overlaps' names conditions {} and {}; there are {}", k, j,
                conditions);
-        auto& mk = masks[static_cast<std::size_t>(k)];
-        const auto& mj = masks[static_cast<std::size_t>(j)];
-        if (mk.size() == mj.size())
-          for (std::size_t q = 0; q < mk.size(); ++q)
-            if (mj[q]) mk[q] = 0;
+        remove_overlap(masks[static_cast<std::size_t>(k)], masks[static_cast<std::size_t>(j)],
+                       probe_units ? probes[static_cast<std::size_t>(k)] : Image{},
+                       probe_units ? probes[static_cast<std::size_t>(j)] : Image{});
       }
       info["overlaps"] = overlaps;
     }
@@ -265,13 +297,9 @@ void run_lighting_basis(const StageIO& io) {
   std::vector<double> probe_energy;
   if (probe_units) {
     const auto& pf = io.input_list("probes");
-    if (pf.size() != static_cast<std::size_t>(conditions))
-      fail("lighting_basis: units 'probe' needs one probe per condition ({}), found {}", conditions,
-           pf.size());
     nlohmann::json unlit = nlohmann::json::array();
     for (int k = 0; k < conditions; ++k) {
-      Image pr = io::read_image(pf[static_cast<std::size_t>(k)]);
-      if (pr.width != w || pr.height != h) pr = math::resample_latlong(pr, w, h);
+      const Image& pr = probes[static_cast<std::size_t>(k)];
       const auto e = integrate_masks(pr, basis);
       double peak = 0.0;
       for (int c = 0; c < 3; ++c) {

@@ -42,6 +42,14 @@ std::vector<std::uint8_t> mask_membership(const Image& mask, int width, int heig
 std::vector<std::uint8_t> residual_mask(const std::vector<std::vector<std::uint8_t>>& others,
                                         const std::vector<std::uint8_t>& dark, std::size_t size);
 
+/// Overlap removal (5.4.3) of condition k (full window, its light the part condition j lacks)
+/// against condition j (half window): every pixel in both masks goes to the condition whose
+/// processed probe is brighter there (mean of RGB), so the masks end disjoint and each keeps the
+/// light its probe holds. Without probes (empty images) mask k simply loses mask j, which empties
+/// k's light out of its mask when the masks are drawn wider than the lights (low-frequency sets).
+void remove_overlap(std::vector<std::uint8_t>& mask_k, std::vector<std::uint8_t>& mask_j,
+                    const Image& probe_k, const Image& probe_j);
+
 /// Assembles a basis from per-condition memberships (each W x H). When `dark_index` is in
 /// range, that condition's mask is replaced by the residual of the others. Throws UserError
 /// when a membership has the wrong size.

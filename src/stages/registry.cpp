@@ -36,7 +36,7 @@ constexpr StageKind kKinds[] = {
     {"colour_scale", 1, run_colour_scale},
     {"subtract", 1, run_subtract},
     {"find_lights", 1, run_find_lights},
-    {"lighting_basis", 2, run_lighting_basis},
+    {"lighting_basis", 3, run_lighting_basis},
     {"optimise", 2, run_optimise},
     {"probe_unwrap", 1, run_probe_unwrap},
     {"light_directions", 1, run_light_directions},

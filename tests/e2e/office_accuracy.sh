@@ -78,4 +78,32 @@ print(f"reference probe as env map: probe projection {good:.4f}, eq. 5.9 as writ
 assert good < 0.05, good
 assert bad > 0.5, bad
 PY
+# Wide (low_freq) masks with overlap removal: the full window's mask minus the half window's
+# once left a strip with almost none of the full window's (full - half) probe light, and units
+# probe divided by it: relative RMSE 18-47 against truth (masks, with or without optimisation,
+# tiny_sky at 64x32) where the high_freq masks give 0.3-0.6.
+for v in none original; do
+  extra=()
+  if [ "$v" = none ]; then
+    grep -v '^  optimise:' pipelines/office_room.yaml |
+      sed "s#envmaps/tiny_sky.hdr#$src/pipelines/envmaps/tiny_sky.hdr#" > "$tmp/noopt.yaml"
+    pipe="$tmp/noopt.yaml"
+  else
+    pipe=pipelines/office_room.yaml
+  fi
+  "$bin" run "$pipe" --capture "$cap/capture.yaml" --out "$tmp/low_$v" \
+    --cache "$tmp/work/cache" --set render.rotations=4 --set render.working_resolution=[64,32] \
+    --set stages.find_lights.mask_set=low_freq --set outputs.video=no \
+    > "$tmp/low_$v.txt" 2>&1 || { cat "$tmp/low_$v.txt"; exit 1; }
+done
+/usr/bin/python3 - "$tmp" <<'PY'
+import json, sys
+t = sys.argv[1]
+r = {v: json.load(open(f"{t}/low_{v}/metrics.json"))["summary"]["max_relative_rmse"]
+     for v in ("none", "original")}
+print(f"low_freq masks, tiny_sky: max relative RMSE masks {r['none']:.4f}, "
+      f"+ original-space optimisation {r['original']:.4f}")
+assert r["none"] < 2.0, r
+assert r["original"] < 2.0, r
+PY
 echo ok
