@@ -5,6 +5,7 @@
 #include <cctype>
 #include <vector>
 
+#include "base/error.h"
 #include "stages/frames.h"
 
 namespace relight::cli {
@@ -30,6 +31,37 @@ std::string env_name(const std::filesystem::path& p, std::set<std::string>& used
   for (int k = 2; used.count(name); ++k) name = fmt::format("{}_{}", base, k);
   used.insert(name);
   return name;
+}
+
+json integrate_params(const manifest::PipelineManifest& pipeline,
+                      const std::string& pipeline_name) {
+  json rotations = json::array();
+  for (double a : pipeline.render.rotations.value) rotations.push_back(a);
+  json integ = {{"rotations_deg", rotations}};
+  const json p = stage_params(pipeline, "integrate");
+  std::string kind = p.value("kind", "point");
+  if (kind == "gaussian") kind = "gaussian_angular";
+  integ["kind"] = kind;
+  if (p.contains("sigma")) {
+    if (!p["sigma"].is_number())
+      fail(
+          "{}: integrate.sigma must be a number of degrees for the {} pipeline (auto is for "
+          "office rooms), found {}",
+          where(pipeline, "integrate"), pipeline_name, p["sigma"].dump());
+    integ["sigma_deg"] = p["sigma"];
+  }
+  if (p.contains("variance")) integ["variance"] = p["variance"];
+  if (p.contains("intensities")) integ["intensities"] = p["intensities"];
+  return integ;
+}
+
+json voronoi_params_of(const manifest::PipelineManifest& pipeline) {
+  json v = json::object();
+  if (pipeline.render.working_resolution) {
+    v["width"] = pipeline.render.working_resolution->value[0];
+    v["height"] = pipeline.render.working_resolution->value[1];
+  }
+  return v;
 }
 
 json relight_params(const manifest::PipelineManifest& pipeline) {

@@ -27,6 +27,17 @@ std::string where(const manifest::PipelineManifest& pipeline, const std::string&
 /// against `used` with _2, _3... and added to it.
 std::string env_name(const std::filesystem::path& p, std::set<std::string>& used);
 
+/// The integrate stage's params for the Voronoi pipelines (light stage, free form): the
+/// rotations (render.rotations, degrees) and stages.integrate's kind (the schema's `gaussian`
+/// + `sigma` in degrees is the angular Gaussian; gaussian_pixel takes the thesis's pixel
+/// variance), variance and intensities. Throws UserError naming the manifest line when sigma
+/// is not a number of degrees (`auto` is for office rooms); `pipeline_name` goes in that message.
+nlohmann::json integrate_params(const manifest::PipelineManifest& pipeline,
+                                const std::string& pipeline_name);
+
+/// The voronoi stage's params: render.working_resolution as width and height, when given.
+nlohmann::json voronoi_params_of(const manifest::PipelineManifest& pipeline);
+
 /// The relight (and truth) params from render: normalise and exposure_stops.
 nlohmann::json relight_params(const manifest::PipelineManifest& pipeline);
 

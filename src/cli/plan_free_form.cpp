@@ -243,30 +243,8 @@ Plan plan_free_form(const PipelineManifest& pipeline, const CaptureManifest& cap
   }
 
   // 3. Per env map: cells, weights (all rotations), relight, display, truth (as the light stage).
-  json rotations = json::array();
-  for (double a : pipeline.render.rotations.value) rotations.push_back(a);
-  json integ = {{"rotations_deg", rotations}};
-  {
-    json p = stage_params(pipeline, "integrate");
-    std::string kind = p.value("kind", "point");
-    if (kind == "gaussian") kind = "gaussian_angular";
-    integ["kind"] = kind;
-    if (p.contains("sigma")) {
-      if (!p["sigma"].is_number())
-        fail(
-            "{}: integrate.sigma must be a number of degrees for the free-form pipeline (auto is "
-            "for office rooms), found {}",
-            where(pipeline, "integrate"), p["sigma"].dump());
-      integ["sigma_deg"] = p["sigma"];
-    }
-    if (p.contains("variance")) integ["variance"] = p["variance"];
-    if (p.contains("intensities")) integ["intensities"] = p["intensities"];
-  }
-  json voronoi_params = json::object();
-  if (pipeline.render.working_resolution) {
-    voronoi_params["width"] = pipeline.render.working_resolution->value[0];
-    voronoi_params["height"] = pipeline.render.working_resolution->value[1];
-  }
+  const json integ = integrate_params(pipeline, "free-form");
+  const json voronoi_params = voronoi_params_of(pipeline);
   const json relight = relight_params(pipeline);
   if (pipeline.render.envmaps.empty())
     fail("{}: render.envmaps is empty: give at least one lat-long env map",

@@ -83,34 +83,10 @@ Plan plan_light_stage(const manifest::PipelineManifest& pipeline,
     g.add(std::move(n));
   }
 
-  // Rotations, degrees.
-  json rotations = json::array();
-  for (double a : pipeline.render.rotations.value) rotations.push_back(a);
-
-  // Integration params: the schema's `kind: gaussian` + `sigma` (degrees) is the angular
-  // Gaussian; gaussian_pixel takes the thesis's pixel variance.
-  json integ = {{"rotations_deg", rotations}};
-  {
-    json p = stage_params(pipeline, "integrate");
-    std::string kind = p.value("kind", "point");
-    if (kind == "gaussian") kind = "gaussian_angular";
-    integ["kind"] = kind;
-    if (p.contains("sigma")) {
-      if (!p["sigma"].is_number())
-        fail(
-            "{}: integrate.sigma must be a number of degrees for the light-stage pipeline "
-            "(auto is for office rooms), found {}",
-            where(pipeline, "integrate"), p["sigma"].dump());
-      integ["sigma_deg"] = p["sigma"];
-    }
-    if (p.contains("variance")) integ["variance"] = p["variance"];
-    if (p.contains("intensities")) integ["intensities"] = p["intensities"];
-  }
-  json voronoi_params = json::object();
-  if (pipeline.render.working_resolution) {
-    voronoi_params["width"] = pipeline.render.working_resolution->value[0];
-    voronoi_params["height"] = pipeline.render.working_resolution->value[1];
-  }
+  // Weights of every rotation (the rotation count is a param of weights/<env> only), cells,
+  // relight.
+  const json integ = integrate_params(pipeline, "light-stage");
+  const json voronoi_params = voronoi_params_of(pipeline);
   const json relight = relight_params(pipeline);
 
   if (pipeline.render.envmaps.empty())

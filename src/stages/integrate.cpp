@@ -186,8 +186,7 @@ Weights read_weights(const std::filesystem::path& rla, const std::filesystem::pa
   return wt;
 }
 
-void run_integrate(const StageIO& io) {
-  ParamReader p("integrate", io.params);
+IntegrateOptions read_integrate_options(ParamReader& p) {
   IntegrateOptions o;
   const std::string kind =
       p.choice("kind", "point", {"point", "gaussian_pixel", "gaussian_angular"});
@@ -200,6 +199,12 @@ void run_integrate(const StageIO& io) {
   o.intensities = use == "divide"     ? IntensityUse::divide
                   : use == "multiply" ? IntensityUse::multiply
                                       : IntensityUse::ignore;
+  return o;
+}
+
+void run_integrate(const StageIO& io) {
+  ParamReader p("integrate", io.params);
+  const IntegrateOptions o = read_integrate_options(p);
   std::vector<double> angles{0.0};
   const auto& r = p.raw("rotations_deg");
   if (!r.is_null()) {

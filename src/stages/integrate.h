@@ -18,6 +18,7 @@
 
 #include "math/image.h"
 #include "stages/light_directions.h"
+#include "stages/params.h"
 #include "stages/stage.h"
 #include "stages/voronoi.h"
 
@@ -77,6 +78,11 @@ Weights weights_rotating_map(const Image& envmap, const LightSet& lights,
 
 /// Writes weights.rla (f32 array [K, N, 3]) and weights.json ({"angles_deg": [...]}) into `dir`.
 /// Throws UserError naming the file when a weight is not finite.
+/// Reads the integration params every stage that integrates shares: kind (point |
+/// gaussian_pixel | gaussian_angular), variance, sigma_deg and intensities (divide | multiply |
+/// ignore), with their defaults and ranges; the caller reads the rest and calls finish().
+IntegrateOptions read_integrate_options(ParamReader& p);
+
 void write_weights(const std::filesystem::path& dir, const Weights& weights);
 /// Reads what write_weights wrote; throws UserError naming the file when it is malformed.
 Weights read_weights(const std::filesystem::path& rla, const std::filesystem::path& json);

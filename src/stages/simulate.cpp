@@ -64,18 +64,7 @@ Image simulate_under_probe(const StackView& stack, const LightSet& lights, const
 
 void run_simulate(const StageIO& io) {
   ParamReader p("simulate", io.params);
-  IntegrateOptions o;
-  const std::string kind =
-      p.choice("kind", "point", {"point", "gaussian_pixel", "gaussian_angular"});
-  o.kind = kind == "point"            ? IntegrationKind::point
-           : kind == "gaussian_pixel" ? IntegrationKind::gaussian_pixel
-                                      : IntegrationKind::gaussian_angular;
-  o.pixel_variance = p.number_in("variance", 300.0, 1e-6, 1e12);
-  o.angular_sigma = p.number_in("sigma_deg", 5.0, 1e-3, 1e6) * math::kPi / 180.0;
-  const std::string use = p.choice("intensities", "divide", {"divide", "multiply", "ignore"});
-  o.intensities = use == "divide"     ? IntensityUse::divide
-                  : use == "multiply" ? IntensityUse::multiply
-                                      : IntensityUse::ignore;
+  const IntegrateOptions o = read_integrate_options(p);
   const int width = p.integer_in("width", 0, 0, 1 << 15);
   const int height = p.integer_in("height", 0, 0, 1 << 14);
   const nlohmann::json& ids = p.raw("conditions");
@@ -95,11 +84,14 @@ void run_simulate(const StageIO& io) {
     fail("{}: {} lights for the stack {} of {} images", io.input("lights").string(),
          lights.directions.size(), io.input("stack").string(), v.images);
 
-  nlohmann::json report = {{"lights", v.images},
-                           {"width", v.width},
-                           {"height", v.height},
-                           {"integration", kind},
-                           {"conditions", nlohmann::json::array()}};
+  nlohmann::json report = {
+      {"lights", v.images},
+      {"width", v.width},
+      {"height", v.height},
+      {"integration", o.kind == IntegrationKind::point            ? "point"
+                      : o.kind == IntegrationKind::gaussian_pixel ? "gaussian_pixel"
+                                                                  : "gaussian_angular"},
+      {"conditions", nlohmann::json::array()}};
   std::optional<CellMap> cells;
   for (std::size_t k = 0; k < probes.size(); ++k) {
     Image probe = io::read_image(probes[k]);
