@@ -146,4 +146,48 @@ void add_truth_nodes(Plan& plan, const manifest::PipelineManifest& pipeline,
             pipeline.render.envmaps.size() == 1 ? "metrics.json" : "metrics_" + e + ".json");
 }
 
+void add_voronoi_relighting(Plan& plan, const manifest::PipelineManifest& pipeline,
+                            const manifest::CaptureManifest& capture,
+                            const std::string& pipeline_name,
+                            const std::vector<core::InputRef>& pixels,
+                            const std::optional<std::filesystem::path>& scale_file) {
+  core::Graph& g = plan.graph;
+  const json integ = integrate_params(pipeline, pipeline_name);
+  const json voronoi = voronoi_params_of(pipeline);
+  const json relight = relight_params(pipeline);
+  if (pipeline.render.envmaps.empty())
+    fail("{}: render.envmaps is empty: give at least one lat-long env map",
+         pipeline.render.loc.str());
+  std::set<std::string> used;
+  for (const auto& env : pipeline.render.envmaps) {
+    const std::string e = env_name(env.value, used);
+    const std::string loc = env.loc.str();
+    core::Node cells = stage_node("cells/" + e, "voronoi", voronoi, loc);
+    cells.inputs = {{"lights", {core::output_of("directions", "directions.json")}},
+                    {"envmap", {core::source(env.value)}}};
+    cells.outputs = {"cells.rla", "envmap.exr", "cells.png"};
+    g.add(std::move(cells));
+
+    core::Node w = stage_node("weights/" + e, "integrate", integ, where(pipeline, "integrate"));
+    w.inputs = {{"lights", {core::output_of("directions", "directions.json")}},
+                {"cells", {core::output_of("cells/" + e, "cells.rla")}},
+                {"envmap", {core::output_of("cells/" + e, "envmap.exr")}}};
+    w.outputs = {"weights.rla", "weights.json"};
+    g.add(std::move(w));
+
+    core::Node r = stage_node("relight/" + e, "relight", relight, loc);
+    r.inputs = {{"stack", {core::output_of("stack", "stack.rla")}},
+                {"weights", {core::output_of("weights/" + e, "weights.rla")}},
+                {"angles", {core::output_of("weights/" + e, "weights.json")}}};
+    if (!pixels.empty()) r.inputs.push_back({"pixels", pixels});
+    r.outputs = {"relit/"};
+    g.add(std::move(r));
+
+    add_display_nodes(plan, pipeline, capture, e, loc, core::output_of("cells/" + e, "envmap.exr"));
+    g.publish("cells/" + e, "cells.png", "cells/" + e + ".png");
+    add_truth_nodes(plan, pipeline, capture, e, core::output_of("cells/" + e, "envmap.exr"),
+                    "weights/" + e, scale_file);
+  }
+}
+
 }  // namespace relight::cli

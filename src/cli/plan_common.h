@@ -9,6 +9,7 @@
 #include <optional>
 #include <set>
 #include <string>
+#include <vector>
 
 #include "cli/plan.h"
 #include "core/graph.h"
@@ -63,5 +64,18 @@ void add_truth_nodes(Plan& plan, const manifest::PipelineManifest& pipeline,
                      const manifest::CaptureManifest& capture, const std::string& e,
                      const core::InputRef& envmap, const std::string& weights_node,
                      const std::optional<std::filesystem::path>& scale_file);
+
+/// The Voronoi relighting of the light-stage-like pipelines (light stage, free form), per env map
+/// e of render.envmaps: cells/<e> (voronoi of node "directions"'s directions.json),
+/// weights/<e> (integrate, every rotation), relight/<e> (of node "stack"'s stack.rla, with
+/// `pixels` as its pixel list when the stack is compacted), the display nodes, the published
+/// cells/<e>.png and, for synthetic captures, the truth nodes with `scale_file`.
+/// `pipeline_name` names the pipeline in error messages. Throws UserError when
+/// render.envmaps is empty.
+void add_voronoi_relighting(Plan& plan, const manifest::PipelineManifest& pipeline,
+                            const manifest::CaptureManifest& capture,
+                            const std::string& pipeline_name,
+                            const std::vector<core::InputRef>& pixels,
+                            const std::optional<std::filesystem::path>& scale_file);
 
 }  // namespace relight::cli

@@ -243,46 +243,12 @@ Plan plan_free_form(const PipelineManifest& pipeline, const CaptureManifest& cap
   }
 
   // 3. Per env map: cells, weights (all rotations), relight, display, truth (as the light stage).
-  const json integ = integrate_params(pipeline, "free-form");
-  const json voronoi_params = voronoi_params_of(pipeline);
-  const json relight = relight_params(pipeline);
-  if (pipeline.render.envmaps.empty())
-    fail("{}: render.envmaps is empty: give at least one lat-long env map",
-         pipeline.render.loc.str());
   std::optional<std::filesystem::path> scale_file;
   if (capture.ground_truth) {
     const auto f = capture.ground_truth->scene.value.parent_path() / "free_form.json";
     if (std::filesystem::exists(f)) scale_file = f;
   }
-  std::set<std::string> used;
-  for (const auto& env : pipeline.render.envmaps) {
-    const std::string e = env_name(env.value, used);
-    const std::string loc = env.loc.str();
-    core::Node cells = stage_node("cells/" + e, "voronoi", voronoi_params, loc);
-    cells.inputs = {{"lights", {core::output_of("directions", "directions.json")}},
-                    {"envmap", {core::source(env.value)}}};
-    cells.outputs = {"cells.rla", "envmap.exr", "cells.png"};
-    g.add(std::move(cells));
-
-    core::Node w = stage_node("weights/" + e, "integrate", integ, where(pipeline, "integrate"));
-    w.inputs = {{"lights", {core::output_of("directions", "directions.json")}},
-                {"cells", {core::output_of("cells/" + e, "cells.rla")}},
-                {"envmap", {core::output_of("cells/" + e, "envmap.exr")}}};
-    w.outputs = {"weights.rla", "weights.json"};
-    g.add(std::move(w));
-
-    core::Node r = stage_node("relight/" + e, "relight", relight, loc);
-    r.inputs = {{"stack", {core::output_of("stack", "stack.rla")}},
-                {"weights", {core::output_of("weights/" + e, "weights.rla")}},
-                {"angles", {core::output_of("weights/" + e, "weights.json")}}};
-    r.outputs = {"relit/"};
-    g.add(std::move(r));
-
-    add_display_nodes(plan, pipeline, capture, e, loc, core::output_of("cells/" + e, "envmap.exr"));
-    g.publish("cells/" + e, "cells.png", "cells/" + e + ".png");
-    add_truth_nodes(plan, pipeline, capture, e, core::output_of("cells/" + e, "envmap.exr"),
-                    "weights/" + e, scale_file);
-  }
+  add_voronoi_relighting(plan, pipeline, capture, "free-form", {}, scale_file);
   return plan;
 }
 

@@ -83,55 +83,16 @@ Plan plan_light_stage(const manifest::PipelineManifest& pipeline,
     g.add(std::move(n));
   }
 
-  // Weights of every rotation (the rotation count is a param of weights/<env> only), cells,
-  // relight.
-  const json integ = integrate_params(pipeline, "light-stage");
-  const json voronoi_params = voronoi_params_of(pipeline);
-  const json relight = relight_params(pipeline);
-
-  if (pipeline.render.envmaps.empty())
-    fail("{}: render.envmaps is empty: give at least one lat-long env map",
-         pipeline.render.loc.str());
-  std::set<std::string> used;
-  for (const auto& env : pipeline.render.envmaps) {
-    const std::string e = env_name(env.value, used);
-    const std::string loc = env.loc.str();
-    core::Node cells = stage_node("cells/" + e, "voronoi", voronoi_params, loc);
-    cells.inputs = {{"lights", {core::output_of("directions", "directions.json")}},
-                    {"envmap", {core::source(env.value)}}};
-    cells.outputs = {"cells.rla", "envmap.exr", "cells.png"};
-    g.add(std::move(cells));
-
-    core::Node w = stage_node("weights/" + e, "integrate", integ, where(pipeline, "integrate"));
-    w.inputs = {{"lights", {core::output_of("directions", "directions.json")}},
-                {"cells", {core::output_of("cells/" + e, "cells.rla")}},
-                {"envmap", {core::output_of("cells/" + e, "envmap.exr")}}};
-    w.outputs = {"weights.rla", "weights.json"};
-    g.add(std::move(w));
-
-    core::Node r = stage_node("relight/" + e, "relight", relight, loc);
-    r.inputs = {{"stack", {core::output_of("stack", "stack.rla")}},
-                {"weights", {core::output_of("weights/" + e, "weights.rla")}},
-                {"angles", {core::output_of("weights/" + e, "weights.json")}}};
-    if (compact) r.inputs.push_back({"pixels", pixels});
-    r.outputs = {"relit/"};
-    g.add(std::move(r));
-
-    add_display_nodes(plan, pipeline, capture, e, loc, core::output_of("cells/" + e, "envmap.exr"));
-    g.publish("cells/" + e, "cells.png", "cells/" + e + ".png");
-
-    // Synthetic captures: ground-truth frames (cli stage `truth`, which renders the analytic
-    // scene) in the relit frames' units, compared with the object-only relit frames (before
-    // background compositing) within the object mask. The synth light stage records the
-    // radiance -> image scale next to the scene.
-    std::optional<std::filesystem::path> scale_file;
-    if (capture.ground_truth) {
-      const auto f = capture.ground_truth->scene.value.parent_path() / "light_stage.json";
-      if (std::filesystem::exists(f)) scale_file = f;
-    }
-    add_truth_nodes(plan, pipeline, capture, e, core::output_of("cells/" + e, "envmap.exr"),
-                    "weights/" + e, scale_file);
+  // Per env map: cells, the weights of every rotation (the rotation count is a param of
+  // weights/<env> only), relight, background, frames, and for synthetic captures truth frames in
+  // the relit frames' units, compared with the object-only relit frames within the object mask.
+  // The synth light stage records the radiance -> image scale next to the scene.
+  std::optional<std::filesystem::path> scale_file;
+  if (capture.ground_truth) {
+    const auto f = capture.ground_truth->scene.value.parent_path() / "light_stage.json";
+    if (std::filesystem::exists(f)) scale_file = f;
   }
+  add_voronoi_relighting(plan, pipeline, capture, "light-stage", pixels, scale_file);
 
   // Leave-one-light-out works on any light-stage capture (no ground truth needed).
   json ev = stage_params(pipeline, "evaluate");
