@@ -1,8 +1,10 @@
 # yaml-language-server: $schema=../../schemas/pipeline.schema.json
 # Quality preset "draft" of pipelines/light_stage.yaml: for framing and quick previews.
 #   relight-pipeline run pipelines/presets/light_stage_draft.yaml --capture CAPTURE.yaml
-# Env maps integrated at 32x16 (each Voronoi cell sees a coarse map: small bright sources
-# smear), half-precision stack (half the memory), point integration, PNG previews and a
+# Object images at half size (render.image_scale 0.5: a quarter of the pixels, so a quarter of
+# the stack's memory and of the relighting work; frames W/2 x H/2), env maps integrated at 32x16
+# (each Voronoi cell sees a coarse map: small bright sources smear), half-precision stack (half
+# the memory again), point integration, PNG previews and a
 # contact sheet, no video, no leave-one-light-out evaluation. Measured against standard and
 # final by `relight-pipeline bench tradeoff` (README, "Quality presets").
 pipeline: light_stage
@@ -15,6 +17,7 @@ stages:
 render:
   envmaps: [../envmaps/tiny_sky.hdr]
   working_resolution: [32, 16]
+  image_scale: 0.5
   rotations: 24
   exposure_stops: 0
   normalise: max_channel_sum

@@ -1,6 +1,7 @@
 # yaml-language-server: $schema=../../schemas/pipeline.schema.json
 # Quality preset "final" of pipelines/light_stage.yaml: for delivery.
 #   relight-pipeline run pipelines/presets/light_stage_final.yaml --capture CAPTURE.yaml
+# Object images at capture resolution (image_scale 1).
 # Env maps integrated at 512x256: finer than the bundled 256x128 maps, because the Voronoi
 # cells' borders are drawn on this grid (measured: a 64x32 map integrated at 128x64 beats it
 # integrated at 64x32; cheap, as weights cost pixels x rotations), float stack, point integration,
@@ -18,6 +19,7 @@ stages:
 render:
   envmaps: [../envmaps/tiny_sky.hdr]
   working_resolution: [512, 256]
+  image_scale: 1
   rotations: 24
   exposure_stops: 0
   normalise: max_channel_sum

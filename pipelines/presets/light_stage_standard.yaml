@@ -1,7 +1,8 @@
 # yaml-language-server: $schema=../../schemas/pipeline.schema.json
 # Quality preset "standard" of pipelines/light_stage.yaml (the same settings): for review.
 #   relight-pipeline run pipelines/presets/light_stage_standard.yaml --capture CAPTURE.yaml
-# Env maps integrated at 128x64, float stack, point integration, half EXR + PNG frames, contact
+# Object images at capture resolution (image_scale 1), env maps integrated at 128x64, float
+# stack, point integration, half EXR + PNG frames, contact
 # sheet and a video when ffmpeg is installed, leave-one-light-out evaluation of the capture.
 # Measured against draft and final by `relight-pipeline bench tradeoff` (README, "Quality presets").
 pipeline: light_stage
@@ -15,6 +16,7 @@ stages:
 render:
   envmaps: [../envmaps/tiny_sky.hdr]
   working_resolution: [128, 64]
+  image_scale: 1
   rotations: 24
   exposure_stops: 0
   normalise: max_channel_sum

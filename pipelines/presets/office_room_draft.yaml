@@ -1,7 +1,9 @@
 # yaml-language-server: $schema=../../schemas/pipeline.schema.json
 # Quality preset "draft" of pipelines/office_room.yaml: for framing and quick previews.
 #   relight-pipeline run pipelines/presets/office_room_draft.yaml --capture CAPTURE.yaml
-# Probes unwrapped to 64x32, env maps projected on the lighting basis at 32x16, no
+# Object images at half size in the stack (render.image_scale 0.5; HDR merge, colour patches and
+# subtraction stay at capture resolution, probes are not scaled), probes unwrapped to 64x32, env
+# maps projected on the lighting basis at 32x16, no
 # optimisation of the weights, PNG previews and a contact sheet, no video. Measured against
 # standard and final by `relight-pipeline bench tradeoff` (README, "Quality presets").
 pipeline: office_room
@@ -14,6 +16,7 @@ stages:
 render:
   envmaps: [../envmaps/tiny_sky.hdr]
   working_resolution: [32, 16]
+  image_scale: 0.5
   rotations: 8
   exposure_stops: 0
   normalise: max_channel_sum

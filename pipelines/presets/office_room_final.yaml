@@ -1,7 +1,8 @@
 # yaml-language-server: $schema=../../schemas/pipeline.schema.json
 # Quality preset "final" of pipelines/office_room.yaml: for delivery.
 #   relight-pipeline run pipelines/presets/office_room_final.yaml --capture CAPTURE.yaml
-# Probes unwrapped to 256x128, env maps projected at 256x128, weights optimised in original
+# Object images at capture resolution (image_scale 1), probes unwrapped to 256x128, env maps
+# projected at 256x128, weights optimised in original
 # space (eq. 5.12, exact non-negative least squares), float EXR + PNG frames, contact sheet,
 # video when ffmpeg is installed. Measured against draft and standard by `relight-pipeline
 # bench tradeoff` (README, "Quality presets").
@@ -16,6 +17,7 @@ stages:
 render:
   envmaps: [../envmaps/tiny_sky.hdr]
   working_resolution: [256, 128]
+  image_scale: 1
   rotations: 8
   exposure_stops: 0
   normalise: max_channel_sum

@@ -1,7 +1,8 @@
 # yaml-language-server: $schema=../../schemas/pipeline.schema.json
 # Quality preset "standard" of pipelines/office_room.yaml (the same settings): for review.
 #   relight-pipeline run pipelines/presets/office_room_standard.yaml --capture CAPTURE.yaml
-# Probes unwrapped to 128x64, env maps projected at 128x64, weights optimised in original space
+# Object images at capture resolution (image_scale 1), probes unwrapped to 128x64, env maps
+# projected at 128x64, weights optimised in original space
 # (eq. 5.12, exact non-negative least squares), half EXR + PNG frames, contact sheet, video
 # when ffmpeg is installed. Measured against draft and final by `relight-pipeline bench
 # tradeoff` (README, "Quality presets").
@@ -16,6 +17,7 @@ stages:
 render:
   envmaps: [../envmaps/tiny_sky.hdr]
   working_resolution: [128, 64]
+  image_scale: 1
   rotations: 8
   exposure_stops: 0
   normalise: max_channel_sum

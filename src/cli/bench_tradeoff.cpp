@@ -6,9 +6,11 @@
 // and each preset, the bench re-invokes this executable as `run PRESET --capture CAPTURE` with a
 // fresh cache (so every time is cold: nothing is shared between presets) and measures, of that
 // child process only: wall time (spawn to exit) and peak memory (wait4's ru_maxrss, which
-// covers the child and what it waited for, e.g. ffmpeg). Then it compares the published frames
-// (frames/<env>/NNNN.exr) with the analytic truth inside the object mask (stages::
-// compare_images, the metric of the evaluate stage: relative RMSE and PSNR).
+// covers the child and what it waited for, e.g. ffmpeg). Then it compares the relit frames
+// (relight/env's relit/, copied from the run's cache by `run --node relight/env --materialise`;
+// inside the object mask they are the published frames at image scale 1) with the analytic
+// truth inside the object mask (stages::compare_images, the metric of the evaluate stage:
+// relative RMSE and PSNR).
 //
 // Two choices keep the comparison fair:
 // * Truth is rendered ONCE per capture from the scene under the env map at its own resolution,
@@ -19,6 +21,9 @@
 // * The runs use render.normalise=none (radiometric frames; truth in the same units through the
 //   capture's recorded linear_scale) and the bench's env map and rotation count; everything
 //   else is the preset file's.
+// * Truth stays at the capture's resolution whatever the preset's render.image_scale: frames
+//   of a reduced preset are upsampled bilinearly to it (math::resize_bilinear, as evaluate
+//   does), so the error includes what the resolution loses.
 #include <fcntl.h>
 #include <fmt/format.h>
 #include <spawn.h>
@@ -46,7 +51,9 @@
 #include "base/files.h"
 #include "cli/verb_bench.h"
 #include "io/image_io.h"
+#include "manifest/pipeline.h"
 #include "math/latlong.h"
+#include "math/resize.h"
 #include "stages/evaluate.h"
 #include "stages/frames.h"
 #include "synth/captures.h"
@@ -88,6 +95,8 @@ struct Options {
 struct Result {
   std::string capture, preset;
   fs::path pipeline;
+  double image_scale = 1;                 ///< the preset's render.image_scale
+  int frame_width = 0, frame_height = 0;  ///< size of the published frames
   double wall_s = 0;
   double peak_rss_mb = 0;
   double mean_rel_rmse = 0, max_rel_rmse = 0, mean_psnr_db = 0;
@@ -215,16 +224,31 @@ std::vector<Image> render_truth(const Capture& cap, const Image& env,
   return out;
 }
 
-void measure_errors(Result& r, const fs::path& frames_dir, const std::vector<Image>& truth,
-                    const Image& mask) {
+/// Errors of the relit frames in `relit_dir` against `truth` within `mask` (frames of a reduced
+/// image scale upsampled bilinearly to the truth's size first); the published frames in
+/// `frames_dir` must exist and have the frames' size.
+void measure_errors(Result& r, const fs::path& frames_dir, const fs::path& relit_dir,
+                    const std::vector<Image>& truth, const Image& mask) {
   double sum_rel = 0, sum_psnr = 0, max_rel = 0, ft = 0, tt = 0;
   for (std::size_t k = 0; k < truth.size(); ++k) {
-    const fs::path f = frames_dir / stages::frame_file_name(static_cast<int>(k), ".exr");
-    if (!fs::exists(f)) fail("bench tradeoff: {} ran but did not publish {}", r.preset, f.string());
-    const Image frame = rgb(io::read_image(f));
-    if (frame.width != truth[k].width || frame.height != truth[k].height)
-      fail("bench tradeoff: {} is {}x{}, the truth {}x{}", f.string(), frame.width, frame.height,
-           truth[k].width, truth[k].height);
+    const fs::path pub = frames_dir / stages::frame_file_name(static_cast<int>(k), ".exr");
+    if (!fs::exists(pub))
+      fail("bench tradeoff: {} ran but did not publish {}", r.preset, pub.string());
+    const fs::path f = relit_dir / stages::frame_file_name(static_cast<int>(k), ".exr");
+    Image frame = rgb(io::read_image(f));
+    const io::ImageInfo shown = io::read_image_info(pub);
+    if (shown.width != frame.width || shown.height != frame.height)
+      fail("bench tradeoff: {} is {}x{}, but the relit frame {} is {}x{}", pub.string(),
+           shown.width, shown.height, f.string(), frame.width, frame.height);
+    const int w = math::scaled_extent(truth[k].width, r.image_scale);
+    const int h = math::scaled_extent(truth[k].height, r.image_scale);
+    if (frame.width != w || frame.height != h)
+      fail("bench tradeoff: {} is {}x{}, expected {}x{} (the truth {}x{} at image scale {})",
+           f.string(), frame.width, frame.height, w, h, truth[k].width, truth[k].height,
+           r.image_scale);
+    r.frame_width = frame.width;
+    r.frame_height = frame.height;
+    frame = math::resize_bilinear(frame, truth[k].width, truth[k].height);
     const stages::ImageError e = stages::compare_images(frame, truth[k], &mask);
     if (!std::isfinite(e.relative_rmse) || !std::isfinite(e.psnr_db))
       fail("bench tradeoff: {}: error against truth is not finite", f.string());
@@ -261,25 +285,27 @@ void mark_front(std::vector<Result>& results) {
 std::string csv(const std::vector<Result>& results) {
   std::string s =
       "capture,preset,pipeline,wall_s,time_vs_final,peak_rss_mb,mean_relative_rmse,"
-      "max_relative_rmse,mean_psnr_db,frames,pareto,gain_vs_truth\n";
+      "max_relative_rmse,mean_psnr_db,frames,pareto,gain_vs_truth,image_scale,frame_size\n";
   for (const Result& r : results)
-    s += fmt::format("{},{},{},{:.4f},{:.4f},{:.1f},{:.6g},{:.6g},{:.3f},{},{},{:.4f}\n", r.capture,
-                     r.preset, r.pipeline.filename().string(), r.wall_s, r.vs_final, r.peak_rss_mb,
-                     r.mean_rel_rmse, r.max_rel_rmse, r.mean_psnr_db, r.frames, r.on_front ? 1 : 0,
-                     r.gain);
+    s += fmt::format("{},{},{},{:.4f},{:.4f},{:.1f},{:.6g},{:.6g},{:.3f},{},{},{:.4f},{:g},{}x{}\n",
+                     r.capture, r.preset, r.pipeline.filename().string(), r.wall_s, r.vs_final,
+                     r.peak_rss_mb, r.mean_rel_rmse, r.max_rel_rmse, r.mean_psnr_db, r.frames,
+                     r.on_front ? 1 : 0, r.gain, r.image_scale, r.frame_width, r.frame_height);
   return s;
 }
 
 std::string markdown(const std::vector<Result>& results) {
   std::string s =
-      "| capture | preset | wall (s) | time vs final | peak memory (MB) | mean relative RMSE | "
-      "max relative RMSE | mean PSNR (dB) | gain vs truth | Pareto front |\n"
-      "|---|---|---|---|---|---|---|---|---|---|\n";
+      "| capture | preset | image scale (frames) | wall (s) | time vs final | peak memory (MB) | "
+      "mean relative RMSE | max relative RMSE | mean PSNR (dB) | gain vs truth | Pareto front |\n"
+      "|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const Result& r : results)
     s += fmt::format(
-        "| {} | {} | {:.2f} | {:.2f}x | {:.0f} | {:.4f} | {:.4f} | {:.1f} | {:.3f} | {} |\n",
-        r.capture, r.preset, r.wall_s, r.vs_final, r.peak_rss_mb, r.mean_rel_rmse, r.max_rel_rmse,
-        r.mean_psnr_db, r.gain, r.on_front ? "yes" : "no");
+        "| {} | {} | {:g} ({}x{}) | {:.2f} | {:.2f}x | {:.0f} | {:.4f} | {:.4f} | {:.1f} | {:.3f} "
+        "| {} |\n",
+        r.capture, r.preset, r.image_scale, r.frame_width, r.frame_height, r.wall_s, r.vs_final,
+        r.peak_rss_mb, r.mean_rel_rmse, r.max_rel_rmse, r.mean_psnr_db, r.gain,
+        r.on_front ? "yes" : "no");
   return s;
 }
 
@@ -452,6 +478,7 @@ int run_tradeoff(const Options& o) {
       r.capture = kind;
       r.preset = preset;
       r.pipeline = o.presets / fmt::format("{}_{}.yaml", kind, preset);
+      r.image_scale = manifest::load_pipeline(r.pipeline).render.image_scale.value;
       const fs::path run_dir = work / "runs" / (kind + "_" + preset);
       fs::remove_all(run_dir);
       fs::create_directories(run_dir);
@@ -481,7 +508,20 @@ int run_tradeoff(const Options& o) {
       if (rc != 0)
         fail("bench tradeoff: `run {}` on the {} capture failed (exit {}); its output is in {}",
              r.pipeline.string(), kind, rc, (run_dir / "run.log").string());
-      measure_errors(r, run_dir / "out" / "frames" / "env", truth, mask);
+      // The relit object frames (relight/env's relit/, what evaluate compares), copied out of
+      // the run's cache by a second, untimed child (every node cached): at a reduced image scale
+      // the published frames' silhouette pixels blend in the composited background, which is
+      // not the object's error.
+      std::vector<std::string> mat = args;
+      for (const char* a : {"--node", "relight/env", "--materialise"}) mat.emplace_back(a);
+      mat.push_back((run_dir / "relit").string());
+      mat.emplace_back("--no-report");
+      double mat_s = 0, mat_mb = 0;
+      if (run_child(mat, run_dir / "materialise.log", mat_s, mat_mb) != 0)
+        fail("bench tradeoff: copying relight/env's frames of `run {}` failed; see {}",
+             r.pipeline.string(), (run_dir / "materialise.log").string());
+      measure_errors(r, run_dir / "out" / "frames" / "env",
+                     run_dir / "relit" / "relight" / "env" / "relit", truth, mask);
       results.push_back(r);
     }
   }

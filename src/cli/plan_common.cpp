@@ -91,7 +91,7 @@ void add_display_nodes(Plan& plan, const manifest::PipelineManifest& pipeline,
   const json bg = stage_params(pipeline, "background");
   const bool background = capture.object_mask && bg.value("enabled", true);
   if (background) {
-    json bp = json::object();
+    json bp = {{"image_scale", pipeline.render.image_scale.value}};
     if (bg.contains("fov_deg")) bp["fov_deg"] = bg["fov_deg"];
     core::Node b = stage_node("background/" + e, "background", bp, loc);
     b.inputs = {{"relit", {shown}},
@@ -135,7 +135,9 @@ void add_truth_nodes(Plan& plan, const manifest::PipelineManifest& pipeline,
     truth_frames.push_back(core::output_of("truth/" + e, name));
   }
   g.add(std::move(t));
-  core::Node ev = stage_node("evaluate/truth/" + e, "evaluate", {{"mode", "truth"}}, gt_loc);
+  core::Node ev =
+      stage_node("evaluate/truth/" + e, "evaluate",
+                 {{"mode", "truth"}, {"image_scale", pipeline.render.image_scale.value}}, gt_loc);
   ev.inputs = {{"frames", {core::output_of("relight/" + e, "relit/")}},
                {"truth", std::move(truth_frames)}};
   if (capture.object_mask)

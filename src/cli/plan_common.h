@@ -50,7 +50,8 @@ nlohmann::json frames_params(const manifest::PipelineManifest& pipeline);
 /// background.enabled is not false) compositing the relit object over `envmap` (the working-
 /// resolution env map, linear), then frames/<e>, published as frames/<e>. Records the
 /// decision "background" in `plan` when it is left out. `loc` is the env map's manifest
-/// location.
+/// location. The background (and evaluate, add_truth_nodes) get render.image_scale as param
+/// image_scale: the object mask is reduced to the frames' scale as the stack's was.
 void add_display_nodes(Plan& plan, const manifest::PipelineManifest& pipeline,
                        const manifest::CaptureManifest& capture, const std::string& e,
                        const std::string& loc, const core::InputRef& envmap);

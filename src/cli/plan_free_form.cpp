@@ -202,7 +202,8 @@ Plan plan_free_form(const PipelineManifest& pipeline, const CaptureManifest& cap
   }
   {
     const json user = stage_params(pipeline, "stack");
-    json params = {{"precision", user.value("precision", "f32")}};
+    json params = {{"precision", user.value("precision", "f32")},
+                   {"image_scale", pipeline.render.image_scale.value}};
     std::vector<core::InputRef> images;
     if (direct) {
       params["linearise"] =

@@ -13,6 +13,10 @@
 // but neither the stack nor the cells (issue 5, item 6). With an object mask (and the
 // background composited, which replaces every other pixel) the stack stores only the object's
 // pixels: its pixels.rla goes with stack.rla to relight and evaluate (input "pixels").
+// render.image_scale is a param of the stack, background and evaluate nodes only (the nodes
+// that read object images or the object mask): changing it reruns those and relight/frames
+// (their input changes), never directions, cells or weights; the truth stays at capture
+// resolution.
 #include <fmt/format.h>
 
 #include <optional>
@@ -70,7 +74,8 @@ Plan plan_light_stage(const manifest::PipelineManifest& pipeline,
     json p = stage_params(pipeline, "stack");
     json params = {{"precision", p.value("precision", "f32")},
                    {"linearise", p.value("linearise", "auto")},
-                   {"gamma", ls.gamma.value}};
+                   {"gamma", ls.gamma.value},
+                   {"image_scale", pipeline.render.image_scale.value}};
     core::Node n = stage_node("stack", "stack", params, ls_loc);
     std::vector<core::InputRef> images;
     for (const auto& im : ls.images) images.push_back(core::source(im.value));
@@ -97,7 +102,7 @@ Plan plan_light_stage(const manifest::PipelineManifest& pipeline,
   // Leave-one-light-out works on any light-stage capture (no ground truth needed).
   json ev = stage_params(pipeline, "evaluate");
   if (pipeline.stage("evaluate") != nullptr && ls.images.size() >= 2) {
-    json p = {{"mode", "leave_one_light_out"}};
+    json p = {{"mode", "leave_one_light_out"}, {"image_scale", pipeline.render.image_scale.value}};
     if (ev.contains("interpolation")) p["interpolation"] = ev["interpolation"];
     if (ev.contains("sigma_deg")) p["sigma_deg"] = ev["sigma_deg"];
     core::Node n =

@@ -313,6 +313,9 @@ Plan plan_office_room(const PipelineManifest& pipeline, const CaptureManifest& c
     in.probes.push_back(*pc.probe);
     if (pc.c == dark) in.dark_index = static_cast<int>(in.conditions.size()) - 1;
   }
+  // The image scale applies to the merged, scaled and subtracted object radiance (linear), in
+  // the stack: HDR merge, colour patches and subtraction stay at capture resolution.
+  in.image_scale = pipeline.render.image_scale.value;
   plan_office_relighting(plan, pipeline, capture, in);
   return plan;
 }
@@ -328,7 +331,9 @@ void plan_office_relighting(Plan& plan, const PipelineManifest& pipeline,
         capture.file.string(), in.conditions.size(), in.objects.size(), in.probes.size());
   // 4. The reflectance field: the processed object images, in condition order.
   {
-    core::Node n = stage_node("stack", "stack", {{"linearise", "none"}}, capture.file.string());
+    core::Node n =
+        stage_node("stack", "stack", {{"linearise", "none"}, {"image_scale", in.image_scale}},
+                   capture.file.string());
     n.inputs = {{"images", in.objects}};
     n.outputs = {"stack.rla"};
     g.add(std::move(n));

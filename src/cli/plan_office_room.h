@@ -17,6 +17,9 @@ struct OfficeRelightInputs {
   std::vector<core::InputRef> objects;  ///< object images (HDR, scaled, subtracted), linear
   std::vector<core::InputRef> probes;   ///< lat-long probes, processed the same way
   int dark_index = -1;                  ///< the dark room's index (residual mask), or -1
+  /// Image scale the stack reduces `objects` by (render.image_scale for capture-resolution
+  /// images; 1 when they are already at the working scale, e.g. simulated from a reduced stack).
+  double image_scale = 1.0;
 };
 
 /// Plans the relighting of `in` under every env map of `pipeline`: stack, lighting basis

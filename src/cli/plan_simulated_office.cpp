@@ -298,7 +298,8 @@ Plan plan_simulated_office(const PipelineManifest& pipeline, const CaptureManife
     const std::string e = env_name(env.value, used);
     const std::string loc = env.loc.str();
     core::Node ev =
-        stage_node("evaluate/office_vs_dense/" + e, "evaluate", {{"mode", "truth"}}, loc);
+        stage_node("evaluate/office_vs_dense/" + e, "evaluate",
+                   {{"mode", "truth"}, {"image_scale", pipeline.render.image_scale.value}}, loc);
     ev.inputs = {{"frames", {core::output_of("office/relight/" + e, "relit/")}},
                  {"truth", {core::output_of("relight/" + e, "relit/")}}};
     if (capture.object_mask)
@@ -313,8 +314,10 @@ Plan plan_simulated_office(const PipelineManifest& pipeline, const CaptureManife
     std::vector<core::InputRef> truth_frames;
     for (const std::string& o : truth->outputs)
       truth_frames.push_back(core::output_of(truth->id, o));
-    core::Node et = stage_node("evaluate/office_truth/" + e, "evaluate", {{"mode", "truth"}},
-                               capture.ground_truth->loc.str());
+    core::Node et =
+        stage_node("evaluate/office_truth/" + e, "evaluate",
+                   {{"mode", "truth"}, {"image_scale", pipeline.render.image_scale.value}},
+                   capture.ground_truth->loc.str());
     et.inputs = {{"frames", {core::output_of("office/relight/" + e, "relit/")}},
                  {"truth", std::move(truth_frames)}};
     if (capture.object_mask)

@@ -93,7 +93,8 @@ class PipelineDecoder {
     out.loc = r_.loc(n);
     if (!r_.mapping(n, "render", "env maps and frame settings")) return;
     r_.keys(n, "render",
-            {"envmaps", "working_resolution", "rotations", "exposure_stops", "normalise"},
+            {"envmaps", "working_resolution", "rotations", "exposure_stops", "normalise",
+             "image_scale"},
             {"envmaps"});
     if (has(n, "envmaps")) {
       const YAML::Node list = at(n, "envmaps");
@@ -160,6 +161,10 @@ class PipelineDecoder {
     if (has(n, "normalise")) {
       if (auto c = r_.choice(at(n, "normalise"), "render.normalise", {"max_channel_sum", "none"}))
         out.normalise = {static_cast<Normalise>(c->value), c->loc};
+    }
+    if (has(n, "image_scale")) {
+      if (auto s = r_.number(at(n, "image_scale"), "render.image_scale", 0, 1, true))
+        out.image_scale = *s;
     }
   }
 

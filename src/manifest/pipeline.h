@@ -51,6 +51,10 @@ struct Render {
   Located<std::vector<double>> rotations{{0.0}, {}};
   Located<double> exposure_stops{0.0, {}};  ///< exposure change of the relit frames (f-stops)
   Located<Normalise> normalise{Normalise::max_channel_sum, {}};
+  /// Scale of the object images in (0, 1] (1 = capture resolution): the stack's images (after
+  /// linearisation), the object mask, the relit frames and the background are that size; probes
+  /// and env maps are not affected.
+  Located<double> image_scale{1.0, {}};
   Loc loc;
 };
 

@@ -13,6 +13,7 @@
 #include "math/latlong.h"
 #include "math/sphere.h"
 #include "stages/frames.h"
+#include "stages/image_scale.h"
 #include "stages/params.h"
 
 namespace relight::stages {
@@ -88,6 +89,7 @@ std::vector<double> read_frame_scales(const std::filesystem::path& dir, std::siz
 void run_background(const StageIO& io) {
   ParamReader p("background", io.params);
   const double fov = p.number_in("fov_deg", kThesisBackgroundFovDeg, 1.0, 179.0);
+  const double image_scale = image_scale_param(p, "background");
   p.finish();
   const FrameSet in = read_frame_set(io.input("relit"));
   const Image env = io::read_image(io.input("envmap"));
@@ -101,8 +103,8 @@ void run_background(const StageIO& io) {
   for (std::size_t k = 0; k < in.files.size(); ++k) {
     const Image relit = io::read_image(in.files[k]);
     if (mask.empty())
-      mask = object_mask_from_image(io::read_image(io.input("mask")), relit.width, relit.height,
-                                    io.input("mask").string());
+      mask = working_object_mask(io.input("mask"), relit.width, relit.height, image_scale,
+                                 "relit frames");
     if (!relit.same_size(mask))
       fail("{}: frame is {}x{}, expected {}x{}", in.files[k].string(), relit.width, relit.height,
            mask.width, mask.height);

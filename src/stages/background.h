@@ -53,7 +53,8 @@ std::vector<double> read_frame_scales(const std::filesystem::path& dir, std::siz
 
 /// Stage `background`. Inputs: "relit" (a relit/ folder of NNNN.exr + frames.json), "envmap"
 /// (working-resolution lat-long map), "mask" (the capture's object mask). Params: fov_deg
-/// (default 53.13, the thesis's). The env map behind frame k is multiplied by the frame's
+/// (default 53.13, the thesis's), image_scale (default 1: the frames' image scale, the mask is
+/// reduced to it as the stack's was, stages/image_scale.h). The env map behind frame k is multiplied by the frame's
 /// scale (read_frame_scales), so object and background are in the same units in every frame
 /// whatever the normalisation and exposure. Output: "frames/" with NNNN.exr (float) and
 /// frames.json.

@@ -9,9 +9,10 @@
 #include "base/error.h"
 #include "base/files.h"
 #include "io/image_io.h"
+#include "math/resize.h"
 #include "math/sphere.h"
-#include "stages/background.h"
 #include "stages/frames.h"
+#include "stages/image_scale.h"
 #include "stages/params.h"
 
 namespace relight::stages {
@@ -107,12 +108,14 @@ nlohmann::json summary(const std::vector<ImageError>& errors) {
 void run_evaluate(const StageIO& io) {
   ParamReader p("evaluate", io.params);
   const std::string mode = p.choice("mode", "truth", {"truth", "leave_one_light_out"});
+  // The image scale of the relit frames / the stack (render.image_scale): the capture's object
+  // mask is reduced to it as the stack's was.
+  const double scale = image_scale_param(p, "evaluate");
   nlohmann::json out;
   out["mode"] = mode;
-  auto load_mask = [&](int w, int h) {
+  auto load_mask = [&](int w, int h, double s, const std::string& what) {
     if (io.input_list("mask").empty()) return Image();
-    return object_mask_from_image(io::read_image(io.input("mask")), w, h,
-                                  io.input("mask").string());
+    return working_object_mask(io.input("mask"), w, h, s, what);
   };
   if (mode == "truth") {
     p.finish();
@@ -124,23 +127,58 @@ void run_evaluate(const StageIO& io) {
       truth = read_frame_set(truth[0]).files;
     if (truth.size() != frames.files.size())
       fail("evaluate: {} ground-truth images for {} frames", truth.size(), frames.files.size());
-    std::vector<ImageError> errors;
-    Image mask;
+    // Frames at the reference's size are compared as they are. Frames at a reduced image scale
+    // against a capture-resolution reference (the analytic truth) are compared honestly at the
+    // reference's resolution: upsampled bilinearly, so the error includes what the resolution
+    // loses (reported in "summary"); the comparison at the frames' own resolution (reference
+    // reduced by the area filter) goes in "summary_at_frame_resolution".
+    std::vector<ImageError> errors, errors_small;
+    Image mask, mask_small;
+    bool upsampled = false;
     out["frames"] = nlohmann::json::array();
     for (std::size_t k = 0; k < truth.size(); ++k) {
       const Image a = io::read_image(frames.files[k]);
       Image r = io::read_image(truth[k]);
-      if (!a.same_size(r) || a.channels != r.channels)
-        fail("{}: ground truth is {}x{}x{}, the frame {} is {}x{}x{}", truth[k].string(), r.width,
-             r.height, r.channels, frames.files[k].string(), a.width, a.height, a.channels);
-      if (k == 0) mask = load_mask(a.width, a.height);
-      errors.push_back(compare_images(a, r, mask.empty() ? nullptr : &mask));
-      auto j = error_json(errors.back());
+      const bool reduced = a.width == math::scaled_extent(r.width, scale) &&
+                           a.height == math::scaled_extent(r.height, scale);
+      if ((!a.same_size(r) && (scale == 1.0 || !reduced)) || a.channels != r.channels)
+        fail("{}: ground truth is {}x{}x{}, the frame {} is {}x{}x{}{}", truth[k].string(), r.width,
+             r.height, r.channels, frames.files[k].string(), a.width, a.height, a.channels,
+             scale == 1.0 ? std::string()
+                          : fmt::format(" (expected the truth's size or, at image scale {}, {}x{})",
+                                        scale, math::scaled_extent(r.width, scale),
+                                        math::scaled_extent(r.height, scale)));
+      upsampled = !a.same_size(r);
+      if (k == 0 && upsampled) {
+        mask = load_mask(r.width, r.height, 1.0, "ground-truth images");
+        mask_small = load_mask(a.width, a.height, scale, "relit frames");
+      } else if (k == 0) {
+        mask = load_mask(a.width, a.height, scale, "relit frames");
+      }
+      auto j = nlohmann::json::object();
+      if (upsampled) {
+        errors.push_back(compare_images(math::resize_bilinear(a, r.width, r.height), r,
+                                        mask.empty() ? nullptr : &mask));
+        errors_small.push_back(compare_images(a, math::resize_area(r, a.width, a.height),
+                                              mask_small.empty() ? nullptr : &mask_small));
+        j = error_json(errors.back());
+        j["at_frame_resolution"] = error_json(errors_small.back());
+      } else {
+        errors.push_back(compare_images(a, r, mask.empty() ? nullptr : &mask));
+        j = error_json(errors.back());
+      }
       j["frame"] = k;
       j["angle_deg"] = frames.angles_deg[k];
       out["frames"].push_back(j);
+      if (k == 0)
+        out["resolution"] = {
+            {"frames", {a.width, a.height}},
+            {"reference", {r.width, r.height}},
+            {"image_scale", scale},
+            {"compared_at", upsampled ? "reference (frames upsampled bilinearly)" : "frames"}};
     }
     out["summary"] = summary(errors);
+    if (upsampled) out["summary_at_frame_resolution"] = summary(errors_small);
   } else {
     std::vector<std::string> methods = {"nearest", "gaussian"};
     const auto& m = p.raw("interpolation");
@@ -163,7 +201,7 @@ void run_evaluate(const StageIO& io) {
       fail("{}: {} lights for a stack of {} images", io.input("lights").string(),
            lights.directions.size(), v.images);
     if (v.images < 2) fail("evaluate: leave-one-light-out needs at least 2 lights");
-    const Image mask = load_mask(v.width, v.height);
+    const Image mask = load_mask(v.width, v.height, scale, "stack's images");
     out["sigma_deg"] = sigma * 180.0 / math::kPi;
     for (const auto& method : methods) {
       std::vector<ImageError> errors;

@@ -45,7 +45,11 @@ Image predict_left_out(const StackView& stack, const LightSet& lights, int k,
 /// frame set) and "truth" (one image per frame, in order, or one frame-set folder such as
 /// another relight node's relit/), optional "mask"; leave_one_light_out: inputs "stack",
 /// "lights", optional "mask", params interpolation (list of nearest, gaussian; default both),
-/// sigma_deg (default 10). Output: metrics.json with per-frame (or per-light)
+/// sigma_deg (default 10). Both: image_scale (default 1; the frames' / stack's image scale, the
+/// mask is reduced to it as the stack's was). Frames at a reduced image scale against a
+/// capture-resolution reference are upsampled bilinearly to it ("summary"; the comparison at
+/// the frames' resolution, reference reduced by the area filter, in
+/// "summary_at_frame_resolution"). Output: metrics.json with per-frame (or per-light)
 /// relative RMSE and PSNR and their means.
 void run_evaluate(const StageIO& io);
 

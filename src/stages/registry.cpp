@@ -46,7 +46,7 @@ constexpr StageKind kKinds[] = {
     {"relight", 2, run_relight},
     {"background", 2, run_background},
     {"frames", 1, run_frames},
-    {"evaluate", 1, run_evaluate},
+    {"evaluate", 2, run_evaluate},
     {"simulate", 1, run_simulate},
     {"highlight_direction", 1, run_highlight_direction},
     {"collect_directions", 1, run_collect_directions},

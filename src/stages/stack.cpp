@@ -5,7 +5,9 @@
 #include <cmath>
 
 #include "base/error.h"
+#include "math/resize.h"
 #include "stages/background.h"
+#include "stages/image_scale.h"
 #include "stages/params.h"
 
 namespace relight::stages {
@@ -222,20 +224,24 @@ void run_stack(const StageIO& io) {
   const std::string precision = p.choice("precision", "f32", {"f32", "f16"});
   const std::string linearise = p.choice("linearise", "auto", {"auto", "gamma", "none"});
   const double gamma = p.number_in("gamma", 2.2, 0.01, 10.0);
+  // Image scale: every image (after linearisation) and the mask reduced by the same box filter.
+  const double scale = image_scale_param(p, "stack");
   p.finish();
   const auto& paths = io.input_list("images");
   if (paths.empty()) fail("stack: no images given");
   const io::ImageInfo first = io::read_image_info(paths.front());
+  const int width = math::scaled_extent(first.width, scale);
+  const int height = math::scaled_extent(first.height, scale);
   std::vector<std::uint32_t> index;
   if (!io.input_list("mask").empty()) {
     const auto& mask_path = io.input("mask");
     const Image mask = object_mask_from_image(io::read_image(mask_path), first.width, first.height,
                                               mask_path.string());
-    index = object_pixels(mask, mask_path.string());
+    index = object_pixels(math::scale_area(mask, scale), mask_path.string());
   }
   const bool compacted = !index.empty();
   Stack stack =
-      Stack::in_memory(static_cast<int>(paths.size()), first.width, first.height,
+      Stack::in_memory(static_cast<int>(paths.size()), width, height,
                        precision == "f16" ? io::DType::f16 : io::DType::f32, std::move(index));
   for (std::size_t i = 0; i < paths.size(); ++i) {
     const io::ImageInfo info = io::read_image_info(paths[i]);
@@ -249,7 +255,7 @@ void run_stack(const StageIO& io) {
     const bool integer = info.format == "png" || info.format == "tga" || info.format == "jpeg" ||
                          info.format == "tiff";
     if (linearise == "gamma" || (linearise == "auto" && integer)) linearise_gamma(img, gamma);
-    stack.set_image(static_cast<int>(i), img);
+    stack.set_image(static_cast<int>(i), math::scale_area(img, scale));
     io.report(static_cast<double>(i + 1) / static_cast<double>(paths.size()),
               "image " + std::to_string(i + 1) + "/" + std::to_string(paths.size()));
   }

@@ -130,7 +130,9 @@ Stack map_stack_input(const StageIO& io);
 /// "mask" (the capture's object mask: the stack then stores only its non-zero pixels).
 /// Params: precision (f32 | f16, default f32), linearise (auto | gamma | none; auto applies the
 /// gamma to 8/16-bit integer formats such as PNG, TGA, JPEG, TIFF and not to EXR/HDR/PFM),
-/// gamma (default 2.2). Outputs: stack.rla, and with a mask pixels.rla. Throws UserError naming
+/// gamma (default 2.2), image_scale (in (0, 1], default 1: images, after linearisation, and the
+/// mask reduced by math::scale_area; the stack and its pixel list are then that size).
+/// Outputs: stack.rla, and with a mask pixels.rla. Throws UserError naming
 /// the image that differs in size from the first, or the mask when it has another size or no
 /// object pixel.
 void run_stack(const StageIO& io);

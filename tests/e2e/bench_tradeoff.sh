@@ -4,8 +4,8 @@
 # tradeoff.svg are well-formed (the SVG parses as XML), every number is finite, on the light
 # stage 'final' is at least as accurate as 'draft' and close to truth in the right units
 # (measured against the analytic truth), the time ratios are against 'final' of the same
-# capture, and the Pareto marks (CSV and SVG) say exactly which runs no other run beats in both
-# time and error. The office room's error is measured and shown, not asserted here (its
+# capture, the Pareto marks (CSV and SVG) say exactly which runs no other run beats in both
+# time and error, and the frames' size follows each preset's render.image_scale. The office room's error is measured and shown, not asserted here (its
 # accuracy is the office tests' business).
 set -euo pipefail
 : "${RELIGHT_BIN:?}" "${RELIGHT_SOURCE_DIR:?}"
@@ -34,7 +34,7 @@ fails = []
 rows = list(csv.DictReader(open(f"{out}/tradeoff.csv")))
 want_cols = ["capture", "preset", "pipeline", "wall_s", "time_vs_final", "peak_rss_mb",
              "mean_relative_rmse", "max_relative_rmse", "mean_psnr_db", "frames", "pareto",
-             "gain_vs_truth"]
+             "gain_vs_truth", "image_scale", "frame_size"]
 if not rows or list(rows[0].keys()) != want_cols:
     fails.append(f"CSV columns {list(rows[0].keys()) if rows else None} != {want_cols}")
 caps = sorted({r["capture"] for r in rows})
@@ -55,6 +55,10 @@ for r in rows:
                                           abs(float(r["gain_vs_truth"]) - 1) > 0.05):
         fails.append(f"{r['capture']}/{r['preset']}: mean rel RMSE {r['mean_relative_rmse']}, "
                      f"gain {r['gain_vs_truth']} vs truth")
+    # The preset's image scale decides the frames' size (--quick: 48x32 captures).
+    sc = float(r["image_scale"])
+    if not 0 < sc <= 1 or r["frame_size"] != f"{max(1, int(48 * sc + 0.5))}x{max(1, int(32 * sc + 0.5))}":
+        fails.append(f"{r['capture']}/{r['preset']}: image scale {sc}, frames {r['frame_size']}")
     if int(r["frames"]) != 2:
         fails.append(f"{r['capture']}/{r['preset']}: {r['frames']} frames, expected 2 (--quick)")
 by = {(r["capture"], r["preset"]): r for r in rows}
