@@ -1,5 +1,7 @@
 #include "cli/runner.h"
 
+#include <spdlog/spdlog.h>
+
 #include <CLI/CLI.hpp>
 #include <cstdlib>
 #include <exception>
@@ -36,6 +38,7 @@ LoadedPipeline load_and_plan(const std::filesystem::path& pipeline,
                              const std::filesystem::path& capture,
                              const std::vector<std::string>& overrides) {
   manifest::PipelineManifest p = manifest::load_pipeline(pipeline, overrides);
+  for (const auto& w : p.warnings) spdlog::warn("{}", w.str());
   manifest::CaptureManifest c = manifest::load_capture(capture);
   Plan plan = plan_pipeline(p, c);
   return {std::move(p), std::move(c), std::move(plan)};

@@ -51,6 +51,8 @@ Image decode_with_opencv(const std::string& name, Bytes bytes, ImageFormat forma
 ImageInfo png_info(const std::string& name, Bytes bytes);
 ImageInfo jpeg_info(const std::string& name, Bytes bytes);
 ImageInfo tiff_info(const std::string& name, Bytes bytes);
+/// True when a TIFF's samples are IEEE floats (SampleFormat 3), false for integers.
+bool tiff_float_samples(const std::string& name, Bytes bytes);
 /// 16-bit (or 8-bit for PNG) integer encodings; values clamped to [0, 1] and rounded.
 std::string encode_png(const std::string& name, const Image& image, int bit_depth);
 std::string encode_tiff16(const std::string& name, const Image& image);

@@ -109,16 +109,44 @@ auto guarded(const std::string& name, const char* action, Fn&& fn) {
   }
 }
 
+/// The pixels of the data window `dw` placed where they belong in the display window `disp`
+/// (OpenEXR's image: a crop render or a file with overscan has a data window that differs);
+/// display pixels the data window does not cover are 0. Unchanged when the windows agree.
+Image place_in_display_window(Image data, const Imath::Box2i& dw, const Imath::Box2i& disp,
+                              const std::string& name) {
+  if (dw == disp) return data;
+  const long long w = static_cast<long long>(disp.max.x) - disp.min.x + 1;
+  const long long h = static_cast<long long>(disp.max.y) - disp.min.y + 1;
+  check_dimensions(name, w, h);
+  Image out(static_cast<int>(w), static_cast<int>(h), data.channels);
+  out.attributes = std::move(data.attributes);
+  const int x0 = std::max(dw.min.x, disp.min.x), x1 = std::min(dw.max.x, disp.max.x);
+  const int y0 = std::max(dw.min.y, disp.min.y), y1 = std::min(dw.max.y, disp.max.y);
+  const auto ch = static_cast<std::size_t>(data.channels);
+  for (int y = y0; y <= y1; ++y)
+    for (int x = x0; x <= x1; ++x) {
+      const float* src = data.pixel(x - dw.min.x, y - dw.min.y);
+      std::copy(src, src + ch, out.pixel(x - disp.min.x, y - disp.min.y));
+    }
+  return out;
+}
+
 }  // namespace
 
 ImageInfo exr_info(const std::filesystem::path& path) {
   const std::string name = path.string();
   return guarded(name, "read", [&] {
     Imf::InputFile file(path.c_str());
-    const Imath::Box2i dw = file.header().dataWindow();
+    // The image is the display window (what viewers show); see place_in_display_window().
+    const Imath::Box2i dw = file.header().displayWindow();
     const long long w = static_cast<long long>(dw.max.x) - dw.min.x + 1;
     const long long h = static_cast<long long>(dw.max.y) - dw.min.y + 1;
     check_dimensions(name, w, h);
+    check_dimensions(name,
+                     static_cast<long long>(file.header().dataWindow().max.x) -
+                         file.header().dataWindow().min.x + 1,
+                     static_cast<long long>(file.header().dataWindow().max.y) -
+                         file.header().dataWindow().min.y + 1);
     return ImageInfo{static_cast<int>(w), static_cast<int>(h), plan(name, file.header()).channels,
                      "exr"};
   });
@@ -167,7 +195,7 @@ Image read_exr(const std::filesystem::path& path) {
       file.readPixels(dw.min.y, dw.max.y);
     }
     string_attributes(header, image);
-    return image;
+    return place_in_display_window(std::move(image), dw, header.displayWindow(), name);
   });
 }
 

@@ -202,7 +202,7 @@ struct TiffEntry {
   std::size_t value_at = 0;  ///< where the values are (inline or at the offset)
 };
 
-ImageInfo check_tiff(const std::string& name, Bytes b) {
+ImageInfo check_tiff(const std::string& name, Bytes b, bool* float_samples = nullptr) {
   if (b.size() < 8) fail("{}: truncated TIFF file: {} bytes, the header needs 8", name, b.size());
   TiffReader r{name, b, b[0] == 'I'};
   const std::uint32_t ifd = r.u32(4);
@@ -238,6 +238,8 @@ ImageInfo check_tiff(const std::string& name, Bytes b) {
   check_dimensions(name, width, height);
   const std::uint64_t samples = scalar(277, 1);
   const std::uint64_t photometric = scalar(262, 1);
+  // SampleFormat (tag 339): 3 is IEEE float; 1 (the default) and 2 are integers.
+  if (float_samples) *float_samples = scalar(339, 1) == 3;
   ImageInfo info{static_cast<int>(width), static_cast<int>(height), 0, "tiff"};
   if (photometric == 3)
     info.channels = 3;  // palette
@@ -282,6 +284,11 @@ cv::Mat rgb_order(const cv::Mat& m) {
 ImageInfo png_info(const std::string& name, Bytes bytes) { return check_png(name, bytes, false); }
 ImageInfo jpeg_info(const std::string& name, Bytes bytes) { return check_jpeg(name, bytes, false); }
 ImageInfo tiff_info(const std::string& name, Bytes bytes) { return check_tiff(name, bytes); }
+bool tiff_float_samples(const std::string& name, Bytes bytes) {
+  bool f = false;
+  check_tiff(name, bytes, &f);
+  return f;
+}
 
 Image decode_with_opencv(const std::string& name, Bytes bytes, ImageFormat format) {
   ImageInfo info;

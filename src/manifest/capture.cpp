@@ -11,9 +11,11 @@
 #include <sstream>
 
 #include "base/error.h"
+#include "base/files.h"
 #include "base/strings.h"
 #include "io/exif.h"
 #include "io/image_io.h"
+#include "io/number_table.h"
 #include "manifest/decode.h"
 
 namespace relight::manifest {
@@ -752,7 +754,9 @@ class CaptureChecker {
                    "colour factor, found none");
     }
     if (first) object_size_ = first->first;
-    if (m_.object_mask) same_size(*m_.object_mask, "object_mask");
+    // A light-stage capture checks its mask against its images in light_stage() (once: a
+    // missing mask is one problem, not two).
+    if (m_.object_mask && !m_.light_stage) same_size(*m_.object_mask, "object_mask");
     if (m_.invalid_pixels.mask) same_size(*m_.invalid_pixels.mask, "invalid_pixels.mask");
   }
 
@@ -839,33 +843,20 @@ class CaptureChecker {
     }
   }
 
-  // Reads a whitespace-separated numeric table; records a problem and returns nullopt on error.
-  std::optional<std::vector<std::vector<double>>> table(const Located<fs::path>& p,
-                                                        const std::string& field) {
+  // A light-stage table read with the stage's grammar; records a problem and returns nullopt
+  // when the file is unreadable or malformed.
+  std::optional<std::vector<io::NumberLine>> light_table(const Located<fs::path>& p,
+                                                         const std::string& field,
+                                                         bool single_values_allowed) {
     if (!readable(p, field)) return std::nullopt;
-    std::ifstream in(p.value);
-    std::vector<std::vector<double>> rows;
-    std::string line;
-    int number = 0;
-    while (std::getline(in, line)) {
-      ++number;
-      std::istringstream words(line);
-      std::vector<double> row;
-      std::string w;
-      while (words >> w) {
-        char* end = nullptr;
-        double v = std::strtod(w.c_str(), &end);
-        if (end != w.c_str() + w.size() || !std::isfinite(v)) {
-          r_.problem(p.loc, field,
-                     fmt::format("{}:{}: expected a finite number, found '{}'", p.value.string(),
-                                 number, w));
-          return std::nullopt;
-        }
-        row.push_back(v);
-      }
-      if (!row.empty()) rows.push_back(row);
+    try {
+      const std::string source = p.value.string();
+      return io::strip_count(io::number_lines(read_file_text(p.value), source), source,
+                             single_values_allowed);
+    } catch (const UserError& e) {
+      r_.problem(p.loc, field, e.what());
+      return std::nullopt;
     }
-    return rows;
   }
 
   void light_stage() {
@@ -873,24 +864,25 @@ class CaptureChecker {
     const LightStage& ls = *m_.light_stage;
     std::optional<std::size_t> lights;
     if (ls.directions.loc.known()) {
-      if (auto rows = table(ls.directions, "light_stage.directions")) {
-        const auto& t = *rows;
-        bool ok = !t.empty() && t[0].size() == 1 && t[0][0] >= 1 && t[0][0] == std::floor(t[0][0]);
-        std::size_t n = ok ? static_cast<std::size_t>(t[0][0]) : 0;
-        for (std::size_t i = 1; ok && i < t.size(); ++i) ok = t[i].size() == 3;
-        if (!ok || t.size() != n + 1) {
+      // The light_directions stage's own grammar (io/number_table.h): '#' comments, blank
+      // lines, commas, CRLF and an optional count line.
+      if (auto rows = light_table(ls.directions, "light_stage.directions", false)) {
+        bool ok = true;
+        for (const auto& row : *rows) {
+          if (row.values.size() == 3) continue;
           r_.problem(ls.directions.loc, "light_stage.directions",
-                     fmt::format("expected a count N then N lines 'x y z' in {}, found {} lines",
-                                 ls.directions.value.string(), t.size()));
-        } else {
-          lights = n;
+                     fmt::format("{}:{}: expected three numbers 'x y z' (a direction), found {}",
+                                 ls.directions.value.string(), row.line, row.values.size()));
+          ok = false;
+          break;
         }
+        if (ok) lights = rows->size();
       }
     }
     if (ls.intensities) {
-      if (auto rows = table(*ls.intensities, "light_stage.intensities")) {
+      if (auto rows = light_table(*ls.intensities, "light_stage.intensities", true)) {
         bool ok = true;
-        for (const auto& row : *rows) ok = ok && (row.size() == 1 || row.size() == 3);
+        for (const auto& row : *rows) ok = ok && (row.values.size() == 1 || row.values.size() == 3);
         if (!ok || (lights && rows->size() != *lights))
           r_.problem(ls.intensities->loc, "light_stage.intensities",
                      fmt::format("expected {} lines of 'i' or 'r g b' (one per light) in {}, "
@@ -918,7 +910,7 @@ class CaptureChecker {
                                size_text(*first), size_text(*info)));
       }
     }
-    if (m_.object_mask && first) same_size(*m_.object_mask, "object_mask");
+    if (m_.object_mask) same_size(*m_.object_mask, "object_mask");
   }
 
   Reader& r_;

@@ -40,9 +40,14 @@ struct Problem {
 /// Problems collected while decoding and checking a manifest (all of them, not just the first).
 struct Problems {
   std::vector<Problem> items;
+  /// Things that work but are likely not what the user meant (an LDR env map): printed as
+  /// "FILE:LINE:COL: warning: message", never a reason to refuse the manifest.
+  std::vector<Problem> warnings;
 
   /// Records a problem.
   void add(const Loc& loc, std::string message) { items.push_back({loc, std::move(message)}); }
+  /// Records a warning.
+  void warn(const Loc& loc, std::string message) { warnings.push_back({loc, std::move(message)}); }
   bool empty() const { return items.empty(); }
   /// Every problem, one "FILE:LINE:COL: message" per line, in file order.
   std::string str() const;

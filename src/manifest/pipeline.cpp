@@ -6,6 +6,7 @@
 #include <fmt/format.h>
 
 #include "base/error.h"
+#include "io/envmap.h"
 #include "io/image_io.h"
 #include "manifest/decode.h"
 #include "manifest/overrides.h"
@@ -248,8 +249,11 @@ void check_meaning(Reader& r, const PipelineManifest& m) {
       io::ImageInfo info = io::read_image_info(p.value);
       if (info.width != 2 * info.height)
         r.problem(p.loc, f,
-                  fmt::format("expected a lat-long env map with width = 2 x height, found {}x{}",
-                              info.width, info.height));
+                  fmt::format("expected a lat-long env map with width = 2 x height, found {}x{}{}",
+                              info.width, info.height,
+                              io::envmap_size_hint(p.value, info.width, info.height)));
+      else if (auto w = io::envmap_header_warning(p.value))
+        r.problems().warn(p.loc, fmt::format("{}: {}", f, *w));
     } catch (const UserError& e) {
       r.problem(p.loc, f, fmt::format("expected a readable image, found: {}", e.what()));
     }
@@ -282,8 +286,11 @@ std::optional<PipelineManifest> check_pipeline_node(YAML::Node root, const fs::p
   }
   nlohmann::json schema = load_schema("pipeline.schema.json");
   PipelineDecoder(reader, m, schema).decode(root);
+  const std::size_t warnings_before = problems.warnings.size();
   check_meaning(reader, m);
   if (problems.items.size() != before) return std::nullopt;
+  m.warnings.assign(problems.warnings.begin() + static_cast<std::ptrdiff_t>(warnings_before),
+                    problems.warnings.end());
   return m;
 }
 

@@ -81,6 +81,8 @@ struct PipelineManifest {
   std::vector<StageParams> stages;  ///< in the order written
   Render render;
   Outputs outputs;
+  /// Warnings found while checking (e.g. an LDR env map); `run` logs them.
+  std::vector<Problem> warnings;
 
   /// The params of stage kind `kind`, or nullptr when the pipeline does not list it.
   const StageParams* stage(const std::string& kind) const;

@@ -44,6 +44,7 @@ ManifestKind validate_manifest(const std::filesystem::path& path, Problems& prob
   }
   found.sort();
   problems.items.insert(problems.items.end(), found.items.begin(), found.items.end());
+  problems.warnings.insert(problems.warnings.end(), found.warnings.begin(), found.warnings.end());
   return kind;
 }
 

@@ -6,71 +6,15 @@
 
 #include "base/error.h"
 #include "base/files.h"
+#include "io/number_table.h"
 #include "stages/params.h"
 
 namespace relight::stages {
 namespace {
 
-/// One non-comment line of a light file: its 1-based line number and its numbers.
-struct NumberLine {
-  int line = 0;
-  std::vector<double> values;
-  bool single_integer = false;
-};
-
-std::vector<NumberLine> number_lines(std::string_view text, const std::string& source) {
-  std::vector<NumberLine> out;
-  int line_no = 0;
-  std::size_t pos = 0;
-  while (pos <= text.size()) {
-    std::size_t end = text.find('\n', pos);
-    if (end == std::string_view::npos) end = text.size();
-    std::string line(text.substr(pos, end - pos));
-    pos = end + 1;
-    ++line_no;
-    for (char& ch : line)
-      if (ch == ',' || ch == '\t' || ch == '\r') ch = ' ';
-    std::size_t first = line.find_first_not_of(' ');
-    if (first == std::string::npos || line[first] == '#') {
-      if (end == text.size()) break;
-      continue;
-    }
-    NumberLine nl;
-    nl.line = line_no;
-    std::istringstream in(line);
-    std::string token;
-    bool all_integer = true;
-    while (in >> token) {
-      char* stop = nullptr;
-      double v = std::strtod(token.c_str(), &stop);
-      if (stop == token.c_str() || *stop != '\0' || !std::isfinite(v))
-        fail("{}:{}: expected numbers, found '{}'", source, line_no, token);
-      if (token.find_first_of(".eE") != std::string::npos) all_integer = false;
-      nl.values.push_back(v);
-    }
-    nl.single_integer = nl.values.size() == 1 && all_integer;
-    out.push_back(std::move(nl));
-    if (end == text.size()) break;
-  }
-  if (out.empty()) fail("{}: no lights found (the file is empty)", source);
-  return out;
-}
-
-/// Drops a leading count line (a single integer) when the file has one and checks it.
-std::vector<NumberLine> strip_count(std::vector<NumberLine> lines, const std::string& source,
-                                    bool single_values_allowed) {
-  if (lines.size() >= 2 && lines.front().single_integer &&
-      (!single_values_allowed || lines[1].values.size() != 1 ||
-       static_cast<std::size_t>(lines.front().values[0]) == lines.size() - 1)) {
-    const double declared = lines.front().values[0];
-    const int line_no = lines.front().line;
-    lines.erase(lines.begin());
-    if (declared < 0 || static_cast<std::size_t>(declared) != lines.size())
-      fail("{}:{}: the count line says {} lights, but {} follow", source, line_no, declared,
-           lines.size());
-  }
-  return lines;
-}
+// The table grammar lives in io, where the manifest check reads it too.
+using io::number_lines;
+using io::strip_count;
 
 }  // namespace
 

@@ -9,6 +9,7 @@
 
 #include "base/error.h"
 #include "base/files.h"
+#include "io/envmap.h"
 #include "io/image_io.h"
 #include "math/latlong.h"
 #include "stages/integrate.h"
@@ -202,7 +203,7 @@ void run_lighting_basis(const StageIO& io) {
            rot.dump());
     angles = rot.get<std::vector<double>>();
   }
-  Image envmap = io::read_image(io.input("envmap"));
+  Image envmap = io::read_envmap(io.input("envmap"));  // linear RGB, negatives -> 0
   if (width > 0 && height > 0 && (envmap.width != width || envmap.height != height))
     envmap = math::resample_latlong(envmap, width, height);
   const int w = envmap.width, h = envmap.height;

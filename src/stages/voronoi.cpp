@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "base/error.h"
+#include "io/envmap.h"
 #include "io/image_io.h"
 #include "math/latlong.h"
 #include "stages/light_directions.h"
@@ -112,10 +113,8 @@ void run_voronoi(const StageIO& io) {
   if ((width == 0) != (height == 0))
     fail("voronoi: give both 'width' and 'height' of the working resolution, or neither");
   const LightSet lights = read_light_set(io.input("lights"));
-  Image env = io::read_image(io.input("envmap"));
-  if (env.channels != 3 && env.channels != 4 && env.channels != 1)
-    fail("{}: expected an RGB env map, found {} channels", io.input("envmap").string(),
-         env.channels);
+  // Linear RGB whatever the file: grey/RGBA, LDR pictures (sRGB) and negatives (-> 0).
+  Image env = io::read_envmap(io.input("envmap"));
   if (width > 0 && (width != env.width || height != env.height))
     env = math::resample_latlong(env, width, height);
   if (env.channels != 3) {
