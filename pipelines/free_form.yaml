@@ -5,7 +5,8 @@
 #   relight-pipeline run pipelines/free_form.yaml --capture /tmp/ff/capture.yaml --out /tmp/ff-out
 # Graph: light/<condition> (the light's direction from the mirror ball's highlight: the
 # energy centroid, on the sphere, of the brightest connected region, robust to the wide glare of
-# a shiny ball; a condition's `lights: [{theta, phi}]` or `[{ball_pixel: [x, y]}]` overrides it)
+# a shiny ball, the rim's partial pixels included; a condition's `lights: [{theta, phi}]` or
+# `[{ball_pixel: [x, y]}]` overrides it)
 # -> directions (out/highlights.json lists each direction and its confidence) -> then as the
 # light stage: stack (LDR pictures linearised with the camera's gamma) and, per env map, cells
 # (Voronoi) -> weights (point or Gaussian) -> relight (exposure change in f-stops) ->
@@ -15,7 +16,7 @@
 pipeline: free_form
 description: Free-form relighting, light directions from the mirror ball's highlight in every picture.
 stages:
-  highlight_direction: {quantile: 0.99, peak_fraction: 0.5, min_contrast: 4, min_confidence: 0.05}
+  highlight_direction: {quantile: 0.99, peak_fraction: 0.5, min_contrast: 4, min_confidence: 0.01}
   stack: {precision: f32, linearise: auto}
   integrate: {kind: point}
   background: {enabled: true, fov_deg: 53.13}

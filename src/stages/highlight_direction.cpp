@@ -98,6 +98,47 @@ Highlight find_highlight(const Image& image, const math::Circle& circle,
   }
   h.threshold = std::max(quantile_of(inside, o.quantile), o.peak_fraction * h.peak);
 
+  // The rim's partial pixels: a pixel the silhouette cuts holds cover x the ball's radiance
+  // plus (1 - cover) x what is behind the ball. Near the rim the ball crowds tens of degrees
+  // of directions into half a pixel (at r = 12 px, the half pixel outside the last pixel
+  // centres shows the lights 147-180 degrees from the camera), so leaving those pixels out
+  // cuts the lobe of a light from behind and pulls its centroid toward the ball's centre.
+  // Unmix them: the ball's luminance is (v - (1 - cover) bg) / cover, bg the median of the
+  // pixels just outside the ball; a saturated pixel stays saturated.
+  if (o.rim_pixels) {
+    constexpr int kc = 8;  // coverage samples per axis
+    auto cover_of = [&](int x, int y) {
+      int n = 0;
+      for (int b = 0; b < kc; ++b)
+        for (int a = 0; a < kc; ++a) {
+          const math::DiskPoint p =
+              math::disk_from_image_coord(circle, x + (a + 0.5) / kc, y + (b + 0.5) / kc);
+          if (p.a * p.a + p.b * p.b <= 1.0) ++n;
+        }
+      return static_cast<double>(n) / (kc * kc);
+    };
+    std::vector<double> outside;
+    const int m = 3;
+    for (int y = std::max(0, y0 - m); y < std::min(image.height, y1 + m); ++y)
+      for (int x = std::max(0, x0 - m); x < std::min(image.width, x1 + m); ++x) {
+        const double dist = std::hypot(x + 0.5 - circle.cx, y + 0.5 - circle.cy);
+        if (dist < circle.r + 0.75 || dist > circle.r + 2.5) continue;
+        outside.push_back(luminance(image, x, y));
+      }
+    const double bg = quantile_of(outside, 0.5);
+    for (int y = y0; y < y1; ++y)
+      for (int x = x0; x < x1; ++x) {
+        const double c = cover_of(x, y);
+        if (c >= 1.0 || c < o.min_cover) continue;
+        const double v = luminance(image, x, y);
+        const double ball =
+            v >= 0.98 * h.peak ? v : std::clamp((v - (1.0 - c) * bg) / c, 0.0, h.peak);
+        lum[static_cast<std::size_t>(y - y0) * bw + (x - x0)] = ball;
+        ++h.rim_pixels;
+      }
+    h.background = bg;
+  }
+
   // 8-connected components above the threshold.
   std::vector<int> label(lum.size(), -1);
   std::vector<double> energy;
@@ -168,7 +209,9 @@ Highlight find_highlight(const Image& image, const math::Circle& circle,
   const math::DiskPoint at = math::ball_point_from_direction(h.direction);
   math::image_coord_from_disk(circle, at, h.x, h.y);
   const double rho2 = std::min(1.0, at.a * at.a + at.b * at.b);
-  h.rim = std::min(1.0, std::sqrt(1.0 - rho2) / 0.3);
+  const double cos_alpha = std::sqrt(1.0 - rho2);
+  h.pixel_deg = cos_alpha > 0.0 ? 2.0 / (circle.r * cos_alpha) * kRadToDeg : 180.0;
+  h.rim = 1.0 / (1.0 + (h.pixel_deg / 20.0) * (h.pixel_deg / 20.0));
   h.contrast = std::clamp(1.0 - o.min_contrast * h.median / h.peak, 0.0, 1.0);
   h.confidence = h.contrast * h.dominance * h.rim;
   h.found = true;
@@ -222,7 +265,9 @@ void run_highlight_direction(const StageIO& io) {
     o.peak_fraction = p.number_in("peak_fraction", o.peak_fraction, 0.01, 1.0);
     o.min_contrast = p.number_in("min_contrast", o.min_contrast, 1.0, 1e6);
     o.subsamples = p.integer_in("subsamples", o.subsamples, 1, 16);
-    const double min_confidence = p.number_in("min_confidence", 0.05, 0.0, 1.0);
+    o.rim_pixels = p.boolean("rim_pixels", o.rim_pixels);
+    o.min_cover = p.number_in("min_cover", o.min_cover, 0.01, 1.0);
+    const double min_confidence = p.number_in("min_confidence", 0.01, 0.0, 1.0);
     p.finish();
     const auto& path = io.input("ball");
     const io::ImageInfo info = io::read_image_info(path);
@@ -257,9 +302,10 @@ void run_highlight_direction(const StageIO& io) {
     out["source"] = "detected";
     out["image"] = path.filename().string();
     out["detector"] = {
-        {"contrast", h.contrast},     {"dominance", h.dominance}, {"rim", h.rim},
-        {"spread_deg", h.spread_deg}, {"threshold", h.threshold}, {"peak", h.peak},
-        {"median", h.median},         {"pixels", h.pixels},       {"components", h.components}};
+        {"contrast", h.contrast},     {"dominance", h.dominance},   {"rim", h.rim},
+        {"spread_deg", h.spread_deg}, {"threshold", h.threshold},   {"peak", h.peak},
+        {"median", h.median},         {"pixels", h.pixels},         {"components", h.components},
+        {"pixel_deg", h.pixel_deg},   {"rim_pixels", h.rim_pixels}, {"background", h.background}};
   }
   const math::SphericalAngles a = math::angles_from_direction(d);
   out["direction"] = vec_json(d);

@@ -9,6 +9,10 @@
 /// everything else that is lit (thesis 6.1.2, where this made the author click 142 lights by
 /// hand). The detector here:
 ///  1. takes the luminance of the linearised pixels whose centres lie inside the ball's circle;
+///     1b. adds the rim's partial pixels (covering >= min_cover of a pixel), unmixed from what
+///     is behind the ball: the ball crowds the lights from behind into the last half pixel
+///     of its rim, so leaving them out cut those lights' lobes and pulled them 8-20 degrees
+///     toward the camera (see Highlight::rim for the measured errors);
 ///  2. thresholds it at max(quantile q of those values, peak_fraction x the peak), so a
 ///     saturated plateau is kept whole and dim light elsewhere is dropped;
 ///  3. splits the pixels above the threshold into 8-connected components and keeps the one
@@ -40,6 +44,10 @@ struct HighlightOptions {
   /// the ball shows no highlight.
   double min_contrast = 4.0;
   int subsamples = 4;  ///< s of step 4 (per axis)
+  /// Step 1b: the rim's partial pixels, unmixed from what is behind the ball (off: only
+  /// pixels whose centres lie inside the disk, the old detector).
+  bool rim_pixels = true;
+  double min_cover = 0.2;  ///< of step 1b: partial pixels covering less are left out
 };
 
 /// What the detector found on one ball.
@@ -54,15 +62,22 @@ struct Highlight {
   double confidence = 0;
   double contrast = 0;   ///< 1 - min_contrast x median / peak, clamped to [0, 1]
   double dominance = 0;  ///< the component's share of the energy of all components
-  /// sqrt(1 - rho^2) / 0.3 clamped to 1, rho the highlight's distance from the ball centre
-  /// in radii: near the rim a pixel spans tens of degrees, so a pixel of error is a large
-  /// direction error.
+  /// 1 / (1 + (pixel_deg / 30)^2): near the rim a pixel of the ball spans tens of degrees of
+  /// light direction (the highlight of a light from behind lies in the last ring of pixels),
+  /// so the estimate is as coarse. Measured on glare-y balls of radius 12 px (the synth ball
+  /// of 96x72 pictures): mean error 1 deg where the highlight is < 60 deg from the view
+  /// axis (mean confidence 0.6-0.7), 2.5 deg at 60-80 deg (0.3), 17 deg at 80-90 deg (0.09).
   double rim = 0;
+  /// Angle (degrees) the light direction moves per pixel of the ball, radially, at the
+  /// highlight: 2 / (r cos alpha) radians, alpha the ball normal's angle from the view axis.
+  double pixel_deg = 0;
   double spread_deg = 0;  ///< luminance-weighted RMS angle of the component's directions
   double threshold = 0;   ///< the luminance threshold of step 2
   double peak = 0, median = 0;
-  int pixels = 0;      ///< of the chosen component
-  int components = 0;  ///< above the threshold
+  int pixels = 0;         ///< of the chosen component
+  int rim_pixels = 0;     ///< partial pixels unmixed (step 1b)
+  double background = 0;  ///< luminance behind the ball (step 1b)
+  int components = 0;     ///< above the threshold
 };
 
 /// Runs the detector on `image` (linear; 1, 3 or 4 channels; alpha ignored) with the ball at
@@ -82,8 +97,9 @@ math::Vec3 direction_from_ball_pixel(const math::Circle& circle, double px, doub
 ///  - mode: detect (default) | direction | ball_pixel (a manual override from the capture);
 ///  - detect: circle [cx, cy, r] (pixels), response (linear | gamma | srgb, default gamma;
 ///    applied to 8/16-bit inputs only, float images are taken as linear), gamma (2.2),
-///    quantile, peak_fraction, min_contrast, subsamples (HighlightOptions), min_confidence
-///    (default 0.05: below it the stage fails as when nothing is found);
+///    quantile, peak_fraction, min_contrast, subsamples, rim_pixels, min_cover
+///    (HighlightOptions), min_confidence
+///    (default 0.01: below it the stage fails as when nothing is found);
 ///  - direction: direction [x, y, z] (any length > 0, object toward the light);
 ///  - ball_pixel: circle, ball_pixel [x, y] (integer = pixel centre).
 /// Input (detect only): "ball", the picture showing the ball. Output: light.json with

@@ -48,7 +48,7 @@ constexpr StageKind kKinds[] = {
     {"frames", 1, run_frames},
     {"evaluate", 2, run_evaluate},
     {"simulate", 1, run_simulate},
-    {"highlight_direction", 1, run_highlight_direction},
+    {"highlight_direction", 2, run_highlight_direction},
     {"collect_directions", 1, run_collect_directions},
 };
 }  // namespace

@@ -282,3 +282,80 @@ TEST_CASE("collect_directions: light.json files -> directions.json, duplicate di
                        doctest::Contains("conditions 'a' and 'd' have the same light direction"),
                        UserError);
 }
+
+namespace {
+
+/// Light at angle 2 alpha from the camera (+z), its highlight at alpha from the view axis on
+/// the ball, toward azimuth psi around the view axis.
+Vec3 light_at(double alpha_deg, double psi_deg) {
+  const double g = 2.0 * alpha_deg * kDeg, p = psi_deg * kDeg;
+  return {std::sin(g) * std::cos(p), std::sin(g) * std::sin(p), std::cos(g)};
+}
+
+struct BinStats {
+  double sum = 0, worst = 0, conf = 0, conf_max = 0;
+  int n = 0;
+};
+
+}  // namespace
+
+TEST_CASE("highlight: error by distance from the view axis, rim pixels and honest confidence") {
+  // Bins of alpha, the highlight's angle from the view axis on the ball (the light is 2 alpha
+  // from the camera): 0-30, 30-60, 60-80, 80-90 degrees. Old = pixel centres inside the disk
+  // only (rim_pixels off). Measured (mean deg, r = 12 / 16 px): old 1.1 0.9 3.8 20.1 / 0.9
+  // 0.8 2.2 14.1; new 1.1 0.9 2.5 16.9 / 0.9 0.8 2.0 10.4. Mean confidence per bin, new
+  // (r = 12): 0.73 0.61 0.29 0.09; the old rim factor (cos alpha / 0.3) gave 0.91 0.91 0.87
+  // 0.36, i.e. 10 degrees off at 0.87.
+  for (double r_px : {12.0, 16.0}) {
+    const int w = static_cast<int>(2 * r_px) + 4;
+    const math::Circle c{w / 2.0, w / 2.0, r_px};
+    BinStats st[2][4];
+    for (double alpha = 3.0; alpha < 90.0; alpha += 4.0) {
+      const int bin = alpha < 30 ? 0 : alpha < 60 ? 1 : alpha < 80 ? 2 : 3;
+      for (double psi = 7.0; psi < 360.0; psi += 45.0) {
+        const Vec3 d = light_at(alpha, psi);
+        const Image im = glare_ball(w, r_px, d);
+        for (int m = 0; m < 2; ++m) {
+          stages::HighlightOptions o;
+          o.rim_pixels = m == 1;
+          const stages::Highlight h = stages::find_highlight(im, c, o);
+          REQUIRE(h.found);
+          const double e = angle_deg(h.direction, d);
+          BinStats& b = st[m][bin];
+          b.sum += e;
+          b.worst = std::max(b.worst, e);
+          b.conf += h.confidence;
+          ++b.n;
+          if (m == 1) {
+            // Honest: a direction more than 8 degrees off never claims confidence 0.5.
+            const bool honest = e < 8.0 || h.confidence < 0.5;
+            CHECK_MESSAGE(honest, "alpha ", alpha, " psi ", psi, " error ", e, " confidence ",
+                          h.confidence);
+            b.conf_max = std::max(b.conf_max, h.confidence);
+          }
+        }
+      }
+    }
+    double mean[2][4], conf[2][4];
+    for (int m = 0; m < 2; ++m)
+      for (int b = 0; b < 4; ++b) {
+        mean[m][b] = st[m][b].sum / st[m][b].n;
+        conf[m][b] = st[m][b].conf / st[m][b].n;
+        MESSAGE("r ", r_px, m ? " new" : " old", " bin ", b, ": n ", st[m][b].n, " mean ",
+                mean[m][b], " max ", st[m][b].worst, " mean confidence ", conf[m][b]);
+      }
+    // Away from the rim: within 2 degrees on average (a pixel is 7-14 degrees there).
+    CHECK(mean[1][0] < 2.0);
+    CHECK(mean[1][1] < 2.0);
+    // Near the rim: better than without the rim's partial pixels.
+    CHECK(mean[1][2] < mean[0][2]);
+    CHECK(mean[1][3] < 0.9 * mean[0][3]);
+    CHECK(mean[1][2] < (r_px < 14 ? 3.5 : 2.5));
+    // The confidence follows the error: high in the middle, low at the rim.
+    CHECK(conf[1][0] > 0.6);
+    CHECK(conf[1][1] > 0.5);
+    CHECK(conf[1][3] < 0.15);
+    CHECK(st[1][3].conf_max < 0.25);
+    CHECK(conf[1][2] < conf[1][1]);
+  }
+}
