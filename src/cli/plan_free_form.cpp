@@ -16,6 +16,10 @@
 // not read. Object pictures: LDR pictures of one exposure (the thesis's manual mode) go
 // straight into the stack, linearised with the camera's gamma; brackets, differing exposures
 // or an sRGB/calibrated response go through hdr_merge first, in the reference's units.
+// Exposures as the office planner reads them (plan_exposure.h): aperture and ISO from the
+// manifest, else the picture's EXIF block; a shutter the manifest leaves out comes from EXIF,
+// one it gives is checked against EXIF (a warning in the plan's decisions when they differ).
+// With an object mask (and the background on) the stack holds only the object's pixels.
 #include <fmt/format.h>
 
 #include <cmath>
@@ -27,6 +31,7 @@
 #include "base/error.h"
 #include "cli/plan.h"
 #include "cli/plan_common.h"
+#include "cli/plan_exposure.h"
 #include "math/sphere.h"
 #include "stages/exposure_scale.h"
 
@@ -37,25 +42,6 @@ using manifest::CaptureManifest;
 using manifest::Condition;
 using manifest::PipelineManifest;
 using nlohmann::json;
-
-/// Relative exposure t (ISO/100) / N^2 of each bracket (aperture f/8 and ISO 100 when the
-/// manifest leaves them out: the same for every condition, so they cancel).
-std::vector<double> exposures(const std::vector<manifest::Bracket>& brackets, const Condition& c) {
-  const double n = c.aperture ? c.aperture->value : 8.0;
-  const double iso = c.iso ? c.iso->value : 100.0;
-  std::vector<double> out;
-  for (const auto& b : brackets) {
-    double t = 1.0;  // a single HDR picture: radiance as stored
-    if (b.shutter)
-      t = b.shutter->value;
-    else if (b.stops)
-      t = (c.shutter ? c.shutter->value : 1.0) * std::exp2(b.stops->value);
-    else if (c.shutter)
-      t = c.shutter->value;
-    out.push_back(stages::relative_exposure(t, n, iso, b.loc.str()));
-  }
-  return out;
-}
 
 json hdr_params(const CaptureManifest& capture, const std::vector<double>& ex, double reference) {
   json p = {{"response", manifest::response_name(capture.camera.response.value)},
@@ -71,7 +57,7 @@ json hdr_params(const CaptureManifest& capture, const std::vector<double>& ex, d
 
 /// The highlight_direction node of condition `c`.
 core::Node light_node(const PipelineManifest& pipeline, const CaptureManifest& capture,
-                      const Condition& c, core::Graph& g) {
+                      const Condition& c, const stages::ExposureSettings& s, core::Graph& g) {
   const std::string id = c.id.value;
   const std::string node = "light/" + id;
   const manifest::Probe* probe = c.probe ? &*c.probe : nullptr;
@@ -133,9 +119,9 @@ core::Node light_node(const PipelineManifest& pipeline, const CaptureManifest& c
     p["gamma"] = capture.camera.gamma.value;
   } else {
     // Several exposures of the ball (or a curve to calibrate): merge them first.
-    core::Node h =
-        stage_node("hdr_probe/" + id, "hdr_merge",
-                   hdr_params(capture, exposures(probe->brackets, c), 1.0), probe->loc.str());
+    core::Node h = stage_node("hdr_probe/" + id, "hdr_merge",
+                              hdr_params(capture, bracket_exposures(probe->brackets, c, s), 1.0),
+                              probe->loc.str());
     std::vector<core::InputRef> files;
     for (const auto& b : probe->brackets) files.push_back(core::source(b.image.value));
     h.inputs.push_back({"brackets", std::move(files)});
@@ -174,10 +160,16 @@ Plan plan_free_form(const PipelineManifest& pipeline, const CaptureManifest& cap
       fail("{}: condition '{}' has no picture of the object", c.loc.str(), c.id.value);
   }
 
+  // Aperture and ISO per condition (manifest, else EXIF), shared with the office planner.
+  std::vector<stages::ExposureSettings> settings;
+  for (const Condition& c : capture.conditions)
+    settings.push_back(condition_settings(c, plan.decisions));
+
   // 1. One light direction per condition, then the directions.json voronoi/integrate take.
   std::vector<core::InputRef> lights;
-  for (const Condition& c : capture.conditions) {
-    core::Node n = light_node(pipeline, capture, c, g);
+  for (std::size_t k = 0; k < capture.conditions.size(); ++k) {
+    const Condition& c = capture.conditions[k];
+    core::Node n = light_node(pipeline, capture, c, settings[k], g);
     n.outputs = {"light.json"};
     lights.push_back(core::output_of(n.id, "light.json"));
     g.add(std::move(n));
@@ -193,13 +185,29 @@ Plan plan_free_form(const PipelineManifest& pipeline, const CaptureManifest& cap
   }
 
   // 2. The stack of the object pictures, in the reference picture's units.
-  const double ref_exposure = exposures(ref->brackets, *ref).front();
+  // Relative exposures (shutter t (ISO/100) / N^2, shutters checked against EXIF).
+  std::vector<std::vector<double>> object_exposures;
+  double ref_exposure = 0.0;
+  for (std::size_t k = 0; k < capture.conditions.size(); ++k) {
+    const Condition& c = capture.conditions[k];
+    object_exposures.push_back(bracket_exposures(c.brackets, c, settings[k], &plan.decisions));
+    if (&c == ref) ref_exposure = object_exposures.back().front();
+  }
   bool direct = capture.camera.response.value == manifest::Response::gamma ||
                 capture.camera.response.value == manifest::Response::linear;
-  for (const Condition& c : capture.conditions) {
-    const auto ex = exposures(c.brackets, c);
+  for (const auto& ex : object_exposures)
     if (ex.size() != 1 || std::abs(ex.front() / ref_exposure - 1.0) > 1e-9) direct = false;
-  }
+  // With an object mask and the background composited (which replaces every pixel outside
+  // the mask), the stack holds only the object's pixels, as in the light stage.
+  const bool compact =
+      capture.object_mask && stage_params(pipeline, "background").value("enabled", true);
+  plan.decisions["stack_object_pixels_only"] = {
+      {"value", compact},
+      {"reason", compact ? "the capture has an object_mask and the background replaces the rest"
+                 : capture.object_mask ? "background.enabled is false"
+                                       : "the capture has no object_mask"}};
+  std::vector<core::InputRef> pixels;
+  if (compact) pixels.push_back(core::output_of("stack", "pixels.rla"));
   {
     const json user = stage_params(pipeline, "stack");
     json params = {{"precision", user.value("precision", "f32")},
@@ -219,11 +227,12 @@ Plan plan_free_form(const PipelineManifest& pipeline, const CaptureManifest& cap
            "stack, no HDR merge"}};
     } else {
       params["linearise"] = "none";
-      for (const Condition& c : capture.conditions) {
+      for (std::size_t k = 0; k < capture.conditions.size(); ++k) {
+        const Condition& c = capture.conditions[k];
         const std::string id = c.id.value;
         core::Node h =
             stage_node("hdr/" + id, "hdr_merge",
-                       hdr_params(capture, exposures(c.brackets, c), ref_exposure), c.loc.str());
+                       hdr_params(capture, object_exposures[k], ref_exposure), c.loc.str());
         std::vector<core::InputRef> files;
         for (const auto& b : c.brackets) files.push_back(core::source(b.image.value));
         h.inputs.push_back({"brackets", std::move(files)});
@@ -240,6 +249,10 @@ Plan plan_free_form(const PipelineManifest& pipeline, const CaptureManifest& cap
     core::Node n = stage_node("stack", "stack", params, ref->loc.str());
     n.inputs.push_back({"images", std::move(images)});
     n.outputs = {"stack.rla"};
+    if (compact) {
+      n.inputs.push_back({"mask", {core::source(capture.object_mask->value)}});
+      n.outputs.push_back("pixels.rla");
+    }
     g.add(std::move(n));
   }
 
@@ -249,7 +262,7 @@ Plan plan_free_form(const PipelineManifest& pipeline, const CaptureManifest& cap
     const auto f = capture.ground_truth->scene.value.parent_path() / "free_form.json";
     if (std::filesystem::exists(f)) scale_file = f;
   }
-  add_voronoi_relighting(plan, pipeline, capture, "free-form", {}, scale_file);
+  add_voronoi_relighting(plan, pipeline, capture, "free-form", pixels, scale_file);
   return plan;
 }
 

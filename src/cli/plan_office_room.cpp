@@ -37,6 +37,7 @@
 #include "base/error.h"
 #include "cli/plan.h"
 #include "cli/plan_common.h"
+#include "cli/plan_exposure.h"
 #include "stages/exif.h"
 #include "stages/exposure_scale.h"
 
@@ -47,80 +48,6 @@ using manifest::CaptureManifest;
 using manifest::Condition;
 using manifest::PipelineManifest;
 using nlohmann::json;
-
-/// Aperture and ISO of a condition: the manifest's, else EXIF's, else f/1 and ISO 100 (the
-/// same for every condition, so they cancel in the ratios).
-stages::ExposureSettings condition_settings(const Condition& c, json& decisions) {
-  stages::ExposureSettings m;
-  if (c.aperture) m.aperture = c.aperture->value;
-  if (c.iso) m.iso = c.iso->value;
-  stages::ExposureSettings exif;
-  if (!c.brackets.empty()) {
-    try {
-      exif = stages::read_exif_exposure(c.brackets[0].image.value);
-    } catch (const UserError&) {
-      // No readable EXIF block: the manifest (or the defaults) decide.
-    }
-  }
-  std::vector<std::string> warnings;
-  stages::ExposureSettings s = stages::reconcile_exposure(m, exif, c.loc.str(), warnings);
-  for (const auto& w : warnings) {
-    spdlog::warn("{}", w);
-    decisions["exposure." + c.id.value + ".warnings"].push_back(w);
-  }
-  if (!m.aperture && exif.aperture)
-    decisions["exposure." + c.id.value + ".aperture"] = {{"value", *exif.aperture},
-                                                         {"reason", "read from EXIF"}};
-  if (!m.iso && exif.iso)
-    decisions["exposure." + c.id.value + ".iso"] = {{"value", *exif.iso},
-                                                    {"reason", "read from EXIF"}};
-  if (!s.aperture) s.aperture = 1.0;
-  if (!s.iso) s.iso = 100.0;
-  return s;
-}
-
-/// A bracket's shutter from the manifest checked against its EXIF exposure time: more than 1%
-/// apart is a warning (recorded in `decisions`) and the manifest wins.
-void check_shutter_against_exif(const manifest::Bracket& b, const Condition& c, json& decisions) {
-  if (!b.shutter || b.shutter_from_exif) return;
-  stages::ExposureSettings exif;
-  try {
-    exif = stages::read_exif_exposure(b.image.value);
-  } catch (const UserError&) {
-    return;  // no readable EXIF block: nothing to compare
-  }
-  if (!exif.shutter) return;
-  const double m = b.shutter->value, e = *exif.shutter;
-  if (std::abs(m - e) <= 0.01 * std::max(m, e)) return;
-  const std::string w = fmt::format(
-      "{}: the manifest's shutter {} s disagrees with {}'s EXIF exposure time {} s; using the "
-      "manifest's",
-      b.shutter->loc.str(), m, b.image.value.string(), e);
-  spdlog::warn("{}", w);
-  decisions["exposure." + c.id.value + ".warnings"].push_back(w);
-}
-
-/// Relative exposure of every bracket of a list (shutter, or base shutter x 2^stops).
-std::vector<double> bracket_exposures(const std::vector<manifest::Bracket>& brackets,
-                                      const Condition& c, const stages::ExposureSettings& s,
-                                      json* decisions = nullptr) {
-  std::vector<double> out;
-  for (const auto& b : brackets) {
-    double t = 0.0;
-    if (decisions != nullptr) check_shutter_against_exif(b, c, *decisions);
-    if (b.shutter) {
-      t = b.shutter->value;
-    } else if (b.stops) {
-      t = (c.shutter ? c.shutter->value : 1.0) * std::exp2(b.stops->value);
-    } else if (c.shutter) {
-      t = c.shutter->value;
-    } else {
-      t = 1.0;  // a single HDR picture: radiance as stored
-    }
-    out.push_back(stages::relative_exposure(t, *s.aperture, *s.iso, b.loc.str()));
-  }
-  return out;
-}
 
 json hdr_params(const PipelineManifest& pipeline, const CaptureManifest& capture,
                 const std::vector<double>& exposures, double reference) {

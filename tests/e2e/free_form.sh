@@ -42,7 +42,7 @@ import json, math, sys
 h = json.load(open(sys.argv[1]))
 truth = [list(map(float, l.split())) for l in open(sys.argv[2]) if l.strip()]
 assert len(h["lights"]) == len(truth), (len(h["lights"]), len(truth))
-errs = []
+errs, bins = [], {}
 for l, t in zip(h["lights"], truth):
     d = l["direction"]
     c = max(-1.0, min(1.0, sum(a * b for a, b in zip(d, t))))
@@ -50,6 +50,18 @@ for l, t in zip(h["lights"], truth):
     errs.append(e)
     assert 0 <= l["confidence"] <= 1, l
     assert e < 12 or l["confidence"] < 0.5, f"{l['condition']}: {e:.1f} deg off with confidence {l['confidence']:.2f}"
+    # alpha: the highlight's angle from the view axis on the ball (half the light's angle
+    # from the camera, +z).
+    alpha = math.degrees(math.acos(max(-1.0, min(1.0, t[2])))) / 2
+    b = 0 if alpha < 30 else 1 if alpha < 60 else 2 if alpha < 80 else 3
+    bins.setdefault(b, []).append((e, l["confidence"]))
+with open(sys.argv[1] + ".bins", "w") as f:
+    for b, name in enumerate(["0-30", "30-60", "60-80", "80-90"]):
+        v = bins.get(b, [])
+        if v:
+            f.write(f"  alpha {name}: n {len(v)} mean {sum(e for e, _ in v) / len(v):.2f} "
+                    f"max {max(e for e, _ in v):.2f} deg, mean confidence "
+                    f"{sum(c for _, c in v) / len(v):.2f}\n")
 print(f"{sum(errs) / len(errs):.3f} {sorted(errs)[len(errs) // 2]:.3f} {max(errs):.3f}")
 PY
 }
@@ -69,6 +81,7 @@ grep -q " light/light_000 " "$tmp/log.txt" || fail "no highlight node ran: $(cat
 stats=$(directions "$tmp/point/highlights.json") || fail "directions: $stats"
 read -r mean median max <<< "$stats"
 echo "direction error vs truth: mean $mean deg, median $median deg, max $max deg"
+cat "$tmp/point/highlights.json.bins"
 /usr/bin/python3 -c "import sys; sys.exit(0 if $mean < 5 and $median < 3.5 else 1)" ||
   fail "direction error mean $mean / median $median deg (expected < 5 / < 3.5)"
 [ -s "$tmp/point/directions.json" ] || fail "no directions.json published"
@@ -87,6 +100,19 @@ echo "gaussian integration: sigma 10 deg $eg, sigma 40 deg $eg40"
   fail "a wider Gaussian ($eg40) should be closer to truth than sigma 10 ($eg)"
 # The directions are cached: only weights and what follows reran.
 ! grep -q " light/light_000 " "$tmp/log.txt" || fail "highlight nodes reran for a new integration"
+
+# The stack holds only the object's pixels (object mask + background): the relit frames
+# inside the mask are the full stack's, so the metrics against truth (within the mask) agree.
+run "$tmp/full" --set render.normalise=none --set stages.background.enabled=false
+/usr/bin/python3 - "$tmp/point/metrics.json" "$tmp/full/metrics.json" <<'PY' ||
+import json, sys
+a, b = (json.load(open(p))["frames"] for p in sys.argv[1:3])
+assert len(a) == len(b) == 2
+for x, y in zip(a, b):
+    assert abs(x["relative_rmse"] - y["relative_rmse"]) <= 1e-4 * max(1e-6, y["relative_rmse"]), (x, y)
+print(f'compacted vs full stack: relative RMSE {a[0]["relative_rmse"]:.6f} vs {b[0]["relative_rmse"]:.6f}')
+PY
+  fail "compacted and full stacks disagree inside the mask"
 
 run "$tmp/stops" --set render.exposure_stops=1
 es=$(metrics "$tmp/stops/metrics.json" 0.15) || fail "exposure +1 stop vs truth"
