@@ -33,6 +33,7 @@ constexpr std::uintmax_t kMaxVideoBytes = 8u << 20;   // larger videos are linke
 constexpr std::size_t kMaxTableRows = 400;            // longer tables are cut (said so)
 constexpr int kMapDisplayWidth = 384;                 // small env maps are enlarged to about this
 constexpr double kPi = std::numbers::pi;
+constexpr double kBarLevel = 0.3;  // linear level of a weight bar's brightest channel
 
 std::string esc(std::string_view s) { return html_escape(s); }
 
@@ -141,27 +142,44 @@ std::optional<Array> read_array(const fs::path& p, std::string& why) {
 // SVG charts (inline SVG needs no namespace declaration inside HTML).
 
 /// Vertical bars, one per value, each with its own fill colour and tooltip.
+/// The axis goes up to `axis_max` when it is positive, else to the largest value.
 std::string bar_chart(const std::vector<double>& values, const std::vector<std::string>& colours,
                       const std::vector<std::string>& labels, std::string_view id,
-                      std::string_view y_label) {
-  const double w = 760, h = 220, left = 56, bottom = 28, top = 10;
-  double vmax = 0;
-  for (double v : values)
-    if (std::isfinite(v)) vmax = std::max(vmax, v);
+                      std::string_view y_label, double axis_max = 0,
+                      std::string_view x_label = {}) {
+  // Axis labels: the names when few and short, slanted when up to 40 fit that way, else every
+  // few indices (names in tooltips).
+  const double plot_w = 760 - 56 - 8;
+  const double slot = plot_w / static_cast<double>(std::max<std::size_t>(1, values.size()));
+  std::size_t longest = 0;
+  for (const auto& l : labels) longest = std::max(longest, l.size());
+  const bool flat = values.size() <= 16 && labels.size() == values.size() && longest * 6.5 < slot;
+  const bool slanted = !flat && labels.size() == values.size() && values.size() <= 40 && slot >= 11;
+  const double label_h =
+      slanted ? 8 + 4.0 * static_cast<double>(std::min<std::size_t>(longest, 22)) : 16;
+  const double w = 760, top = 10, left = 56, bottom = 12 + label_h + (x_label.empty() ? 0 : 14),
+               h = 192 + bottom;
+  double vmax = axis_max > 0 && std::isfinite(axis_max) ? axis_max : 0;
+  if (vmax <= 0)
+    for (double v : values)
+      if (std::isfinite(v)) vmax = std::max(vmax, v);
   if (vmax <= 0) vmax = 1;
   const double bw = (w - left - 8) / std::max<std::size_t>(1, values.size());
   std::string s = fmt::format(
       "<svg id=\"{}\" class=\"chart\" width=\"{}\" height=\"{}\" viewBox=\"0 0 {} {}\" "
-      "role=\"img\">\n",
-      id, w, h, w, h);
+      "role=\"img\" data-top=\"{}\" data-base=\"{}\" data-vmax=\"{}\">\n",
+      id, w, h, w, h, top, h - bottom, vmax);
   s += fmt::format("<line x1=\"{}\" y1=\"{}\" x2=\"{}\" y2=\"{}\" stroke=\"#444\"/>\n", left,
                    h - bottom, w - 4, h - bottom);
   s += fmt::format("<line x1=\"{}\" y1=\"{}\" x2=\"{}\" y2=\"{}\" stroke=\"#444\"/>\n", left, top,
                    left, h - bottom);
   s += fmt::format(
-      "<text x=\"{}\" y=\"{}\" font-size=\"11\" text-anchor=\"end\">{}</text>\n"
+      "<text class=\"vmax\" x=\"{}\" y=\"{}\" font-size=\"11\" text-anchor=\"end\">{}</text>\n"
       "<text x=\"{}\" y=\"{}\" font-size=\"11\" text-anchor=\"end\">0</text>\n",
       left - 4, top + 10, num(vmax), left - 4, h - bottom);
+  if (!x_label.empty())
+    s += fmt::format("<text x=\"{}\" y=\"{}\" font-size=\"11\" text-anchor=\"middle\">{}</text>\n",
+                     (left + w) / 2, h - 4, esc(x_label));
   s += fmt::format(
       "<text x=\"12\" y=\"{}\" font-size=\"11\" transform=\"rotate(-90 12 {})\" "
       "text-anchor=\"middle\">{}</text>\n",
@@ -171,20 +189,29 @@ std::string bar_chart(const std::vector<double>& values, const std::vector<std::
     const double bh = (h - bottom - top) * v / vmax;
     s += fmt::format(
         "<rect class=\"bar\" x=\"{:.2f}\" y=\"{:.2f}\" width=\"{:.2f}\" height=\"{:.2f}\" "
-        "fill=\"{}\" stroke=\"#333\" stroke-width=\"0.3\"><title>{}: {}</title></rect>\n",
-        left + i * bw + bw * 0.1, h - bottom - bh, std::max(0.5, bw * 0.8), bh,
-        i < colours.size() ? colours[i] : "#4477aa", esc(i < labels.size() ? labels[i] : ""),
-        num(values[i]));
+        "fill=\"{}\" stroke=\"#333\" stroke-width=\"0.3\" data-value=\"{}\"><title>{}: "
+        "{}</title></rect>\n",
+        left + (static_cast<double>(i) + 0.5) * bw - std::clamp(bw * 0.4, 0.25, 30.0),
+        h - bottom - bh, std::clamp(bw * 0.8, 0.5, 60.0), bh,
+        i < colours.size() ? colours[i] : "#4477aa", values[i],
+        esc(i < labels.size() ? labels[i] : ""), num(values[i]));
   }
-  // Axis labels: the names when few and short, else every few indices (names in tooltips).
-  bool names = values.size() <= 16;
-  for (const auto& l : labels) names = names && l.size() * 6.5 < bw;
-  const std::size_t step = names ? 1 : std::max<std::size_t>(1, values.size() / 16);
-  for (std::size_t i = 0; i < values.size(); i += step)
-    s += fmt::format(
-        "<text x=\"{:.1f}\" y=\"{}\" font-size=\"10\" text-anchor=\"middle\">{}</text>\n",
-        left + (i + 0.5) * bw, h - bottom + 14,
-        esc(names && i < labels.size() ? labels[i] : std::to_string(i)));
+  const std::size_t step = flat || slanted ? 1 : std::max<std::size_t>(1, values.size() / 16);
+  for (std::size_t i = 0; i < values.size(); i += step) {
+    const double x = left + (static_cast<double>(i) + 0.5) * bw, y = h - bottom + 14;
+    if (slanted) {
+      std::string t = labels[i];
+      if (t.size() > 22) t = t.substr(0, 21) + "…";
+      s += fmt::format(
+          "<text x=\"{0:.1f}\" y=\"{1}\" font-size=\"10\" text-anchor=\"end\" "
+          "transform=\"rotate(-40 {0:.1f} {1})\">{2}</text>\n",
+          x + 3, y - 4, esc(t));
+    } else {
+      s += fmt::format(
+          "<text x=\"{:.1f}\" y=\"{}\" font-size=\"10\" text-anchor=\"middle\">{}</text>\n", x, y,
+          esc(flat ? labels[i] : std::to_string(i)));
+    }
+  }
   s += "</svg>\n";
   return s;
 }
@@ -429,6 +456,11 @@ class Report {
   std::optional<std::string> nearest_with(const std::vector<std::size_t>& anc,
                                           const std::string& output) const;
   std::vector<std::string> basis_labels(const std::string& relight_id) const;
+  std::optional<std::string> weights_node(const std::vector<std::size_t>& anc,
+                                          const std::string& relight_id) const;
+  // How the result was made: weights node and params, normalisation, exposure, display.
+  std::string settings(const std::string& sec, const std::vector<std::size_t>& anc,
+                       const std::string& relight_id, const std::string& frames_id) const;
   std::string published_path(const std::string& id, const std::string& output) const;
   // A relative link to a published file or folder, or plain text when it does not exist.
   std::string link(const std::string& rel, bool dir = false) const;
@@ -501,16 +533,95 @@ std::optional<std::string> Report::nearest_with(const std::vector<std::size_t>& 
   return std::nullopt;
 }
 
+std::optional<std::string> Report::weights_node(const std::vector<std::size_t>& anc,
+                                                const std::string& relight_id) const {
+  // The relight node's "weights" slot, else the nearest node writing weights.rla.
+  if (const core::Node* r = in_.graph->find(relight_id))
+    for (const auto& slot : r->inputs)
+      if (slot.name == "weights" && !slot.refs.empty())
+        if (const auto* o = std::get_if<core::NodeOutputRef>(&slot.refs[0])) return o->node;
+  return nearest_with(anc, "weights.rla");
+}
+
+std::string params_text(const json& params) {
+  if (!params.is_object() || params.empty()) return "defaults";
+  std::string s;
+  for (const auto& [k, v] : params.items()) {
+    if (!s.empty()) s += ", ";
+    s += k + ": " + (v.is_primitive() ? scalar_text(v) : v.dump());
+    if (s.size() > 300) return s.substr(0, 300) + "…";
+  }
+  return s;
+}
+
+std::string Report::settings(const std::string& sec, const std::vector<std::size_t>& anc,
+                             const std::string& relight_id, const std::string& frames_id) const {
+  std::string rows;
+  auto row = [&](std::string_view k, const std::string& v_html) {
+    rows += "<tr><th>" + esc(k) + "</th><td>" + v_html + "</td></tr>\n";
+  };
+  const auto w_id = weights_node(anc, relight_id);
+  if (w_id)
+    if (const core::Node* w = in_.graph->find(*w_id))
+      row("weights", fmt::format("node <code>{}</code> (stage {}): {}", esc(w->id), esc(w->kind),
+                                 esc(params_text(w->params))));
+  const core::Node* r = in_.graph->find(relight_id);
+  if (r != nullptr) {
+    const std::string norm = r->params.value("normalise", std::string("max_channel_sum"));
+    const double stops = r->params.value("exposure_stops", 0.0);
+    std::string factors;
+    if (auto p = output(relight_id, "relit/")) {
+      std::string why;
+      if (auto j = read_json(*p / "frames.json", why); j && j->contains("scale")) {
+        double lo = INFINITY, hi = -INFINITY;
+        for (const auto& v : (*j)["scale"])
+          if (v.is_number()) lo = std::min(lo, v.get<double>()), hi = std::max(hi, v.get<double>());
+        if (std::isfinite(lo))
+          factors = lo == hi ? fmt::format("; every frame's weights x {}", num(lo))
+                             : fmt::format("; per-frame factor {} … {}", num(lo), num(hi));
+      }
+    }
+    row("normalisation",
+        esc(norm == "none" ? "none: frames in the env map's radiance units (radiometric)"
+            : norm == "max_channel_sum"
+                ? "max_channel_sum: each frame's weights divided by their largest channel "
+                  "sum (thesis eq. 4.10-4.13)"
+                : norm) +
+            esc(factors));
+    row("exposure", esc(stops == 0 ? std::string("0 f-stops (no change)")
+                                   : fmt::format("{:+g} f-stops (weights x {})", stops,
+                                                 num(std::exp2(stops)))));
+  }
+  if (const core::Node* f = in_.graph->find(frames_id)) {
+    const double ds = f->params.value("display_stops", 0.0);
+    row("display",
+        esc(fmt::format("PNG frames, contact sheet and video: linear x 2^{} ({:+g} f-stops), "
+                        "clipped to [0, 1], sRGB; EXR frames keep the linear values",
+                        num(ds), ds)));
+  }
+  row("pictures on this page",
+      "env maps tone-mapped so the 99th percentile of luminance is white (sRGB); small maps "
+      "enlarged without smoothing");
+  if (rows.empty()) return {};
+  return fmt::format("<table class=\"kv\" id=\"{}-settings\">\n{}</table>\n", sec, rows);
+}
+
 std::string ref_label(const core::InputRef& r) {
   if (const auto* s = std::get_if<core::SourceRef>(&r)) return s->path.stem().string();
   const auto& o = std::get<core::NodeOutputRef>(r);
-  // "sub/right_window_full/object" -> "right_window_full"; "hdr/c3" -> "c3".
-  std::string id = o.node;
-  const auto first = id.find('/');
-  if (first != std::string::npos) id = id.substr(first + 1);
-  const auto last = id.rfind('/');
-  if (last != std::string::npos && id.substr(last + 1) == "object") id = id.substr(0, last);
-  return id;
+  // "office/sub/right_window_full/object" -> "right_window_full"; "hdr/c3" -> "c3";
+  // "probe/dark_room" -> "dark_room"; a node of many outputs ("simulate") -> the output's stem.
+  std::vector<std::string> parts;
+  std::size_t at = 0;
+  while (at <= o.node.size()) {
+    const auto slash = std::min(o.node.find('/', at), o.node.size());
+    parts.push_back(o.node.substr(at, slash - at));
+    at = slash + 1;
+  }
+  while (parts.size() > 1 && (parts.back() == "object" || parts.back() == "probe"))
+    parts.pop_back();
+  if (parts.size() == 1) return fs::path(o.output).stem().string();
+  return parts.back();
 }
 
 /// Names of the basis images (the stack's inputs, in order) behind relight node `relight_id`.
@@ -605,13 +716,7 @@ std::string Report::env_figures(const std::string& sec, const std::vector<std::s
   const auto masks_node = nearest_with(anc, "masks.rla");
   const auto dir_node = nearest_with(anc, "directions.json");
 
-  // Weights behind the relight node: its "weights" and "angles" slots.
-  std::optional<std::string> w_node;
-  if (const core::Node* r = in_.graph->find(relight_id))
-    for (const auto& slot : r->inputs)
-      if (slot.name == "weights" && !slot.refs.empty())
-        if (const auto* o = std::get_if<core::NodeOutputRef>(&slot.refs[0])) w_node = o->node;
-  if (!w_node) w_node = nearest_with(anc, "weights.rla");
+  const std::optional<std::string> w_node = weights_node(anc, relight_id);
 
   // --- load what exists -----------------------------------------------------------------
   std::optional<Image> env;
@@ -679,7 +784,26 @@ std::string Report::env_figures(const std::string& sec, const std::vector<std::s
       dir_why = why_missing(*dir_node, "directions.json");
     }
   }
-  const std::vector<std::string> labels = basis_labels(relight_id);
+  // Names of the basis images: a masks node's per-condition inputs (probes, masks) when they
+  // are one per mask, else the stack's inputs.
+  std::vector<std::string> labels = basis_labels(relight_id);
+  if (masks_node && masks && masks->shape.size() == 3)
+    if (const core::Node* mn = in_.graph->find(*masks_node)) {
+      const std::size_t nm = masks->shape[0];
+      const core::InputSlot* best = nullptr;
+      for (const auto& slot : mn->inputs)
+        if (slot.refs.size() == nm && (best == nullptr || slot.name == "probes")) best = &slot;
+      if (best != nullptr) {
+        labels.clear();
+        for (const auto& ref : best->refs) labels.push_back(ref_label(ref));
+      }
+    }
+  // Light directions are drawn only when they are those of this basis (one per basis image).
+  if (weights && weights->shape.size() == 3 && !dirs.empty() && dirs.size() != weights->shape[1]) {
+    dir_why.clear();
+    dirs.clear();
+    dir_group.clear();
+  }
   const int W = env ? env->width : 0, H = env ? env->height : 0;
   auto shape_is = [](const std::optional<Array>& a, std::size_t dims) {
     return a && a->shape.size() == dims;
@@ -818,7 +942,7 @@ std::string Report::env_figures(const std::string& sec, const std::vector<std::s
   else if (cells_node)
     s += placeholder("cells.png", why_missing(*cells_node, "cells.png"));
 
-  // --- figure 2: weights ------------------------------------------------------------------
+  // --- figure 2: weights, for every rotation ------------------------------------------------
   s += "<h3>Weights</h3>\n";
   if (!weights || weights->shape.size() != 3 || weights->shape[2] != 3) {
     s += placeholder("weights", weights_why.empty()
@@ -830,36 +954,165 @@ std::string Report::env_figures(const std::string& sec, const std::vector<std::s
   auto w_at = [&](int k, int i, int c) {
     return static_cast<double>(weights->v[(static_cast<std::size_t>(k) * N + i) * 3 + c]);
   };
-  std::vector<double> lum(static_cast<std::size_t>(N));
-  std::vector<std::string> colours, names;
-  double lmax = 0;
-  for (int i = 0; i < N; ++i) {
-    lum[i] = 0.2126 * w_at(0, i, 0) + 0.7152 * w_at(0, i, 1) + 0.0722 * w_at(0, i, 2);
-    lmax = std::max(lmax, lum[i]);
+  auto lum_at = [&](int k, int i) {
+    return 0.2126 * w_at(k, i, 0) + 0.7152 * w_at(k, i, 1) + 0.0722 * w_at(k, i, 2);
+  };
+  // The rotation angles: weights.json beside weights.rla (what relight reads), when it fits.
+  std::vector<double> angles;
+  if (auto jp = output(*w_node, "weights.json")) {
+    std::string why;
+    if (auto j = read_json(*jp, why);
+        j && j->contains("angles_deg") && (*j)["angles_deg"].is_array())
+      for (const auto& a : (*j)["angles_deg"])
+        angles.push_back(a.is_number() ? a.get<double>() : NAN);
   }
-  for (int i = 0; i < N; ++i) {
-    const double m = std::max({w_at(0, i, 0), w_at(0, i, 1), w_at(0, i, 2), 1e-30});
-    colours.push_back(css_colour(w_at(0, i, 0) / m, w_at(0, i, 1) / m, w_at(0, i, 2) / m));
+  if (angles.size() != static_cast<std::size_t>(K)) angles.clear();
+  auto rot_name = [&](int k) {
+    return angles.empty() ? fmt::format("rotation {} of {}", k + 1, K)
+                          : fmt::format("rotation {} of {} ({}°)", k + 1, K, num(angles[k]));
+  };
+  double lmax = 0, wmax = 0;  // largest luminance and largest |channel| over every rotation
+  int negative = 0;
+  for (int k = 0; k < K; ++k)
+    for (int i = 0; i < N; ++i) {
+      lmax = std::max(lmax, lum_at(k, i));
+      for (int c = 0; c < 3; ++c) {
+        wmax = std::max(wmax, std::fabs(w_at(k, i, c)));
+        if (w_at(k, i, c) < 0) ++negative;
+      }
+    }
+  std::vector<std::string> names;
+  for (int i = 0; i < N; ++i)
     names.push_back(static_cast<std::size_t>(i) < labels.size() &&
                             labels.size() == static_cast<std::size_t>(N)
                         ? fmt::format("{} {}", i, labels[static_cast<std::size_t>(i)])
                         : fmt::format("{}", i));
+  const bool by_masks = masks_ok && n_masks == N;
+  const std::string unit_word = by_masks ? "condition" : "light";
+  if (negative > 0)
+    s += fmt::format(
+        "<p class=\"note\">{} of the {} weights (rotations x basis images x RGB) are negative; "
+        "the bars show them as 0.</p>\n",
+        negative, static_cast<std::size_t>(K) * N * 3);
+
+  // Heat strip: rows = basis images, columns = rotations, log colour scale over 3 decades.
+  if (K > 1) {
+    constexpr double kDecades = 3.0;
+    Rgb8 heat;
+    heat.width = K;
+    heat.height = N;
+    heat.rgb.resize(static_cast<std::size_t>(K) * N * 3);
+    for (int i = 0; i < N; ++i)
+      for (int k = 0; k < K; ++k) {
+        const double l = lum_at(k, i);
+        std::array<std::uint8_t, 3> c = {0, 0, 0};  // zero or negative: black
+        if (l > 0 && lmax > 0)
+          c = viridis(1.0 + std::clamp(std::log10(l / lmax), -kDecades, 0.0) / kDecades);
+        std::copy(c.begin(), c.end(), heat.px(k, i));
+      }
+    const int dw = std::clamp(K * std::max(1, 720 / K), 360, 720);
+    const int dh = std::clamp(N * 14, 96, 420);
+    std::size_t longest = 3;
+    if (labels.size() == static_cast<std::size_t>(N) && N * 14 <= 420)
+      for (const auto& l : labels) longest = std::max(longest, std::min<std::size_t>(l.size(), 20));
+    const int left = 24 + static_cast<int>(longest) * 6, top = 8, right = 12, bottom = 40;
+    const int tw = left + dw + right, th = top + dh + bottom;
+    std::string axes = fmt::format(
+        "<svg class=\"axes\" width=\"{}\" height=\"{}\" viewBox=\"0 0 {} {}\">\n"
+        "<rect x=\"{}\" y=\"{}\" width=\"{}\" height=\"{}\" fill=\"none\" stroke=\"#444\"/>\n",
+        tw, th, tw, th, left - 0.5, top - 0.5, dw + 1, dh + 1);
+    // x ticks: about 8 rotations, labelled with their angle.
+    const int xstep = std::max(1, K / 8);
+    for (int k = 0; k < K; k += xstep) {
+      const double x = left + (k + 0.5) * dw / K;
+      axes += fmt::format(
+          "<line x1=\"{0:.1f}\" y1=\"{1}\" x2=\"{0:.1f}\" y2=\"{2}\" stroke=\"#444\"/>"
+          "<text x=\"{0:.1f}\" y=\"{3}\" font-size=\"10\" text-anchor=\"middle\">{4}</text>\n",
+          x, top + dh, top + dh + 4, top + dh + 15,
+          angles.empty() ? std::to_string(k + 1) : num(angles[k]) + "°");
+    }
+    axes += fmt::format(
+        "<text x=\"{}\" y=\"{}\" font-size=\"11\" text-anchor=\"middle\">{}</text>\n",
+        left + dw / 2, th - 6, angles.empty() ? "rotation" : "rotation of the env map (degrees)");
+    // y ticks: names when they fit, else every few indices.
+    const double rh = static_cast<double>(dh) / N;
+    const bool ynames = rh >= 11;
+    const int ystep = ynames ? 1 : std::max(1, static_cast<int>(std::ceil(12.0 / rh)));
+    for (int i = 0; i < N; i += ystep) {
+      std::string t = ynames && labels.size() == static_cast<std::size_t>(N)
+                          ? labels[static_cast<std::size_t>(i)]
+                          : std::to_string(i);
+      if (t.size() > 20) t = t.substr(0, 19) + "…";
+      axes += fmt::format(
+          "<text x=\"{}\" y=\"{:.1f}\" font-size=\"{}\" text-anchor=\"end\">{}</text>\n", left - 3,
+          top + (i + 0.5) * rh + 3.5, ynames ? 10 : 9, esc(t));
+    }
+    axes += fmt::format(
+        "<text x=\"10\" y=\"{0}\" font-size=\"11\" transform=\"rotate(-90 10 {0})\" "
+        "text-anchor=\"middle\">{1}</text>\n",
+        top + dh / 2, unit_word);
+    axes += fmt::format(
+        "<rect class=\"sel\" x=\"{:.2f}\" y=\"{}\" width=\"{:.2f}\" height=\"{}\" fill=\"none\" "
+        "stroke=\"#ff3030\" stroke-width=\"2\"/>\n</svg>",
+        static_cast<double>(left), top - 1, std::max(2.0, static_cast<double>(dw) / K), dh + 2);
+    s += fmt::format(
+        "<figure class=\"heatfig\" id=\"{}-weights-heat\"><div class=\"heat\" data-left=\"{}\" "
+        "data-top=\"{}\" data-w=\"{}\" data-h=\"{}\" style=\"width:{}px;height:{}px\">{}{}</div>\n",
+        sec, left, top, dw, dh, tw, th,
+        img_tag(png_data_uri(png_bytes(heat)), sec + " weights by rotation",
+                fmt::format(" class=\"map\" style=\"left:{}px;top:{}px;width:{}px;height:{}px\"",
+                            left, top, dw, dh)),
+        axes);
+    s += fmt::format(
+        "<div class=\"colourbar\"><span>≤ {} </span><i style=\"background:{}\"></i><span> {} "
+        "(the largest weight)</span></div>\n",
+        num(lmax * std::pow(10.0, -kDecades)), viridis_css_gradient(), num(lmax));
+    s += fmt::format(
+        "<figcaption>Weight (luminance) of each of the {} basis images at each of the {} "
+        "rotations, on a log scale over {} decades below the largest; black: zero{}. The red "
+        "box is the rotation shown below; click a column to choose it.</figcaption></figure>\n",
+        N, K, kDecades, negative > 0 ? " or negative" : "");
   }
+
+  // The selected rotation's bar chart (static: the first rotation; the script redraws it).
+  std::vector<double> lum0(static_cast<std::size_t>(N));
+  std::vector<std::string> colours;
+  for (int i = 0; i < N; ++i) {
+    lum0[i] = lum_at(0, i);
+    const double m = std::max({w_at(0, i, 0), w_at(0, i, 1), w_at(0, i, 2), 1e-30});
+    // The weight's chromaticity at a mid-grey level, so pale weights still show on white.
+    colours.push_back(css_colour(kBarLevel * w_at(0, i, 0) / m, kBarLevel * w_at(0, i, 1) / m,
+                                 kBarLevel * w_at(0, i, 2) / m));
+  }
+  if (K > 1)
+    s += fmt::format(
+        "<div class=\"rotpick\" id=\"{}-rotation\"><label>rotation <input type=\"range\" "
+        "class=\"rot\" min=\"0\" max=\"{}\" value=\"0\" step=\"1\"></label> <output "
+        "class=\"rot-label\">{}</output> <span class=\"note\">(arrow keys step; the page "
+        "address may end in #rotation=N to open at rotation N)</span></div>\n",
+        sec, K - 1, esc(rot_name(0)));
   s += fmt::format(
       "<figure class=\"weightsfig\">{}<figcaption>Weight of each of the {} basis images "
-      "(luminance; bar colour = the weight's RGB chromaticity) for the first of {} rotation{}, "
-      "from node <code>{}</code> (thesis fig. 4.9)</figcaption></figure>\n",
-      bar_chart(lum, colours, names, sec + "-weights", "weight (luminance)"), N, K,
-      K == 1 ? "" : "s", esc(*w_node));
+      "(luminance; bar colour = the weight's RGB chromaticity; the axis is the largest weight of "
+      "all {} rotation{}) for <span class=\"rot-label\">{}</span>, from node <code>{}</code> "
+      "(thesis fig. 4.9)</figcaption></figure>\n",
+      bar_chart(lum0, colours, names, sec + "-weights", "weight (luminance)", lmax,
+                unit_word == "light" ? "light (basis image)" : "condition (basis image)"),
+      N, K, K == 1 ? "" : "s", esc(rot_name(0)), esc(*w_node));
+
   // Cells or masks coloured by their weight.
-  const bool by_masks = masks_ok && n_masks == N;
   bool by_cells = false;
   if (!by_masks && cells_ok) {
     by_cells = true;
     for (float c : cells->v)
       if (!(c >= 0 && c < N)) by_cells = false;
   }
+  std::vector<int> label_map;  // basis image of each working-resolution pixel, -1 for none
   if (by_masks || by_cells) {
+    label_map.resize(static_cast<std::size_t>(W) * H);
+    for (int y = 0; y < H; ++y)
+      for (int x = 0; x < W; ++x)
+        label_map[static_cast<std::size_t>(y) * W + x] = by_masks ? mask_of(x, y) : cell_at(x, y);
     Rgb8 fig;
     fig.width = OW;
     fig.height = OH;
@@ -867,8 +1120,7 @@ std::string Report::env_figures(const std::string& sec, const std::vector<std::s
     const double norm = lmax > 0 ? 1.0 / lmax : 1.0;
     for (int oy = 0; oy < OH; ++oy)
       for (int ox = 0; ox < OW; ++ox) {
-        const int x = src_x(ox), y = src_y(oy);
-        const int i = by_masks ? mask_of(x, y) : cell_at(x, y);
+        const int i = label_map[static_cast<std::size_t>(src_y(oy)) * W + src_x(ox)];
         if (i < 0) continue;
         for (int ch = 0; ch < 3; ++ch)
           fig.px(ox, oy)[ch] = static_cast<std::uint8_t>(std::lround(
@@ -877,11 +1129,56 @@ std::string Report::env_figures(const std::string& sec, const std::vector<std::s
       }
     s += fmt::format(
         "<figure class=\"weightmap\" id=\"{}-weightmap\">{}<figcaption>each {} filled with its "
-        "weight (first rotation, normalised to the largest)</figcaption></figure>\n",
+        "weight (linear, divided by the largest weight of all rotations, sRGB) for <span "
+        "class=\"rot-label\">{}</span>{}</figcaption></figure>\n",
         sec,
         img_tag(png_data_uri(png_bytes(fig)), sec + " weights map",
                 fmt::format(" width=\"{}\" class=\"map\"", OW)),
-        by_masks ? "mask" : "Voronoi cell");
+        by_masks ? "condition's mask" : "light's Voronoi cell", esc(rot_name(0)),
+        by_cells && K > 1 ? "; the cells are drawn where they are at rotation 0 (seen from the "
+                            "object, the lights stay and the environment turns)"
+                          : "");
+  }
+
+  // The data the page's script needs to show any rotation: every weight as a 16-bit log code
+  // (weight_code), the angles, and the cell/mask of each pixel (at most 256 wide).
+  if (K > 1) {
+    const double code_scale = wmax > 0 ? wmax : 1.0;
+    std::string codes;
+    codes.reserve(static_cast<std::size_t>(K) * N * 6);
+    for (float v : weights->v) {
+      const std::uint16_t c = weight_code(v, code_scale);
+      codes.push_back(static_cast<char>(c & 0xFF));
+      codes.push_back(static_cast<char>(c >> 8));
+    }
+    std::string angle_text;
+    for (std::size_t k = 0; k < angles.size(); ++k)
+      angle_text += (k ? "," : "") + fmt::format("{}", angles[k]);
+    std::string names_text;
+    for (std::size_t i = 0; i < names.size(); ++i) names_text += (i ? "|" : "") + names[i];
+    std::string labels_attr;
+    if (!label_map.empty()) {
+      const int lstep = std::max(1, (W + 255) / 256);
+      const int LW = (W + lstep - 1) / lstep, LH = (H + lstep - 1) / lstep;
+      std::string lb;
+      lb.reserve(static_cast<std::size_t>(LW) * LH * 2);
+      for (int y = 0; y < LH; ++y)
+        for (int x = 0; x < LW; ++x) {
+          const int l = label_map[static_cast<std::size_t>(std::min(H - 1, y * lstep)) * W +
+                                  std::min(W - 1, x * lstep)];
+          const auto c = static_cast<std::uint16_t>(l < 0 ? 0xFFFF : l);
+          lb.push_back(static_cast<char>(c & 0xFF));
+          lb.push_back(static_cast<char>(c >> 8));
+        }
+      labels_attr =
+          fmt::format(" data-lw=\"{}\" data-lh=\"{}\" data-labels=\"{}\"", LW, LH, base64(lb));
+    }
+    s += fmt::format(
+        "<div class=\"wviewer\" hidden data-sec=\"{}\" data-k=\"{}\" data-n=\"{}\" "
+        "data-scale=\"{}\" data-lmax=\"{}\" data-angles=\"{}\" data-names=\"{}\" "
+        "data-weights=\"{}\"{}></div>\n",
+        sec, K, N, fmt::format("{}", code_scale), fmt::format("{}", lmax > 0 ? lmax : 1.0),
+        angle_text, esc(names_text), base64(codes), labels_attr);
   }
   return s;
 }
@@ -992,6 +1289,7 @@ std::string Report::result_section(std::size_t fi, std::set<std::string>& shown_
     }
   std::string s =
       fmt::format("<section class=\"result\" id=\"{}\"><h2>Result: {}</h2>\n", sec, esc(name));
+  s += settings(sec, anc, relight_id, f.id);
   s += env_figures(sec, anc, relight_id);
   s += frames_block(sec, f.id);
   // Metrics computed downstream of this result's relight node (or of its frames).
@@ -1142,7 +1440,73 @@ img.map{image-rendering:pixelated}figure{margin:.6em 0}figcaption{font-size:.8em
 .legend span{display:inline-block;margin-right:.8em;font-size:.8em}.legend i{display:inline-block;width:.9em;height:.9em;margin-right:.3em;vertical-align:middle}
 .thumbs{display:flex;flex-wrap:wrap;gap:6px}.thumbs img{max-width:256px}
 video{max-width:100%}.note{color:#666;font-size:.85em}
+.heat{position:relative}.heat img{position:absolute;cursor:crosshair}.heat svg.axes{position:absolute;left:0;top:0;pointer-events:none}
+.colourbar{font-size:.8em}.colourbar i{display:inline-block;width:240px;height:.9em;vertical-align:middle}
+.rotpick{margin:.4em 0}.rotpick input{width:420px;vertical-align:middle}.rotpick output{font-weight:bold}
 </style>
+)";
+
+// The weights viewer: shows any rotation's weights (bar chart, weight map, heat-strip marker)
+// from the data of a .wviewer element (16-bit log codes, see weight_code in report_encode.h).
+// The static page shows the first rotation; without scripts it stays so.
+constexpr const char* kViewerScript = R"(<script>
+(function(){
+  function bytes(b64){var s=atob(b64||''),a=new Uint8Array(s.length);for(var i=0;i<s.length;i++)a[i]=s.charCodeAt(i);return a;}
+  function srgb(x){x=Math.max(0,Math.min(1,x));return x<=0.0031308?12.92*x:1.055*Math.pow(x,1/2.4)-0.055;}
+  function css(r,g,b){return 'rgb('+Math.round(255*srgb(r))+','+Math.round(255*srgb(g))+','+Math.round(255*srgb(b))+')';}
+  function fmt(v){if(v===0)return '0';var a=Math.abs(v);return (a<1e-3||a>=1e6)?v.toExponential(3):String(+v.toPrecision(4));}
+  var want=/rotation=(\d+)/.exec(location.hash||'');
+  var views=document.querySelectorAll('.wviewer');
+  for(var q=0;q<views.length;q++)(function(v){
+    var K=+v.dataset.k,N=+v.dataset.n,scale=+v.dataset.scale,lmax=+v.dataset.lmax,sec=v.dataset.sec;
+    var raw=bytes(v.dataset.weights),W=new Float64Array(K*N*3);
+    for(var j=0;j<K*N*3;j++){var c=raw[2*j]|(raw[2*j+1]<<8);
+      if(c){var m=c&32767,x=scale*Math.pow(10,(m-1)/32766*8-8);W[j]=(c&32768)?-x:x;}}
+    var angles=v.dataset.angles?v.dataset.angles.split(',').map(Number):[];
+    var names=(v.dataset.names||'').split('|');
+    var chart=document.getElementById(sec+'-weights');
+    var bars=chart?chart.querySelectorAll('rect.bar'):[];
+    var top=chart?+chart.dataset.top:0,base=chart?+chart.dataset.base:0,vmax=chart?+chart.dataset.vmax:1;
+    var range=document.querySelector('#'+sec+'-rotation input.rot');
+    var labelsOut=document.querySelectorAll('#'+sec+' .rot-label');
+    var heat=document.querySelector('#'+sec+'-weights-heat .heat');
+    var sel=heat?heat.querySelector('rect.sel'):null;
+    var mapImg=document.querySelector('#'+sec+'-weightmap img');
+    var LW=+v.dataset.lw||0,LH=+v.dataset.lh||0,lab=null;
+    if(LW&&LH){var lb=bytes(v.dataset.labels);lab=new Uint16Array(LW*LH);for(var p=0;p<LW*LH;p++)lab[p]=lb[2*p]|(lb[2*p+1]<<8);}
+    function name(k){return 'rotation '+(k+1)+' of '+K+(angles.length===K?' ('+fmt(angles[k])+'\u00b0)':'');}
+    function show(k){
+      k=Math.max(0,Math.min(K-1,k|0));
+      for(var i=0;i<bars.length&&i<N;i++){
+        var r=W[(k*N+i)*3],g=W[(k*N+i)*3+1],b=W[(k*N+i)*3+2],l=0.2126*r+0.7152*g+0.0722*b;
+        var h=(base-top)*Math.max(0,Math.min(l,vmax))/vmax,mx=Math.max(r,g,b,1e-30);
+        bars[i].setAttribute('y',(base-h).toFixed(2));bars[i].setAttribute('height',h.toFixed(2));
+        bars[i].setAttribute('fill',css(0.3*r/mx,0.3*g/mx,0.3*b/mx));bars[i].setAttribute('data-value',l);
+        var t=bars[i].querySelector('title');if(t)t.textContent=(names[i]||i)+': '+fmt(l);
+      }
+      if(chart)chart.setAttribute('data-rotation',k);
+      for(var o=0;o<labelsOut.length;o++)labelsOut[o].textContent=name(k);
+      if(range)range.value=k;
+      if(sel&&heat){var dw=+heat.dataset.w;sel.setAttribute('x',(+heat.dataset.left+k*dw/K).toFixed(2));}
+      if(mapImg&&lab){
+        var cv=document.createElement('canvas');cv.width=LW;cv.height=LH;
+        var cx=cv.getContext('2d'),im=cx.createImageData(LW,LH);
+        for(var p=0;p<LW*LH;p++){var L=lab[p],o4=4*p;im.data[o4+3]=255;if(L>=N)continue;
+          for(var ch=0;ch<3;ch++)im.data[o4+ch]=Math.round(255*srgb(Math.max(0,W[(k*N+L)*3+ch]/lmax)));}
+        cx.putImageData(im,0,0);mapImg.src=cv.toDataURL('image/png');mapImg.setAttribute('data-rotation',k);
+      }
+      v.setAttribute('data-shown',k);
+    }
+    if(range)range.addEventListener('input',function(){show(+range.value);});
+    if(heat){var hi=heat.querySelector('img');hi.addEventListener('click',function(e){
+      var rc=hi.getBoundingClientRect();show(Math.floor((e.clientX-rc.left)/rc.width*K));});
+      hi.addEventListener('mousemove',function(e){var rc=hi.getBoundingClientRect();
+        var k=Math.floor((e.clientX-rc.left)/rc.width*K),i=Math.floor((e.clientY-rc.top)/rc.height*N);
+        if(k>=0&&k<K&&i>=0&&i<N){var j=(k*N+i)*3;hi.title=(names[i]||i)+', '+name(k)+': '+fmt(0.2126*W[j]+0.7152*W[j+1]+0.0722*W[j+2]);}});}
+    show(want?+want[1]:0);
+  })(views[q]);
+})();
+</script>
 )";
 
 // Marks every image and video as loaded or not, for people and for the headless-browser test.
@@ -1218,6 +1582,7 @@ std::string Report::render() {
   html += "</head><body>\n";
   html += "<p id=\"load-status\" class=\"note\">(images not checked yet)</p>\n";
   html += body;
+  html += kViewerScript;
   html += kScript;
   html += "</body></html>\n";
   return html;
@@ -1235,6 +1600,44 @@ fs::path write_run_report(const ReportInputs& in) {
   const fs::path p = in.out_dir / "report.html";
   write_file_atomic(p, render_run_report(in));
   return p;
+}
+
+std::string render_failure_report(const std::string& pipeline, const std::string& capture,
+                                  const std::string& error) {
+  std::string body = "<h1>relight-pipeline run: " + esc(fs::path(pipeline).stem().string()) +
+                     "</h1>\n<p id=\"run-status\" class=\"status bad\" data-status=\"failed\">"
+                     "FAILED before any node ran</p>\n<table class=\"kv\" id=\"run-summary\">\n"
+                     "<tr><th>pipeline</th><td>" +
+                     esc(pipeline) + "</td></tr>\n<tr><th>capture</th><td>" + esc(capture) +
+                     "</td></tr>\n</table>\n<section id=\"failed\"><h2>Why the run stopped</h2>\n"
+                     "<pre class=\"error\" id=\"early-error\">" +
+                     esc(error) +
+                     "</pre>\n<p>Nothing was run or published. Fix the problem and run again; this "
+                     "page is replaced by the next run's report.</p></section>\n";
+  return "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">\n"
+         "<title>relight-pipeline report (failed)</title>\n" +
+         std::string(kStyle) + "</head><body>\n" + body + "</body></html>\n";
+}
+
+std::string report_early_failure(const fs::path& out_dir, const std::string& pipeline,
+                                 const std::string& capture, const std::string& error) {
+  if (out_dir.empty()) return {};
+  const fs::path page = out_dir / "report.html";
+  std::error_code ec;
+  if (fs::exists(page, ec) || ec) {
+    std::string note = fmt::format(
+        "relight-pipeline: note: {} was not updated: it still shows the previous run (this run "
+        "stopped before running anything)",
+        page.string());
+    std::fprintf(stderr, "%s\n", note.c_str());
+    return note;
+  }
+  try {
+    write_file_atomic(page, render_failure_report(pipeline, capture, error));
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "relight-pipeline: warning: report.html not written: %s\n", e.what());
+  }
+  return {};
 }
 
 void write_report_or_warn(const ReportInputs& in) {

@@ -44,4 +44,19 @@ std::filesystem::path write_run_report(const ReportInputs& in);
 /// write the page is a warning on stderr (the run's outputs and exit code stand).
 void write_report_or_warn(const ReportInputs& in);
 
+/// The page for a run that stopped before the executor ran (a manifest or planning error, a
+/// missing input file, the cache lock): status FAILED, the pipeline and capture as given and
+/// the error text.
+std::string render_failure_report(const std::string& pipeline, const std::string& capture,
+                                  const std::string& error);
+
+/// What `run` does when it stops with an error before writing run.json. Earlier outputs stay
+/// intact: an existing out_dir/report.html is left byte for byte as it is (it still shows the
+/// previous run) and a note on stderr says so; only when out_dir holds no report.html yet is
+/// render_failure_report written there (the folder is created), so the page a user opens says
+/// why nothing was made. Returns the note printed (empty when a failure page was written or
+/// out_dir is empty). Never throws: a failure to write is a warning on stderr.
+std::string report_early_failure(const std::filesystem::path& out_dir, const std::string& pipeline,
+                                 const std::string& capture, const std::string& error);
+
 }  // namespace relight::cli

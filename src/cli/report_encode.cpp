@@ -212,4 +212,54 @@ Rgb8 downscale(const Rgb8& image, int max_width, int max_height) {
   return out;
 }
 
+namespace {
+constexpr double kCodeDecades = 8.0;
+constexpr double kCodeSteps = 32766.0;
+constexpr std::array<std::array<std::uint8_t, 3>, 9> kViridis = {{{68, 1, 84},
+                                                                  {72, 40, 120},
+                                                                  {62, 73, 137},
+                                                                  {49, 104, 142},
+                                                                  {38, 130, 142},
+                                                                  {31, 158, 137},
+                                                                  {53, 183, 121},
+                                                                  {110, 206, 88},
+                                                                  {253, 231, 37}}};
+}  // namespace
+
+std::uint16_t weight_code(double w, double scale) {
+  assert(scale > 0);
+  if (!std::isfinite(w) || w == 0.0) return 0;
+  const double l = std::clamp(std::log10(std::fabs(w) / scale), -kCodeDecades, 0.0);
+  const auto m =
+      static_cast<std::uint16_t>(1 + std::lround((l + kCodeDecades) / kCodeDecades * kCodeSteps));
+  return static_cast<std::uint16_t>(m | (w < 0 ? 0x8000u : 0u));
+}
+
+double weight_from_code(std::uint16_t code, double scale) {
+  if (code == 0) return 0.0;
+  const int m = code & 0x7FFF;
+  const double v = scale * std::pow(10.0, (m - 1) / kCodeSteps * kCodeDecades - kCodeDecades);
+  return (code & 0x8000u) ? -v : v;
+}
+
+std::array<std::uint8_t, 3> viridis(double t) {
+  t = std::isfinite(t) ? std::clamp(t, 0.0, 1.0) : 0.0;
+  const double x = t * (kViridis.size() - 1);
+  const auto i = std::min<std::size_t>(static_cast<std::size_t>(x), kViridis.size() - 2);
+  const double f = x - static_cast<double>(i);
+  std::array<std::uint8_t, 3> c{};
+  for (int ch = 0; ch < 3; ++ch)
+    c[ch] =
+        static_cast<std::uint8_t>(std::lround(kViridis[i][ch] * (1 - f) + kViridis[i + 1][ch] * f));
+  return c;
+}
+
+std::string viridis_css_gradient() {
+  std::string s = "linear-gradient(to right";
+  for (const auto& c : kViridis)
+    s += ",rgb(" + std::to_string(c[0]) + "," + std::to_string(c[1]) + "," + std::to_string(c[2]) +
+         ")";
+  return s + ")";
+}
+
 }  // namespace relight::cli

@@ -2,6 +2,7 @@
 /// Small encoders for the self-contained run report (report.h): base64, an uncompressed PNG
 /// writer (zlib "stored" blocks, so no compression library is needed), HTML escaping and the
 /// image conversions the page needs (display encoding, box down-scaling).
+#include <array>
 #include <cstdint>
 #include <string>
 #include <string_view>
@@ -50,5 +51,21 @@ double auto_exposure(const Image& linear);
 /// Box-filtered copy of `image` no wider than `max_width` and no taller than `max_height`
 /// (aspect kept); `image` itself when it already fits.
 Rgb8 downscale(const Rgb8& image, int max_width, int max_height);
+
+/// A weight as a 16-bit code for the page's script (report.cpp's weights viewer): 0 for 0, else
+/// the sign in bit 15 and 1 + round((log10(|w| / scale) + 8) / 8 * 32766) in bits 0-14, so
+/// magnitudes from scale * 1e-8 to scale keep a relative error below 3e-4 (smaller ones are
+/// written as scale * 1e-8, larger ones as scale). `scale` must be > 0.
+std::uint16_t weight_code(double w, double scale);
+
+/// The weight a weight_code() stands for (what the page's script computes).
+double weight_from_code(std::uint16_t code, double scale);
+
+/// The viridis colour map (matplotlib's, 9 stops interpolated linearly in sRGB) at t in [0, 1]
+/// (clamped), as sRGB bytes.
+std::array<std::uint8_t, 3> viridis(double t);
+
+/// viridis() as a CSS linear-gradient() from left (0) to right (1).
+std::string viridis_css_gradient();
 
 }  // namespace relight::cli

@@ -14,14 +14,52 @@
 
 namespace relight::cli {
 
+namespace {
+
+struct Options {
+  std::string pipeline, capture, out, cache, node, materialise;
+  int jobs = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  bool dry_run = false, no_report = false;
+  std::vector<std::string> force, overrides;
+  double lock_timeout = 300;
+};
+
+/// Plans and runs; `out_dir` is set to the output folder as soon as it is known.
+void run_pipeline(const Options& o, int& exit_code, std::filesystem::path& out_dir) {
+  LoadedPipeline loaded = load_and_plan(o.pipeline, o.capture, o.overrides);
+  core::ExecutorOptions opt;
+  opt.cache_dir = o.cache.empty() ? default_cache_dir() : std::filesystem::path(o.cache);
+  opt.out_dir = o.out.empty() ? default_out_dir(loaded.capture) : std::filesystem::path(o.out);
+  opt.jobs = o.jobs;
+  opt.force = {o.force.begin(), o.force.end()};
+  if (!o.node.empty()) opt.only_node = o.node;
+  if (!o.materialise.empty()) {
+    if (o.node.empty()) fail("--materialise needs --node ID");
+    opt.materialise_dir = std::filesystem::absolute(o.materialise);
+    if (o.out.empty()) opt.out_dir.clear();
+  }
+  out_dir = opt.out_dir;
+  opt.lock_timeout_seconds = o.lock_timeout;
+  opt.run_info = {{"pipeline", o.pipeline},
+                  {"capture", o.capture},
+                  {"cache", opt.cache_dir.string()},
+                  {"overrides", o.overrides},
+                  {"decisions", loaded.plan.decisions}};
+  StageRunner runner;
+  core::Executor executor(loaded.plan.graph, runner, opt);
+  if (o.dry_run) {
+    core::print_plan(executor.plan(), stdout);
+    exit_code = 0;
+    return;
+  }
+  const bool ok = executor.run().ok();
+  if (!o.no_report) write_report_or_warn({opt.out_dir, opt.cache_dir, &loaded.plan.graph});
+  exit_code = ok ? 0 : 1;
+}
+
+}  // namespace
+
 void add_run_verb(CLI::App& app, int& exit_code) {
-  struct Options {
-    std::string pipeline, capture, out, cache, node, materialise;
-    int jobs = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-    bool dry_run = false, no_report = false;
-    std::vector<std::string> force, overrides;
-    double lock_timeout = 300;
-  };
   auto o = std::make_shared<Options>();
   CLI::App* verb = app.add_subcommand(
       "run",
@@ -52,34 +90,17 @@ void add_run_verb(CLI::App& app, int& exit_code) {
                    "Seconds to wait for another run holding the cache (default 300)")
       ->check(CLI::NonNegativeNumber);
   verb->callback([o, &exit_code] {
-    LoadedPipeline loaded = load_and_plan(o->pipeline, o->capture, o->overrides);
-    core::ExecutorOptions opt;
-    opt.cache_dir = o->cache.empty() ? default_cache_dir() : std::filesystem::path(o->cache);
-    opt.out_dir = o->out.empty() ? default_out_dir(loaded.capture) : std::filesystem::path(o->out);
-    opt.jobs = o->jobs;
-    opt.force = {o->force.begin(), o->force.end()};
-    if (!o->node.empty()) opt.only_node = o->node;
-    if (!o->materialise.empty()) {
-      if (o->node.empty()) fail("--materialise needs --node ID");
-      opt.materialise_dir = std::filesystem::absolute(o->materialise);
-      if (o->out.empty()) opt.out_dir.clear();
+    // A run that stops before run.json is written (broken manifest, missing file, cache lock)
+    // leaves an existing OUT/report.html as it is and says so; see report_early_failure.
+    std::filesystem::path out_dir = o->out;
+    try {
+      run_pipeline(*o, exit_code, out_dir);
+    } catch (const UserError& e) {
+      if (o->no_report || o->dry_run || out_dir.empty()) throw;
+      std::fprintf(stderr, "relight-pipeline: error: %s\n", e.what());
+      report_early_failure(out_dir, o->pipeline, o->capture, e.what());
+      exit_code = 1;
     }
-    opt.lock_timeout_seconds = o->lock_timeout;
-    opt.run_info = {{"pipeline", o->pipeline},
-                    {"capture", o->capture},
-                    {"cache", opt.cache_dir.string()},
-                    {"overrides", o->overrides},
-                    {"decisions", loaded.plan.decisions}};
-    StageRunner runner;
-    core::Executor executor(loaded.plan.graph, runner, opt);
-    if (o->dry_run) {
-      core::print_plan(executor.plan(), stdout);
-      exit_code = 0;
-      return;
-    }
-    const bool ok = executor.run().ok();
-    if (!o->no_report) write_report_or_warn({opt.out_dir, opt.cache_dir, &loaded.plan.graph});
-    exit_code = ok ? 0 : 1;
   });
 }
 

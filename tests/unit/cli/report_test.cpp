@@ -1,11 +1,15 @@
 // report.html pieces: base64 and the stored-deflate PNG writer against independent decoders (RFC
 // 4648 vectors, io::read_image), and render_run_report on a hand-made run (run.json + cache
 // objects): a corrupt or missing image becomes a placeholder, every <img> is a PNG data URI,
-// nothing points outside the page, a failed node is named.
+// nothing points outside the page, a failed node is named; the weights of every rotation (heat
+// strip pixels, the viewer's 16-bit log codes against the array) and the early-failure rule (an
+// existing page is kept byte for byte).
 #include "cli/report.h"
 
 #include <doctest/doctest.h>
 
+#include <array>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -201,4 +205,210 @@ TEST_CASE("report: corrupt and missing images become placeholders; a failed node
   fs::remove(out / "run.json");
   const std::string none = cli::render_run_report({out, cache, &g});
   CHECK(none.find("data-missing=\"run.json\"") != std::string::npos);
+}
+
+namespace {
+
+std::string unbase64(std::string_view s) {
+  auto val = [](char c) -> int {
+    if (c >= 'A' && c <= 'Z') return c - 'A';
+    if (c >= 'a' && c <= 'z') return c - 'a' + 26;
+    if (c >= '0' && c <= '9') return c - '0' + 52;
+    if (c == '+') return 62;
+    if (c == '/') return 63;
+    return -1;
+  };
+  std::string out;
+  int bits = 0, acc = 0;
+  for (char c : s) {
+    const int v = val(c);
+    if (v < 0) break;
+    acc = (acc << 6) | v;
+    bits += 6;
+    if (bits >= 8) {
+      bits -= 8;
+      out.push_back(static_cast<char>((acc >> bits) & 0xFF));
+    }
+  }
+  return out;
+}
+
+// The value of attribute `name` of the first element holding `marker` (after it).
+std::string attr_after(const std::string& html, const std::string& marker,
+                       const std::string& name) {
+  const auto at = html.find(marker);
+  if (at == std::string::npos) return {};
+  const auto a = html.find(" " + name + "=\"", at);
+  if (a == std::string::npos) return {};
+  const auto b = a + name.size() + 3;
+  return html.substr(b, html.find('"', b) - b);
+}
+
+}  // namespace
+
+TEST_CASE("report: weight codes keep 3e-4 relative precision over 8 decades, sign and zero") {
+  const double scale = 37.5;
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> decade(-7.9, 0.0);
+  double worst = 0;
+  for (int i = 0; i < 2000; ++i) {
+    const double w = scale * std::pow(10.0, decade(rng)) * (i % 3 == 0 ? -1 : 1);
+    const double back = cli::weight_from_code(cli::weight_code(w, scale), scale);
+    worst = std::max(worst, std::fabs(back - w) / std::fabs(w));
+    CHECK((back < 0) == (w < 0));
+  }
+  CHECK(worst < 3e-4);
+  CHECK(worst > 1e-6);  // it is a quantisation, not the identity
+  CHECK(cli::weight_code(0.0, scale) == 0);
+  CHECK(cli::weight_from_code(0, scale) == 0.0);
+  CHECK(cli::weight_from_code(cli::weight_code(scale, scale), scale) == doctest::Approx(scale));
+  // Below the range: the smallest code, not 0 (a tiny weight is not no weight).
+  const std::uint16_t tiny = cli::weight_code(scale * 1e-12, scale);
+  CHECK(tiny == 1);
+  CHECK(cli::weight_from_code(tiny, scale) == doctest::Approx(scale * 1e-8));
+}
+
+TEST_CASE("report: viridis runs from dark purple to yellow, brighter at each stop") {
+  CHECK(cli::viridis(0.0) == std::array<std::uint8_t, 3>{68, 1, 84});
+  CHECK(cli::viridis(1.0) == std::array<std::uint8_t, 3>{253, 231, 37});
+  CHECK(cli::viridis(-5.0) == cli::viridis(0.0));
+  auto luma = [](std::array<std::uint8_t, 3> c) {
+    return 0.2126 * c[0] + 0.7152 * c[1] + 0.0722 * c[2];
+  };
+  for (int i = 1; i <= 16; ++i)
+    CHECK(luma(cli::viridis(i / 16.0)) > luma(cli::viridis((i - 1) / 16.0)));
+  CHECK(cli::viridis_css_gradient().find("rgb(253,231,37))") != std::string::npos);
+}
+
+TEST_CASE("report: weights of every rotation: heat strip, rotation picker and the viewer's data") {
+  TempDir t;
+  const fs::path out = t.path / "out", cache = t.path / "cache", obj = cache / "objects";
+  fs::create_directories(out);
+  fs::create_directories(obj);
+  Image env(16, 8, 3, 0.5f);
+  io::write_image(obj / "env.exr", env);
+  std::vector<float> cells(16 * 8);
+  for (int i = 0; i < 16 * 8; ++i) cells[static_cast<std::size_t>(i)] = (i % 16) < 8 ? 0.0f : 1.0f;
+  io::ArrayHeader h;
+  h.shape = {8, 16};
+  io::write_array(obj / "cells.rla", h, cells.data());
+  // 3 rotations x 2 lights x RGB; light 1 is 1000x light 0 at rotation 2.
+  const std::vector<float> w = {1,      1,      1,      2, 2, 2,  //
+                                3,      3,      3,      0, 0, 0,  //
+                                0.004f, 0.004f, 0.004f, 4, 4, 4};
+  io::ArrayHeader wh;
+  wh.shape = {3, 2, 3};
+  io::write_array(obj / "weights.rla", wh, w.data());
+  write_file_atomic(obj / "weights.json", R"({"angles_deg": [0, 120, 240]})");
+  core::Graph g;
+  core::Node c;
+  c.id = "cells/e";
+  c.kind = "voronoi";
+  c.version = 1;
+  c.outputs = {"cells.rla", "envmap.exr"};
+  g.add(c);
+  core::Node wn;
+  wn.id = "weights/e";
+  wn.kind = "integrate";
+  wn.version = 1;
+  wn.params = {{"kind", "point"}};
+  wn.inputs = {{"cells", {core::output_of("cells/e", "cells.rla")}}};
+  wn.outputs = {"weights.rla", "weights.json"};
+  g.add(wn);
+  core::Node r;
+  r.id = "relight/e";
+  r.kind = "relight";
+  r.version = 1;
+  r.params = {{"normalise", "none"}, {"exposure_stops", 1.5}};
+  r.inputs = {{"weights", {core::output_of("weights/e", "weights.rla")}}};
+  r.outputs = {"relit/"};
+  g.add(r);
+  core::Node f;
+  f.id = "frames/e";
+  f.kind = "frames";
+  f.version = 1;
+  f.inputs = {{"frames", {core::output_of("relight/e", "relit/")}}};
+  f.outputs = {"frames/"};
+  g.add(f);
+  json nodes = json::array(
+      {{{"id", "cells/e"},
+        {"kind", "voronoi"},
+        {"state", "ran"},
+        {"outputs", {{"cells.rla", "cells.rla"}, {"envmap.exr", "env.exr"}}}},
+       {{"id", "weights/e"},
+        {"kind", "integrate"},
+        {"state", "ran"},
+        {"outputs", {{"weights.rla", "weights.rla"}, {"weights.json", "weights.json"}}}},
+       {{"id", "relight/e"}, {"kind", "relight"}, {"state", "failed"}},
+       {{"id", "frames/e"}, {"kind", "frames"}, {"state", "skipped"}}});
+  write_file_atomic(
+      out / "run.json",
+      json{{"nodes", nodes}, {"total", 4}, {"ran", 2}, {"failed", 1}, {"skipped", 1}}.dump());
+  const std::string html = cli::render_run_report({out, cache, &g});
+
+  // Heat strip: one PNG pixel per (rotation, light), brightest where the weight is largest.
+  const std::string heat_src =
+      attr_after(html, "data-name=\"result-e weights by rotation\"", "src");
+  REQUIRE(heat_src.rfind("data:image/png;base64,", 0) == 0);
+  write_file_atomic(t.path / "heat.png", unbase64(heat_src.substr(22)));
+  const Image heat = io::read_image(t.path / "heat.png");
+  REQUIRE(heat.width == 3);
+  REQUIRE(heat.height == 2);
+  CHECK(heat.at(2, 1, 1) > heat.at(0, 1, 1));  // 4 (largest) brighter than 2
+  CHECK(heat.at(0, 1, 1) > heat.at(0, 0, 1));  // 2 brighter than 1
+  CHECK(heat.at(1, 1, 0) == 0.0f);             // a zero weight is black
+  CHECK(heat.at(1, 1, 2) == 0.0f);
+  // 0.004 is three decades below 4: the bottom of the colour scale, viridis(0).
+  CHECK(static_cast<int>(std::lround(heat.at(2, 0, 0) * 255)) == 68);
+
+  // Rotation picker over the 3 rotations, angles from weights.json.
+  CHECK(html.find("id=\"result-e-rotation\"") != std::string::npos);
+  CHECK(attr_after(html, "id=\"result-e-rotation\"", "max") == "2");
+  CHECK(html.find("rotation 1 of 3 (0°)") != std::string::npos);
+  CHECK(attr_after(html, "class=\"wviewer\"", "data-angles") == "0,120,240");
+  // The viewer's weights decode to the array, every rotation.
+  const double scale = std::stod(attr_after(html, "class=\"wviewer\"", "data-scale"));
+  CHECK(scale == doctest::Approx(4.0));
+  const std::string codes = unbase64(attr_after(html, "class=\"wviewer\"", "data-weights"));
+  REQUIRE(codes.size() == w.size() * 2);
+  for (std::size_t q = 0; q < w.size(); ++q) {
+    const auto code =
+        static_cast<std::uint16_t>(static_cast<unsigned char>(codes[2 * q]) |
+                                   (static_cast<unsigned char>(codes[2 * q + 1]) << 8));
+    CHECK(cli::weight_from_code(code, scale) == doctest::Approx(w[q]).epsilon(3e-4));
+  }
+  // The cell of every pixel, for the weight map of any rotation: left half 0, right half 1.
+  CHECK(attr_after(html, "class=\"wviewer\"", "data-lw") == "16");
+  const std::string lab = unbase64(attr_after(html, "class=\"wviewer\"", "data-labels"));
+  REQUIRE(lab.size() == 16 * 8 * 2);
+  CHECK(lab[2 * 3] == 0);
+  CHECK(lab[2 * 12] == 1);
+  // The static bar chart is rotation 0 (luminance 1 and 2) on the axis of all rotations (4).
+  CHECK(attr_after(html, "id=\"result-e-weights\"", "data-vmax") == "4");
+  const auto bars = html.find("id=\"result-e-weights\"");
+  CHECK(std::stod(attr_after(html.substr(bars), "<rect class=\"bar\"", "data-value")) ==
+        doctest::Approx(1.0));
+  // How the frames are made: normalisation and exposure from the relight node's params.
+  CHECK(html.find("none: frames in the env map&#39;s radiance units") != std::string::npos);
+  CHECK(html.find("+1.5 f-stops") != std::string::npos);
+  CHECK(html.find("kind: point") != std::string::npos);
+}
+
+TEST_CASE("report: a run that stops before any node keeps an existing page, else writes one") {
+  TempDir t;
+  const fs::path out = t.path / "out";
+  const std::string error = "p.yaml:3:1: stages: expected a mapping <found> a list";
+  // No page yet: a failure page naming the error (escaped) is written, and nothing is printed.
+  CHECK(cli::report_early_failure(out, "p.yaml", "c.yaml", error).empty());
+  const std::string page = read_file_text(out / "report.html");
+  CHECK(page.find("data-status=\"failed\"") != std::string::npos);
+  CHECK(page.find("stages: expected a mapping &lt;found&gt; a list") != std::string::npos);
+  CHECK(page.find("<img") == std::string::npos);
+  // A page exists (a previous run's): byte for byte untouched, and a note says so.
+  write_file_atomic(out / "report.html", "<html>previous run</html>");
+  const std::string note = cli::report_early_failure(out, "p.yaml", "c.yaml", error);
+  CHECK(note.find("was not updated") != std::string::npos);
+  CHECK(read_file_text(out / "report.html") == "<html>previous run</html>");
+  // No output folder known: nothing written anywhere.
+  CHECK(cli::report_early_failure({}, "p.yaml", "c.yaml", error).empty());
 }
