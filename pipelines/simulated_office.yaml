@@ -22,7 +22,7 @@ stages:
   integrate: {kind: point, intensities: divide}
   probe_unwrap: {resolution: [128, 64]}
   find_lights: {method: masks, mask_set: auto, direction: centroid}
-  lighting_basis: {threshold: 0.3, residual: true}
+  lighting_basis: {threshold: 0.5, residual: true}
   optimise: {space: original, solver: nnls, basis: probes}
   background: {enabled: true, fov_deg: 53.13}
   frames: {fps: 30}

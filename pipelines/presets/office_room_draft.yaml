@@ -12,7 +12,7 @@ stages:
   hdr_merge: {weighting: hat, domain: log}
   probe_unwrap: {resolution: [64, 32]}
   find_lights: {method: masks, mask_set: auto, direction: centroid, samples: 4096, clusters: 1}
-  lighting_basis: {threshold: 0.3, residual: true}
+  lighting_basis: {threshold: 0.5, residual: true}
 render:
   envmaps: [../envmaps/tiny_sky.hdr]
   working_resolution: [32, 16]

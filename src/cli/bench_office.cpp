@@ -51,8 +51,8 @@ struct OfficeBenchOptions {
   int probe_width = 128;
   int ball_size = 96;
   int working_width = 64;
-  std::vector<std::string> envmaps;  // empty: captures/envmaps/*.hdr + synth sky and studio
-  std::string envmap_dir = "captures/envmaps";
+  std::vector<std::string> envmaps;  // empty: <envmap_dir>/*.hdr|exr + synth sky and studio
+  std::string envmap_dir;            // empty: the repository's captures/envmaps (found_envmap_dir)
   std::string work;  // empty: a fresh folder under the system temp dir, removed afterwards
   std::string csv = "office_accuracy.csv";
   std::vector<double> angles = {0.0, 2.0, 90.0, 180.0, 270.0};
@@ -64,7 +64,8 @@ struct OfficeBenchOptions {
 struct Method {
   const char* name;
   const char* label;
-  const char* stages;  // the pipeline manifest's stages block (YAML flow mappings)
+  const char* stages;      // the pipeline manifest's stages block (YAML flow mappings)
+  bool by_default = true;  // in the table when --methods is not given
 };
 
 // The variants of pipelines/office_room.yaml (same hdr_merge and probe_unwrap params).
@@ -76,12 +77,27 @@ constexpr Method kMethods[] = {
      "  find_lights: {method: energy, direction: centroid}\n"},
     {"masks", "masks (auto set), no optimisation",
      "  find_lights: {method: masks, mask_set: auto}\n"},
-    {"masks_original", "masks + original-space optimisation (eq. 5.12)",
+    {"masks_original", "masks + original-space optimisation (irradiance of the probes' light)",
      "  find_lights: {method: masks, mask_set: auto}\n"
      "  optimise: {space: original, solver: nnls}\n"},
-    {"masks_pca", "masks + PCA-space optimisation (eq. 2.9)",
+    {"masks_original_thesis", "masks + original-space optimisation, eq. 5.12 as written",
+     "  find_lights: {method: masks, mask_set: auto}\n"
+     "  optimise: {space: original, solver: nnls, objective: thesis}\n"},
+    {"masks_original_radiance",
+     "masks + original-space optimisation (radiance L2 of the probes' light)",
+     "  find_lights: {method: masks, mask_set: auto}\n"
+     "  optimise: {space: original, solver: nnls, objective: radiance}\n",
+     false},
+    {"masks_original_sphere", "masks + original-space optimisation (irradiance, all normals)",
+     "  find_lights: {method: masks, mask_set: auto}\n"
+     "  optimise: {space: original, solver: nnls, normals: sphere}\n",
+     false},
+    {"masks_pca", "masks + PCA-space optimisation (eq. 2.9, irradiance)",
      "  find_lights: {method: masks, mask_set: auto}\n"
      "  optimise: {space: pca, solver: nnls}\n"},
+    {"masks_pca_thesis", "masks + PCA-space optimisation (eq. 2.9 on eq. 5.12)",
+     "  find_lights: {method: masks, mask_set: auto}\n"
+     "  optimise: {space: pca, solver: nnls, objective: thesis}\n"},
     {"probes_original", "probe projection (optimise basis probes)",
      "  find_lights: {method: masks, mask_set: auto}\n"
      "  optimise: {basis: probes, space: original, solver: nnls}\n"},
@@ -113,6 +129,30 @@ double relative_change(const Image& a, const Image& b, const Image& mask) {
 
 std::string yaml_path(const fs::path& p) { return json(fs::absolute(p).string()).dump(); }
 
+/// The folder of bundled env maps when --envmap-dir is not given, whatever the cwd: the source
+/// tree this binary was built from (RELIGHT_SOURCE_DIR), then beside the executable (bin/ in a
+/// build folder of the checkout: ../../captures/envmaps, or ../captures/envmaps), then the cwd.
+/// Throws UserError listing where it looked.
+fs::path found_envmap_dir() {
+  std::vector<fs::path> tried = {fs::path(RELIGHT_SOURCE_DIR) / "captures" / "envmaps"};
+  std::error_code ec;
+  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+  if (!ec) {
+    tried.push_back(exe.parent_path().parent_path().parent_path() / "captures" / "envmaps");
+    tried.push_back(exe.parent_path().parent_path() / "captures" / "envmaps");
+  }
+  tried.push_back(fs::current_path() / "captures" / "envmaps");
+  std::string list;
+  for (const fs::path& d : tried) {
+    if (fs::is_directory(d, ec)) return d;
+    list += (list.empty() ? "" : ", ") + d.string();
+  }
+  fail(
+      "bench office: no folder of env maps found (looked in {}); give --envmap-dir DIR (a "
+      "folder of lat-long .hdr/.exr maps) or --envmaps FILE...",
+      list);
+}
+
 struct Row {
   std::string method, label, env;
   double mean_rrmse = NAN, max_rrmse = NAN, psnr = NAN, change = NAN, true_change = NAN;
@@ -133,7 +173,7 @@ int run_office_bench(const OfficeBenchOptions& o) {
     fail("bench office --angles: the list must hold 0 and 2 (the stability measure)");
   std::vector<const Method*> methods;
   for (const Method& m : kMethods)
-    if (o.methods.empty() ||
+    if ((o.methods.empty() && m.by_default) ||
         std::find(o.methods.begin(), o.methods.end(), m.name) != o.methods.end())
       methods.push_back(&m);
   if (methods.empty()) {
@@ -141,6 +181,27 @@ int run_office_bench(const OfficeBenchOptions& o) {
     for (const Method& m : kMethods) names += std::string(names.empty() ? "" : ", ") + m.name;
     fail("bench office --methods: none of the names is a method (known: {})", names);
   }
+  // The env maps first, so that a wrong folder fails before any work.
+  std::vector<fs::path> envs;
+  for (const auto& e : o.envmaps) {
+    if (!fs::is_regular_file(e))
+      fail("bench office --envmaps: {} is not a file (a lat-long .hdr/.exr env map)", e);
+    envs.emplace_back(fs::absolute(e));
+  }
+  if (envs.empty()) {
+    if (!o.envmap_dir.empty() && !fs::is_directory(o.envmap_dir))
+      fail("bench office --envmap-dir: {} is not a folder (of lat-long .hdr/.exr env maps)",
+           o.envmap_dir);
+    const fs::path dir = o.envmap_dir.empty() ? found_envmap_dir() : fs::path(o.envmap_dir);
+    for (const auto& f : fs::directory_iterator(dir))
+      if (f.path().extension() == ".hdr" || f.path().extension() == ".exr")
+        envs.push_back(fs::absolute(f.path()));
+    if (envs.empty())
+      fail("bench office --envmap-dir: {} holds no .hdr or .exr env map", dir.string());
+    std::sort(envs.begin(), envs.end());
+    std::fprintf(stderr, "bench office: env maps from %s\n", dir.string().c_str());
+  }
+  const bool use_synth_maps = o.envmaps.empty();
   const bool keep = !o.work.empty();
   const fs::path work =
       keep ? fs::path(o.work)
@@ -161,24 +222,14 @@ int run_office_bench(const OfficeBenchOptions& o) {
   std::fprintf(stderr, "bench office: %s (%s)\n", summary.description.c_str(),
                summary.manifest.string().c_str());
 
-  // 2. Env maps: the given ones, else the real ones beside the repo plus two procedural maps.
-  std::vector<fs::path> envs;
-  for (const auto& e : o.envmaps) envs.emplace_back(e);
-  if (envs.empty()) {
-    if (fs::is_directory(o.envmap_dir)) {
-      for (const auto& f : fs::directory_iterator(o.envmap_dir))
-        if (f.path().extension() == ".hdr" || f.path().extension() == ".exr")
-          envs.push_back(f.path());
-      std::sort(envs.begin(), envs.end());
-    }
+  // 2. Env maps: the given ones, else the bundled real ones plus two procedural maps.
+  if (use_synth_maps) {
     for (const char* kind : {"sky", "studio"}) {
       const fs::path p = work / fmt::format("synth_{}.exr", kind);
       io::write_image(p, synth::make_envmap(synth::parse_env_kind(kind), 256));
       envs.push_back(p);
     }
   }
-  for (const auto& e : envs)
-    if (!fs::exists(e)) fail("bench office --envmaps: {} does not exist", e.string());
   if (envs.size() < 3)
     std::fprintf(stderr, "bench office: only %zu env maps (the table wants three or more)\n",
                  envs.size());
@@ -347,12 +398,16 @@ int bench_office(const BenchArgs& args) {
       ->capture_default_str();
   app.add_option("--envmaps", o.envmaps,
                  "Env maps (default: every .hdr/.exr of --envmap-dir plus synth sky and studio)");
-  app.add_option("--envmap-dir", o.envmap_dir, "Folder of real env maps")->capture_default_str();
+  app.add_option("--envmap-dir", o.envmap_dir,
+                 "Folder of real env maps (default: the repository's captures/envmaps, found "
+                 "from the build's source tree or beside the executable, whatever the cwd)");
   app.add_option("--angles", o.angles, "Rotations in degrees (must hold 0 and 2)")
       ->capture_default_str();
   app.add_option("--methods", o.methods,
                  "Only these methods: voronoi_manual voronoi_importance voronoi_centroid masks "
-                 "masks_original masks_pca probes_original masks_thesis_units");
+                 "masks_original masks_original_thesis masks_pca masks_pca_thesis "
+                 "probes_original masks_thesis_units (default: all of them), "
+                 "masks_original_radiance masks_original_sphere (only when named)");
   app.add_option("--csv", o.csv, "CSV file written")->capture_default_str();
   app.add_option("--work", o.work, "Keep the capture, pipelines, cache and outputs here");
   app.add_option("-j,--jobs", o.jobs, "Nodes run at once")->capture_default_str();

@@ -38,8 +38,11 @@
 #include "cli/plan.h"
 #include "cli/plan_common.h"
 #include "cli/plan_exposure.h"
+#include "math/probe.h"
+#include "math/sphere.h"
 #include "stages/exif.h"
 #include "stages/exposure_scale.h"
+#include "stages/highlight_direction.h"
 
 namespace relight::cli {
 namespace {
@@ -299,6 +302,34 @@ void plan_office_relighting(Plan& plan, const PipelineManifest& pipeline,
         if (l.kind == K::pixel) lights.push_back({{"pixel", {l.pixel[0], l.pixel[1]}}});
         if (l.kind == K::rect)
           lights.push_back({{"rect", {l.rect.x, l.rect.y, l.rect.w, l.rect.h}}});
+        if (l.kind == K::ball_pixel) {
+          // A point clicked on the mirror-ball image: the direction that pixel of the ball
+          // shows (the unwrap's own mapping), given to find_lights as theta/phi.
+          const manifest::Probe* pr = cond->probe ? &*cond->probe : nullptr;
+          if (pr == nullptr || pr->format.value != manifest::ProbeFormat::mirror_ball ||
+              !pr->circle)
+            fail(
+                "{}: condition '{}': lights[].ball_pixel is a pixel of the mirror-ball probe "
+                "image, but the condition's probe is not a mirror ball with a circle; give "
+                "theta/phi, or pixel/rect on the lat-long probe",
+                l.loc.str(), cond->id.value);
+          const auto& cc = pr->circle->value;
+          const math::Circle circle{cc.cx, cc.cy, cc.r};
+          const math::DiskPoint dp =
+              math::disk_from_image_coord(circle, l.pixel[0] + 0.5, l.pixel[1] + 0.5);
+          if (dp.a * dp.a + dp.b * dp.b > 1.0)
+            fail(
+                "{}: condition '{}': lights[].ball_pixel [{}, {}] lies outside the ball's "
+                "circle [{}, {}, {}] (pixel centres at integer coordinates)",
+                l.loc.str(), cond->id.value, l.pixel[0], l.pixel[1], cc.cx, cc.cy, cc.r);
+          const math::SphericalAngles a = math::angles_from_direction(
+              stages::direction_from_ball_pixel(circle, l.pixel[0], l.pixel[1]));
+          lights.push_back({{"theta", a.theta}, {"phi", a.phi}});
+          plan.decisions["find_lights." + cond->id.value + ".ball_pixel"].push_back(
+              {{"ball_pixel", {l.pixel[0], l.pixel[1]}},
+               {"theta_deg", a.theta * 180.0 / math::kPi},
+               {"phi_deg", a.phi * 180.0 / math::kPi}});
+        }
       }
       conditions.push_back({{"id", cond->id.value}, {"lights", lights}});
     }
@@ -422,7 +453,8 @@ void plan_office_relighting(Plan& plan, const PipelineManifest& pipeline,
     std::string wnode = "basis/" + e;
     if (optimise) {
       json op = json::object();
-      for (const char* k : {"space", "components", "upper", "basis", "ridge", "rescale"})
+      for (const char* k :
+           {"space", "components", "upper", "basis", "ridge", "rescale", "objective", "normals"})
         if (opt_user.contains(k)) op[k] = opt_user[k];
       if (opt_user.contains("max_iterations")) op["max_evaluations"] = opt_user["max_iterations"];
       if (opt_user.value("lower", 0.0) != 0.0)
@@ -436,10 +468,14 @@ void plan_office_relighting(Plan& plan, const PipelineManifest& pipeline,
           {"envmap", {core::output_of(wnode, "envmap.exr")}},
           {"weights",
            {core::output_of(wnode, "weights.rla"), core::output_of(wnode, "weights.json")}}};
-      if (op.value("basis", "masks") == "probes")
+      // The probes basis and the masks objectives irradiance/radiance (the reconstruction by
+      // the conditions' real light) read the probes; eq. 5.12 (objective thesis) the masks.
+      if (op.value("basis", "masks") == "probes") {
         o.inputs.push_back({"probes", probes});
-      else
+      } else {
         o.inputs.push_back({"masks", {core::output_of(wnode, "masks.rla")}});
+        if (op.value("objective", "irradiance") != "thesis") o.inputs.push_back({"probes", probes});
+      }
       o.outputs = {"weights.rla", "weights.json", "optimise.json"};
       g.add(std::move(o));
       g.publish("optimise/" + e, "optimise.json", "optimise/" + e + ".json");

@@ -124,7 +124,13 @@ std::vector<double> integrate_masks(const Image& envmap, const MaskBasis& basis)
   return w;
 }
 
-double bright_energy_fraction(const Image& envmap, double solid_fraction) {
+double bright_energy_fraction(const Image& map, double solid_fraction, int measure_width) {
+  const bool native =
+      measure_width <= 0 || (map.width == measure_width && map.height == measure_width / 2);
+  const Image resampled = native || map.empty()
+                              ? Image{}
+                              : math::resample_latlong(map, measure_width, measure_width / 2);
+  const Image& envmap = native || map.empty() ? map : resampled;
   const auto solid = math::latlong_row_solid_angles(envmap.width, envmap.height);
   struct Px {
     double radiance, omega;
@@ -160,9 +166,10 @@ MaskSetChoice choose_mask_set(const Image& envmap, double threshold) {
   c.threshold = threshold;
   c.chosen = c.measure >= threshold ? "high_freq" : "low_freq";
   c.reason = fmt::format(
-      "the brightest 1% of the env map's solid angle holds {:.3f} of its energy ({} the "
-      "threshold {:.3f}): {} lighting",
-      c.measure, c.measure >= threshold ? "at or above" : "below", threshold,
+      "the brightest 1% of the env map's solid angle holds {:.3f} of its energy (measured at "
+      "{}x{}; {} the threshold {:.3f}): {} lighting",
+      c.measure, kMaskSetMeasureWidth, kMaskSetMeasureWidth / 2,
+      c.measure >= threshold ? "at or above" : "below", threshold,
       c.measure >= threshold ? "high-frequency" : "low-frequency");
   return c;
 }
@@ -185,7 +192,7 @@ void run_lighting_basis(const StageIO& io) {
   const bool two_sets = !io.input_list("masks_low").empty() || !io.input_list("masks_high").empty();
   const std::string mask_set =
       p.choice("mask_set", two_sets ? "auto" : "given", {"given", "low_freq", "high_freq", "auto"});
-  const double threshold = p.number_in("threshold", 0.3, 0.0, 1.0);
+  const double threshold = p.number_in("threshold", 0.5, 0.0, 1.0);
   const bool white_is_light = p.boolean("white_is_light", true);
   const int dark_index = p.integer_in("dark_index", -1, -1, 100000);
   const bool residual = p.boolean("residual", true);

@@ -65,10 +65,16 @@ MaskBasis masks_from_cells(const std::vector<std::int32_t>& cells, int width, in
 /// grey map is repeated) of the basis's size (throws UserError otherwise).
 std::vector<double> integrate_masks(const Image& envmap, const MaskBasis& basis);
 
+/// The fixed resolution (width; height half) the auto mask-set measure is taken at, whatever
+/// the map's or the working resolution: a decision that flips with resolution is fragile.
+inline constexpr int kMaskSetMeasureWidth = 64;
+
 /// Fraction of the map's energy (mean channel x solid angle) held by its brightest pixels
-/// that together cover `solid_fraction` of the sphere (the last pixel counted in part).
-/// 0 for an all-black map.
-double bright_energy_fraction(const Image& envmap, double solid_fraction = 0.01);
+/// that together cover `solid_fraction` of the sphere (the last pixel counted in part),
+/// measured on the map area-resampled (energy preserving) to measure_width x measure_width/2
+/// (0: at the map's own resolution). 0 for an all-black map.
+double bright_energy_fraction(const Image& envmap, double solid_fraction = 0.01,
+                              int measure_width = kMaskSetMeasureWidth);
 
 /// Which mask set `auto` chose and why.
 struct MaskSetChoice {
@@ -85,11 +91,12 @@ MaskSetChoice choose_mask_set(const Image& envmap, double threshold);
 /// "masks" (one mask image per condition, in condition order), or "masks_low" and "masks_high"
 /// (two such lists), or "cells" (cells.rla of the voronoi stage) with "lights" (lights.json of
 /// find_lights). Params: conditions (N, required), mask_set (given | low_freq | high_freq |
-/// auto; default given, or auto with two lists), threshold (auto: 0.3), white_is_light (true),
-/// dark_index (condition index of the dark room or -1), residual (true: the dark room gets the
-/// residual mask), rotations_deg ([0]), width/height (working resolution the env map is
-/// resampled to, energy preserving; default its own), mask_of (condition index of each mask in
-/// the list; default 0..N-1; a dark room without a mask gets the whole sphere), overlaps
+/// auto; default given, or auto with two lists), threshold (auto: 0.5, between the clusters of real
+/// and procedural maps), white_is_light (true), dark_index (condition index of the dark room or
+/// -1), residual (true: the dark room gets the residual mask), rotations_deg ([0]), width/height
+/// (working resolution the env map is resampled to, energy preserving; default its own), mask_of
+/// (condition index of each mask in the list; default 0..N-1; a dark room without a mask gets the
+/// whole sphere), overlaps
 /// ([[k, j], ...]: condition k's images had condition j's subtracted, so mask k loses mask j's
 /// pixels), units (envmap:
 /// eq. 5.9 as the thesis wrote it, radiance x sr; probe: eq. 5.9 divided per channel by the

@@ -79,6 +79,21 @@ bool all_finite(const std::vector<double>& v) {
   return std::all_of(v.begin(), v.end(), [](double x) { return std::isfinite(x); });
 }
 
+/// The optimiser's answer unless the start is strictly better on q (a solver stopped early,
+/// the ridge, roundoff): optimisation never ends worse than where it began.
+OptimiseResult keep_start_if_better(const QuadraticProblem& q, OptimiseResult r,
+                                    const std::vector<double>& start) {
+  if (start.empty()) return r;
+  const double f0 = q.value(start);
+  if (f0 < r.objective) {
+    r.x = start;
+    r.objective = f0;
+    r.status +=
+        r.status == "ok" ? "; kept the start (the solver ended above it)" : "; kept the start";
+  }
+  return r;
+}
+
 }  // namespace
 
 OptimiseResult solve_box_least_squares(const QuadraticProblem& q, const OptimiseOptions& options) {
@@ -98,28 +113,36 @@ OptimiseResult solve_box_least_squares(const QuadraticProblem& q, const Optimise
   OptimiseResult r;
   r.status = "ok";
   const math::NnlsResult exact = math::nnls_normal(g, q.h, q.n);
+  // The start, inside the box (empty when none is given).
+  std::vector<double> start = options.start;
+  if (!start.empty() && start.size() != un)
+    fail("optimise: the start has {} values; the problem has {} variables", start.size(), un);
+  if (!all_finite(start)) fail("optimise: the start holds non-finite values");
+  for (double& v : start) v = std::clamp(v, 0.0, options.upper);
   if (options.solver == OptimiseSolver::nnls) {
     r.x = exact.x;
     r.evaluations = exact.iterations;
     if (!exact.converged) r.status = "nnls reached its iteration limit";
     r.objective = q.value(r.x);
-    return r;
+    return keep_start_if_better(q, std::move(r), start);
   }
   double hmax = 0.0;
   for (double v : q.h) hmax = std::max(hmax, std::abs(v));
   r.x.assign(un, 0.0);
   if (!(hmax > 0.0)) {  // y orthogonal to every column (e.g. a black env map): x = 0
     r.objective = q.value(r.x);
-    return r;
+    return keep_start_if_better(q, std::move(r), start);
   }
   Scaled sc{&g, &q.h, std::vector<double>(un, 1.0), 0.0, 0};
   std::vector<double> lower(un, 0.0), upper(un), u(un);
+  const bool started = start.size() == un;
   for (std::size_t k = 0; k < un; ++k) {
     const double gkk = g[k * un + k];
     sc.s[k] = gkk > 0.0 ? std::max(q.h[k], 1e-3 * hmax) / gkk : 1.0;
+    if (started && start[k] > 0.0) sc.s[k] = start[k];  // the start is order one by definition
     sc.f_scale += gkk > 0.0 ? sc.s[k] * std::max(q.h[k], 1e-3 * hmax) : 0.0;
     upper[k] = gkk > 0.0 ? options.upper / sc.s[k] : 0.0;  // an empty column stays at 0
-    u[k] = std::min(1.0, upper[k]);
+    u[k] = std::min(started ? start[k] / sc.s[k] : 1.0, upper[k]);
   }
   if (!(sc.f_scale > 0.0)) sc.f_scale = 1.0;
   nlopt_opt opt =
@@ -146,8 +169,25 @@ OptimiseResult solve_box_least_squares(const QuadraticProblem& q, const Optimise
     r.status = "nlopt reached max_evaluations";
   }
   r.objective = q.value(r.x);
-  return r;
+  return keep_start_if_better(q, std::move(r), start);
 }
+
+namespace {
+
+/// The nine real spherical harmonics of bands 0-2 at unit direction d.
+void sh9(const math::Vec3& d, double* y) {
+  y[0] = 0.282094791773878;
+  y[1] = 0.488602511902920 * d.y;
+  y[2] = 0.488602511902920 * d.z;
+  y[3] = 0.488602511902920 * d.x;
+  y[4] = 1.092548430592079 * d.x * d.y;
+  y[5] = 1.092548430592079 * d.y * d.z;
+  y[6] = 0.315391565252520 * (3.0 * d.z * d.z - 1.0);
+  y[7] = 1.092548430592079 * d.x * d.z;
+  y[8] = 0.546274215296040 * (d.x * d.x - d.y * d.y);
+}
+
+}  // namespace
 
 QuadraticProblem mask_problem(const std::vector<float>& masks, int n, const Image& envmap,
                               const std::vector<double>& weights_rgb) {
@@ -180,6 +220,110 @@ QuadraticProblem mask_problem(const std::vector<float>& masks, int n, const Imag
         q.h[a] += alpha[a] * y;
         for (std::size_t b : members)
           q.g[a * static_cast<std::size_t>(n) + b] += alpha[a] * alpha[b];
+      }
+    }
+  return q;
+}
+
+std::vector<double> light_features(const Image& map, MaskObjective objective,
+                                   IrradianceNormals normals) {
+  if (objective == MaskObjective::thesis)
+    fail("optimise: objective 'thesis' (eq. 5.12) has no light features");
+  const int w = map.width, h = map.height;
+  const auto solid = math::latlong_row_solid_angles(w, h);
+  auto value = [&map](int i, int j, int c) {
+    return static_cast<double>(map.at(i, j, map.channels >= 3 ? c : 0));
+  };
+  std::vector<double> f;
+  if (objective == MaskObjective::radiance) {
+    const std::size_t m = static_cast<std::size_t>(w) * h;
+    f.assign(3 * m, 0.0);
+    for (int c = 0; c < 3; ++c)
+      for (int j = 0; j < h; ++j) {
+        const double s = std::sqrt(solid[static_cast<std::size_t>(j)]);
+        for (int i = 0; i < w; ++i)
+          f[static_cast<std::size_t>(c) * m + static_cast<std::size_t>(j) * w + i] =
+              s * value(i, j, c);
+      }
+    return f;
+  }
+  // Irradiance coefficients of a diffuse surface: the real spherical harmonics of bands 0-2 of
+  // the map times the cosine lobe's band factors A_l (pi, 2pi/3, pi/4; Ramamoorthi and
+  // Hanrahan 2001).
+  constexpr double band[9] = {
+      math::kPi,       2.0 * math::kPi / 3.0, 2.0 * math::kPi / 3.0, 2.0 * math::kPi / 3.0,
+      math::kPi / 4.0, math::kPi / 4.0,       math::kPi / 4.0,       math::kPi / 4.0,
+      math::kPi / 4.0};
+  double e[27] = {};
+  double y[9];
+  for (int j = 0; j < h; ++j) {
+    const double om = solid[static_cast<std::size_t>(j)];
+    for (int i = 0; i < w; ++i) {
+      sh9(math::latlong_pixel_direction(i, j, w, h), y);
+      for (int c = 0; c < 3; ++c) {
+        const double v = value(i, j, c) * om;
+        if (v == 0.0) continue;
+        for (int b = 0; b < 9; ++b) e[c * 9 + b] += band[b] * y[b] * v;
+      }
+    }
+  }
+  if (normals == IrradianceNormals::sphere) return std::vector<double>(e, e + 27);
+  // The irradiance at the normals the camera sees (DESIGN: it is at +z, visible surfaces face
+  // +z), each weighted by its projected area n.z: sqrt(n.z dOmega) E(n) on a 32 x 16 grid of
+  // normals, so the squared norm is the image error of a diffuse sphere of unit albedo.
+  constexpr int gw = 32, gh = 16;
+  const auto gsolid = math::latlong_row_solid_angles(gw, gh);
+  std::vector<double> out[3];
+  for (int j = 0; j < gh; ++j)
+    for (int i = 0; i < gw; ++i) {
+      const math::Vec3 n = math::latlong_pixel_direction(i, j, gw, gh);
+      if (!(n.z > 0.0)) continue;
+      const double s = std::sqrt(n.z * gsolid[static_cast<std::size_t>(j)]);
+      sh9(n, y);
+      for (int c = 0; c < 3; ++c) {
+        double v = 0.0;
+        for (int b = 0; b < 9; ++b) v += e[c * 9 + b] * y[b];
+        out[c].push_back(s * v);
+      }
+    }
+  f = out[0];
+  f.insert(f.end(), out[1].begin(), out[1].end());
+  f.insert(f.end(), out[2].begin(), out[2].end());
+  return f;
+}
+
+QuadraticProblem reconstruction_problem(const std::vector<std::vector<double>>& probe_features,
+                                        const std::vector<double>& env_features,
+                                        const std::vector<double>& weights_rgb) {
+  const std::size_t n = probe_features.size(), size = env_features.size(), m = size / 3;
+  if (size % 3 != 0 || weights_rgb.size() != 3 * n)
+    fail("optimise: {} features and {} weights for {} conditions do not fit", size,
+         weights_rgb.size(), n);
+  for (const auto& f : probe_features)
+    if (f.size() != size)
+      fail("optimise: a probe has {} features; the env map has {}", f.size(), size);
+  QuadraticProblem q;
+  q.n = static_cast<int>(n);
+  q.g.assign(n * n, 0.0);
+  q.h.assign(n, 0.0);
+  for (double v : env_features) q.c += v * v;
+  for (std::size_t c = 0; c < 3; ++c)
+    for (std::size_t k = 0; k < n; ++k) {
+      const double wk = weights_rgb[k * 3 + c];
+      if (wk == 0.0) continue;
+      const double* fk = probe_features[k].data() + c * m;
+      const double* fl = env_features.data() + c * m;
+      double hk = 0.0;
+      for (std::size_t j = 0; j < m; ++j) hk += fk[j] * fl[j];
+      q.h[k] += wk * hk;
+      for (std::size_t l = k; l < n; ++l) {
+        const double wl = weights_rgb[l * 3 + c];
+        if (wl == 0.0) continue;
+        const double* fo = probe_features[l].data() + c * m;
+        double gkl = 0.0;
+        for (std::size_t j = 0; j < m; ++j) gkl += fk[j] * fo[j];
+        q.g[k * n + l] += wk * wl * gkl;
+        if (l != k) q.g[l * n + k] += wk * wl * gkl;
       }
     }
   return q;
@@ -227,6 +371,15 @@ void run_optimise(const StageIO& io) {
   options.ridge = p.number_in("ridge", 1e-9, 0.0, 1.0);
   options.components = p.integer_in("components", 0, 0, 100000);
   options.max_evaluations = p.integer_in("max_evaluations", 5000, 1, 100000000);
+  const std::string objective_name =
+      p.choice("objective", "irradiance", {"irradiance", "radiance", "thesis"});
+  const IrradianceNormals normals =
+      p.choice("normals", "visible", {"visible", "sphere"}) == "visible"
+          ? IrradianceNormals::visible
+          : IrradianceNormals::sphere;
+  const MaskObjective objective = objective_name == "irradiance" ? MaskObjective::irradiance
+                                  : objective_name == "radiance" ? MaskObjective::radiance
+                                                                 : MaskObjective::thesis;
   const bool rescale_by_size =
       p.choice("rescale", "mask_size", {"mask_size", "none"}) == "mask_size";
   p.finish();
@@ -257,16 +410,23 @@ void run_optimise(const StageIO& io) {
     mask_basis.member.resize(masks.size());
     for (std::size_t q = 0; q < masks.size(); ++q) mask_basis.member[q] = masks[q] > 0.5f ? 1 : 0;
     for (int k = 0; k < n; ++k) mask_pixels.push_back(static_cast<double>(mask_basis.pixels(k)));
-  } else {
+  }
+  const bool reconstruct = basis == "masks" && objective != MaskObjective::thesis;
+  if (basis == "probes" || reconstruct) {
     for (const auto& f : io.input_list("probes")) {
       Image pr = io::read_image(f);
       if (!pr.same_size(envmap)) pr = math::resample_latlong(pr, envmap.width, envmap.height);
       probes.push_back(std::move(pr));
     }
     if (probes.size() != static_cast<std::size_t>(n))
-      fail("optimise: basis 'probes' needs one probe per condition ({}), found {}", n,
+      fail("optimise: {} needs one probe per condition ({}), found {}",
+           basis == "probes" ? "basis 'probes'" : "objective '" + objective_name + "'", n,
            probes.size());
   }
+  // The probes' features are the same for every rotation (only the env map turns).
+  std::vector<std::vector<double>> probe_features;
+  if (reconstruct)
+    for (const Image& pr : probes) probe_features.push_back(light_features(pr, objective, normals));
   Weights out = in;
   nlohmann::json report = nlohmann::json::array();
   for (int r = 0; r < in.rotations; ++r) {
@@ -274,7 +434,33 @@ void run_optimise(const StageIO& io) {
     const Image rotated =
         angle == 0.0 ? envmap : math::rotate_latlong_y(envmap, angle * math::kPi / 180.0);
     nlohmann::json entry = {{"angle_deg", angle}};
-    if (basis == "masks") {
+    if (reconstruct) {
+      std::vector<double> wk(in.w.begin() + static_cast<std::ptrdiff_t>(r) * n * 3,
+                             in.w.begin() + static_cast<std::ptrdiff_t>(r + 1) * n * 3);
+      for (double& v : wk)
+        if (!std::isfinite(v))
+          fail("optimise: the incoming weights of rotation {} hold a non-finite value", angle);
+      // x = 1 is no optimisation: the solve starts there and never ends above it.
+      const QuadraticProblem q = problem_in_space(
+          reconstruction_problem(probe_features, light_features(rotated, objective, normals), wk),
+          options.space, options.components);
+      OptimiseOptions o = options;
+      o.start.assign(static_cast<std::size_t>(n), 1.0);
+      const OptimiseResult res = solve_box_least_squares(q, o);
+      for (int k = 0; k < n; ++k)
+        for (int c = 0; c < 3; ++c) {
+          const auto i = static_cast<std::size_t>(k) * 3 + static_cast<std::size_t>(c);
+          out.w[static_cast<std::size_t>(r) * n * 3 + i] =
+              res.x[static_cast<std::size_t>(k)] * wk[i];
+        }
+      entry["factor"] = res.x;
+      entry.update({{"objective_name", objective_name},
+                    {"x", res.x},
+                    {"objective", res.objective},
+                    {"objective_at_start", q.value(o.start)},
+                    {"evaluations", res.evaluations},
+                    {"status", res.status}});
+    } else if (basis == "masks") {
       std::vector<double> wk(in.w.begin() + static_cast<std::ptrdiff_t>(r) * n * 3,
                              in.w.begin() + static_cast<std::ptrdiff_t>(r + 1) * n * 3);
       // alpha_k of eq. 5.12 is the env map's own integral over mask k (eq. 5.9), whatever units
@@ -296,7 +482,8 @@ void run_optimise(const StageIO& io) {
           out.w[(static_cast<std::size_t>(r) * n + k) * 3 + c] =
               factor[static_cast<std::size_t>(k)] * wk[static_cast<std::size_t>(k) * 3 + c];
       entry["factor"] = factor;
-      entry.update({{"x", res.x},
+      entry.update({{"objective_name", objective_name},
+                    {"x", res.x},
                     {"objective", res.objective},
                     {"evaluations", res.evaluations},
                     {"status", res.status}});

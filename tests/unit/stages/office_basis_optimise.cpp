@@ -89,8 +89,38 @@ TEST_CASE("auto mask set on real env maps: Grace is high-frequency, Pisa low (th
     MESSAGE("skipped: " << dir.string() << " is absent");
     return;
   }
-  CHECK(choose_mask_set(io::read_image(dir / "grace.hdr"), 0.3).chosen == "high_freq");
-  CHECK(choose_mask_set(io::read_image(dir / "pisa.hdr"), 0.3).chosen == "low_freq");
+  CHECK(choose_mask_set(io::read_image(dir / "grace.hdr"), 0.5).chosen == "high_freq");
+  CHECK(choose_mask_set(io::read_image(dir / "pisa.hdr"), 0.5).chosen == "low_freq");
+}
+
+TEST_CASE("the auto mask-set measure does not depend on resolution and clears the threshold") {
+  // Measured at a fixed 64x32 (area resampling, energy preserving), the decision is the same at
+  // every working resolution; the default threshold 0.5 lies in the gap between the low
+  // cluster (<= 0.36: Pisa, Uffizi, St Fagans, tiny_sky 0.30, synth studio, Ennis) and the high
+  // one (>= 0.69: Rooitou park, Grace, synth sky, studio_small_03, a sun).
+  const std::filesystem::path src = std::filesystem::path(RELIGHT_TEST_DATA) / ".." / "..";
+  const std::vector<std::filesystem::path> maps = {
+      src / "captures/envmaps/rooitou_park_256.hdr",
+      src / "captures/envmaps/st_fagans_interior_256.hdr",
+      src / "captures/envmaps/studio_small_03_256.hdr", src / "pipelines/envmaps/tiny_sky.hdr"};
+  for (const auto& f : maps) {
+    REQUIRE(std::filesystem::exists(f));
+    const Image m = io::read_image(f);
+    const double at_source = bright_energy_fraction(m);
+    CAPTURE(f.string());
+    CAPTURE(at_source);
+    CHECK(std::abs(at_source - 0.5) > 0.15);
+    for (int w : {64, 128, 256, 512}) {
+      const Image r = math::resample_latlong(m, w, w / 2);
+      CHECK(bright_energy_fraction(r) == doctest::Approx(at_source).epsilon(0.01));
+      CHECK(choose_mask_set(r, 0.5).chosen == choose_mask_set(m, 0.5).chosen);
+    }
+  }
+  // At each map's own resolution the measure wandered: tiny_sky (16x8) gave 0.41 natively and
+  // 0.298 / 0.301 at 128x64 / 256x128, across the old threshold 0.3.
+  const Image sky = io::read_image(src / "pipelines/envmaps/tiny_sky.hdr");
+  CHECK(bright_energy_fraction(sky, 0.01, 0) > 0.4);
+  CHECK(choose_mask_set(math::resample_latlong(sky, 128, 64), 0.5).chosen == "low_freq");
 }
 
 TEST_CASE("probe basis: NNLS recovers an env map made of the probes, NLopt agrees") {
@@ -207,4 +237,86 @@ TEST_CASE("rotations of 0 and 2 pi give the same optimised weights") {
   const auto b = solve_box_least_squares(probe_problem(probes, turned, 1), {});
   for (std::size_t k = 0; k < a.x.size(); ++k)
     CHECK(a.x[k] == doctest::Approx(b.x[k]).epsilon(1e-6));
+}
+
+TEST_CASE("irradiance features: a map 1 + y gives E(n) = pi + 2 pi / 3 n.y at the seen normals") {
+  // Ramamoorthi-Hanrahan: the irradiance of L = 1 + w.y is exactly pi + (2 pi / 3) n.y (bands
+  // 0 and 1 only), so the visible features are sqrt(n.z dOmega) E(n) on the 32 x 16 grid.
+  const int w = 256, h = 128;
+  Image env(w, h, 3, 0.0f);
+  for (int j = 0; j < h; ++j)
+    for (int i = 0; i < w; ++i)
+      for (int c = 0; c < 3; ++c)
+        env.at(i, j, c) = static_cast<float>(1.0 + math::latlong_pixel_direction(i, j, w, h).y);
+  const auto f = light_features(env, MaskObjective::irradiance);
+  const auto solid = math::latlong_row_solid_angles(32, 16);
+  std::vector<double> expected;
+  for (int j = 0; j < 16; ++j)
+    for (int i = 0; i < 32; ++i) {
+      const math::Vec3 n = math::latlong_pixel_direction(i, j, 32, 16);
+      if (n.z > 0.0)
+        expected.push_back(std::sqrt(n.z * solid[static_cast<std::size_t>(j)]) *
+                           (std::numbers::pi + 2.0 * std::numbers::pi / 3.0 * n.y));
+    }
+  REQUIRE(f.size() == 3 * expected.size());
+  for (int c = 0; c < 3; ++c)
+    for (std::size_t q = 0; q < expected.size(); ++q)
+      CHECK(f[c * expected.size() + q] == doctest::Approx(expected[q]).epsilon(2e-3));
+  // All normals: the nine coefficients; L2 norm^2 = integral of E^2 over the sphere
+  // = pi^2 4 pi + (2 pi / 3)^2 4 pi / 3 per channel.
+  const auto s = light_features(env, MaskObjective::irradiance, IrradianceNormals::sphere);
+  REQUIRE(s.size() == 27);
+  double norm2 = 0.0;
+  for (int b = 0; b < 9; ++b)
+    norm2 += s[static_cast<std::size_t>(b)] * s[static_cast<std::size_t>(b)];
+  const double pi = std::numbers::pi;
+  CHECK(norm2 == doctest::Approx(pi * pi * 4 * pi + 4 * pi * pi / 9 * 4 * pi / 3).epsilon(2e-3));
+  CHECK_THROWS_AS(light_features(env, MaskObjective::thesis), UserError);
+}
+
+TEST_CASE("reconstruction problem: x scales the weighted probes; x = 1 when they already match") {
+  const int w = 64, h = 32;
+  const std::vector<Image> probes = {block(w, h, 4, 6, 8, 5, {1, 1, 1}),
+                                     block(w, h, 30, 10, 6, 6, {0.5f, 0.6f, 0.7f}),
+                                     block(w, h, 48, 3, 5, 10, {2, 1, 0.5f})};
+  const std::vector<double> wts = {0.5, 0.6, 0.7, 2.0, 1.0, 1.5, 0.3, 0.3, 0.3};
+  for (MaskObjective obj : {MaskObjective::irradiance, MaskObjective::radiance}) {
+    std::vector<std::vector<double>> pf;
+    for (const Image& p : probes) pf.push_back(light_features(p, obj));
+    for (double scale : {1.0, 3.0}) {
+      // env = scale * sum_k w_k P_k (per channel): the exact answer is x = scale.
+      Image env(w, h, 3, 0.0f);
+      for (std::size_t k = 0; k < probes.size(); ++k)
+        for (std::size_t q = 0; q < env.data.size(); ++q)
+          env.data[q] += static_cast<float>(scale * wts[k * 3 + q % 3] * probes[k].data[q]);
+      const QuadraticProblem q = reconstruction_problem(pf, light_features(env, obj), wts);
+      for (OptimiseSolver s : {OptimiseSolver::nnls, OptimiseSolver::lbfgs, OptimiseSolver::mma}) {
+        OptimiseOptions o;
+        o.solver = s;
+        o.ridge = 0.0;
+        o.start.assign(3, 1.0);
+        const auto r = solve_box_least_squares(q, o);
+        for (double x : r.x) CHECK(x == doctest::Approx(scale).epsilon(1e-4));
+        CHECK(r.objective <= q.value(o.start));
+      }
+    }
+  }
+}
+
+TEST_CASE("a solve with a start never ends above the start, even when stopped early") {
+  // An ill-conditioned quadratic that NLopt cannot finish in 2 evaluations.
+  QuadraticProblem q{3, {4, 3.9, 0, 3.9, 4, 0, 0, 0, 1e-6}, {2, 2.1, 1e-6}, 10};
+  for (OptimiseSolver s : {OptimiseSolver::nnls, OptimiseSolver::lbfgs, OptimiseSolver::mma}) {
+    OptimiseOptions o;
+    o.solver = s;
+    o.max_evaluations = 2;
+    o.start = {0.3, 0.2, 1.0};
+    const auto r = solve_box_least_squares(q, o);
+    CHECK(finite(r.x));
+    CHECK(r.objective <= q.value(o.start));
+    CHECK(r.objective == doctest::Approx(q.value(r.x)));
+  }
+  OptimiseOptions bad;
+  bad.start = {1.0};
+  CHECK_THROWS_WITH_AS(solve_box_least_squares(q, bad), doctest::Contains("start"), UserError);
 }
