@@ -2,7 +2,8 @@
 # report.html of an office-room run (issue 7, item 3): the env map with the conditions' light
 # masks drawn over it (thesis fig. 5.12's role for masks), a legend naming every condition, the
 # per-condition weights chart and the masks coloured by weight, the optimiser's weights, the
-# contact sheet, the lighting_basis 'auto' decision, timings; every image a valid PNG data URI
+# contact sheet, the lighting_basis 'auto' decision, timings, the heat strip of weights by rotation
+# with the conditions named; every image a valid PNG data URI
 # that loads in headless Chromium, no external URL.
 set -euo pipefail
 src="${RELIGHT_SOURCE_DIR:?}"
@@ -31,6 +32,18 @@ grep -q '</i>right_window_full</span>' "$page" || fail "the legend does not name
 n_bars=$(sed -n "/id=\"$r-weights\"/,/<\/svg>/p" "$page" | grep -c '<rect class="bar"')
 [ "$n_bars" -eq "$n_cond" ] || fail "expected $n_cond weight bars, found $n_bars"
 grep -q "from node <code>optimise/tiny_sky</code>" "$page" || fail "weights are not the optimised ones"
+# Weights of every rotation: the heat strip's rows are the conditions, by name, one pixel each.
+check "$page" --id "$r-weights-heat" --id "$r-rotation" --id "$r-settings"
+heat=$(sed -n "/id=\"$r-weights-heat\"/,/<\/figure>/p" "$page")
+grep -q '>right_window_full</text>' <<< "$heat" || fail "the heat strip does not name the conditions"
+python3 - "$page" "$n_cond" <<'PY' || fail "heat strip size"
+import base64, re, struct, sys
+page, n = open(sys.argv[1], encoding="utf-8").read(), int(sys.argv[2])
+m = re.search(r'data-name="result-tiny_sky weights by rotation" alt="[^"]*" src="data:image/png;base64,([^"]+)"', page)
+assert m, "no heat strip"
+w, h = struct.unpack(">II", base64.b64decode(m.group(1))[16:24])
+assert (w, h) == (2, n), "heat strip %dx%d, expected 2 rotations x %d conditions" % (w, h, n)
+PY
 grep -q 'Stage decision: basis/tiny_sky' "$page" || fail "the auto mask-set decision is not shown"
 if command -v chromium > /dev/null; then
   timeout 60 chromium --headless --no-sandbox --disable-gpu --no-first-run \
