@@ -31,8 +31,10 @@ void add_validate_verb(CLI::App& app, int& exit_code) {
     for (const auto& file : options->files) {
       manifest::Problems problems;
       manifest::validate_manifest(file, problems, options->overrides);
-      for (const auto& w : problems.warnings)
-        std::fprintf(stderr, "%s: warning: %s\n", w.loc.str().c_str(), w.message.c_str());
+      // Warnings (an LDR env map) once the file is valid: problems come first.
+      if (problems.empty())
+        for (const auto& w : problems.warnings)
+          std::fprintf(stderr, "%s: warning: %s\n", w.loc.str().c_str(), w.message.c_str());
       if (problems.empty()) {
         std::printf("%s: ok\n", file.c_str());
       } else {

@@ -49,7 +49,9 @@ std::vector<NumberLine> number_lines(std::string_view text, const std::string& s
 }
 
 std::vector<NumberLine> strip_count(std::vector<NumberLine> lines, const std::string& source,
-                                    bool single_values_allowed) {
+                                    bool single_values_allowed,
+                                    std::optional<std::size_t> expected) {
+  if (expected && lines.size() == *expected) return lines;
   if (lines.size() >= 2 && lines.front().single_integer &&
       (!single_values_allowed || lines[1].values.size() != 1 ||
        static_cast<std::size_t>(lines.front().values[0]) == lines.size() - 1)) {

@@ -4,6 +4,8 @@
 /// other accepts too. One light per line, numbers separated by spaces, tabs or commas; blank
 /// lines and lines starting with '#' are skipped; CRLF line ends are fine; an optional first
 /// line holding a single integer is the count of the lines that follow.
+#include <cstddef>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -26,8 +28,11 @@ std::vector<NumberLine> number_lines(std::string_view text, const std::string& s
 /// matches the number of lines after it (UserError "SOURCE:LINE: the count line says N lights,
 /// but M follow"). With `single_values_allowed` (intensities: one grey value per line) a first
 /// line that is a single integer is a count only when it equals the number of lines after it or
-/// the next line is not a single value.
+/// the next line is not a single value. When the number of lights is known (`expected`, e.g.
+/// from the images) and the table has exactly that many lines, it has no count line: so
+/// "1 / 0.5 0.5 0.6" is two intensities (grey 1, then RGB) for a two-light capture.
 std::vector<NumberLine> strip_count(std::vector<NumberLine> lines, const std::string& source,
-                                    bool single_values_allowed);
+                                    bool single_values_allowed,
+                                    std::optional<std::size_t> expected = std::nullopt);
 
 }  // namespace relight::io

@@ -845,14 +845,14 @@ class CaptureChecker {
 
   // A light-stage table read with the stage's grammar; records a problem and returns nullopt
   // when the file is unreadable or malformed.
-  std::optional<std::vector<io::NumberLine>> light_table(const Located<fs::path>& p,
-                                                         const std::string& field,
-                                                         bool single_values_allowed) {
+  std::optional<std::vector<io::NumberLine>> light_table(
+      const Located<fs::path>& p, const std::string& field, bool single_values_allowed,
+      std::optional<std::size_t> expected = std::nullopt) {
     if (!readable(p, field)) return std::nullopt;
     try {
       const std::string source = p.value.string();
       return io::strip_count(io::number_lines(read_file_text(p.value), source), source,
-                             single_values_allowed);
+                             single_values_allowed, expected);
     } catch (const UserError& e) {
       r_.problem(p.loc, field, e.what());
       return std::nullopt;
@@ -880,7 +880,7 @@ class CaptureChecker {
       }
     }
     if (ls.intensities) {
-      if (auto rows = light_table(*ls.intensities, "light_stage.intensities", true)) {
+      if (auto rows = light_table(*ls.intensities, "light_stage.intensities", true, lights)) {
         bool ok = true;
         for (const auto& row : *rows) ok = ok && (row.values.size() == 1 || row.values.size() == 3);
         if (!ok || (lights && rows->size() != *lights))

@@ -1,5 +1,6 @@
 #include "stages/light_directions.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <sstream>
@@ -50,7 +51,8 @@ std::vector<math::Vec3> parse_light_directions(std::string_view text, const std:
 std::vector<std::array<double, 3>> parse_light_intensities(std::string_view text,
                                                            const std::string& source,
                                                            int expected_count) {
-  auto lines = strip_count(number_lines(text, source), source, true);
+  auto lines = strip_count(number_lines(text, source), source, true,
+                           static_cast<std::size_t>(std::max(expected_count, 0)));
   std::vector<std::array<double, 3>> out;
   for (const auto& nl : lines) {
     std::array<double, 3> rgb{};

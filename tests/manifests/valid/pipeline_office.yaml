@@ -12,7 +12,7 @@ stages:
   integrate: {kind: gaussian, sigma: auto}
   optimise: {space: pca, solver: nnls, components: 3}
 render:
-  envmaps: [../../../captures/sample/masks/window_full.png, ../../../captures/sample/masks/lamp.png]
+  envmaps: [../../../pipelines/envmaps/tiny_sky.hdr, ../../../captures/envmaps/studio_small_03_256.hdr]
   working_resolution: [32, 16]
   rotations: 8
   exposure_stops: -1.5

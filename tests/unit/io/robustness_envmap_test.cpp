@@ -198,6 +198,12 @@ TEST_CASE("light tables: comments, blank lines, CRLF, commas, a BOM and the opti
   CHECK(user_error([&] {
           strip_count(number_lines("3\n0 0 1\n", "c.txt"), "c.txt", false);
         }).find("c.txt:1: the count line says 3 lights, but 1 follow") != std::string::npos);
+  // Intensities "1 / 0.5 0.5 0.6": a count line, unless the capture has two lights (then a grey
+  // intensity 1 and an RGB one).
+  const auto mixed = number_lines("1\n0.5 0.5 0.6\n", "i.txt");
+  CHECK(strip_count(mixed, "i.txt", true).size() == 1);
+  REQUIRE(strip_count(mixed, "i.txt", true, 2).size() == 2);
+  CHECK(strip_count(mixed, "i.txt", true, 2)[0].values == std::vector<double>{1});
   CHECK(user_error([&] {
           number_lines("# only a comment\n\n", "e.txt");
         }).find("e.txt: no lights found") != std::string::npos);
