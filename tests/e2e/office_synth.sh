@@ -4,7 +4,8 @@
 # relit by pipelines/office_room.yaml. The probes are taken as the synth's true lat-long maps
 # (the capture is rewritten to latlong probes) so this test does not depend on the mirror-ball
 # unwrap. Checks: the run completes, every relit frame is written, the auto mask-set choice and
-# its measured reason are recorded, and the optimised weights are finite.
+# its measured reason are recorded, and the optimised weights are finite and never worse on
+# the optimiser's objective than no optimisation.
 set -euo pipefail
 src="${RELIGHT_SOURCE_DIR:?}"
 bin="${RELIGHT_BIN:?}"
@@ -35,6 +36,9 @@ opt = json.load(open(out + "/optimise/tiny_sky.json"))
 assert len(opt) == 4
 for r in opt:
     assert all(math.isfinite(x) and x >= 0 for x in r["x"]), r
+    # The default objective (irradiance) starts at x = 1 (no optimisation), never ends above.
+    assert r["objective_name"] == "irradiance", r
+    assert r["objective"] <= r["objective_at_start"], r
 print("synth office: mask set", basis["mask_set"], "measure", round(basis["auto"]["measure"], 3))
 PY
 echo ok
