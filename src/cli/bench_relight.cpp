@@ -1,11 +1,15 @@
 // `relight-pipeline bench relight`: relights a light-stage-sized stack for every rotation of an
-// env map in one run (a) as blocked BLAS matrix products (stages::relight_frames, the
-// pipeline's path) and (b) by the straightforward per-frame loop over images
-// (stages::relight_frame_loop), each on the compacted stack (the object mask's pixels only,
-// what the pipeline stores for a capture with an object_mask) and on full images, and prints
+// env map in one run (a) as tiled BLAS matrix products (stages::relight_frames, the pipeline's
+// path) and (b) by the straightforward per-frame loop over images (stages::relight_frame_loop),
+// on the compacted stack (the object mask's pixels only, what the pipeline stores for a
+// capture with an object_mask) in half and single precision, and on full images, and prints
 // the times, the ratios (against the loop over full images, the issue's baseline, and like
-// for like), frames per second, peak memory against the stack's size and, for a half stack,
-// what half precision costs.
+// for like), frames per second, peak memory against the stack in its stored precision and
+// what half precision costs in accuracy.
+//
+// Memory: each precision's pipeline path runs on its own stack, the smaller (f16) first, so
+// the process's peak (getrusage ru_maxrss, which never decreases) read after each is that
+// path's peak; /proc/self/status VmHWM, reset before each path (clear_refs), is printed too.
 //
 // The stack is synthetic but shaped like a real capture: two textured Lambertian + Blinn-Phong
 // spheres on black, lit by N directional lights spread over the sphere (Fibonacci lattice) with
@@ -20,6 +24,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <fstream>
 #include <random>
 #include <string>
 #include <thread>
@@ -65,13 +70,15 @@ struct RelightBenchOptions {
   int width = 1312;
   int height = 864;
   int rotations = 360;
-  std::string precision = "f32";
+  std::string precision = "both";
   int loop_frames = 0;  // 0: all when the estimate is under loop_budget, else what fits
   double loop_budget = 120.0;
   int env_width = 512;
   std::string envmap;
   int blas_threads = 0;      // 0: the BLAS default
   double block_percent = 0;  // 0: stages::default_block_bytes
+  int tile_pixels = 0;       // 0: relight_frames' default
+  int threads = 0;           // 0: relight_frames' default (the BLAS's thread count)
   bool mask = true;          // the pipeline path uses the scene's object mask
 };
 
@@ -189,29 +196,46 @@ Image scene_mask(const Scene& s) {
   return m;
 }
 
+/// Kept frames are stored as every kSampleStride-th element (a uniform sample: the relative
+/// RMSE between paths on it estimates the whole frames'), so keeping them adds little memory
+/// to what is measured.
+constexpr std::size_t kSampleStride = 7;
+/// The checksum reads every kChecksumStride-th element of every frame (the sink of the
+/// benchmark: cheap, so the paths' own work is what is timed).
+constexpr std::size_t kChecksumStride = 1009;
+
 /// One relighting path's measurements.
 struct PathResult {
+  bool ran = false;
   double wall = 0, cpu = 0;
   int done = 0;         // frames computed (the loop may do fewer, then extrapolates)
   double measured = 0;  // wall seconds of those frames
-  double checksum = 0;  // sum of every 97th element of every computed frame
-  std::vector<std::vector<float>> kept;  // the kept frames, full planar
+  double checksum = 0;  // sum of every kChecksumStride-th element of every computed frame
+  std::vector<std::vector<float>> kept;  // the kept frames, sampled
 };
+
+std::vector<float> sample(const float* f, std::size_t n) {
+  std::vector<float> out;
+  out.reserve(n / kSampleStride + 1);
+  for (std::size_t q = 0; q < n; q += kSampleStride) out.push_back(f[q]);
+  return out;
+}
 
 /// The pipeline's path: stages::relight_frames over `view`.
 PathResult run_gemm(const stages::StackView& view, const stages::FrameWeights& fw,
-                    std::size_t block, const std::vector<int>& kept) {
+                    const stages::RelightTiling& tiling, const std::vector<int>& kept) {
   PathResult r;
+  r.ran = true;
   r.kept.resize(kept.size());
   const std::size_t row = view.row_elements();
   const auto t0 = Clock::now();
   const double c0 = cpu_seconds();
-  stages::relight_frames(view, fw, block, [&](int first, int count, const float* frames) {
+  stages::relight_frames(view, fw, tiling, [&](int first, int count, const float* frames) {
     for (int b = 0; b < count; ++b) {
       const float* f = frames + static_cast<std::size_t>(b) * row;
-      for (std::size_t q = 0; q < row; q += 97) r.checksum += f[q];
+      for (std::size_t q = 0; q < row; q += kChecksumStride) r.checksum += f[q];
       for (std::size_t s = 0; s < kept.size(); ++s)
-        if (kept[s] == first + b) r.kept[s].assign(f, f + row);
+        if (kept[s] == first + b) r.kept[s] = sample(f, row);
     }
   });
   r.wall = r.measured = seconds_since(t0);
@@ -226,6 +250,7 @@ PathResult run_gemm(const stages::StackView& view, const stages::FrameWeights& f
 PathResult run_loop(const stages::StackView& view, const stages::FrameWeights& fw,
                     const std::vector<int>& kept, int frames, double budget) {
   PathResult r;
+  r.ran = true;
   r.kept.resize(kept.size());
   const std::size_t row = view.row_elements();
   std::vector<float> frame(row);
@@ -238,9 +263,9 @@ PathResult run_loop(const stages::StackView& view, const stages::FrameWeights& f
   for (int k : order) {
     if (r.done >= target) break;
     stages::relight_frame_loop(view, fw, k, frame.data());
-    for (std::size_t q = 0; q < row; q += 97) r.checksum += frame[q];
+    for (std::size_t q = 0; q < row; q += kChecksumStride) r.checksum += frame[q];
     for (std::size_t s = 0; s < kept.size(); ++s)
-      if (kept[s] == k) r.kept[s] = frame;
+      if (kept[s] == k) r.kept[s] = sample(frame.data(), row);
     ++r.done;
     if (frames == 0 && r.done == 1) {
       const double per = seconds_since(t0);
@@ -258,8 +283,8 @@ PathResult run_loop(const stages::StackView& view, const stages::FrameWeights& f
 /// The worst relative RMSE between the kept frames of two paths.
 double kept_difference(const PathResult& a, const PathResult& b) {
   double worst = 0;
-  for (std::size_t s = 0; s < a.kept.size(); ++s)
-    if (!a.kept[s].empty() && !b.kept[s].empty())
+  for (std::size_t s = 0; s < a.kept.size() && s < b.kept.size(); ++s)
+    if (!a.kept[s].empty() && a.kept[s].size() == b.kept[s].size())
       worst = std::max(worst, relative_rmse(a.kept[s].data(), b.kept[s].data(), a.kept[s].size()));
   return worst;
 }
@@ -273,20 +298,122 @@ void fill_stack(stages::Stack& stack, const Scene& scene, const stages::LightSet
   }
 }
 
+/// The process's resident memory now and its high-water mark (/proc/self/status VmRSS and
+/// VmHWM), bytes; 0 where unreadable.
+struct ProcMemory {
+  double rss = 0, hwm = 0;
+};
+
+ProcMemory proc_memory() {
+  ProcMemory m;
+  std::ifstream f("/proc/self/status");
+  std::string key;
+  double kb = 0;
+  std::string unit;
+  while (f >> key) {
+    if (key == "VmRSS:" && f >> kb >> unit) m.rss = kb * 1024.0;
+    if (key == "VmHWM:" && f >> kb >> unit) m.hwm = kb * 1024.0;
+  }
+  return m;
+}
+
+/// Resets VmHWM to the current resident size (Linux >= 4.0); false when not allowed.
+bool reset_high_water_mark() {
+  std::ofstream f("/proc/self/clear_refs");
+  f << "5";
+  f.close();
+  return static_cast<bool>(f);
+}
+
+/// One stack's runs: the pipeline path and the loop over the same stack, and the memory the
+/// pipeline path took.
+struct StackRun {
+  std::string label;  // "compacted f16", "full images f32", ...
+  io::DType dtype = io::DType::f32;
+  bool compacted = false;
+  double bytes = 0, build_seconds = 0;
+  int per_block = 0;
+  std::size_t tile = 0;
+  int threads = 0;
+  double rss_before_stack = 0;  // VmRSS before the stack was built (libraries, weights, ...)
+  double rss_with_stack = 0;    // VmRSS with the stack built, before relighting
+  double peak = 0;              // ru_maxrss after the pipeline path
+  double hwm = 0;               // VmHWM after the pipeline path, reset before it
+  bool hwm_reset = false;
+  PathResult gemm, loop;
+};
+
+struct BenchContext {
+  const RelightBenchOptions& o;
+  const stages::LightSet& lights;
+  const stages::FrameWeights& fw;
+  const std::vector<std::uint32_t>& object;
+  std::vector<int> kept;
+};
+
+stages::RelightTiling tiling_for(const RelightBenchOptions& o, const stages::StackView& v) {
+  stages::RelightTiling t;
+  if (o.block_percent > 0)
+    t.block_bytes = std::max<std::size_t>(
+        static_cast<std::size_t>(o.block_percent / 100.0 * static_cast<double>(v.bytes())),
+        v.stored_row_elements() * 4);
+  t.tile_pixels = static_cast<std::size_t>(o.tile_pixels);
+  t.threads = o.threads;
+  return t;
+}
+
+/// Builds the stack (the scene is made for it and dropped before relighting: the pipeline has
+/// none), runs the pipeline path and, when `loop`, the loop over the same stack.
+StackRun run_stack(const BenchContext& ctx, io::DType dtype, bool compacted, bool loop) {
+  const RelightBenchOptions& o = ctx.o;
+  StackRun r;
+  r.dtype = dtype;
+  r.compacted = compacted;
+  r.label = fmt::format("{} {}", compacted ? "compacted" : "full images",
+                        dtype == io::DType::f16 ? "f16" : "f32");
+  // Hand the heap's free memory (the weights' cell maps, the scene of the mask) back to the
+  // system first, as the relight stage does: the peak is then the stack's and relighting's.
+  stages::release_free_heap();
+  r.rss_before_stack = proc_memory().rss;
+  const auto t0 = Clock::now();
+  stages::Stack stack = stages::Stack::in_memory(
+      o.lights, o.width, o.height, dtype, compacted ? ctx.object : std::vector<std::uint32_t>{});
+  {
+    const Scene scene = make_scene(o.width, o.height);
+    fill_stack(stack, scene, ctx.lights);
+  }
+  r.build_seconds = seconds_since(t0);
+  const stages::StackView view = stack.view();
+  r.bytes = static_cast<double>(view.bytes());
+  const stages::RelightTiling tiling = tiling_for(o, view);
+  r.per_block = stages::frames_per_block(
+      view, ctx.fw.frames,
+      tiling.block_bytes > 0 ? tiling.block_bytes : stages::default_block_bytes(view));
+  r.tile = tiling.tile_pixels > 0 ? tiling.tile_pixels : (dtype == io::DType::f16 ? 256 : 1024);
+  r.threads = tiling.threads > 0 ? tiling.threads : math::blas_thread_count();
+  r.hwm_reset = reset_high_water_mark();
+  r.rss_with_stack = proc_memory().rss;
+  r.gemm = run_gemm(view, ctx.fw, tiling, ctx.kept);
+  r.peak = peak_rss_bytes();
+  r.hwm = proc_memory().hwm;
+  if (loop) r.loop = run_loop(view, ctx.fw, ctx.kept, o.loop_frames, o.loop_budget);
+  return r;
+}
+
 int run(const RelightBenchOptions& o) {
   if (o.blas_threads > 0) math::set_blas_thread_count(o.blas_threads);
-  const io::DType dtype = o.precision == "f16" ? io::DType::f16 : io::DType::f32;
   const std::size_t p = static_cast<std::size_t>(o.width) * o.height;
-  const std::size_t row = 3 * p;
+  const ProcMemory at_start = proc_memory();
 
-  // Lights, scene, object mask, weights.
+  // Lights, object mask, weights.
   stages::LightSet lights;
   lights.directions = fibonacci_lights(o.lights);
   std::mt19937 rng(11);
   std::uniform_real_distribution<double> u(0.8, 1.2);
   for (int i = 0; i < o.lights; ++i) lights.intensities.push_back({u(rng), u(rng), u(rng)});
-  const Scene scene = make_scene(o.width, o.height);
-  std::vector<std::uint32_t> object = stages::object_pixels(scene_mask(scene), "bench scene");
+  std::vector<std::uint32_t> object;
+  if (o.mask)
+    object = stages::object_pixels(scene_mask(make_scene(o.width, o.height)), "bench scene");
   const std::size_t object_count = object.size();
 
   auto t0 = Clock::now();
@@ -302,86 +429,33 @@ int run(const RelightBenchOptions& o) {
   const double t_weights = seconds_since(t0);
 
   // Frames kept to compare the paths: first, middle, last.
-  std::vector<int> kept = {0, o.rotations / 2, o.rotations - 1};
-  kept.erase(std::unique(kept.begin(), kept.end()), kept.end());
-  auto block_for = [&](const stages::StackView& v) {
-    return o.block_percent > 0
-               ? std::max<std::size_t>(static_cast<std::size_t>(o.block_percent / 100.0 *
-                                                                static_cast<double>(v.bytes())),
-                                       v.stored_row_elements() * 4)
-               : stages::default_block_bytes(v);
-  };
-  auto frames_per_block = [&](const stages::StackView& v) {
-    return static_cast<int>(std::clamp<std::size_t>(block_for(v) / (v.stored_row_elements() * 4), 1,
-                                                    static_cast<std::size_t>(o.rotations)));
-  };
+  BenchContext ctx{o, lights, fw, object, {0, o.rotations / 2, o.rotations - 1}};
+  ctx.kept.erase(std::unique(ctx.kept.begin(), ctx.kept.end()), ctx.kept.end());
 
-  // (1) The pipeline's path on the compacted stack (object pixels only), then the loop over
-  // the same pixels. The peak memory of the pipeline's path is read before anything else big
-  // exists.
-  double t_stack_masked = 0, peak_masked = 0, masked_bytes = 0;
-  // What the process holds before any stack: libraries, the scene, the weights.
-  const double peak_before = peak_rss_bytes();
-  int per_block_masked = 0;
-  PathResult gemm_masked, loop_masked;
-  if (o.mask) {
-    t0 = Clock::now();
-    stages::Stack stack = stages::Stack::in_memory(o.lights, o.width, o.height, dtype, object);
-    fill_stack(stack, scene, lights);
-    t_stack_masked = seconds_since(t0);
-    const stages::StackView view = stack.view();
-    masked_bytes = static_cast<double>(view.bytes());
-    per_block_masked = frames_per_block(view);
-    gemm_masked = run_gemm(view, fw, block_for(view), kept);
-    peak_masked = peak_rss_bytes();
-    loop_masked = run_loop(view, fw, kept, o.loop_frames, o.loop_budget);
-  }
-  object.clear();
-  object.shrink_to_fit();
-
-  // (2) Full images: the matrix product without the mask, and the loop the issue compares
-  // with (every pixel of every image, per frame).
-  t0 = Clock::now();
-  stages::Stack full = stages::Stack::in_memory(o.lights, o.width, o.height, dtype);
-  fill_stack(full, scene, lights);
-  const double t_stack_full = seconds_since(t0);
-  const stages::StackView fview = full.view();
-  const double full_bytes = static_cast<double>(fview.bytes());
-  const int per_block_full = frames_per_block(fview);
-  PathResult gemm_full = run_gemm(fview, fw, block_for(fview), kept);
-  const double peak_after_full_gemm = peak_rss_bytes();
-  PathResult loop_full = run_loop(fview, fw, kept, o.loop_frames, o.loop_budget);
-
-  // Half precision: what storing the stack as half costs, against float frames computed from
-  // the unrounded images.
-  double f16_error = -1;
-  if (dtype == io::DType::f16) {
-    std::vector<std::vector<double>> ref(kept.size(), std::vector<double>(row, 0.0));
-    std::vector<float> planar(row);
-    for (int i = 0; i < o.lights; ++i) {
-      render_light(scene, lights.directions[i], lights.intensities[i], planar.data());
-      for (std::size_t s = 0; s < kept.size(); ++s)
-        for (int c = 0; c < 3; ++c) {
-          const double w = fw.plane[c][static_cast<std::size_t>(kept[s]) * o.lights + i];
-          for (std::size_t q = 0; q < p; ++q) ref[s][c * p + q] += w * planar[c * p + q];
-        }
-    }
-    const PathResult& pipeline = o.mask ? gemm_masked : gemm_full;
-    double worst = 0;
-    for (std::size_t s = 0; s < kept.size(); ++s) {
-      std::vector<float> r(ref[s].begin(), ref[s].end());
-      worst = std::max(worst, relative_rmse(pipeline.kept[s].data(), r.data(), row));
-    }
-    f16_error = worst;
-  }
-
+  // The pipeline's path per precision on the compacted stack (f16 first: the smaller peak),
+  // each with the loop over the same stack; then full images (the loop over them is the
+  // issue's baseline) in single precision, or in the one precision asked for.
+  const bool both = o.precision == "both";
+  std::vector<io::DType> precisions;
+  if (both || o.precision == "f16") precisions.push_back(io::DType::f16);
+  if (both || o.precision == "f32") precisions.push_back(io::DType::f32);
+  std::vector<StackRun> runs;
+  if (o.mask)
+    for (io::DType d : precisions) runs.push_back(run_stack(ctx, d, true, true));
+  // f16 alone: its cost in accuracy needs the float frames of the same images.
+  PathResult f32_reference;
+  if (o.mask && o.precision == "f16")
+    f32_reference = run_stack(ctx, io::DType::f32, true, false).gemm;
+  const io::DType full_dtype = o.precision == "f16" ? io::DType::f16 : io::DType::f32;
+  runs.push_back(run_stack(ctx, full_dtype, false, true));
+  const StackRun& full = runs.back();
   const double peak_end = peak_rss_bytes();
+
   fmt::print(
-      "bench relight: {} lights, {}x{} pixels, {} rotations, {} stack (channel-planar N x 3P), "
-      "{}\n",
-      o.lights, o.width, o.height, o.rotations, o.precision, math::blas_description());
+      "bench relight: {} lights, {}x{} pixels, {} rotations, stack channel-planar N x 3P, {}\n",
+      o.lights, o.width, o.height, o.rotations, math::blas_description());
   auto line = [](const std::string& label, const std::string& value) {
-    fmt::print("  {:<50} {}\n", label, value);
+    fmt::print("  {:<56} {}\n", label, value);
   };
   double load[3] = {0, 0, 0};
   if (getloadavg(load, 3) == 3)
@@ -395,11 +469,9 @@ int run(const RelightBenchOptions& o) {
   line(fmt::format("weights, {} rotations of a {}x{} map", o.rotations, env.width, env.height),
        fmt::format("{:9.2f} s   (Voronoi cells + point integration, rotating the directions)",
                    t_weights));
-  if (o.mask)
-    line("stack, compacted (object pixels only)",
-         fmt::format("{:>9}   built in {:.2f} s", gigabytes(masked_bytes), t_stack_masked));
-  line("stack, full images",
-       fmt::format("{:>9}   built in {:.2f} s", gigabytes(full_bytes), t_stack_full));
+  for (const StackRun& r : runs)
+    line(fmt::format("stack, {}", r.label),
+         fmt::format("{:>9}   built in {:.2f} s", gigabytes(r.bytes), r.build_seconds));
   line("path", fmt::format("{:>9}   {:>10}   {:>9}", "wall (s)", "frames/s", "CPU (s)"));
   auto path_line = [&](const std::string& label, const PathResult& r) {
     const std::string extrapolated =
@@ -409,48 +481,64 @@ int run(const RelightBenchOptions& o) {
     line(label, fmt::format("{:9.2f}   {:10.2f}   {:9.2f}{}", r.wall, o.rotations / r.wall, r.cpu,
                             extrapolated));
   };
-  if (o.mask)
-    path_line(fmt::format("gemm, compacted stack ({} frames/block): PIPELINE", per_block_masked),
-              gemm_masked);
-  path_line(fmt::format("gemm, full images ({} frames/block)", per_block_full), gemm_full);
-  if (o.mask) path_line("loop, compacted stack, 1 thread", loop_masked);
-  path_line("loop, full images, 1 thread: BASELINE", loop_full);
+  for (const StackRun& r : runs)
+    path_line(fmt::format("gemm, {} ({} frames/block, {}-px tiles, {} thr){}", r.label, r.per_block,
+                          r.tile, r.threads, r.compacted ? ": PIPELINE" : ""),
+              r.gemm);
+  for (const StackRun& r : runs)
+    path_line(fmt::format("loop, {}, 1 thread{}", r.label, &r == &full ? ": BASELINE" : ""),
+              r.loop);
   auto ratio = [&](const std::string& label, const PathResult& loop, const PathResult& gemm) {
     line(label, fmt::format("{:9.1f}x wall, {:.1f}x CPU time", loop.wall / gemm.wall,
                             loop.cpu / gemm.cpu));
   };
-  if (o.mask) {
-    ratio("speed-up: loop full images / gemm compacted", loop_full, gemm_masked);
-    ratio("speed-up like for like: loop / gemm, compacted", loop_masked, gemm_masked);
+  for (const StackRun& r : runs)
+    if (r.compacted)
+      ratio(fmt::format("speed-up: loop {} / gemm {}", full.label, r.label), full.loop, r.gemm);
+  for (const StackRun& r : runs)
+    ratio(fmt::format("speed-up like for like: loop / gemm, {}", r.label), r.loop, r.gemm);
+  line("process before any stack (VmRSS)",
+       fmt::format("{:>9}   (at start {}: libraries; then lights, weights, mask)",
+                   gigabytes(runs.front().rss_before_stack), gigabytes(at_start.rss)));
+  for (const StackRun& r : runs) {
+    if (!r.compacted && o.mask) continue;
+    const std::string st = r.dtype == io::DType::f16 ? "f16" : "f32";
+    line(fmt::format("peak memory, pipeline path, {} (ru_maxrss)", r.label),
+         fmt::format("{:>9} = {:.2f} x the stack ({}, {})", gigabytes(r.peak), r.peak / r.bytes,
+                     gigabytes(r.bytes), st));
+    if (r.hwm > 0)
+      line(fmt::format("  VmHWM during the path{}", r.hwm_reset ? " (reset before it)" : ""),
+           fmt::format("{:>9} = {:.2f} x the stack; relighting's own: {} above the {} held before",
+                       gigabytes(r.hwm), r.hwm / r.bytes, gigabytes(r.hwm - r.rss_with_stack),
+                       gigabytes(r.rss_with_stack)));
   }
-  ratio("speed-up like for like: loop / gemm, full images", loop_full, gemm_full);
-  const double peak_path = o.mask ? peak_masked : peak_after_full_gemm;
-  const double path_bytes = o.mask ? masked_bytes : full_bytes;
-  line("peak memory, pipeline path (ru_maxrss)",
-       fmt::format("{:>9} = {:.2f} x the {}stack ({}, {})", gigabytes(peak_path),
-                   peak_path / path_bytes, o.mask ? "compacted " : "", gigabytes(path_bytes),
-                   o.precision));
-  line("  of which above the process before the stack",
-       fmt::format("{:>9} = {:.2f} x the stack   (before: {} for libraries, scene, weights)",
-                   gigabytes(peak_path - peak_before), (peak_path - peak_before) / path_bytes,
-                   gigabytes(peak_before)));
-  line("peak memory, whole bench (both stacks)", fmt::format("{:>9}", gigabytes(peak_end)));
+  line("peak memory, whole bench (every stack in turn)", fmt::format("{:>9}", gigabytes(peak_end)));
   std::vector<std::string> diffs;
-  if (o.mask) {
-    diffs.push_back(
-        fmt::format("compacted gemm/loop {:.2e}", kept_difference(gemm_masked, loop_masked)));
-    diffs.push_back(
-        fmt::format("compacted/full gemm {:.2e}", kept_difference(gemm_masked, gemm_full)));
+  for (const StackRun& r : runs)
+    diffs.push_back(fmt::format("{} gemm/loop {:.2e}", r.label, kept_difference(r.gemm, r.loop)));
+  const StackRun* f32c = nullptr;
+  const StackRun* f16c = nullptr;
+  for (const StackRun& r : runs) {
+    if (r.compacted && r.dtype == io::DType::f32) f32c = &r;
+    if (r.compacted && r.dtype == io::DType::f16) f16c = &r;
   }
-  diffs.push_back(fmt::format("full gemm/loop {:.2e}", kept_difference(gemm_full, loop_full)));
-  line(fmt::format("relative RMSE between paths (frames {})", fmt::join(kept, ", ")),
+  if (f32c && full.dtype == io::DType::f32)
+    diffs.push_back(
+        fmt::format("compacted/full gemm f32 {:.2e}", kept_difference(f32c->gemm, full.gemm)));
+  line(fmt::format("relative RMSE between paths (frames {}, every {}th value)",
+                   fmt::join(ctx.kept, ", "), kSampleStride),
        fmt::format("{}", fmt::join(diffs, ", ")));
-  if (f16_error >= 0)
+  if (f16c) {
+    const PathResult& ref = f32c ? f32c->gemm : f32_reference;
     line("f16 storage cost, relative RMSE",
-         fmt::format("{:9.2e}   (pipeline path vs f32 frames of the unrounded images)", f16_error));
-  line("checksums (pipeline, full gemm)",
-       fmt::format("{:.6g}, {:.6g}", (o.mask ? gemm_masked : gemm_full).checksum,
-                   gemm_full.checksum));
+         fmt::format("{:9.2e}   (f16 pipeline frames vs f32 pipeline frames, same images)",
+                     kept_difference(f16c->gemm, ref)));
+  } else if (full.dtype == io::DType::f16 && !o.mask) {
+    line("f16 storage cost", "not measured with --no-mask --precision f16");
+  }
+  std::vector<std::string> sums;
+  for (const StackRun& r : runs) sums.push_back(fmt::format("{} {:.6g}", r.label, r.gemm.checksum));
+  line("checksums (gemm paths)", fmt::format("{}", fmt::join(sums, ", ")));
   return 0;
 }
 
@@ -474,8 +562,10 @@ int bench_relight(const BenchArgs& args) {
   app.add_option("--rotations", o.rotations, "Rotations of the env map (frames)")
       ->check(CLI::Range(1, 100000))
       ->capture_default_str();
-  app.add_option("--precision", o.precision, "Stack storage: f32 or f16")
-      ->check(CLI::IsMember({"f32", "f16"}))
+  app.add_option("--precision", o.precision,
+                 "Stack storage: both (f16 and f32 compacted stacks, full images in f32), f32 or "
+                 "f16")
+      ->check(CLI::IsMember({"both", "f32", "f16"}))
       ->capture_default_str();
   app.add_option("--loop-frames", o.loop_frames,
                  "Frames the loop baseline computes (0: all, unless that is estimated to take "
@@ -496,6 +586,16 @@ int bench_relight(const BenchArgs& args) {
                  "Frames per product as a share of the stack's bytes, percent (0: the "
                  "pipeline's default, 15)")
       ->check(CLI::Range(0.0, 1000.0))
+      ->capture_default_str();
+  app.add_option("--tile-pixels", o.tile_pixels,
+                 "Stored pixels per tile of the product (0: the pipeline's default, 256 for f16, "
+                 "1024 for f32)")
+      ->check(CLI::Range(0, 1 << 24))
+      ->capture_default_str();
+  app.add_option("--threads", o.threads,
+                 "Worker threads of the tiled product (0: the pipeline's default, the BLAS's "
+                 "thread count)")
+      ->check(CLI::Range(0, 256))
       ->capture_default_str();
   bool no_mask = false;
   app.add_flag("--no-mask", no_mask,

@@ -2,9 +2,11 @@
 
 #include <cblas.h>
 
+#include <algorithm>
 #include <cassert>
 #include <cstdlib>
 #include <limits>
+#include <mutex>
 
 namespace relight::math {
 
@@ -26,6 +28,39 @@ int blas_thread_count() { return openblas_get_num_threads(); }
 void set_blas_thread_count(int threads) {
   assert(threads >= 1);
   openblas_set_num_threads(threads);
+}
+
+namespace {
+
+/// The counted BlasSingleThreadScope state: the library's thread count is process-wide, so
+/// this mirror of it is too (guarded by its mutex).
+struct SingleThreadScopes {
+  std::mutex mutex;
+  int active = 0;
+  int saved = 1;
+};
+
+SingleThreadScopes& single_thread_scopes() {
+  static SingleThreadScopes s;
+  return s;
+}
+
+}  // namespace
+
+BlasSingleThreadScope::BlasSingleThreadScope() {
+  SingleThreadScopes& s = single_thread_scopes();
+  const std::lock_guard<std::mutex> lock(s.mutex);
+  if (s.active++ == 0) {
+    s.saved = std::max(1, openblas_get_num_threads());
+    if (s.saved > 1) openblas_set_num_threads(1);
+  }
+  threads_ = s.saved;
+}
+
+BlasSingleThreadScope::~BlasSingleThreadScope() {
+  SingleThreadScopes& s = single_thread_scopes();
+  const std::lock_guard<std::mutex> lock(s.mutex);
+  if (--s.active == 0 && s.saved > 1) openblas_set_num_threads(s.saved);
 }
 
 std::string blas_core_name() {

@@ -21,6 +21,26 @@ int blas_thread_count();
 /// meant for the command line (benchmarks), not for stages.
 void set_blas_thread_count(int threads);
 
+/// While alive, BLAS products run single-threaded, each on its caller's thread: for callers
+/// that run their own threads over many small independent products (relighting's pixel tiles),
+/// where the BLAS's own threads would synchronise on every product and spin between them.
+/// threads() is the thread count the BLAS had before (what such a caller should use). Scopes
+/// may nest and overlap across threads (the executor runs stages concurrently): the BLAS
+/// thread count is process-wide state of the library, so the scopes are counted and the
+/// count the first one saw is restored when the last one ends.
+class BlasSingleThreadScope {
+ public:
+  BlasSingleThreadScope();
+  ~BlasSingleThreadScope();
+  BlasSingleThreadScope(const BlasSingleThreadScope&) = delete;
+  BlasSingleThreadScope& operator=(const BlasSingleThreadScope&) = delete;
+  /// The BLAS thread count before the first active scope (>= 1).
+  int threads() const { return threads_; }
+
+ private:
+  int threads_ = 1;
+};
+
 /// The kernel family OpenBLAS picked when it loaded (e.g. "Zen", "Haswell", "SkylakeX").
 std::string blas_core_name();
 

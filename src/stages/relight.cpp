@@ -3,12 +3,19 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cassert>
 #include <cmath>
+#include <exception>
 #include <nlohmann/json.hpp>
+#include <system_error>
+#include <thread>
 
 #if defined(__x86_64__)
 #include <immintrin.h>
+#endif
+#if defined(__GLIBC__)
+#include <malloc.h>
 #endif
 
 #include "base/error.h"
@@ -31,12 +38,23 @@ __attribute__((target("avx2,f16c"))) void widen_halves_f16c(const std::uint16_t*
   }
   if (q < count) io::floats_from_halves(in + q, out + q, count - q);
 }
+
+__attribute__((target("avx512f"))) void widen_halves_avx512(const std::uint16_t* in, float* out,
+                                                            std::size_t count) {
+  std::size_t q = 0;
+  for (; q + 16 <= count; q += 16) {
+    __m256i h = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(in + q));
+    _mm512_storeu_ps(out + q, _mm512_mask_cvtph_ps(_mm512_setzero_ps(), 0xFFFF, h));
+  }
+  if (q < count) widen_halves_f16c(in + q, out + q, count - q);
+}
 #endif
 
 }  // namespace
 
 void widen_halves(const std::uint16_t* in, float* out, std::size_t count) {
 #if defined(__x86_64__) && defined(__GNUC__)
+  if (__builtin_cpu_supports("avx512f")) return widen_halves_avx512(in, out, count);
   if (__builtin_cpu_supports("f16c") && __builtin_cpu_supports("avx2"))
     return widen_halves_f16c(in, out, count);
 #endif
@@ -80,54 +98,135 @@ std::size_t default_block_bytes(const StackView& stack) {
                                stack.stored_row_elements() * sizeof(float));
 }
 
-void relight_frames(const StackView& stack, const FrameWeights& weights, std::size_t block_bytes,
-                    const FrameSink& sink) {
+int frames_per_block(const StackView& stack, int frames, std::size_t block_bytes) {
+  const std::size_t row_bytes = std::max<std::size_t>(stack.stored_row_elements(), 1) * 4;
+  int per = static_cast<int>(std::clamp<std::size_t>(
+      block_bytes / row_bytes, 1, static_cast<std::size_t>(std::max(frames, 1))));
+  if (per >= 8) per -= per % 4;
+  return per;
+}
+
+namespace {
+
+/// Runs body(worker) for worker = 0 .. threads - 1, worker 0 on the calling thread, and
+/// rethrows the first exception. The work must be shared out dynamically (the bodies pull
+/// items from a counter): when a thread cannot be started, the others do its share.
+template <typename Body>
+void on_threads(int threads, const Body& body) {
+  if (threads <= 1) {
+    body(0);
+    return;
+  }
+  std::vector<std::exception_ptr> errors(static_cast<std::size_t>(threads));
+  auto run = [&](int w) {
+    try {
+      body(w);
+    } catch (...) {
+      errors[static_cast<std::size_t>(w)] = std::current_exception();
+    }
+  };
+  std::vector<std::thread> pool;
+  pool.reserve(static_cast<std::size_t>(threads) - 1);
+  try {
+    for (int w = 1; w < threads; ++w) pool.emplace_back(run, w);
+  } catch (const std::system_error&) {
+    // Fewer threads: the ones running share the work.
+  }
+  run(0);
+  for (auto& t : pool) t.join();
+  for (auto& e : errors)
+    if (e) std::rethrow_exception(e);
+}
+
+}  // namespace
+
+void relight_frames(const StackView& stack, const FrameWeights& weights,
+                    const RelightTiling& tiling, const FrameSink& sink) {
   assert(weights.lights == stack.images);
+  if (weights.frames <= 0) return;
   const int n = stack.images;
   const std::size_t s = stack.stored_pixels();
   const std::size_t row = stack.stored_row_elements();
-  const int per_block = static_cast<int>(
-      std::clamp<std::size_t>(block_bytes / (row * sizeof(float)), 1,
-                              static_cast<std::size_t>(std::max(weights.frames, 1))));
+  const bool half = stack.dtype == io::DType::f16;
+  const int per_block =
+      frames_per_block(stack, weights.frames,
+                       tiling.block_bytes > 0 ? tiling.block_bytes : default_block_bytes(stack));
+  const std::size_t tile =
+      std::clamp<std::size_t>(tiling.tile_pixels > 0 ? tiling.tile_pixels : (half ? 256 : 1024), 1,
+                              std::max<std::size_t>(s, 1));
+  const std::size_t tiles = (s + tile - 1) / tile;
+  const math::BlasSingleThreadScope single_threaded_blas;
+  const int threads =
+      std::clamp(tiling.threads > 0 ? tiling.threads : single_threaded_blas.threads(), 1, 256);
+  const int tile_threads = static_cast<int>(
+      std::min<std::size_t>(static_cast<std::size_t>(threads), std::max<std::size_t>(tiles, 1)));
+  // The block of frames: per_block rows of 3S (the stored pixels), written tile by tile.
   std::vector<float> out(static_cast<std::size_t>(per_block) * row);
+  // Half stacks: per worker, one plane's tile of every image widened to float (N x tile).
+  std::vector<float> widened(half ? static_cast<std::size_t>(tile_threads) * n * tile : 0);
   // Compacted stacks: each frame of the block is scattered into one full frame (0 outside the
   // stored pixels, written once) and handed over alone.
   std::vector<float> full(stack.compacted() ? stack.row_elements() : 0, 0.0f);
-  // Half stacks: a tile of every image's planes is converted to float, then multiplied.
-  const std::size_t tile = std::min<std::size_t>(s, 4096);
-  std::vector<float> tile_buf(stack.dtype == io::DType::f16 ? static_cast<std::size_t>(n) * 3 * tile
-                                                            : 0);
+  constexpr std::size_t kScatterChunk = 1 << 15;
+  const std::size_t scatter_chunks = (s + kScatterChunk - 1) / kScatterChunk;
+  const int scatter_threads = static_cast<int>(
+      std::min<std::size_t>(static_cast<std::size_t>(threads), 3 * scatter_chunks));
   for (int k0 = 0; k0 < weights.frames; k0 += per_block) {
     const int kb = std::min(per_block, weights.frames - k0);
-    if (stack.dtype == io::DType::f32) {
-      for (int c = 0; c < 3; ++c)
-        math::gemm_f32(kb, static_cast<int>(s), n, 1.0f,
-                       weights.plane[c].data() + static_cast<std::size_t>(k0) * n, n,
-                       stack.f32 + c * s, static_cast<std::ptrdiff_t>(row), 0.0f,
-                       out.data() + c * s, static_cast<std::ptrdiff_t>(row));
-    } else {
-      for (std::size_t p0 = 0; p0 < s; p0 += tile) {
+    std::atomic<std::size_t> next_tile{0};
+    on_threads(tile_threads, [&](int worker) {
+      float* buf = half ? widened.data() + static_cast<std::size_t>(worker) * n * tile : nullptr;
+      for (std::size_t j = next_tile++; j < tiles; j = next_tile++) {
+        const std::size_t p0 = j * tile;
         const std::size_t t = std::min(tile, s - p0);
-        for (int i = 0; i < n; ++i)
-          for (int c = 0; c < 3; ++c)
-            widen_halves(stack.f16 + static_cast<std::size_t>(i) * row + c * s + p0,
-                         tile_buf.data() + (static_cast<std::size_t>(i) * 3 + c) * t, t);
-        for (int c = 0; c < 3; ++c)
+        for (int c = 0; c < 3; ++c) {
+          const float* b = nullptr;
+          std::ptrdiff_t ldb = 0;
+          if (half) {
+            for (int i = 0; i < n; ++i)
+              widen_halves(stack.f16 + static_cast<std::size_t>(i) * row + c * s + p0,
+                           buf + static_cast<std::size_t>(i) * t, t);
+            b = buf;
+            ldb = static_cast<std::ptrdiff_t>(t);
+          } else {
+            b = stack.f32 + c * s + p0;
+            ldb = static_cast<std::ptrdiff_t>(row);
+          }
           math::gemm_f32(kb, static_cast<int>(t), n, 1.0f,
-                         weights.plane[c].data() + static_cast<std::size_t>(k0) * n, n,
-                         tile_buf.data() + c * t, static_cast<std::ptrdiff_t>(3 * t), 0.0f,
-                         out.data() + c * s + p0, static_cast<std::ptrdiff_t>(row));
+                         weights.plane[c].data() + static_cast<std::size_t>(k0) * n, n, b, ldb,
+                         0.0f, out.data() + c * s + p0, static_cast<std::ptrdiff_t>(row));
+        }
       }
-    }
+    });
     if (!stack.compacted()) {
       sink(k0, kb, out.data());
       continue;
     }
+    const std::size_t p = stack.pixels();
+    const std::uint32_t* idx = stack.pixel_index;
     for (int b = 0; b < kb; ++b) {
-      scatter_planar(stack, out.data() + static_cast<std::size_t>(b) * row, full.data());
+      const float* frame = out.data() + static_cast<std::size_t>(b) * row;
+      std::atomic<std::size_t> next_chunk{0};
+      on_threads(scatter_threads, [&](int) {
+        for (std::size_t j = next_chunk++; j < 3 * scatter_chunks; j = next_chunk++) {
+          const std::size_t c = j / scatter_chunks;
+          const std::size_t q0 = (j % scatter_chunks) * kScatterChunk;
+          const std::size_t q1 = std::min(s, q0 + kScatterChunk);
+          const float* src = frame + c * s;
+          float* dst = full.data() + c * p;
+          for (std::size_t q = q0; q < q1; ++q) dst[idx[q]] = src[q];
+        }
+      });
       sink(k0 + b, 1, full.data());
     }
   }
+}
+
+void relight_frames(const StackView& stack, const FrameWeights& weights, std::size_t block_bytes,
+                    const FrameSink& sink) {
+  RelightTiling tiling;
+  tiling.block_bytes = block_bytes;
+  relight_frames(stack, weights, tiling, sink);
 }
 
 void relight_frame_loop(const StackView& stack, const FrameWeights& weights, int k, float* out) {
@@ -158,6 +257,12 @@ void relight_frame_loop(const StackView& stack, const FrameWeights& weights, int
   if (stack.compacted()) scatter_planar(stack, compact.data(), out);
 }
 
+void release_free_heap() {
+#if defined(__GLIBC__)
+  malloc_trim(0);
+#endif
+}
+
 void run_relight(const StageIO& io) {
   ParamReader pr("relight", io.params);
   RelightOptions o;
@@ -166,6 +271,7 @@ void run_relight(const StageIO& io) {
                     : Normalisation::max_channel_sum;
   o.exposure_stops = pr.number_in("exposure_stops", 0.0, -64.0, 64.0);
   pr.finish();
+  release_free_heap();
   const Stack stack = map_stack_input(io);
   const StackView v = stack.view();
   const Weights w = read_weights(io.input("weights"), io.input("angles"));

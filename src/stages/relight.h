@@ -2,9 +2,9 @@
 /// Relighting (thesis 4.2.4, eq. 4.9-4.16): every frame is X_k = sum_i w_ki X_i per colour
 /// channel. All K frames come from ONE matrix product per colour plane,
 /// (K x N weights) x (N x P plane of the stack), on the BLAS (stack.h says why the stack is
-/// planar). Frames are produced in blocks of frames so the output buffer stays a bounded
-/// fraction of the stack; a half-precision stack is converted to float in tiles of pixels
-/// inside each block, so memory stays near the half-size stack.
+/// planar), computed tile by tile of pixels (relight_frames). Frames are produced in blocks of
+/// frames so the output buffer stays a bounded fraction of the stack; a half-precision stack
+/// is converted to float tile by tile, so memory stays near the half-size stack.
 #include <array>
 #include <cstddef>
 #include <cstdint>
@@ -50,17 +50,43 @@ FrameWeights frame_weights(const Weights& weights, const RelightOptions& options
 /// frames: a compacted stack's frames are 0 outside its pixels).
 using FrameSink = std::function<void(int first, int count, const float* frames)>;
 
-/// Relights every frame of `weights` from `stack` as blocked matrix products on the BLAS and
-/// hands them to `sink` in order. Output blocks hold at most `block_bytes` bytes (at least one
-/// frame of the stored pixels). A compacted stack multiplies its stored pixels only and
-/// scatters each frame into a full frame (one extra frame of memory), handed over one at a
-/// time. The weights' light count must equal the stack's image count (asserted).
+/// How relight_frames splits its work. Zeros pick the defaults.
+struct RelightTiling {
+  /// Bytes of the block of frames computed per pass over the stack (at least one frame of the
+  /// stored pixels); 0: default_block_bytes.
+  std::size_t block_bytes = 0;
+  /// Stored pixels per tile; 0: 256 for a half stack (every image's tile of one plane, widened
+  /// to float, stays in L2), 1024 for a float stack (multiplied in place).
+  std::size_t tile_pixels = 0;
+  /// Worker threads; 0: the BLAS's thread count (OpenBLAS: the CPUs, or OPENBLAS_NUM_THREADS).
+  int threads = 0;
+};
+
+/// Relights every frame of `weights` from `stack` and hands them to `sink` in order, from the
+/// calling thread. Frames come in blocks (RelightTiling::block_bytes); for each block the
+/// stack streams through memory once, in tiles of stored pixels shared out to worker
+/// threads: per tile and colour plane one matrix product on the BLAS, (frames of the block x
+/// N weights) x (N x tile) of the stack, read in place (f32) or widened to float into a small
+/// per-worker buffer first (f16), written straight into the block's frames. The BLAS runs
+/// single-threaded meanwhile (math::BlasSingleThreadScope). A compacted stack's block holds
+/// the stored pixels; each frame is then scattered into one full frame (0 outside the stored
+/// pixels, written once) and handed over alone; a full stack's block is handed over whole.
+/// The weights' light count must equal the stack's image count (asserted).
+void relight_frames(const StackView& stack, const FrameWeights& weights,
+                    const RelightTiling& tiling, const FrameSink& sink);
+
+/// relight_frames with blocks of at most `block_bytes` bytes and the other defaults.
 void relight_frames(const StackView& stack, const FrameWeights& weights, std::size_t block_bytes,
                     const FrameSink& sink);
 
 /// The output block size relight_frames uses by default: 15% of the stack's size in its stored
 /// precision (at least one stored frame), which keeps the peak near 1.15 x the stack.
 std::size_t default_block_bytes(const StackView& stack);
+
+/// The frames per block relight_frames computes for `frames` frames in blocks of
+/// `block_bytes`: as many stored frames as fit (at least 1, at most `frames`), rounded down
+/// to a multiple of 4 from 8 on (the BLAS kernels' register blocking).
+int frames_per_block(const StackView& stack, int frames, std::size_t block_bytes);
 
 /// The baseline: frame k by the straightforward loop over images (for each image, add its
 /// weighted planes to the frame), single-threaded. `out` receives 3P floats (planar; for a
@@ -73,6 +99,11 @@ void relight_frame_loop(const StackView& stack, const FrameWeights& weights, int
 /// library call, which would otherwise dominate relighting a half stack). Falls back to
 /// io::floats_from_halves on other CPUs.
 void widen_halves(const std::uint16_t* in, float* out, std::size_t count);
+
+/// Returns the heap's free memory to the system (glibc malloc_trim; nothing elsewhere). The
+/// relight stage calls it before mapping the stack, so memory freed by earlier work in the
+/// process (e.g. the integration's per-rotation cell maps) does not add to its peak.
+void release_free_heap();
 
 /// Stage `relight`. Inputs: "stack" (stack.rla), "pixels" (pixels.rla, for a compacted stack
 /// only), "weights" (weights.rla), "angles" (weights.json). Params: normalise (max_channel_sum
