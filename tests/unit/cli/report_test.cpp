@@ -101,7 +101,7 @@ TEST_CASE("report: down-scaling keeps the box mean and the aspect") {
   CHECK(s.px(1, 0)[2] == 30);
 }
 
-TEST_CASE("report: corrupt and missing images become placeholders; a failed node is named") {
+TEST_CASE("report: corrupt and missing images become placeholders, a failed node is named") {
   TempDir t;
   const fs::path out = t.path / "out", cache = t.path / "cache", obj = cache / "objects";
   fs::create_directories(out);
