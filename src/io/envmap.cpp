@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <utility>
 
 #include "base/error.h"
 #include "base/files.h"
@@ -37,12 +38,18 @@ Image read_envmap(const std::filesystem::path& path, EnvMapFixes* fixes) {
   if (in.channels != 1 && in.channels != 3 && in.channels != 4)
     fail("{}: an env map needs 1 (grey), 3 (RGB) or 4 (RGBA) channels, found {}", path.string(),
          in.channels);
-  Image out(in.width, in.height, 3);
-  out.attributes = in.attributes;
-  const std::size_t pixels = in.pixel_count();
-  const auto ch = static_cast<std::size_t>(in.channels);
-  for (std::size_t q = 0; q < pixels; ++q)
-    for (std::size_t c = 0; c < 3; ++c) out.data[q * 3 + c] = in.data[q * ch + (ch == 1 ? 0 : c)];
+  // RGB files are fixed in place (no second copy of a 4096 x 2048 map); others are converted.
+  Image out;
+  if (in.channels == 3) {
+    out = std::move(in);
+  } else {
+    out = Image(in.width, in.height, 3);
+    out.attributes = in.attributes;
+    const std::size_t pixels = in.pixel_count();
+    const auto ch = static_cast<std::size_t>(in.channels);
+    for (std::size_t q = 0; q < pixels; ++q)
+      for (std::size_t c = 0; c < 3; ++c) out.data[q * 3 + c] = in.data[q * ch + (ch == 1 ? 0 : c)];
+  }
   if (integer) {
     f.srgb_decoded = true;
     for (float& v : out.data) v = linear_from_srgb(v);
