@@ -51,8 +51,13 @@ for r in rows:
         fails.append(f"{r['capture']}/{r['preset']}: mean rel RMSE > max")
     # Sanity against truth on the light stage (128 lights, studio map: measured 1.4-2.2%): frames
     # in the wrong units, or lit from the wrong lights, would be off by far more.
-    if r["capture"] == "light_stage" and (float(r["mean_relative_rmse"]) > 0.1 or
-                                          abs(float(r["gain_vs_truth"]) - 1) > 0.05):
+    # A preset at a reduced image scale is compared after upsampling its frames to the 48x32
+    # truth: the silhouette and shading detail lost at 24x16 count (measured 11.3% at 0.5, gain
+    # 0.96), so it gets a looser bound that still catches wrong units or a misaligned upsampling.
+    full_res = float(r["image_scale"]) == 1
+    if r["capture"] == "light_stage" and (
+            float(r["mean_relative_rmse"]) > (0.1 if full_res else 0.2) or
+            abs(float(r["gain_vs_truth"]) - 1) > (0.05 if full_res else 0.1)):
         fails.append(f"{r['capture']}/{r['preset']}: mean rel RMSE {r['mean_relative_rmse']}, "
                      f"gain {r['gain_vs_truth']} vs truth")
     # The preset's image scale decides the frames' size (--quick: 48x32 captures).
