@@ -102,9 +102,10 @@ TEST_CASE("units probe: a weight is the env map's energy over the condition's pr
   const Weights we = read_weights(raw / "weights.rla", raw / "weights.json");
   CHECK(we.at(0, 0, 2) > 10 * w.at(0, 0, 2));
 
-  // The optimise stage on disjoint masks changes nothing (factor 1), in both spaces.
+  // Eq. 5.12 (objective thesis) on disjoint masks changes nothing (factor 1), in both spaces.
   for (const char* space : {"original", "pca"}) {
-    StageIO io = stage_io(dir, std::string("opt_") + space, {{"space", space}});
+    StageIO io =
+        stage_io(dir, std::string("opt_") + space, {{"space", space}, {"objective", "thesis"}});
     io.inputs["envmap"] = {out / "envmap.exr"};
     io.inputs["weights"] = {out / "weights.rla", out / "weights.json"};
     io.inputs["masks"] = {out / "masks.rla"};
@@ -119,6 +120,28 @@ TEST_CASE("units probe: a weight is the env map's energy over the condition's pr
         CHECK(o.at(0, k, c) >= 0.0);
         if (std::string(space) == "original")
           CHECK(o.at(0, k, c) == doctest::Approx(w.at(0, k, c)).epsilon(1e-4));
+      }
+  }
+  // The default objective (irradiance of the probes' light) reads the probes, starts at x = 1
+  // and never ends above its value there; without the probes it says what it needs.
+  {
+    StageIO io = stage_io(dir, "opt_irradiance", nlohmann::json::object());
+    io.inputs["envmap"] = {out / "envmap.exr"};
+    io.inputs["weights"] = {out / "weights.rla", out / "weights.json"};
+    io.inputs["masks"] = {out / "masks.rla"};
+    CHECK_THROWS_WITH_AS(run_optimise(io), doctest::Contains("objective 'irradiance' needs"),
+                         UserError);
+    io.inputs["probes"] = {dir / "p0.exr", dir / "p1.exr", dir / "p2.exr"};
+    run_optimise(io);
+    const auto rep = nlohmann::json::parse(read_file_text(io.output("optimise.json")));
+    REQUIRE(rep.size() == 1);
+    CHECK(rep[0]["objective_name"] == "irradiance");
+    CHECK(rep[0]["objective"].get<double>() <= rep[0]["objective_at_start"].get<double>());
+    const Weights o = read_weights(io.output("weights.rla"), io.output("weights.json"));
+    for (int k = 0; k < 3; ++k)
+      for (int c = 0; c < 3; ++c) {
+        CHECK(std::isfinite(o.at(0, k, c)));
+        CHECK(o.at(0, k, c) >= 0.0);
       }
   }
   // Rotations of 0 and 2 pi give the same weights; a one-pixel 1e6 sun stays finite.
