@@ -383,6 +383,7 @@ StackRun run_stack(const BenchContext& ctx, io::DType dtype, bool compacted, boo
     fill_stack(stack, scene, ctx.lights);
   }
   r.build_seconds = seconds_since(t0);
+  stages::release_free_heap();  // the scene and the building's buffers
   const stages::StackView view = stack.view();
   r.bytes = static_cast<double>(view.bytes());
   const stages::RelightTiling tiling = tiling_for(o, view);
@@ -547,8 +548,9 @@ int run(const RelightBenchOptions& o) {
 int bench_relight(const BenchArgs& args) {
   RelightBenchOptions o;
   CLI::App app{
-      "Light-stage relighting: all rotations as one blocked BLAS product per colour "
-      "plane vs the straightforward per-frame loop over images, in one run.",
+      "Light-stage relighting: all rotations as tiled BLAS products per colour plane (the "
+      "pipeline's path) vs the straightforward per-frame loop over images, in one run, for "
+      "f16 and f32 stacks.",
       "relight-pipeline bench relight"};
   app.add_option("--lights", o.lights, "Number of lights (images)")
       ->check(CLI::Range(1, 100000))
