@@ -107,7 +107,7 @@ TEST_CASE("stack at image scale 0.5: linearised, then area-reduced; pixel list o
   fs::remove_all(dir);
 }
 
-TEST_CASE("stack, background and evaluate reject an image scale outside (0, 1]") {
+TEST_CASE("stack, background and evaluate reject an image scale outside 0 < scale <= 1") {
   for (double bad : {0.0, -0.5, 1.5}) {
     StageIO io;
     io.params = {{"image_scale", bad}};
