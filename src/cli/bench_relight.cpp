@@ -390,7 +390,7 @@ StackRun run_stack(const BenchContext& ctx, io::DType dtype, bool compacted, boo
   r.per_block = stages::frames_per_block(
       view, ctx.fw.frames,
       tiling.block_bytes > 0 ? tiling.block_bytes : stages::default_block_bytes(view));
-  r.tile = tiling.tile_pixels > 0 ? tiling.tile_pixels : (dtype == io::DType::f16 ? 256 : 1024);
+  r.tile = tiling.tile_pixels > 0 ? tiling.tile_pixels : (dtype == io::DType::f16 ? 96 : 1024);
   r.threads = tiling.threads > 0 ? tiling.threads : math::blas_thread_count();
   r.hwm_reset = reset_high_water_mark();
   r.rss_with_stack = proc_memory().rss;
@@ -590,7 +590,7 @@ int bench_relight(const BenchArgs& args) {
       ->check(CLI::Range(0.0, 1000.0))
       ->capture_default_str();
   app.add_option("--tile-pixels", o.tile_pixels,
-                 "Stored pixels per tile of the product (0: the pipeline's default, 256 for f16, "
+                 "Stored pixels per tile of the product (0: the pipeline's default, 96 for f16, "
                  "1024 for f32)")
       ->check(CLI::Range(0, 1 << 24))
       ->capture_default_str();

@@ -152,7 +152,7 @@ void relight_frames(const StackView& stack, const FrameWeights& weights,
       frames_per_block(stack, weights.frames,
                        tiling.block_bytes > 0 ? tiling.block_bytes : default_block_bytes(stack));
   const std::size_t tile =
-      std::clamp<std::size_t>(tiling.tile_pixels > 0 ? tiling.tile_pixels : (half ? 256 : 1024), 1,
+      std::clamp<std::size_t>(tiling.tile_pixels > 0 ? tiling.tile_pixels : (half ? 96 : 1024), 1,
                               std::max<std::size_t>(s, 1));
   const std::size_t tiles = (s + tile - 1) / tile;
   const math::BlasSingleThreadScope single_threaded_blas;

@@ -55,7 +55,7 @@ struct RelightTiling {
   /// Bytes of the block of frames computed per pass over the stack (at least one frame of the
   /// stored pixels); 0: default_block_bytes.
   std::size_t block_bytes = 0;
-  /// Stored pixels per tile; 0: 256 for a half stack (every image's tile of one plane, widened
+  /// Stored pixels per tile; 0: 96 for a half stack (every image's tile of one plane, widened
   /// to float, stays in L2), 1024 for a float stack (multiplied in place).
   std::size_t tile_pixels = 0;
   /// Worker threads; 0: the BLAS's thread count (OpenBLAS: the CPUs, or OPENBLAS_NUM_THREADS).
