@@ -5,6 +5,8 @@
 // the command that unwraps them).
 #include <doctest/doctest.h>
 
+#include <fmt/format.h>
+
 #include <filesystem>
 #include <fstream>
 #include <random>
@@ -44,7 +46,7 @@ void light_stage_capture(const Scratch& s, const std::string& directions, bool m
   io::WriteOptions o;
   o.png_bit_depth = 8;
   for (int i = 0; i < 3; ++i)
-    io::write_image(s.dir / ("l" + std::to_string(i) + ".png"), Image(4, 3, 3, 0.5f), o);
+    io::write_image(s.dir / fmt::format("l{}.png", i), Image(4, 3, 3, 0.5f), o);
   if (mask) io::write_image(s.dir / "mask.png", Image(4, 3, 1, 1.0f), o);
   s.text("lights.txt", directions);
   std::string c =
