@@ -98,7 +98,9 @@ TEST_CASE("the auto mask-set measure does not depend on resolution and clears th
   // every working resolution; the default threshold 0.5 lies in the gap between the low
   // cluster (<= 0.36: Pisa, Uffizi, St Fagans, tiny_sky 0.30, synth studio, Ennis) and the high
   // one (>= 0.69: Rooitou park, Grace, synth sky, studio_small_03, a sun).
-  const std::filesystem::path src = std::filesystem::path(RELIGHT_TEST_DATA) / ".." / "..";
+  // The source tree, lexically: tests/data itself need not exist in a clone.
+  const std::filesystem::path src =
+      std::filesystem::path(RELIGHT_TEST_DATA).parent_path().parent_path();
   const std::vector<std::filesystem::path> maps = {
       src / "captures/envmaps/rooitou_park_256.hdr",
       src / "captures/envmaps/st_fagans_interior_256.hdr",
