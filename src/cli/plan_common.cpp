@@ -83,6 +83,21 @@ json frames_params(const manifest::PipelineManifest& pipeline) {
   return p;
 }
 
+std::vector<core::InputRef> decide_compact_stack(Plan& plan,
+                                                 const manifest::PipelineManifest& pipeline,
+                                                 const manifest::CaptureManifest& capture) {
+  const bool compact =
+      capture.object_mask && stage_params(pipeline, "background").value("enabled", true);
+  plan.decisions["stack_object_pixels_only"] = {
+      {"value", compact},
+      {"reason", compact ? "the capture has an object_mask and the background replaces the rest"
+                 : capture.object_mask ? "background.enabled is false"
+                                       : "the capture has no object_mask"}};
+  std::vector<core::InputRef> pixels;
+  if (compact) pixels.push_back(core::output_of("stack", "pixels.rla"));
+  return pixels;
+}
+
 void add_display_nodes(Plan& plan, const manifest::PipelineManifest& pipeline,
                        const manifest::CaptureManifest& capture, const std::string& e,
                        const std::string& loc, const core::InputRef& envmap) {

@@ -46,6 +46,14 @@ nlohmann::json relight_params(const manifest::PipelineManifest& pipeline);
 /// (fps).
 nlohmann::json frames_params(const manifest::PipelineManifest& pipeline);
 
+/// Whether the stack holds only the object's pixels (a compacted stack plus its pixel list):
+/// when the capture has an object mask and the background is composited, which replaces every
+/// pixel outside the mask. Records the decision "stack_object_pixels_only" in `plan` and returns
+/// the pixel-list input the stack's readers take (empty for a full stack).
+std::vector<core::InputRef> decide_compact_stack(Plan& plan,
+                                                 const manifest::PipelineManifest& pipeline,
+                                                 const manifest::CaptureManifest& capture);
+
 /// After relight/<e>: background/<e> (when the capture has an object_mask and
 /// background.enabled is not false) compositing the relit object over `envmap` (the working-
 /// resolution env map, linear), then frames/<e>, published as frames/<e>. Records the

@@ -199,15 +199,7 @@ Plan plan_free_form(const PipelineManifest& pipeline, const CaptureManifest& cap
     if (ex.size() != 1 || std::abs(ex.front() / ref_exposure - 1.0) > 1e-9) direct = false;
   // With an object mask and the background composited (which replaces every pixel outside
   // the mask), the stack holds only the object's pixels, as in the light stage.
-  const bool compact =
-      capture.object_mask && stage_params(pipeline, "background").value("enabled", true);
-  plan.decisions["stack_object_pixels_only"] = {
-      {"value", compact},
-      {"reason", compact ? "the capture has an object_mask and the background replaces the rest"
-                 : capture.object_mask ? "background.enabled is false"
-                                       : "the capture has no object_mask"}};
-  std::vector<core::InputRef> pixels;
-  if (compact) pixels.push_back(core::output_of("stack", "pixels.rla"));
+  const std::vector<core::InputRef> pixels = decide_compact_stack(plan, pipeline, capture);
   {
     const json user = stage_params(pipeline, "stack");
     json params = {{"precision", user.value("precision", "f32")},
@@ -249,7 +241,7 @@ Plan plan_free_form(const PipelineManifest& pipeline, const CaptureManifest& cap
     core::Node n = stage_node("stack", "stack", params, ref->loc.str());
     n.inputs.push_back({"images", std::move(images)});
     n.outputs = {"stack.rla"};
-    if (compact) {
+    if (!pixels.empty()) {
       n.inputs.push_back({"mask", {core::source(capture.object_mask->value)}});
       n.outputs.push_back("pixels.rla");
     }

@@ -61,15 +61,7 @@ Plan plan_light_stage(const manifest::PipelineManifest& pipeline,
   // object mask and the background is composited (which replaces every pixel outside the
   // mask), the stack holds only the object's pixels (a compacted stack + its pixel list):
   // less memory, and relighting multiplies only those pixels.
-  const bool compact =
-      capture.object_mask && stage_params(pipeline, "background").value("enabled", true);
-  plan.decisions["stack_object_pixels_only"] = {
-      {"value", compact},
-      {"reason", compact ? "the capture has an object_mask and the background replaces the rest"
-                 : capture.object_mask ? "background.enabled is false"
-                                       : "the capture has no object_mask"}};
-  std::vector<core::InputRef> pixels;  // the pixel list input of the stack's readers
-  if (compact) pixels.push_back(core::output_of("stack", "pixels.rla"));
+  const std::vector<core::InputRef> pixels = decide_compact_stack(plan, pipeline, capture);
   {
     json p = stage_params(pipeline, "stack");
     json params = {{"precision", p.value("precision", "f32")},
@@ -81,7 +73,7 @@ Plan plan_light_stage(const manifest::PipelineManifest& pipeline,
     for (const auto& im : ls.images) images.push_back(core::source(im.value));
     n.inputs.push_back({"images", std::move(images)});
     n.outputs = {"stack.rla"};
-    if (compact) {
+    if (!pixels.empty()) {
       n.inputs.push_back({"mask", {core::source(capture.object_mask->value)}});
       n.outputs.push_back("pixels.rla");
     }
@@ -109,7 +101,7 @@ Plan plan_light_stage(const manifest::PipelineManifest& pipeline,
         stage_node("evaluate/leave_one_light_out", "evaluate", p, where(pipeline, "evaluate"));
     n.inputs = {{"stack", {core::output_of("stack", "stack.rla")}},
                 {"lights", {core::output_of("directions", "directions.json")}}};
-    if (compact) n.inputs.push_back({"pixels", pixels});
+    if (!pixels.empty()) n.inputs.push_back({"pixels", pixels});
     if (capture.object_mask)
       n.inputs.push_back({"mask", {core::source(capture.object_mask->value)}});
     n.outputs = {"metrics.json"};
