@@ -7,6 +7,7 @@ target_link_libraries(relight_doctest_main PUBLIC doctest::doctest relight_optio
 
 relight_unit_tests(math     relight_math)
 relight_unit_tests(io       relight_io)
+relight_unit_tests(artifacts relight_artifacts)
 relight_unit_tests(core     relight_core)
 relight_unit_tests(manifest relight_manifest)
 relight_unit_tests(stages   relight_stages)
