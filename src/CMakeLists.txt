@@ -7,8 +7,8 @@ relight_area(artifacts DEPS relight_io nlohmann_json::nlohmann_json)  # the file
 relight_area(core   DEPS relight_base nlohmann_json::nlohmann_json PkgConfig::XXHASH spdlog::spdlog Threads::Threads)
 relight_area(manifest DEPS relight_base relight_io yaml-cpp nlohmann_json::nlohmann_json)
 target_compile_definitions(relight_manifest PRIVATE RELIGHT_SCHEMA_DIR="${CMAKE_SOURCE_DIR}/schemas")  # pipeline stage params are checked against the schema
-relight_area(stages DEPS relight_math relight_io nlohmann_json::nlohmann_json NLopt::nlopt opencv::photo spdlog::spdlog exiv2lib)
-relight_area(synth  DEPS relight_math relight_io relight_manifest yaml-cpp nlohmann_json::nlohmann_json)
+relight_area(stages DEPS relight_artifacts relight_math relight_io nlohmann_json::nlohmann_json NLopt::nlopt opencv::photo spdlog::spdlog exiv2lib)
+relight_area(synth  DEPS relight_artifacts relight_math relight_io relight_manifest yaml-cpp nlohmann_json::nlohmann_json)
 relight_area(cli    DEPS relight_core relight_manifest relight_stages relight_synth CLI11::CLI11 spdlog::spdlog)
 
 add_executable(relight-pipeline ${CMAKE_SOURCE_DIR}/src/main.cpp)

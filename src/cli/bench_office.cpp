@@ -26,6 +26,7 @@
 #include <string>
 #include <vector>
 
+#include "artifacts/frames.h"
 #include "base/error.h"
 #include "base/files.h"
 #include "cli/plan_common.h"
@@ -34,7 +35,6 @@
 #include "core/executor.h"
 #include "io/image_io.h"
 #include "math/latlong.h"
-#include "stages/frames.h"
 #include "synth/captures.h"
 #include "synth/envmaps.h"
 #include "synth/scene.h"
@@ -313,9 +313,9 @@ int run_office_bench(const OfficeBenchOptions& o) {
         r.psnr = j["summary"].value("mean_psnr_db", NAN);
       }
       const fs::path f0 =
-          opt.out_dir / "frames" / e / stages::frame_file_name(static_cast<int>(i0), ".exr");
+          opt.out_dir / "frames" / e / artifacts::frame_file_name(static_cast<int>(i0), ".exr");
       const fs::path f2 =
-          opt.out_dir / "frames" / e / stages::frame_file_name(static_cast<int>(i2), ".exr");
+          opt.out_dir / "frames" / e / artifacts::frame_file_name(static_cast<int>(i2), ".exr");
       if (fs::exists(f0) && fs::exists(f2))
         r.change = relative_change(io::read_image(f0), io::read_image(f2), mask);
       rows.push_back(r);

@@ -30,6 +30,9 @@
 #include <thread>
 #include <vector>
 
+#include "artifacts/directions.h"
+#include "artifacts/stack.h"
+#include "artifacts/weights.h"
 #include "base/error.h"
 #include "cli/verb_bench.h"
 #include "io/image_io.h"
@@ -38,7 +41,6 @@
 #include "math/sphere.h"
 #include "stages/integrate.h"
 #include "stages/relight.h"
-#include "stages/stack.h"
 
 namespace relight::cli {
 namespace {
@@ -222,7 +224,7 @@ std::vector<float> sample(const float* f, std::size_t n) {
 }
 
 /// The pipeline's path: stages::relight_frames over `view`.
-PathResult run_gemm(const stages::StackView& view, const stages::FrameWeights& fw,
+PathResult run_gemm(const artifacts::StackView& view, const stages::FrameWeights& fw,
                     const stages::RelightTiling& tiling, const std::vector<int>& kept) {
   PathResult r;
   r.ran = true;
@@ -247,7 +249,7 @@ PathResult run_gemm(const stages::StackView& view, const stages::FrameWeights& f
 /// The baseline: stages::relight_frame_loop frame by frame, the kept frames first; when
 /// `frames` is 0 and all frames are estimated to take longer than `budget`, as many as fit in
 /// half of it, and the times are extrapolated to all frames.
-PathResult run_loop(const stages::StackView& view, const stages::FrameWeights& fw,
+PathResult run_loop(const artifacts::StackView& view, const stages::FrameWeights& fw,
                     const std::vector<int>& kept, int frames, double budget) {
   PathResult r;
   r.ran = true;
@@ -290,7 +292,7 @@ double kept_difference(const PathResult& a, const PathResult& b) {
 }
 
 /// Renders every light's image of `scene` into `stack` (compacting / rounding as it stores).
-void fill_stack(stages::Stack& stack, const Scene& scene, const stages::LightSet& lights) {
+void fill_stack(artifacts::Stack& stack, const Scene& scene, const artifacts::LightSet& lights) {
   std::vector<float> planar(3 * static_cast<std::size_t>(scene.width) * scene.height);
   for (int i = 0; i < static_cast<int>(lights.directions.size()); ++i) {
     render_light(scene, lights.directions[i], lights.intensities[i], planar.data());
@@ -345,13 +347,13 @@ struct StackRun {
 
 struct BenchContext {
   const RelightBenchOptions& o;
-  const stages::LightSet& lights;
+  const artifacts::LightSet& lights;
   const stages::FrameWeights& fw;
   const std::vector<std::uint32_t>& object;
   std::vector<int> kept;
 };
 
-stages::RelightTiling tiling_for(const RelightBenchOptions& o, const stages::StackView& v) {
+stages::RelightTiling tiling_for(const RelightBenchOptions& o, const artifacts::StackView& v) {
   stages::RelightTiling t;
   if (o.block_percent > 0)
     t.block_bytes = std::max<std::size_t>(
@@ -376,7 +378,7 @@ StackRun run_stack(const BenchContext& ctx, io::DType dtype, bool compacted, boo
   stages::release_free_heap();
   r.rss_before_stack = proc_memory().rss;
   const auto t0 = Clock::now();
-  stages::Stack stack = stages::Stack::in_memory(
+  artifacts::Stack stack = artifacts::Stack::in_memory(
       o.lights, o.width, o.height, dtype, compacted ? ctx.object : std::vector<std::uint32_t>{});
   {
     const Scene scene = make_scene(o.width, o.height);
@@ -384,7 +386,7 @@ StackRun run_stack(const BenchContext& ctx, io::DType dtype, bool compacted, boo
   }
   r.build_seconds = seconds_since(t0);
   stages::release_free_heap();  // the scene and the building's buffers
-  const stages::StackView view = stack.view();
+  const artifacts::StackView view = stack.view();
   r.bytes = static_cast<double>(view.bytes());
   const stages::RelightTiling tiling = tiling_for(o, view);
   r.per_block = stages::frames_per_block(
@@ -407,14 +409,14 @@ int run(const RelightBenchOptions& o) {
   const ProcMemory at_start = proc_memory();
 
   // Lights, object mask, weights.
-  stages::LightSet lights;
+  artifacts::LightSet lights;
   lights.directions = fibonacci_lights(o.lights);
   std::mt19937 rng(11);
   std::uniform_real_distribution<double> u(0.8, 1.2);
   for (int i = 0; i < o.lights; ++i) lights.intensities.push_back({u(rng), u(rng), u(rng)});
   std::vector<std::uint32_t> object;
   if (o.mask)
-    object = stages::object_pixels(scene_mask(make_scene(o.width, o.height)), "bench scene");
+    object = artifacts::object_pixels(scene_mask(make_scene(o.width, o.height)), "bench scene");
   const std::size_t object_count = object.size();
 
   auto t0 = Clock::now();
@@ -425,7 +427,7 @@ int run(const RelightBenchOptions& o) {
   if (env.width != o.env_width) env = math::resample_latlong(env, o.env_width, o.env_width / 2);
   std::vector<double> angles;
   for (int k = 0; k < o.rotations; ++k) angles.push_back(360.0 * k / o.rotations);
-  const stages::Weights weights = stages::integrate_weights(env, lights, angles, {});
+  const artifacts::Weights weights = stages::integrate_weights(env, lights, angles, {});
   const stages::FrameWeights fw = stages::frame_weights(weights, {});
   const double t_weights = seconds_since(t0);
 

@@ -47,6 +47,7 @@
 #include <thread>
 #include <vector>
 
+#include "artifacts/frames.h"
 #include "base/error.h"
 #include "base/files.h"
 #include "cli/verb_bench.h"
@@ -55,7 +56,6 @@
 #include "math/latlong.h"
 #include "math/resize.h"
 #include "stages/evaluate.h"
-#include "stages/frames.h"
 #include "synth/captures.h"
 #include "synth/envmaps.h"
 #include "synth/scene.h"
@@ -231,10 +231,10 @@ void measure_errors(Result& r, const fs::path& frames_dir, const fs::path& relit
                     const std::vector<Image>& truth, const Image& mask) {
   double sum_rel = 0, sum_psnr = 0, max_rel = 0, ft = 0, tt = 0;
   for (std::size_t k = 0; k < truth.size(); ++k) {
-    const fs::path pub = frames_dir / stages::frame_file_name(static_cast<int>(k), ".exr");
+    const fs::path pub = frames_dir / artifacts::frame_file_name(static_cast<int>(k), ".exr");
     if (!fs::exists(pub))
       fail("bench tradeoff: {} ran but did not publish {}", r.preset, pub.string());
-    const fs::path f = relit_dir / stages::frame_file_name(static_cast<int>(k), ".exr");
+    const fs::path f = relit_dir / artifacts::frame_file_name(static_cast<int>(k), ".exr");
     Image frame = rgb(io::read_image(f));
     const io::ImageInfo shown = io::read_image_info(pub);
     if (shown.width != frame.width || shown.height != frame.height)

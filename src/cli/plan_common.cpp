@@ -5,8 +5,8 @@
 #include <cctype>
 #include <vector>
 
+#include "artifacts/frames.h"
 #include "base/error.h"
-#include "stages/frames.h"
 
 namespace relight::cli {
 
@@ -145,7 +145,7 @@ void add_truth_nodes(Plan& plan, const manifest::PipelineManifest& pipeline,
   std::vector<core::InputRef> truth_frames;
   const int count = static_cast<int>(pipeline.render.rotations.value.size());
   for (int k = 0; k < count; ++k) {
-    const std::string name = "truth_" + stages::frame_file_name(k, ".exr");
+    const std::string name = "truth_" + artifacts::frame_file_name(k, ".exr");
     t.outputs.push_back(name);
     truth_frames.push_back(core::output_of("truth/" + e, name));
   }

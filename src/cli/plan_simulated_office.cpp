@@ -34,7 +34,6 @@
 #include "cli/plan.h"
 #include "cli/plan_common.h"
 #include "cli/plan_office_room.h"
-#include "stages/frames.h"
 #include "stages/simulate.h"
 
 namespace relight::cli {

@@ -7,11 +7,11 @@
 #include <cmath>
 #include <nlohmann/json.hpp>
 
+#include "artifacts/frames.h"
+#include "artifacts/weights.h"
 #include "base/error.h"
 #include "base/files.h"
 #include "io/image_io.h"
-#include "stages/frames.h"
-#include "stages/integrate.h"
 #include "stages/params.h"
 #include "synth/scene.h"
 #include "synth/truth.h"
@@ -64,7 +64,7 @@ void run_truth(const stages::StageIO& io) {
   const double linear_scale = read_linear_scale(io);
   const synth::Scene scene = synth::load_scene(io.input("scene"));
   const Image envmap = io::read_image(io.input("envmap"));
-  const stages::Weights w = stages::read_weights(io.input("weights"), io.input("angles"));
+  const artifacts::Weights w = artifacts::read_weights(io.input("weights"), io.input("angles"));
   const synth::TruthRenderer renderer(scene);
   for (int k = 0; k < w.rotations; ++k) {
     double scale = linear_scale * exposure;
@@ -83,7 +83,7 @@ void run_truth(const stages::StageIO& io) {
         fail("truth: frame {} (rotation {} deg) of {} is not finite (scale {})", k, angle,
              io.input("scene").string(), scale);
     }
-    io::write_image(io.output("truth_" + stages::frame_file_name(k, ".exr")), img);
+    io::write_image(io.output("truth_" + artifacts::frame_file_name(k, ".exr")), img);
     io.report(static_cast<double>(k + 1) / w.rotations,
               fmt::format("truth frame {}/{}", k + 1, w.rotations));
   }

@@ -7,16 +7,21 @@
 #include <cmath>
 #include <nlohmann/json.hpp>
 
+#include "artifacts/frames.h"
 #include "base/error.h"
 #include "base/files.h"
 #include "io/image_io.h"
 #include "math/latlong.h"
 #include "math/sphere.h"
-#include "stages/frames.h"
 #include "stages/image_scale.h"
 #include "stages/params.h"
 
 namespace relight::stages {
+
+using artifacts::FrameSet;
+using artifacts::read_frame_scales;
+using artifacts::read_frame_set;
+using artifacts::write_frame_set_index;
 
 math::Vec3 background_direction(double x, double y, int width, int height, double fov_deg) {
   assert(fov_deg > 0 && fov_deg < 180);
@@ -61,29 +66,6 @@ Image object_mask_from_image(const Image& mask, int width, int height, const std
     m.data[q] = std::clamp(s / static_cast<float>(colour), 0.0f, 1.0f);
   }
   return m;
-}
-
-std::vector<double> read_frame_scales(const std::filesystem::path& dir, std::size_t count) {
-  const auto index = dir / "frames.json";
-  nlohmann::json j;
-  try {
-    j = nlohmann::json::parse(read_file_text(index));
-  } catch (const nlohmann::json::exception& e) {
-    fail("{}: not JSON: {}", index.string(), e.what());
-  }
-  std::vector<double> scale(count, 1.0);
-  if (!j.is_object() || !j.contains("scale")) return scale;
-  const auto& s = j["scale"];
-  if (!s.is_array() || s.size() != count)
-    fail("{}: 'scale' must be a list of {} numbers (one per frame), found {}", index.string(),
-         count, s.dump().substr(0, 80));
-  for (std::size_t k = 0; k < count; ++k) {
-    if (!s[k].is_number() || !std::isfinite(s[k].get<double>()) || s[k].get<double>() <= 0)
-      fail("{}: scale of frame {} must be a finite positive number, found {}", index.string(), k,
-           s[k].dump());
-    scale[k] = s[k].get<double>();
-  }
-  return scale;
 }
 
 void run_background(const StageIO& io) {

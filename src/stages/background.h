@@ -45,12 +45,6 @@ Image composite_background(const Image& relit, const Image& background, const Im
 /// not width x height.
 Image object_mask_from_image(const Image& mask, int width, int height, const std::string& source);
 
-/// The per-frame scale of a frame set's frames.json ("scale": one positive number per frame,
-/// what relight multiplied its weights by: 2^exposure_stops / alpha_k), or all 1 when the
-/// set has none (frames not made by relight). Throws UserError naming the file when "scale"
-/// is not `count` finite positive numbers.
-std::vector<double> read_frame_scales(const std::filesystem::path& dir, std::size_t count);
-
 /// Stage `background`. Inputs: "relit" (a relit/ folder of NNNN.exr + frames.json), "envmap"
 /// (working-resolution lat-long map), "mask" (the capture's object mask). Params: fov_deg
 /// (default 53.13, the thesis's), image_scale (default 1: the frames' image scale, the mask is

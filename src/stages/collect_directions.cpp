@@ -4,12 +4,17 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "artifacts/directions.h"
 #include "base/error.h"
 #include "base/files.h"
-#include "stages/light_directions.h"
 #include "stages/params.h"
 
 namespace relight::stages {
+
+using artifacts::LightRecord;
+using artifacts::LightSet;
+using artifacts::read_light_record;
+using artifacts::write_light_set;
 
 void run_collect_directions(const StageIO& io) {
   ParamReader p("collect_directions", io.params);
@@ -22,22 +27,9 @@ void run_collect_directions(const StageIO& io) {
   double conf_sum = 0.0, conf_min = 2.0;
   std::string least;
   for (const auto& f : files) {
-    nlohmann::json j;
-    try {
-      j = nlohmann::json::parse(read_file_text(f));
-    } catch (const nlohmann::json::exception& e) {
-      fail("{}: not valid JSON: {}", f.string(), e.what());
-    }
-    const auto& d = j.contains("direction") ? j["direction"] : nlohmann::json();
-    if (!d.is_array() || d.size() != 3 || !d[0].is_number() || !d[1].is_number() ||
-        !d[2].is_number() || !j.contains("confidence") || !j["confidence"].is_number() ||
-        !j.contains("condition") || !j["condition"].is_string())
-      fail("{}: expected a light.json with condition, direction [x, y, z] and confidence",
-           f.string());
-    const math::Vec3 v{d[0].get<double>(), d[1].get<double>(), d[2].get<double>()};
-    if (!(std::abs(math::length(v) - 1.0) < 1e-6))
-      fail("{}: direction must be a unit vector, found length {}", f.string(), math::length(v));
-    const std::string cond = j["condition"].get<std::string>();
+    LightRecord light = read_light_record(f);
+    const math::Vec3 v = light.direction;
+    const std::string cond = light.condition;
     for (std::size_t k = 0; k < set.directions.size(); ++k) {
       if (math::dot(set.directions[k], v) > 1.0 - 1e-12)
         fail(
@@ -47,16 +39,16 @@ void run_collect_directions(const StageIO& io) {
     }
     set.directions.push_back(v);
     set.intensities.push_back({1.0, 1.0, 1.0});
-    const double c = j["confidence"].get<double>();
-    if (j.value("source", "") != "detected") ++manual;
+    const double c = light.confidence;
+    if (light.source != "detected") ++manual;
     conf_sum += c;
     if (c < conf_min) {
       conf_min = c;
       least = cond;
     }
-    table.push_back(std::move(j));
+    table.push_back(std::move(light.json));
   }
-  write_file_atomic(io.output("directions.json"), light_set_to_json(set).dump(1));
+  write_light_set(io.output("directions.json"), set);
   const int n = static_cast<int>(files.size());
   nlohmann::json out = {{"lights", table},
                         {"summary",

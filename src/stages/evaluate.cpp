@@ -6,16 +6,25 @@
 #include <cassert>
 #include <cmath>
 
+#include "artifacts/frames.h"
 #include "base/error.h"
 #include "base/files.h"
 #include "io/image_io.h"
 #include "math/resize.h"
 #include "math/sphere.h"
-#include "stages/frames.h"
 #include "stages/image_scale.h"
 #include "stages/params.h"
+#include "stages/stack.h"
 
 namespace relight::stages {
+
+using artifacts::FrameSet;
+using artifacts::LightSet;
+using artifacts::read_frame_set;
+using artifacts::read_light_set;
+using artifacts::Stack;
+using artifacts::stack_image;
+using artifacts::StackView;
 
 ImageError compare_images(const Image& image, const Image& reference, const Image* mask) {
   assert(image.same_size(reference) && image.channels == reference.channels);

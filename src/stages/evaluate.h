@@ -7,9 +7,9 @@
 #include <string>
 #include <vector>
 
+#include "artifacts/directions.h"
+#include "artifacts/stack.h"
 #include "math/image.h"
-#include "stages/light_directions.h"
-#include "stages/stack.h"
 #include "stages/stage.h"
 
 namespace relight::stages {
@@ -38,7 +38,7 @@ enum class LooInterpolation {
 /// The leave-one-light-out prediction of image k of `stack` (linear RGB, intensities divided
 /// out and the missing light's multiplied back in). `sigma_rad` is used by gaussian. Needs at
 /// least 2 lights (asserted).
-Image predict_left_out(const StackView& stack, const LightSet& lights, int k,
+Image predict_left_out(const artifacts::StackView& stack, const artifacts::LightSet& lights, int k,
                        LooInterpolation interpolation, double sigma_rad);
 
 /// Stage `evaluate`. Params: mode (truth | leave_one_light_out). truth: inputs "frames" (a

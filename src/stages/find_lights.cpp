@@ -3,16 +3,22 @@
 #include <cmath>
 #include <string>
 
+#include "artifacts/directions.h"
+#include "artifacts/light_owners.h"
 #include "base/error.h"
 #include "base/files.h"
 #include "io/image_io.h"
 #include "math/kmeans_sphere.h"
 #include "math/latlong.h"
 #include "math/sampling.h"
-#include "stages/light_directions.h"
 #include "stages/params.h"
 
 namespace relight::stages {
+
+using artifacts::LightOwners;
+using artifacts::LightSet;
+using artifacts::write_light_owners;
+using artifacts::write_light_set;
 
 namespace {
 
@@ -164,13 +170,13 @@ void run_find_lights(const StageIO& io) {
     fail("find_lights: 'conditions' must list one entry per probe ({} probes), found {}",
          probes.size(), conditions.dump());
   LightSet set;
-  nlohmann::json owner = nlohmann::json::array(), ids = nlohmann::json::array(),
-                 shares = nlohmann::json::array();
+  LightOwners owners;
+  owners.method = method;
   for (std::size_t k = 0; k < probes.size(); ++k) {
     const Image map = io::read_image(probes[k]);
     const auto& cond = conditions[k];
     const std::string id = cond.value("id", std::to_string(k));
-    ids.push_back(id);
+    owners.ids.push_back(id);
     std::vector<math::Vec3> dirs;
     std::vector<double> share;
     if (method == "manual") {
@@ -201,15 +207,13 @@ void run_find_lights(const StageIO& io) {
     for (std::size_t i = 0; i < dirs.size(); ++i) {
       set.directions.push_back(dirs[i]);
       set.intensities.push_back({1.0, 1.0, 1.0});
-      owner.push_back(k);
-      shares.push_back(i < share.size() ? share[i] : 1.0);
+      owners.condition.push_back(static_cast<int>(k));
+      owners.share.push_back(i < share.size() ? share[i] : 1.0);
     }
     io.report(static_cast<double>(k + 1) / static_cast<double>(probes.size()), id);
   }
-  write_file_atomic(io.output("directions.json"), light_set_to_json(set).dump(2) + "\n");
-  const nlohmann::json table = {
-      {"method", method}, {"condition", owner}, {"ids", ids}, {"share", shares}};
-  write_file_atomic(io.output("lights.json"), table.dump(2) + "\n");
+  write_light_set(io.output("directions.json"), set, 2, true);
+  write_light_owners(io.output("lights.json"), owners);
 }
 
 }  // namespace relight::stages

@@ -16,35 +16,10 @@
 
 namespace relight::stages {
 
-std::string frame_file_name(int k, const std::string& extension) {
-  return fmt::format("{:04d}{}", k, extension);
-}
-
-FrameSet read_frame_set(const std::filesystem::path& dir) {
-  const auto index = dir / "frames.json";
-  FrameSet fs;
-  try {
-    fs.angles_deg =
-        nlohmann::json::parse(read_file_text(index)).at("angles_deg").get<std::vector<double>>();
-  } catch (const nlohmann::json::exception& e) {
-    fail("{}: expected {{\"angles_deg\": [...]}}: {}", index.string(), e.what());
-  }
-  if (fs.angles_deg.empty()) fail("{}: no frames", index.string());
-  for (std::size_t k = 0; k < fs.angles_deg.size(); ++k) {
-    auto f = dir / frame_file_name(static_cast<int>(k), ".exr");
-    if (!std::filesystem::exists(f))
-      fail("{}: frame {} of {} is missing", f.string(), k, fs.angles_deg.size());
-    fs.files.push_back(f);
-  }
-  return fs;
-}
-
-void write_frame_set_index(const std::filesystem::path& dir,
-                           const std::vector<double>& angles_deg) {
-  nlohmann::json j;
-  j["angles_deg"] = angles_deg;
-  write_file_atomic(dir / "frames.json", j.dump(1));
-}
+using artifacts::frame_file_name;
+using artifacts::FrameSet;
+using artifacts::read_frame_set;
+using artifacts::write_frame_set_index;
 
 namespace {
 

@@ -3,32 +3,16 @@
 /// looks at: EXR (half or float) and a tone-mapped PNG per frame, a contact sheet, and a video
 /// of the rotation when ffmpeg is installed.
 ///
-/// A frame set is a folder of NNNN.exr (frame index, 4 digits) with frames.json
-/// {"angles_deg": [...]} giving each frame's env-map rotation in degrees.
+/// The frame set itself (a folder of NNNN.exr with frames.json) is artifacts/frames.h.
 #include <filesystem>
 #include <string>
 #include <vector>
 
+#include "artifacts/frames.h"
 #include "math/image.h"
 #include "stages/stage.h"
 
 namespace relight::stages {
-
-/// A frame set as found on disk: one EXR per frame, in frame order.
-struct FrameSet {
-  std::vector<std::filesystem::path> files;
-  std::vector<double> angles_deg;
-};
-
-/// The file name of frame k: "0007.exr" (the extension is given).
-std::string frame_file_name(int k, const std::string& extension);
-
-/// Reads dir/frames.json and checks that dir holds frame_file_name(k, ".exr") for each angle.
-/// Throws UserError naming the folder or file that is missing or malformed.
-FrameSet read_frame_set(const std::filesystem::path& dir);
-
-/// Writes dir/frames.json for `angles_deg`.
-void write_frame_set_index(const std::filesystem::path& dir, const std::vector<double>& angles_deg);
 
 /// A contact sheet of `frames` (all the same size, RGB, linear): at most `max_tiles` frames
 /// evenly spaced over the set, each box-filtered down to at most `tile_width` pixels wide,

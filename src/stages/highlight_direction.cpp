@@ -8,6 +8,7 @@
 #include <optional>
 #include <vector>
 
+#include "artifacts/directions.h"
 #include "base/error.h"
 #include "base/files.h"
 #include "io/image_io.h"
@@ -16,6 +17,9 @@
 #include "stages/params.h"
 
 namespace relight::stages {
+
+using artifacts::write_light_record;
+
 namespace {
 
 constexpr double kRadToDeg = 180.0 / 3.14159265358979323846;
@@ -317,7 +321,7 @@ void run_highlight_direction(const StageIO& io) {
     math::image_coord_from_disk(*circle, math::ball_point_from_direction(d), x, y);
     out["ball_pixel"] = {x - 0.5, y - 0.5};
   }
-  write_file_atomic(io.output("light.json"), out.dump(1));
+  write_light_record(io.output("light.json"), out);
 }
 
 }  // namespace relight::stages

@@ -16,11 +16,12 @@
 #include <filesystem>
 #include <vector>
 
+#include "artifacts/cells.h"
+#include "artifacts/directions.h"
+#include "artifacts/weights.h"
 #include "math/image.h"
-#include "stages/light_directions.h"
 #include "stages/params.h"
 #include "stages/stage.h"
-#include "stages/voronoi.h"
 
 namespace relight::stages {
 
@@ -49,43 +50,25 @@ struct IntegrateOptions {
   IntensityUse intensities = IntensityUse::divide;
 };
 
-/// Weights of K rotations x N lights x 3 channels: w[(k * N + i) * 3 + c], in radiance x sr
-/// (point/angular) divided or multiplied by the light's intensity per the options.
-struct Weights {
-  int rotations = 0;
-  int lights = 0;
-  std::vector<double> angles_deg;  ///< the rotation of each frame, degrees
-  std::vector<double> w;
-
-  double at(int k, int i, int c) const {
-    return w[(static_cast<std::size_t>(k) * lights + i) * 3 + c];
-  }
-};
-
 /// Weights for every rotation in `angles_deg` (degrees about +y) of the RGB lat-long map
 /// `envmap` (linear radiance) over the cells of `lights`, by rotating the directions (see the
 /// file comment). `base_cells` (the cells at offset 0, e.g. from the voronoi stage) is reused
 /// when given and must match the map's size. The map must have 3 channels (asserted).
-Weights integrate_weights(const Image& envmap, const LightSet& lights,
-                          const std::vector<double>& angles_deg, const IntegrateOptions& options,
-                          const CellMap* base_cells = nullptr);
+artifacts::Weights integrate_weights(const Image& envmap, const artifacts::LightSet& lights,
+                                     const std::vector<double>& angles_deg,
+                                     const IntegrateOptions& options,
+                                     const artifacts::CellMap* base_cells = nullptr);
 
 /// Reference path: each rotation resamples the map (math::rotate_latlong_y) and integrates it
 /// over the fixed cells. Same result as integrate_weights up to interpolation.
-Weights weights_rotating_map(const Image& envmap, const LightSet& lights,
-                             const std::vector<double>& angles_deg,
-                             const IntegrateOptions& options);
+artifacts::Weights weights_rotating_map(const Image& envmap, const artifacts::LightSet& lights,
+                                        const std::vector<double>& angles_deg,
+                                        const IntegrateOptions& options);
 
-/// Writes weights.rla (f32 array [K, N, 3]) and weights.json ({"angles_deg": [...]}) into `dir`.
-/// Throws UserError naming the file when a weight is not finite.
 /// Reads the integration params every stage that integrates shares: kind (point |
 /// gaussian_pixel | gaussian_angular), variance, sigma_deg and intensities (divide | multiply |
 /// ignore), with their defaults and ranges; the caller reads the rest and calls finish().
 IntegrateOptions read_integrate_options(ParamReader& p);
-
-void write_weights(const std::filesystem::path& dir, const Weights& weights);
-/// Reads what write_weights wrote; throws UserError naming the file when it is malformed.
-Weights read_weights(const std::filesystem::path& rla, const std::filesystem::path& json);
 
 /// Stage `integrate`. Inputs: "lights" (directions.json), "cells" (cells.rla), "envmap"
 /// (working-resolution envmap.exr). Params: kind (point | gaussian_pixel | gaussian_angular),

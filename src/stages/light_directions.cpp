@@ -11,6 +11,10 @@
 #include "stages/params.h"
 
 namespace relight::stages {
+
+using artifacts::LightSet;
+using artifacts::write_light_set;
+
 namespace {
 
 // The table grammar lives in io, where the manifest check reads it too.
@@ -74,56 +78,6 @@ std::vector<std::array<double, 3>> parse_light_intensities(std::string_view text
   return out;
 }
 
-nlohmann::json light_set_to_json(const LightSet& lights) {
-  nlohmann::json j;
-  j["directions"] = nlohmann::json::array();
-  for (const auto& d : lights.directions) j["directions"].push_back({d.x, d.y, d.z});
-  j["intensities"] = nlohmann::json::array();
-  for (const auto& i : lights.intensities) j["intensities"].push_back({i[0], i[1], i[2]});
-  return j;
-}
-
-LightSet light_set_from_json(const nlohmann::json& j, const std::string& source) {
-  LightSet out;
-  auto triple = [&](const nlohmann::json& v, const char* what, std::size_t index) {
-    if (!v.is_array() || v.size() != 3 || !v[0].is_number() || !v[1].is_number() ||
-        !v[2].is_number())
-      fail("{}: {}[{}] must be three numbers, found {}", source, what, index, v.dump());
-    return std::array<double, 3>{v[0].get<double>(), v[1].get<double>(), v[2].get<double>()};
-  };
-  if (!j.is_object() || !j.contains("directions") || !j["directions"].is_array() ||
-      !j.contains("intensities") || !j["intensities"].is_array())
-    fail("{}: expected an object with 'directions' and 'intensities' lists", source);
-  for (std::size_t i = 0; i < j["directions"].size(); ++i) {
-    auto a = triple(j["directions"][i], "directions", i);
-    math::Vec3 d{a[0], a[1], a[2]};
-    if (std::abs(math::length(d) - 1.0) > 1e-6)
-      fail("{}: directions[{}] must be a unit vector, found length {}", source, i, math::length(d));
-    out.directions.push_back(d);
-  }
-  for (std::size_t i = 0; i < j["intensities"].size(); ++i) {
-    auto a = triple(j["intensities"][i], "intensities", i);
-    for (double v : a)
-      if (!(v > 0.0)) fail("{}: intensities[{}] must be > 0, found {}", source, i, v);
-    out.intensities.push_back(a);
-  }
-  if (out.directions.size() != out.intensities.size())
-    fail("{}: {} directions but {} intensities", source, out.directions.size(),
-         out.intensities.size());
-  if (out.directions.empty()) fail("{}: no lights", source);
-  return out;
-}
-
-LightSet read_light_set(const std::filesystem::path& path) {
-  nlohmann::json j;
-  try {
-    j = nlohmann::json::parse(read_file_text(path));
-  } catch (const nlohmann::json::exception& e) {
-    fail("{}: not valid JSON: {}", path.string(), e.what());
-  }
-  return light_set_from_json(j, path.string());
-}
-
 void run_light_directions(const StageIO& io) {
   ParamReader p("light_directions", io.params);
   auto convention = direction_convention_from_name(
@@ -142,7 +96,7 @@ void run_light_directions(const StageIO& io) {
   } else {
     lights.intensities.assign(lights.directions.size(), {1.0, 1.0, 1.0});
   }
-  write_file_atomic(io.output("directions.json"), light_set_to_json(lights).dump(1));
+  write_light_set(io.output("directions.json"), lights);
 }
 
 }  // namespace relight::stages

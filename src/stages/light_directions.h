@@ -11,6 +11,7 @@
 #include <string_view>
 #include <vector>
 
+#include "artifacts/directions.h"
 #include "math/vec.h"
 #include "stages/stage.h"
 
@@ -44,21 +45,6 @@ std::vector<math::Vec3> parse_light_directions(std::string_view text, const std:
 std::vector<std::array<double, 3>> parse_light_intensities(std::string_view text,
                                                            const std::string& source,
                                                            int expected_count);
-
-/// The artifact the `light_directions` stage writes (directions.json): unit directions and
-/// per-channel intensities (all 1 when the capture gives none), one per image.
-struct LightSet {
-  std::vector<math::Vec3> directions;
-  std::vector<std::array<double, 3>> intensities;
-};
-
-/// JSON form {"directions": [[x,y,z],...], "intensities": [[r,g,b],...]}.
-nlohmann::json light_set_to_json(const LightSet& lights);
-/// Reads the JSON form; throws UserError naming `source` when it is malformed, the two lists
-/// differ in length, a direction is not unit length (to 1e-6) or an intensity is not > 0.
-LightSet light_set_from_json(const nlohmann::json& j, const std::string& source);
-/// Reads a directions.json file (see light_set_from_json).
-LightSet read_light_set(const std::filesystem::path& path);
 
 /// Stage `light_directions`. Inputs: "directions" (text file), optional "intensities" (text
 /// file). Params: convention (from_object | toward_object, default from_object), count (number

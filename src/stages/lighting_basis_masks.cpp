@@ -7,22 +7,26 @@
 #include <nlohmann/json.hpp>
 #include <numeric>
 
+#include "artifacts/cells.h"
+#include "artifacts/light_owners.h"
+#include "artifacts/masks.h"
+#include "artifacts/weights.h"
 #include "base/error.h"
 #include "base/files.h"
 #include "io/envmap.h"
 #include "io/image_io.h"
 #include "math/latlong.h"
-#include "stages/integrate.h"
 #include "stages/params.h"
-#include "stages/voronoi.h"
 
 namespace relight::stages {
 
-std::size_t MaskBasis::pixels(int k) const {
-  const std::size_t n = static_cast<std::size_t>(width) * height;
-  const auto begin = member.begin() + static_cast<std::ptrdiff_t>(static_cast<std::size_t>(k) * n);
-  return static_cast<std::size_t>(std::count(begin, begin + static_cast<std::ptrdiff_t>(n), 1));
-}
+using artifacts::CellMap;
+using artifacts::MaskBasis;
+using artifacts::read_cell_map;
+using artifacts::read_light_owners;
+using artifacts::Weights;
+using artifacts::write_masks;
+using artifacts::write_weights;
 
 std::vector<std::uint8_t> mask_membership(const Image& mask, int width, int height,
                                           bool white_is_light) {
@@ -234,8 +238,7 @@ void run_lighting_basis(const StageIO& io) {
     if (cells.width != w || cells.height != h)
       fail("lighting_basis: cells.rla is {}x{}; the env map is {}x{}", cells.width, cells.height, w,
            h);
-    const auto lights = nlohmann::json::parse(read_file_text(io.input("lights")));
-    const auto owner = lights.at("condition").get<std::vector<int>>();
+    const auto owner = read_light_owners(io.input("lights")).condition;
     basis = masks_from_cells(cells.cell, w, h, owner, conditions);
     info["source"] = "voronoi";
   } else {
@@ -360,12 +363,7 @@ void run_lighting_basis(const StageIO& io) {
   }
   write_weights(io.output_dir, weights);
   io::write_image(io.output("envmap.exr"), envmap);
-  std::vector<float> member(basis.member.begin(), basis.member.end());
-  io::write_array(io.output("masks.rla"),
-                  {io::DType::f32,
-                   {static_cast<std::uint64_t>(basis.count), static_cast<std::uint64_t>(h),
-                    static_cast<std::uint64_t>(w)}},
-                  member.data());
+  write_masks(io.output("masks.rla"), basis);
   std::vector<std::size_t> pixels;
   for (int k = 0; k < basis.count; ++k) pixels.push_back(basis.pixels(k));
   info["pixels"] = pixels;

@@ -13,24 +13,11 @@
 #include <string>
 #include <vector>
 
+#include "artifacts/masks.h"
 #include "math/image.h"
 #include "stages/stage.h"
 
 namespace relight::stages {
-
-/// N binary masks on a W x H lat-long map: member[(k * H + j) * W + i] is 1 when pixel (i, j)
-/// belongs to mask k.
-struct MaskBasis {
-  int width = 0, height = 0, count = 0;
-  std::vector<std::uint8_t> member;
-
-  /// Whether pixel (i, j) is in mask k.
-  bool in(int k, int i, int j) const {
-    return member[(static_cast<std::size_t>(k) * height + j) * width + i] != 0;
-  }
-  /// Number of pixels of mask k.
-  std::size_t pixels(int k) const;
-};
 
 /// Binary membership of a mask image resampled (nearest pixel) to W x H: a pixel is a member
 /// when its first channel is > 0.5 (`white_is_light`) or <= 0.5 (the thesis's black masks).
@@ -53,17 +40,17 @@ void remove_overlap(std::vector<std::uint8_t>& mask_k, std::vector<std::uint8_t>
 /// Assembles a basis from per-condition memberships (each W x H). When `dark_index` is in
 /// range, that condition's mask is replaced by the residual of the others. Throws UserError
 /// when a membership has the wrong size.
-MaskBasis make_mask_basis(std::vector<std::vector<std::uint8_t>> masks, int width, int height,
-                          int dark_index);
+artifacts::MaskBasis make_mask_basis(std::vector<std::vector<std::uint8_t>> masks, int width,
+                                     int height, int dark_index);
 
 /// Masks from Voronoi cells: condition `owner[l]` owns the cell of light l. `cells` holds
 /// W x H light indices. Throws UserError when a cell index has no owner.
-MaskBasis masks_from_cells(const std::vector<std::int32_t>& cells, int width, int height,
-                           const std::vector<int>& owner, int conditions);
+artifacts::MaskBasis masks_from_cells(const std::vector<std::int32_t>& cells, int width, int height,
+                                      const std::vector<int>& owner, int conditions);
 
 /// Eq. 5.9 for every mask: count x 3 weights (radiance x sr), row-major. `envmap` is RGB (a
 /// grey map is repeated) of the basis's size (throws UserError otherwise).
-std::vector<double> integrate_masks(const Image& envmap, const MaskBasis& basis);
+std::vector<double> integrate_masks(const Image& envmap, const artifacts::MaskBasis& basis);
 
 /// The fixed resolution (width; height half) the auto mask-set measure is taken at, whatever
 /// the map's or the working resolution: a decision that flips with resolution is fragile.

@@ -6,17 +6,24 @@
 #include <algorithm>
 #include <cmath>
 
+#include "artifacts/masks.h"
+#include "artifacts/weights.h"
 #include "base/error.h"
 #include "base/files.h"
 #include "io/image_io.h"
 #include "math/latlong.h"
 #include "math/nnls.h"
 #include "math/pca.h"
-#include "stages/integrate.h"
 #include "stages/lighting_basis_masks.h"
 #include "stages/params.h"
 
 namespace relight::stages {
+
+using artifacts::MaskBasis;
+using artifacts::read_masks;
+using artifacts::read_weights;
+using artifacts::Weights;
+using artifacts::write_weights;
 
 double QuadraticProblem::value(const std::vector<double>& x) const {
   const auto un = static_cast<std::size_t>(n);
@@ -397,18 +404,12 @@ void run_optimise(const StageIO& io) {
   MaskBasis mask_basis;
   std::vector<double> mask_pixels;
   if (basis == "masks") {
-    const io::MappedArray m(io.input("masks"));
-    if (m.shape().size() != 3 || m.shape()[0] != static_cast<std::uint64_t>(n) ||
-        m.shape()[1] != static_cast<std::uint64_t>(envmap.height) ||
-        m.shape()[2] != static_cast<std::uint64_t>(envmap.width))
+    mask_basis = read_masks(io.input("masks"));
+    if (mask_basis.count != n || mask_basis.height != envmap.height ||
+        mask_basis.width != envmap.width)
       fail("optimise: {} must be a [{}, {}, {}] mask array", io.input("masks").string(), n,
            envmap.height, envmap.width);
-    masks.assign(m.f32(), m.f32() + m.element_count());
-    mask_basis.width = envmap.width;
-    mask_basis.height = envmap.height;
-    mask_basis.count = n;
-    mask_basis.member.resize(masks.size());
-    for (std::size_t q = 0; q < masks.size(); ++q) mask_basis.member[q] = masks[q] > 0.5f ? 1 : 0;
+    masks.assign(mask_basis.member.begin(), mask_basis.member.end());
     for (int k = 0; k < n; ++k) mask_pixels.push_back(static_cast<double>(mask_basis.pixels(k)));
   }
   const bool reconstruct = basis == "masks" && objective != MaskObjective::thesis;

@@ -18,14 +18,25 @@
 #include <malloc.h>
 #endif
 
+#include "artifacts/frames.h"
 #include "base/error.h"
 #include "base/files.h"
 #include "io/image_io.h"
 #include "math/blas.h"
-#include "stages/frames.h"
 #include "stages/params.h"
+#include "stages/stack.h"
 
 namespace relight::stages {
+
+using artifacts::frame_file_name;
+using artifacts::image_from_planar;
+using artifacts::read_weights;
+using artifacts::scatter_planar;
+using artifacts::Stack;
+using artifacts::StackView;
+using artifacts::Weights;
+using artifacts::write_frame_set_index;
+
 namespace {
 
 #if defined(__x86_64__) && defined(__GNUC__)
@@ -290,10 +301,7 @@ void run_relight(const StageIO& io) {
                 fmt::format("frame {}/{}", first + b + 1, fw.frames));
     }
   });
-  nlohmann::json index;
-  index["angles_deg"] = w.angles_deg;
-  index["scale"] = fw.scale;
-  write_file_atomic(dir / "frames.json", index.dump(1));
+  write_frame_set_index(dir, w.angles_deg, fw.scale);
 }
 
 }  // namespace relight::stages

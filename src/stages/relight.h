@@ -11,8 +11,8 @@
 #include <functional>
 #include <vector>
 
-#include "stages/integrate.h"
-#include "stages/stack.h"
+#include "artifacts/stack.h"
+#include "artifacts/weights.h"
 #include "stages/stage.h"
 
 namespace relight::stages {
@@ -44,7 +44,7 @@ struct FrameWeights {
 /// Applies normalisation and exposure to `weights`. A frame whose weight sums are all 0 (a
 /// black env map) is left at 0 rather than divided by 0. Throws UserError when a resulting
 /// weight is not finite (e.g. an exposure of +1000 stops).
-FrameWeights frame_weights(const Weights& weights, const RelightOptions& options);
+FrameWeights frame_weights(const artifacts::Weights& weights, const RelightOptions& options);
 
 /// Receives frames [first, first + count) as `count` planar rows of 3P floats each (full
 /// frames: a compacted stack's frames are 0 outside its pixels).
@@ -72,26 +72,27 @@ struct RelightTiling {
 /// the stored pixels; each frame is then scattered into one full frame (0 outside the stored
 /// pixels, written once) and handed over alone; a full stack's block is handed over whole.
 /// The weights' light count must equal the stack's image count (asserted).
-void relight_frames(const StackView& stack, const FrameWeights& weights,
+void relight_frames(const artifacts::StackView& stack, const FrameWeights& weights,
                     const RelightTiling& tiling, const FrameSink& sink);
 
 /// relight_frames with blocks of at most `block_bytes` bytes and the other defaults.
-void relight_frames(const StackView& stack, const FrameWeights& weights, std::size_t block_bytes,
-                    const FrameSink& sink);
+void relight_frames(const artifacts::StackView& stack, const FrameWeights& weights,
+                    std::size_t block_bytes, const FrameSink& sink);
 
 /// The output block size relight_frames uses by default: 15% of the stack's size in its stored
 /// precision (at least one stored frame), which keeps the peak near 1.15 x the stack.
-std::size_t default_block_bytes(const StackView& stack);
+std::size_t default_block_bytes(const artifacts::StackView& stack);
 
 /// The frames per block relight_frames computes for `frames` frames in blocks of
 /// `block_bytes`: as many stored frames as fit (at least 1, at most `frames`), rounded down
 /// to a multiple of 4 from 8 on (the BLAS kernels' register blocking).
-int frames_per_block(const StackView& stack, int frames, std::size_t block_bytes);
+int frames_per_block(const artifacts::StackView& stack, int frames, std::size_t block_bytes);
 
 /// The baseline: frame k by the straightforward loop over images (for each image, add its
 /// weighted planes to the frame), single-threaded. `out` receives 3P floats (planar; for a
 /// compacted stack the loop runs over the stored pixels and scatters, 0 elsewhere).
-void relight_frame_loop(const StackView& stack, const FrameWeights& weights, int k, float* out);
+void relight_frame_loop(const artifacts::StackView& stack, const FrameWeights& weights, int k,
+                        float* out);
 
 /// Widens `count` IEEE half values to float: the same values as io::floats_from_halves for
 /// every bit pattern (Inf included; NaN payloads may be quietened, NaN stays NaN), but with

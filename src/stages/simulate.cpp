@@ -14,9 +14,19 @@
 #include "math/sphere.h"
 #include "stages/params.h"
 #include "stages/relight.h"
+#include "stages/stack.h"
 #include "stages/voronoi.h"
 
 namespace relight::stages {
+
+using artifacts::CellMap;
+using artifacts::image_from_planar;
+using artifacts::LightSet;
+using artifacts::read_light_set;
+using artifacts::Stack;
+using artifacts::StackView;
+using artifacts::Weights;
+
 namespace {
 
 /// `map` as 3-channel RGB (grey repeated, alpha dropped).

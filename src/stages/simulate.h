@@ -16,10 +16,11 @@
 #include <string>
 #include <vector>
 
+#include "artifacts/cells.h"
+#include "artifacts/directions.h"
+#include "artifacts/stack.h"
 #include "math/image.h"
 #include "stages/integrate.h"
-#include "stages/light_directions.h"
-#include "stages/stack.h"
 #include "stages/stage.h"
 
 namespace relight::stages {
@@ -28,8 +29,9 @@ namespace relight::stages {
 /// 4 channels: grey is repeated, alpha dropped) with the light-stage method. `cells` (the
 /// Voronoi cells of `lights` at the probe's size) is computed when null. Throws UserError when
 /// the stack and the light set differ in count, or a pixel comes out non-finite.
-Image simulate_under_probe(const StackView& stack, const LightSet& lights, const Image& probe,
-                           const IntegrateOptions& options, const CellMap* cells = nullptr);
+Image simulate_under_probe(const artifacts::StackView& stack, const artifacts::LightSet& lights,
+                           const Image& probe, const IntegrateOptions& options,
+                           const artifacts::CellMap* cells = nullptr);
 
 /// The output name of condition k's simulated image: "sim_0003.exr".
 std::string simulated_image_name(int k);

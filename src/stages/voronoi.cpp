@@ -4,14 +4,19 @@
 #include <cassert>
 #include <cmath>
 
+#include "artifacts/directions.h"
 #include "base/error.h"
 #include "io/envmap.h"
 #include "io/image_io.h"
 #include "math/latlong.h"
-#include "stages/light_directions.h"
 #include "stages/params.h"
 
 namespace relight::stages {
+
+using artifacts::CellMap;
+using artifacts::LightSet;
+using artifacts::read_light_set;
+using artifacts::write_cell_map;
 
 CellMap voronoi_cells(const std::vector<math::Vec3>& directions, int width, int height,
                       double u_offset) {
@@ -87,24 +92,6 @@ Image draw_cells(const CellMap& cells, const Image& envmap,
   return out;
 }
 
-CellMap read_cell_map(const std::filesystem::path& path, int light_count) {
-  io::MappedArray a(path);
-  if (a.dtype() != io::DType::f32 || a.shape().size() != 2)
-    fail("{}: expected a 2-d f32 array of cell indices", path.string());
-  CellMap m;
-  m.height = static_cast<int>(a.shape()[0]);
-  m.width = static_cast<int>(a.shape()[1]);
-  const float* v = a.f32();
-  m.cell.resize(a.element_count());
-  for (std::size_t p = 0; p < m.cell.size(); ++p) {
-    if (!(v[p] >= 0.0f && v[p] < static_cast<float>(light_count)) || v[p] != std::floor(v[p]))
-      fail("{}: element {} is {}, expected a light index in [0, {})", path.string(), p, v[p],
-           light_count);
-    m.cell[p] = static_cast<std::int32_t>(v[p]);
-  }
-  return m;
-}
-
 void run_voronoi(const StageIO& io) {
   ParamReader p("voronoi", io.params);
   const int width = p.integer_in("width", 0, 0, 1 << 15);
@@ -126,11 +113,7 @@ void run_voronoi(const StageIO& io) {
     env = std::move(rgb);
   }
   CellMap cells = voronoi_cells(lights.directions, env.width, env.height);
-  std::vector<float> v(cells.cell.begin(), cells.cell.end());
-  io::ArrayHeader h{
-      io::DType::f32,
-      {static_cast<std::uint64_t>(env.height), static_cast<std::uint64_t>(env.width)}};
-  io::write_array(io.output("cells.rla"), h, v.data());
+  write_cell_map(io.output("cells.rla"), cells);
   io::write_image(io.output("envmap.exr"), env);
   io::write_display_png(io.output("cells.png"), draw_cells(cells, env, lights.directions));
 }

@@ -267,7 +267,7 @@ TEST_CASE("collect_directions: light.json files -> directions.json, duplicate di
   io.output_dir = dir / "out";
   fs::create_directories(io.output_dir);
   stages::run_collect_directions(io);
-  const stages::LightSet set = stages::read_light_set(io.output("directions.json"));
+  const artifacts::LightSet set = artifacts::read_light_set(io.output("directions.json"));
   REQUIRE(set.directions.size() == 3);
   CHECK(angle_deg(set.directions[1], {1, 0, 1}) < 1e-9);
   CHECK(set.intensities[2][1] == 1.0);

@@ -12,6 +12,7 @@
 
 using namespace relight;
 using namespace relight::stages;
+using namespace relight::artifacts;
 
 TEST_CASE("background: the pinhole looks along -z with the thesis's field of view") {
   // The centre of the image sees -z; the thesis's corner direction (-0.5, 0.5, -1) is the

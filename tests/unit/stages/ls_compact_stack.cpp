@@ -21,6 +21,7 @@
 
 using namespace relight;
 using namespace relight::stages;
+using namespace relight::artifacts;
 namespace fs = std::filesystem;
 
 namespace {

@@ -6,10 +6,11 @@
 #include <random>
 #include <vector>
 
+#include "artifacts/directions.h"
+#include "artifacts/stack.h"
 #include "math/latlong.h"
 #include "math/sphere.h"
 #include "stages/light_directions.h"
-#include "stages/stack.h"
 
 namespace ls_test {
 
@@ -29,9 +30,9 @@ inline std::vector<Vec3> fibonacci_directions(int n, double twist = 0.3) {
   return d;
 }
 
-inline relight::stages::LightSet light_set(const std::vector<Vec3>& dirs,
-                                           std::vector<std::array<double, 3>> intensities = {}) {
-  relight::stages::LightSet s;
+inline relight::artifacts::LightSet light_set(const std::vector<Vec3>& dirs,
+                                              std::vector<std::array<double, 3>> intensities = {}) {
+  relight::artifacts::LightSet s;
   s.directions = dirs;
   s.intensities = intensities.empty()
                       ? std::vector<std::array<double, 3>>(dirs.size(), {1.0, 1.0, 1.0})
@@ -75,12 +76,12 @@ inline std::vector<Surfel> random_surfels(int count, unsigned seed) {
 }
 
 /// The light-stage stack of `surfels` (a count x 1 image) under directional lights.
-inline relight::stages::Stack lambert_stack(const std::vector<Surfel>& surfels,
-                                            const relight::stages::LightSet& lights,
-                                            relight::io::DType dtype = relight::io::DType::f32) {
+inline relight::artifacts::Stack lambert_stack(const std::vector<Surfel>& surfels,
+                                               const relight::artifacts::LightSet& lights,
+                                               relight::io::DType dtype = relight::io::DType::f32) {
   const int n = static_cast<int>(lights.directions.size());
   const int w = static_cast<int>(surfels.size());
-  auto stack = relight::stages::Stack::in_memory(n, w, 1, dtype);
+  auto stack = relight::artifacts::Stack::in_memory(n, w, 1, dtype);
   for (int i = 0; i < n; ++i) {
     Image img(w, 1, 3);
     for (int p = 0; p < w; ++p) {

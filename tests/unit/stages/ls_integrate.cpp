@@ -5,9 +5,11 @@
 #include "ls_helpers.h"
 #include "math/latlong.h"
 #include "stages/integrate.h"
+#include "stages/voronoi.h"
 
 using namespace relight;
 using namespace relight::stages;
+using namespace relight::artifacts;
 
 namespace {
 

@@ -4,6 +4,7 @@
 #include "stages/light_directions.h"
 
 using namespace relight::stages;
+using namespace relight::artifacts;
 
 TEST_CASE("light directions: count line, normalisation and both conventions") {
   const char* text = "# lights\n3\n0 0 2\n1, 0, 0\n\n0\t-3\t0\n";

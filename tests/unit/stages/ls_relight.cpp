@@ -12,6 +12,7 @@
 
 using namespace relight;
 using namespace relight::stages;
+using namespace relight::artifacts;
 
 namespace {
 

@@ -7,6 +7,7 @@
 
 using namespace relight;
 using namespace relight::stages;
+using namespace relight::artifacts;
 
 TEST_CASE("voronoi: every pixel is in the cell of the nearest light on the sphere") {
   auto dirs = ls_test::fibonacci_directions(40);

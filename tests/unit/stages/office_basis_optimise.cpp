@@ -15,6 +15,7 @@
 
 using namespace relight;
 using namespace relight::stages;
+using namespace relight::artifacts;
 
 namespace {
 

@@ -22,6 +22,7 @@
 namespace fs = std::filesystem;
 using namespace relight;
 using namespace relight::stages;
+using namespace relight::artifacts;
 
 namespace {
 

@@ -21,6 +21,7 @@
 namespace fs = std::filesystem;
 using namespace relight;
 using namespace relight::stages;
+using namespace relight::artifacts;
 
 namespace {
 

@@ -14,9 +14,11 @@
 #include "stages/light_directions.h"
 #include "stages/simulate.h"
 #include "stages/stack.h"
+#include "stages/voronoi.h"
 
 using namespace relight;
 using namespace relight::stages;
+using namespace relight::artifacts;
 namespace fs = std::filesystem;
 
 namespace {
