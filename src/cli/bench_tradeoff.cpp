@@ -48,6 +48,7 @@
 #include <vector>
 
 #include "artifacts/frames.h"
+#include "artifacts/truth_record.h"
 #include "base/error.h"
 #include "base/files.h"
 #include "cli/verb_bench.h"
@@ -119,22 +120,6 @@ void parse_size(const std::string& text, int& w, int& h) {
     fail("bench tradeoff --size: expected WxH between 8 and 8192 (e.g. 128x96), found '{}'", text);
 }
 
-double linear_scale_of(const fs::path& file) {
-  nlohmann::json j;
-  try {
-    j = nlohmann::json::parse(read_file_text(file));
-  } catch (const nlohmann::json::exception& e) {
-    fail("{}: expected JSON with a number linear_scale, found a parse error: {}", file.string(),
-         e.what());
-  }
-  if (!j.is_object() || !j.contains("linear_scale") || !j["linear_scale"].is_number())
-    fail("{}: expected a number field linear_scale", file.string());
-  const double s = j["linear_scale"].get<double>();
-  if (!std::isfinite(s) || s <= 0)
-    fail("{}: linear_scale must be positive and finite, found {}", file.string(), s);
-  return s;
-}
-
 /// capture.yaml with its ground_truth section (the key and its indented lines) removed.
 std::string without_ground_truth(const std::string& yaml) {
   std::istringstream in(yaml);
@@ -167,7 +152,7 @@ Capture make_capture(const std::string& kind, const Options& o, const fs::path& 
   c.manifest = dir / "capture_no_truth.yaml";
   write_file_atomic(c.manifest, without_ground_truth(read_file_text(s.manifest)));
   c.scene = synth::load_scene(dir / "truth" / "scene.yaml");
-  c.linear_scale = linear_scale_of(dir / "truth" / (kind + ".json"));
+  c.linear_scale = artifacts::read_linear_scale(dir / "truth" / (kind + ".json"));
   return c;
 }
 

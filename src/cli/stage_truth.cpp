@@ -5,9 +5,9 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
-#include <nlohmann/json.hpp>
 
 #include "artifacts/frames.h"
+#include "artifacts/truth_record.h"
 #include "artifacts/weights.h"
 #include "base/error.h"
 #include "base/files.h"
@@ -27,23 +27,7 @@ constexpr std::array<stages::StageKind, 1> kCliStageKinds = {{{"truth", 1, &run_
 /// linear_scale of truth/light_stage.json, 1 without the file.
 double read_linear_scale(const stages::StageIO& io) {
   if (io.input_list("light_stage").empty()) return 1.0;
-  const auto& path = io.input("light_stage");
-  nlohmann::json j;
-  try {
-    j = nlohmann::json::parse(read_file_text(path));
-  } catch (const nlohmann::json::exception& e) {
-    fail("{}: expected JSON with a number linear_scale, found a parse error: {}", path.string(),
-         e.what());
-  }
-  if (!j.is_object() || !j.contains("linear_scale") || !j["linear_scale"].is_number())
-    fail("{}: expected a number field linear_scale (radiance -> linear image units), found {}",
-         path.string(),
-         j.is_object() && j.contains("linear_scale") ? j["linear_scale"].dump()
-                                                     : std::string("none"));
-  const double s = j["linear_scale"].get<double>();
-  if (!std::isfinite(s) || s <= 0)
-    fail("{}: linear_scale must be a positive finite number, found {}", path.string(), s);
-  return s;
+  return artifacts::read_linear_scale(io.input("light_stage"));
 }
 
 }  // namespace

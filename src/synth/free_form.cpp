@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 #include <optional>
 
+#include "artifacts/truth_record.h"
 #include "base/error.h"
 #include "math/latlong.h"
 #include "math/probe.h"
@@ -214,7 +215,7 @@ CaptureSummary write_free_form(const Scene& scene, const CaptureOptions& o,
   // intensity 1: the truth renderer's radiance times the exposure gain times the light's
   // irradiance is in those units.
   truth["linear_scale"] = exposure_gain(settings) * kTorchIrradiance;
-  detail::write_text(out / "truth" / "free_form.json", truth.dump(2) + "\n");
+  artifacts::write_truth_record(out / "truth" / "free_form.json", truth);
   const std::string scene_path = detail::write_truth_scene(scene, out);
 
   std::string y = detail::schema_comment(out);

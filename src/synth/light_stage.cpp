@@ -5,6 +5,7 @@
 #include <cmath>
 #include <nlohmann/json.hpp>
 
+#include "artifacts/truth_record.h"
 #include "base/error.h"
 #include "math/sphere.h"
 #include "synth/capture_util.h"
@@ -112,7 +113,7 @@ CaptureSummary write_light_stage(const Scene& scene, const CaptureOptions& o,
   truth["note"] =
       "image code p (0..255) decodes to (p/255)^2.2 = linear_scale * radiance; light i has "
       "irradiance intensities[i] from direction -directions[i]";
-  detail::write_text(out / "truth" / "light_stage.json", truth.dump(2) + "\n");
+  artifacts::write_truth_record(out / "truth" / "light_stage.json", truth);
 
   std::string y = detail::schema_comment(out);
   y += "# Synthetic light-stage capture written by `relight-pipeline synth --kind light_stage`.\n";

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <nlohmann/json.hpp>
 
+#include "artifacts/truth_record.h"
 #include "base/error.h"
 #include "math/latlong.h"
 #include "math/probe.h"
@@ -302,7 +303,7 @@ CaptureSummary write_office_room(const Scene& scene, const CaptureOptions& o,
   detail::write_png8(out / "masks" / "object.png", object_mask(surface));
   truth["card_rect"] = {card->x, card->y, card->w, card->h};
   const std::string scene_path = detail::write_truth_scene(scene, out);
-  detail::write_text(out / "truth" / "office_room.json", truth.dump(2) + "\n");
+  artifacts::write_truth_record(out / "truth" / "office_room.json", truth);
 
   std::string y = detail::schema_comment(out);
   y += "# Synthetic office-room capture written by `relight-pipeline synth --kind office_room`\n";
