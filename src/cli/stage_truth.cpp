@@ -5,13 +5,13 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
-#include <nlohmann/json.hpp>
 
+#include "artifacts/frames.h"
+#include "artifacts/truth_record.h"
+#include "artifacts/weights.h"
 #include "base/error.h"
 #include "base/files.h"
 #include "io/image_io.h"
-#include "stages/frames.h"
-#include "stages/integrate.h"
 #include "stages/params.h"
 #include "synth/scene.h"
 #include "synth/truth.h"
@@ -27,23 +27,7 @@ constexpr std::array<stages::StageKind, 1> kCliStageKinds = {{{"truth", 1, &run_
 /// linear_scale of truth/light_stage.json, 1 without the file.
 double read_linear_scale(const stages::StageIO& io) {
   if (io.input_list("light_stage").empty()) return 1.0;
-  const auto& path = io.input("light_stage");
-  nlohmann::json j;
-  try {
-    j = nlohmann::json::parse(read_file_text(path));
-  } catch (const nlohmann::json::exception& e) {
-    fail("{}: expected JSON with a number linear_scale, found a parse error: {}", path.string(),
-         e.what());
-  }
-  if (!j.is_object() || !j.contains("linear_scale") || !j["linear_scale"].is_number())
-    fail("{}: expected a number field linear_scale (radiance -> linear image units), found {}",
-         path.string(),
-         j.is_object() && j.contains("linear_scale") ? j["linear_scale"].dump()
-                                                     : std::string("none"));
-  const double s = j["linear_scale"].get<double>();
-  if (!std::isfinite(s) || s <= 0)
-    fail("{}: linear_scale must be a positive finite number, found {}", path.string(), s);
-  return s;
+  return artifacts::read_linear_scale(io.input("light_stage"));
 }
 
 }  // namespace
@@ -64,7 +48,7 @@ void run_truth(const stages::StageIO& io) {
   const double linear_scale = read_linear_scale(io);
   const synth::Scene scene = synth::load_scene(io.input("scene"));
   const Image envmap = io::read_image(io.input("envmap"));
-  const stages::Weights w = stages::read_weights(io.input("weights"), io.input("angles"));
+  const artifacts::Weights w = artifacts::read_weights(io.input("weights"), io.input("angles"));
   const synth::TruthRenderer renderer(scene);
   for (int k = 0; k < w.rotations; ++k) {
     double scale = linear_scale * exposure;
@@ -83,7 +67,7 @@ void run_truth(const stages::StageIO& io) {
         fail("truth: frame {} (rotation {} deg) of {} is not finite (scale {})", k, angle,
              io.input("scene").string(), scale);
     }
-    io::write_image(io.output("truth_" + stages::frame_file_name(k, ".exr")), img);
+    io::write_image(io.output("truth_" + artifacts::frame_file_name(k, ".exr")), img);
     io.report(static_cast<double>(k + 1) / w.rotations,
               fmt::format("truth frame {}/{}", k + 1, w.rotations));
   }
