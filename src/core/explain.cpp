@@ -1,0 +1,181 @@
+// The dirty/explain logic (explain.h): node keys and why a node is stale.
+#include "core/explain.h"
+
+#include <fmt/format.h>
+
+#include "base/strings.h"
+#include "core/hash.h"
+
+namespace relight::core {
+
+namespace {
+
+void flatten(const nlohmann::json& j, const std::string& prefix,
+             std::map<std::string, std::string>& out) {
+  if (j.is_object() && !j.empty()) {
+    for (const auto& [k, v] : j.items()) flatten(v, prefix.empty() ? k : prefix + "." + k, out);
+    return;
+  }
+  out[prefix.empty() ? "(params)" : prefix] = j.dump();
+}
+
+}  // namespace
+
+std::string compute_key(const Node& n, const ResolvedInputs& in) {
+  Hasher h;
+  h.add_field("relight-node-key-v1");
+  h.add_field(n.kind);
+  h.add_u64(static_cast<std::uint64_t>(static_cast<std::int64_t>(n.version)));
+  h.add_field(n.params.dump());
+  h.add_u64(n.outputs.size());
+  for (const auto& o : n.outputs) h.add_field(o);
+  h.add_u64(in.refs.size());
+  for (const auto& [slot, refs] : in.refs) {
+    h.add_field(slot);
+    h.add_u64(refs.size());
+    for (const auto& r : refs) h.add_field(r.second);
+  }
+  return h.hex();
+}
+
+std::string params_diff(const nlohmann::json& before, const nlohmann::json& after) {
+  std::map<std::string, std::string> a, b;
+  flatten(before, "", a);
+  flatten(after, "", b);
+  std::vector<std::string> parts;
+  for (const auto& [k, v] : b) {
+    auto it = a.find(k);
+    if (it == a.end())
+      parts.push_back(fmt::format("{} added: {}", k, v));
+    else if (it->second != v)
+      parts.push_back(fmt::format("{}: {} -> {}", k, it->second, v));
+  }
+  for (const auto& [k, v] : a)
+    if (b.count(k) == 0) parts.push_back(fmt::format("{} removed (was {})", k, v));
+  if (parts.size() > 3) {
+    const std::size_t more = parts.size() - 3;
+    parts.resize(3);
+    parts.push_back(fmt::format("and {} more", more));
+  }
+  return join(parts, ", ");
+}
+
+std::string inputs_diff(const IdRecord& before, const ResolvedInputs& now) {
+  std::vector<std::string> slots_before, slots_now;
+  for (const auto& s : before.inputs) slots_before.push_back(s.first);
+  for (const auto& s : now.refs) slots_now.push_back(s.first);
+  if (slots_before != slots_now)
+    return fmt::format("input slots ({}) -> ({})", join(slots_before, ", "), join(slots_now, ", "));
+  for (std::size_t i = 0; i < now.refs.size(); ++i) {
+    const auto& was = before.inputs[i].second;
+    const auto& is = now.refs[i].second;
+    if (was.size() != is.size())
+      return fmt::format("slot '{}': {} -> {} inputs", now.refs[i].first, was.size(), is.size());
+    for (std::size_t k = 0; k < is.size(); ++k)
+      if (was[k].second != is[k].second) {
+        std::string what = is[k].first;
+        if (was[k].first != is[k].first) what = was[k].first + " -> " + is[k].first;
+        return fmt::format("slot '{}': {}", now.refs[i].first, what);
+      }
+  }
+  return "";
+}
+
+Decision decide(const Node& n, const std::string& key, const ResolvedInputs& in, Cache& cache,
+                const std::set<std::string>& force) {
+  Decision d;
+  const bool forced = force.count(n.kind) != 0 || force.count(n.id) != 0;
+  std::optional<NodeRecord> rec = cache.read_record(key);
+  if (rec) {
+    std::string missing;
+    for (const auto& o : n.outputs) {
+      auto it = rec->outputs.find(o);
+      if (it == rec->outputs.end() || !cache.has_object(it->second)) {
+        missing = o;
+        break;
+      }
+    }
+    if (forced) {
+      d.reason = Reason::forced;
+      d.detail = "--force " + (force.count(n.id) != 0 ? n.id : n.kind);
+    } else if (missing.empty()) {
+      d.reason = Reason::up_to_date;
+      d.record = std::move(rec);
+    } else {
+      d.reason = Reason::output_missing;
+      auto it = rec->outputs.find(missing);
+      d.detail = fmt::format("output '{}'", missing);
+      if (it != rec->outputs.end()) d.detail += " (object " + it->second + ")";
+    }
+    return d;
+  }
+  if (forced) {
+    d.reason = Reason::forced;
+    d.detail = "--force " + (force.count(n.id) != 0 ? n.id : n.kind);
+    return d;
+  }
+  std::optional<IdRecord> idr = cache.read_id_record(n.id);
+  if (!idr) {
+    d.reason = Reason::new_node;
+  } else if (idr->kind != n.kind) {
+    d.reason = Reason::other_changed;
+    d.detail = fmt::format("stage kind {} -> {}", idr->kind, n.kind);
+  } else if (idr->version != n.version) {
+    d.reason = Reason::version_changed;
+    d.detail = fmt::format("{} version {} -> {}", n.kind, idr->version, n.version);
+  } else if (idr->params != n.params) {
+    d.reason = Reason::params_changed;
+    d.detail = params_diff(idr->params, n.params);
+  } else if (std::string diff = inputs_diff(*idr, in); !diff.empty()) {
+    d.reason = Reason::input_changed;
+    d.detail = diff;
+  } else if (idr->outputs != n.outputs) {
+    d.reason = Reason::other_changed;
+    d.detail = fmt::format("declared outputs ({}) -> ({})", join(idr->outputs, ", "),
+                           join(n.outputs, ", "));
+  } else {
+    d.reason = Reason::output_missing;
+    d.detail = "the cache record of its last run is gone";
+  }
+  return d;
+}
+
+StaleUpstream explain_stale_upstream(const Node& n, const std::string& stale_dep, Cache& cache,
+                                     const std::set<std::string>& force) {
+  StaleUpstream r;
+  std::optional<IdRecord> idr = cache.read_id_record(n.id);
+  const bool forced = force.count(n.kind) != 0 || force.count(n.id) != 0;
+  r.state = NodeState::would_run;
+  if (forced) {
+    r.reason = Reason::forced;
+    r.detail = "--force " + (force.count(n.id) != 0 ? n.id : n.kind);
+  } else if (!idr) {
+    r.reason = Reason::new_node;
+  } else if (idr->version != n.version) {
+    r.reason = Reason::version_changed;
+    r.detail = fmt::format("{} version {} -> {}", n.kind, idr->version, n.version);
+  } else if (idr->params != n.params) {
+    r.reason = Reason::params_changed;
+    r.detail = params_diff(idr->params, n.params);
+  } else {
+    r.state = NodeState::maybe_run;
+    r.reason = Reason::input_changed;
+    r.detail =
+        fmt::format("node '{}' upstream would run; reruns only if its output changes", stale_dep);
+  }
+  return r;
+}
+
+IdRecord make_id_record(const Node& n, const std::string& key, const ResolvedInputs& in) {
+  IdRecord r;
+  r.id = n.id;
+  r.key = key;
+  r.kind = n.kind;
+  r.version = n.version;
+  r.params = n.params;
+  r.outputs = n.outputs;
+  r.inputs = in.refs;
+  return r;
+}
+
+}  // namespace relight::core
