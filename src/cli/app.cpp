@@ -7,6 +7,7 @@
 #include <exception>
 
 #include "base/error.h"
+#include "cli/verb_verify.h"
 #include "math/blas.h"
 
 namespace relight::cli {
@@ -32,6 +33,7 @@ int main(int argc, char** argv) {
   // Verbs, in the order --help lists them.
   add_executor_verbs(app, exit_code);  // run, status, dag, clean (once a planner exists)
   add_export_verb(app, exit_code);     // export (once a planner exists)
+  add_verify_verb(app, exit_code);
   add_probe_verb(app, exit_code);
   add_validate_verb(app, exit_code);
   add_synth_verb(app, exit_code);

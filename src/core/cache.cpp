@@ -9,6 +9,7 @@
 #include <chrono>
 #include <cstring>
 #include <random>
+#include <set>
 #include <thread>
 
 #include "base/error.h"
@@ -91,22 +92,49 @@ bool Cache::exists() const {
   return fs::is_regular_file(dir_ / "CACHEDIR.TAG", ec);
 }
 
+namespace {
+
+/// True when every entry of folder `dir` is one that Cache::create() makes (another run may be
+/// creating the cache right now: it makes the folder, then CACHEDIR.TAG, then the rest).
+bool only_cache_layout(const fs::path& dir) {
+  static const std::set<std::string> layout = {"objects", "nodes",          "ids", "tmp",
+                                               "lock",    "stat-cache.json"};
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator(dir, ec)) {
+    const std::string name = e.path().filename().string();
+    if (layout.count(name) == 0 && name.rfind("CACHEDIR.TAG", 0) != 0) return false;
+  }
+  return !ec;
+}
+
+}  // namespace
+
 void Cache::create() {
   std::error_code ec;
   if (fs::exists(dir_, ec) && !exists()) {
     if (!fs::is_directory(dir_, ec))
       fail("{}: the cache path exists and is not a folder", dir_.string());
-    if (!fs::is_empty(dir_, ec))
+    if (!fs::is_empty(dir_, ec) && !only_cache_layout(dir_))
       fail(
           "{}: folder is not empty and is not a relight cache (no CACHEDIR.TAG); choose another "
           "--cache folder",
           dir_.string());
   }
+  fs::create_directories(dir_, ec);
+  if (ec) fail("{}: cannot create the cache folder: {}", dir_.string(), ec.message());
+  // The tag first, so a run starting meanwhile sees a cache. Its temporary file may be wiped by
+  // a run that already holds the lock (debris to it): then try again, unless the tag is there.
+  for (int attempt = 0; !exists(); ++attempt) {
+    try {
+      write_file_atomic(dir_ / "CACHEDIR.TAG", kTag);
+    } catch (const UserError&) {
+      if (attempt >= 20 && !exists()) throw;
+    }
+  }
   for (const char* sub : {"objects", "nodes", "ids", "tmp"}) {
     fs::create_directories(dir_ / sub, ec);
     if (ec) fail("{}: cannot create cache folder: {}", (dir_ / sub).string(), ec.message());
   }
-  if (!exists()) write_file_atomic(dir_ / "CACHEDIR.TAG", kTag);
 }
 
 void Cache::lock(double timeout_seconds, std::FILE* status, bool shared) {
@@ -252,6 +280,63 @@ bool Cache::has_object(const std::string& name) const {
   return !name.empty() && fs::exists(object_path(name), ec);
 }
 
+bool object_matches(const fs::path& path, const std::string& name, std::uint64_t* bytes) {
+  constexpr std::size_t kHexDigits = 32;
+  std::error_code ec;
+  const fs::file_status st = fs::symlink_status(path, ec);
+  try {
+    if (fs::is_directory(st)) {
+      if (bytes != nullptr)
+        for (auto it = fs::recursive_directory_iterator(path, ec); !ec && it != fs::end(it);
+             it.increment(ec))
+          if (it->is_regular_file(ec)) *bytes += it->file_size(ec);
+      return hash_tree(path) == name;
+    }
+    if (!fs::is_regular_file(st) || name.size() < kHexDigits) return false;
+    if (bytes != nullptr) *bytes += fs::file_size(path, ec);
+    return hash_file(path) == name.substr(0, kHexDigits);
+  } catch (const std::exception&) {
+    return false;  // unreadable, or a folder holding something other than files: damaged
+  }
+}
+
+bool Cache::verify_object(const std::string& name) {
+  {
+    std::lock_guard<std::mutex> guard(mutex_);
+    auto it = verified_.find(name);
+    if (it != verified_.end()) return it->second;
+  }
+  std::uint64_t bytes = 0;
+  const bool ok = !name.empty() && object_matches(object_path(name), name, &bytes);
+  std::lock_guard<std::mutex> guard(mutex_);
+  bytes_verified_ += bytes;
+  verified_[name] = ok;
+  return ok;
+}
+
+std::uint64_t Cache::bytes_verified() const {
+  std::lock_guard<std::mutex> guard(mutex_);
+  return bytes_verified_;
+}
+
+void Cache::evict_object(const std::string& name) {
+  const fs::path path = object_path(name);
+  std::error_code ec;
+  fs::create_directories(dir_ / "tmp", ec);
+  const fs::path aside = temporary_path_beside(dir_ / "tmp" / ("evicted." + name));
+  fs::rename(path, aside, ec);
+  if (ec) {
+    if (!fs::exists(fs::symlink_status(path, ec))) return;  // gone already (another run)
+    fs::remove_all(path, ec);
+  } else {
+    fs::remove_all(aside, ec);
+  }
+  if (fs::exists(fs::symlink_status(path, ec)))
+    fail("{}: cannot evict the damaged cache object: {}", path.string(), ec.message());
+  std::lock_guard<std::mutex> guard(mutex_);
+  verified_.erase(name);
+}
+
 std::string Cache::commit_object(const fs::path& produced, const std::string& output_name,
                                  bool is_dir) {
   std::string name;
@@ -263,9 +348,12 @@ std::string Cache::commit_object(const fs::path& produced, const std::string& ou
   fault("object.hashed");
   const fs::path dest = object_path(name);
   std::error_code ec;
-  if (fs::exists(dest, ec)) {
-    fs::remove_all(produced, ec);
-    return name;
+  if (fs::exists(fs::symlink_status(dest, ec))) {
+    if (verify_object(name)) {
+      fs::remove_all(produced, ec);
+      return name;
+    }
+    evict_object(name);  // damaged: the freshly produced bytes take its place
   }
   make_read_only(produced, is_dir);
   if (durable_) sync_tree(produced, is_dir);
@@ -279,6 +367,8 @@ std::string Cache::commit_object(const fs::path& produced, const std::string& ou
     fs::remove_all(produced, ec2);
   }
   fault("object.after_rename");
+  std::lock_guard<std::mutex> guard(mutex_);
+  verified_[name] = true;  // hashed just now
   return name;
 }
 

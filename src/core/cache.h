@@ -90,9 +90,19 @@ class Cache {
   std::filesystem::path object_path(const std::string& name) const;
   /// True when object `name` is present.
   bool has_object(const std::string& name) const;
+  /// Whether object `name` is present and its bytes still hash to its name (see
+  /// object_matches). Each object is hashed at most once per Cache (one run): later calls
+  /// return the first answer. Thread-safe.
+  bool verify_object(const std::string& name);
+  /// Removes object `name` from objects/ (renamed aside into tmp/ first, so no reader sees half
+  /// of it). Thread-safe.
+  void evict_object(const std::string& name);
+  /// Bytes hashed by verify_object so far.
+  std::uint64_t bytes_verified() const;
   /// Moves a finished output (file, or folder when `is_dir`) into objects/ under its content
-  /// hash plus the extension of `output_name`; returns the object name. When the object is
-  /// already present the produced copy is discarded. Thread-safe.
+  /// hash plus the extension of `output_name`; returns the object name. When an intact object
+  /// of that name is already present the produced copy is discarded; a damaged one is replaced
+  /// (so `--force` repairs it). Thread-safe.
   std::string commit_object(const std::filesystem::path& produced, const std::string& output_name,
                             bool is_dir);
 
@@ -135,6 +145,8 @@ class Cache {
   mutable std::mutex mutex_;
   std::map<std::string, StatEntry> stat_;
   int hashed_ = 0;
+  std::map<std::string, bool> verified_;  ///< object name -> intact, for verify_object
+  std::uint64_t bytes_verified_ = 0;
 };
 
 /// Name of the id-record file for node id `id` (ids may hold '/', so they are hashed).
@@ -143,6 +155,13 @@ std::string id_record_name(const std::string& id);
 /// Modification time of `path` in nanoseconds since the epoch, and its size, via lstat.
 /// Returns false when the file does not exist (or is not a regular file).
 bool stat_file(const std::filesystem::path& path, std::uint64_t& size, std::int64_t& mtime_ns);
+
+/// Whether the object at `path` holds what its file name `name` says: a file, whose xxh3-128
+/// digest is the first 32 characters of `name` (the rest is the output's extension), or a
+/// folder whose hash_tree is `name`. False when missing, of another type, or unreadable.
+/// `bytes` (optional) receives the number of bytes read.
+bool object_matches(const std::filesystem::path& path, const std::string& name,
+                    std::uint64_t* bytes = nullptr);
 
 /// fsync()s a file or folder (best effort for folders).
 void sync_path(const std::filesystem::path& path);

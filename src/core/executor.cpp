@@ -33,6 +33,8 @@ std::string_view reason_name(Reason reason) {
       return "stage version changed";
     case Reason::output_missing:
       return "output missing";
+    case Reason::output_damaged:
+      return "output damaged";
     case Reason::forced:
       return "forced";
     case Reason::other_changed:
@@ -86,12 +88,21 @@ nlohmann::json RunSummary::to_json() const {
 
 namespace {
 
+/// Where a failed run's run.json goes (OUT/run.json stays the last good run's).
+constexpr std::string_view kFailedRunJson = "run.failed.json";
+
 bool stream_is_tty(std::FILE* f, const std::optional<bool>& hint) {
   if (hint) return *hint;
   return ::isatty(::fileno(f)) == 1;
 }
 
 }  // namespace
+
+std::string Executor::run_json(const RunSummary& s) const {
+  nlohmann::json doc = s.to_json();
+  for (const auto& [k, v] : options_.run_info.items()) doc[k] = v;
+  return doc.dump(2) + "\n";
+}
 
 Executor::Executor(const Graph& graph, NodeRunner& runner, ExecutorOptions options)
     : graph_(graph), runner_(runner), options_(std::move(options)) {
@@ -130,14 +141,26 @@ RunSummary Executor::run() {
     fs::create_directories(options_.out_dir, ec);
     if (ec)
       fail("{}: cannot create the output folder: {}", options_.out_dir.string(), ec.message());
-    Published published;
-    publish(graph_, cache, s, options_.out_dir, options_.durable, published);
-    s.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    nlohmann::json doc = s.to_json();
-    for (const auto& [k, v] : options_.run_info.items()) doc[k] = v;
-    cache.write_atomic(options_.out_dir / "run.json", doc.dump(2) + "\n", "runjson");
-    published[options_.out_dir].insert("run.json");
-    remove_publish_debris(published);
+    // Runs on other caches may publish to the same folder: one at a time.
+    const FolderLock out_lock(options_.out_dir);
+    const fs::path failed_json = options_.out_dir / kFailedRunJson;
+    if (s.ok()) {
+      Published published;
+      publish(graph_, cache, s, options_.out_dir, options_.durable, published);
+      s.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      cache.write_atomic(options_.out_dir / "run.json", run_json(s), "runjson");
+      fs::remove(failed_json, ec);
+      published[options_.out_dir].insert("run.json");
+      published[options_.out_dir].insert(std::string(kFailedRunJson));
+      remove_publish_debris(published);
+    } else {
+      // A failed run replaces nothing: every output (run.json too) stays the last good run's.
+      s.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      cache.write_atomic(failed_json, run_json(s), "runjson");
+      printer.line(fmt::format(
+          "outputs in {} left as they were (this run failed; its record is {})",
+          options_.out_dir.string(), failed_json.string()));
+    }
   }
   s.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (s.failed > 0 || s.skipped > 0) {

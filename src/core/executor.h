@@ -76,12 +76,13 @@ enum class Reason {
   input_changed,    ///< an input's content (source file or upstream output) changed
   version_changed,  ///< the stage kind's version changed
   output_missing,   ///< record for its key exists but an output object is gone
+  output_damaged,   ///< an output object's bytes no longer hash to its name (it was evicted)
   forced,           ///< --force named its kind or id
   other_changed,    ///< key differs for another reason (e.g. declared outputs changed)
 };
 
 /// Short name of a reason: "new", "params changed", "input changed", "stage version changed",
-/// "output missing", "forced", "up to date", "declaration changed".
+/// "output missing", "output damaged", "forced", "up to date", "declaration changed".
 std::string_view reason_name(Reason reason);
 
 /// The outcome of one node in a run (or in a dry run / status).
@@ -141,9 +142,10 @@ struct ExecutorOptions {
   /// When set, run only this node id (`--node ID`): every input it reads from another node
   /// must already be in the cache (UserError otherwise, naming the missing upstream node).
   std::optional<std::string> only_node;
-  /// When non-empty, publications are copied here after the run (atomically, each file via a
-  /// temporary file and a rename), with DIR/run.json. Outputs of failed nodes are left as
-  /// they were.
+  /// When non-empty, publications are copied here after a successful run (atomically, each
+  /// file via a temporary file and a rename), with DIR/run.json. A run with a failed or skipped
+  /// node publishes nothing (every earlier output stays byte for byte, run.json included) and
+  /// writes its record to DIR/run.failed.json instead (removed by the next successful run).
   std::filesystem::path out_dir;
   /// Extra fields merged into run.json (e.g. the planner's `auto` decisions with reasons).
   nlohmann::json run_info = nlohmann::json::object();
@@ -195,6 +197,8 @@ class Executor {
   RunSummary plan();
 
  private:
+  /// The run.json document of `s` with options.run_info merged in, as text.
+  std::string run_json(const RunSummary& s) const;
   const Graph& graph_;
   NodeRunner& runner_;
   ExecutorOptions options_;

@@ -82,7 +82,7 @@ std::string inputs_diff(const IdRecord& before, const ResolvedInputs& now) {
 }
 
 Decision decide(const Node& n, const std::string& key, const ResolvedInputs& in, Cache& cache,
-                const std::set<std::string>& force) {
+                const std::set<std::string>& force, bool verify) {
   Decision d;
   const bool forced = force.count(n.kind) != 0 || force.count(n.id) != 0;
   std::optional<NodeRecord> rec = cache.read_record(key);
@@ -99,6 +99,15 @@ Decision decide(const Node& n, const std::string& key, const ResolvedInputs& in,
       d.reason = Reason::forced;
       d.detail = "--force " + (force.count(n.id) != 0 ? n.id : n.kind);
     } else if (missing.empty()) {
+      if (verify)
+        for (const auto& o : n.outputs)
+          if (!cache.verify_object(rec->outputs.at(o))) {
+            cache.evict_object(rec->outputs.at(o));
+            d.reason = Reason::output_damaged;
+            d.damaged = o;
+            d.detail = fmt::format("output '{}' no longer matched its hash; evicted", o);
+            return d;
+          }
       d.reason = Reason::up_to_date;
       d.record = std::move(rec);
     } else {

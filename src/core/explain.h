@@ -28,6 +28,7 @@ struct Decision {
   Reason reason = Reason::new_node;
   std::string detail;
   std::optional<NodeRecord> record;  ///< set when up to date
+  std::string damaged;               ///< output_damaged: the output whose object was evicted
 };
 
 /// The node key: xxh3-128 over kind, version, params, declared outputs and input hashes.
@@ -40,9 +41,11 @@ std::string params_diff(const nlohmann::json& before, const nlohmann::json& afte
 std::string inputs_diff(const IdRecord& before, const ResolvedInputs& now);
 
 /// Whether node `n` with key `key` is up to date in `cache`, else why it runs (`force`: the
-/// kinds and ids of --force).
+/// kinds and ids of --force). `verify`: a cached node's output objects are rehashed
+/// (Cache::verify_object) and a damaged one is evicted, making the node run (output_damaged);
+/// plans (status, --dry-run) only check that the objects are present.
 Decision decide(const Node& n, const std::string& key, const ResolvedInputs& in, Cache& cache,
-                const std::set<std::string>& force);
+                const std::set<std::string>& force, bool verify);
 
 /// Why node `n` would run when an upstream node (`stale_dep`) would run first and its key cannot
 /// be computed yet: a reason known without the key (forced, new, version or params changed),

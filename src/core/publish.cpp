@@ -3,6 +3,11 @@
 
 #include <fcntl.h>
 #include <stdio.h>
+#include <sys/file.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
 
 #include <string_view>
 #include <vector>
@@ -20,11 +25,13 @@ namespace {
 /// Snakemake's flag file in directory outputs (written after a job; not an output of ours).
 constexpr std::string_view kSnakemakeFlag = ".snakemake_timestamp";
 
-/// Copies `from` (an object file) to `to` atomically unless `to` already holds the same bytes.
-void publish_file(Cache& cache, const fs::path& from, const fs::path& to, bool durable) {
+/// Copies `from` (object file `name`, checked intact) to `to` atomically unless `to` already
+/// holds the same bytes (its digest is the object's name, so only `to` is hashed).
+void publish_file(Cache& cache, const fs::path& from, const std::string& name, const fs::path& to,
+                  bool durable) {
   std::error_code ec;
   if (fs::is_regular_file(to, ec) && fs::file_size(to, ec) == fs::file_size(from, ec) &&
-      hash_file(to) == hash_file(from))
+      name.rfind(hash_file(to), 0) == 0)
     return;
   fs::create_directories(to.parent_path(), ec);
   if (ec) fail("{}: cannot create output folder: {}", to.parent_path().string(), ec.message());
@@ -188,22 +195,44 @@ bool is_within(const fs::path& path, const fs::path& prefix) {
 
 }  // namespace
 
+namespace {
+
+/// The object that publication `p` places (empty when its node neither ran nor was cached).
+std::string published_object(const Publication& p, const RunSummary& summary) {
+  const NodeResult* r = nullptr;
+  for (const auto& n : summary.nodes)
+    if (n.id == p.from.node) r = &n;
+  if (r == nullptr || (r->state != NodeState::ran && r->state != NodeState::cached)) return {};
+  auto it = r->outputs.find(p.from.output);
+  return it == r->outputs.end() ? std::string() : it->second;
+}
+
+}  // namespace
+
 void publish(const Graph& graph, Cache& cache, const RunSummary& summary, const fs::path& out,
              bool durable, Published& published) {
   const auto& pubs = graph.publications();
+  // Every object is checked (a memoised rehash: those made or checked earlier in this run are
+  // not read again) before any is placed, so a damaged object never reaches `out`.
+  for (const Publication& p : pubs) {
+    const std::string name = published_object(p, summary);
+    if (name.empty() || cache.verify_object(name)) continue;
+    cache.evict_object(name);
+    const Node* n = graph.find(p.from.node);
+    fail(
+        "node '{}' ({}): its output '{}' was damaged in the cache during this run; evicted it "
+        "and published nothing; run again to recompute it",
+        p.from.node, n != nullptr ? n->kind : "?", p.from.output);
+  }
   for (std::size_t k = 0; k < pubs.size(); ++k) {
     const Publication& p = pubs[k];
     const fs::path dest = out / p.to;
     published[dest.parent_path()].insert(dest.filename().string());
-    const NodeResult* r = nullptr;
-    for (const auto& n : summary.nodes)
-      if (n.id == p.from.node) r = &n;
-    if (r == nullptr || (r->state != NodeState::ran && r->state != NodeState::cached)) continue;
-    auto it = r->outputs.find(p.from.output);
-    if (it == r->outputs.end()) continue;
-    const fs::path object = cache.object_path(it->second);
+    const std::string name = published_object(p, summary);
+    if (name.empty()) continue;
+    const fs::path object = cache.object_path(name);
     if (!is_dir_output(p.from.output)) {
-      publish_file(cache, object, dest, durable);
+      publish_file(cache, object, name, dest, durable);
       continue;
     }
     // A folder is replaced as a whole (no frames left over from a longer rotation), keeping
@@ -220,6 +249,18 @@ void publish(const Graph& graph, Cache& cache, const RunSummary& summary, const 
       return false;
     });
   }
+}
+
+FolderLock::FolderLock(const fs::path& dir) {
+  fd_ = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+  if (fd_ < 0) fail("{}: cannot open the output folder: {}", dir.string(), std::strerror(errno));
+  while (::flock(fd_, LOCK_EX) != 0)
+    if (errno != EINTR) fail("{}: cannot lock the output folder: {}", dir.string(),
+                             std::strerror(errno));
+}
+
+FolderLock::~FolderLock() {
+  if (fd_ >= 0) ::close(fd_);
 }
 
 void remove_publish_debris(const Published& published) {

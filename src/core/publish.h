@@ -29,6 +29,19 @@ using Published = std::map<std::filesystem::path, std::set<std::string>>;
 void publish(const Graph& graph, Cache& cache, const RunSummary& summary,
              const std::filesystem::path& out, bool durable, Published& published);
 
+/// An exclusive flock() on a folder (not on a file inside it, which would become an output),
+/// held for the object's lifetime: runs publishing into the same --out take turns.
+class FolderLock {
+ public:
+  explicit FolderLock(const std::filesystem::path& dir);
+  ~FolderLock();
+  FolderLock(const FolderLock&) = delete;
+  FolderLock& operator=(const FolderLock&) = delete;
+
+ private:
+  int fd_ = -1;
+};
+
 /// Removes "NAME.tmp.*" files and folders that an interrupted run left beside published
 /// outputs NAME.
 void remove_publish_debris(const Published& published);

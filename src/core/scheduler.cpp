@@ -148,6 +148,12 @@ class Session {
           const auto& o = std::get<NodeOutputRef>(ref);
           const NodeResult& up = results_[graph_.index_of(o.node)];
           const std::string& object = up.outputs.at(o.output);
+          // In a run every input object is checked before a stage reads it (memoised: an
+          // object made or checked earlier in this run is not hashed again).
+          if (update_stat_cache && !cache_.verify_object(object))
+            fail("input '{}' (output '{}' of node '{}') was damaged in the cache during this run; "
+                 "run again to recompute it",
+                 slot.name, o.output, o.node);
           refs.emplace_back(o.node + ":" + o.output, "obj:" + object);
           paths.push_back(cache_.object_path(object));
         }
@@ -156,6 +162,14 @@ class Session {
       in.paths[slot.name] = std::move(paths);
     }
     return in;
+  }
+
+  /// Says that node `n`'s cached output `output` was damaged and evicted (so it runs again).
+  void warn_damaged(const Node& n, const std::string& output) {
+    printer_->line(fmt::format(
+        "warning: node '{}' ({}{}): its cached output '{}' was damaged (its bytes no longer "
+        "match their hash); evicted it, the node runs again",
+        n.id, n.kind, n.location.empty() ? "" : ", " + n.location, output));
   }
 
   void plan_node(std::size_t i) {
@@ -184,9 +198,10 @@ class Session {
       return;
     }
     r.key = compute_key(n, in);
-    Decision d = decide(n, r.key, in, cache_, options_.force);
+    Decision d = decide(n, r.key, in, cache_, options_.force, printer_ != nullptr);
     r.reason = d.reason;
     r.detail = d.detail;
+    if (!d.damaged.empty()) warn_damaged(n, d.damaged);
     if (d.reason == Reason::up_to_date) {
       r.state = NodeState::cached;
       r.outputs = d.record->outputs;
@@ -267,9 +282,10 @@ class Session {
       return;
     }
     r.key = compute_key(n, in);
-    Decision d = decide(n, r.key, in, cache_, options_.force);
+    Decision d = decide(n, r.key, in, cache_, options_.force, true);
     r.reason = d.reason;
     r.detail = d.detail;
+    if (!d.damaged.empty()) warn_damaged(n, d.damaged);
     if (d.reason == Reason::up_to_date) {
       r.state = NodeState::cached;
       r.outputs = d.record->outputs;

@@ -14,118 +14,14 @@
 #include "base/error.h"
 #include "base/files.h"
 #include "core/cache.h"
+#include "executor_fixture.h"
 
 using namespace relight;
 using namespace relight::core;
+using namespace relight::core::test;
 namespace fs = std::filesystem;
 
 namespace {
-
-class Fixture {
- public:
-  Fixture() {
-    std::random_device rd;
-    root = fs::temp_directory_path() / ("relight-core-test-" + std::to_string(rd()));
-    fs::create_directories(root);
-  }
-  ~Fixture() {
-    std::error_code ec;
-    fs::remove_all(root, ec);
-  }
-  Fixture(const Fixture&) = delete;
-  Fixture& operator=(const Fixture&) = delete;
-
-  void write(const std::string& name, const std::string& text) {
-    fs::create_directories((root / name).parent_path());
-    std::ofstream(root / name, std::ios::binary) << text;
-  }
-  std::string read(const std::string& name) const { return read_file_text(root / name); }
-
-  ExecutorOptions options() const {
-    ExecutorOptions o;
-    o.cache_dir = root / "cache";
-    o.out_dir = root / "out";
-    o.status_is_tty = false;
-    o.lock_timeout_seconds = 0;
-    o.durable = false;  // fsync costs ~10 ms here; crash safety is tested by e2e with it on
-    return o;
-  }
-
-  RunSummary run(const Graph& g, ExecutorOptions o) {
-    std::FILE* f = std::tmpfile();
-    REQUIRE(f != nullptr);
-    o.status_stream = f;
-    runner.reset();
-    Executor e(g, runner, o);
-    RunSummary s = e.run();
-    output = slurp(f);
-    return s;
-  }
-  RunSummary run(const Graph& g) { return run(g, options()); }
-  RunSummary plan(const Graph& g, ExecutorOptions o) {
-    Executor e(g, runner, o);
-    return e.plan();
-  }
-  RunSummary plan(const Graph& g) { return plan(g, options()); }
-
-  static std::string slurp(std::FILE* f) {
-    std::rewind(f);
-    std::string text;
-    char buf[4096];
-    std::size_t n;
-    while ((n = std::fread(buf, 1, sizeof buf, f)) > 0) text.append(buf, n);
-    std::fclose(f);
-    return text;
-  }
-
-  fs::path root;
-  testexec::ToyRunner runner;
-  std::string output;  ///< status text of the last run
-};
-
-Node toy(std::string id, std::string kind, nlohmann::json params = nlohmann::json::object(),
-         std::vector<InputSlot> inputs = {}, std::vector<std::string> outputs = {"out.txt"}) {
-  Node n;
-  n.id = std::move(id);
-  n.kind = std::move(kind);
-  n.version = 1;
-  n.params = std::move(params);
-  n.inputs = std::move(inputs);
-  n.outputs = std::move(outputs);
-  n.location = "pipe.yaml:" + std::to_string(n.id.size()) + ":3";
-  return n;
-}
-
-/// src <- a.txt; up, len <- src; tail <- len; c (constant); all <- up, c; indep (constant).
-struct Shape {
-  std::string c_text = "k";
-  int up_version = 1;
-  std::string c_kind = "constant";
-};
-
-Graph standard_graph(const fs::path& root, const Shape& s = {}) {
-  Graph g;
-  g.add(toy("src", "concat", {}, {{"in", {source(root / "a.txt")}}}));
-  Node up = toy("up", "upper", {}, {{"in", {output_of("src", "out.txt")}}});
-  up.version = s.up_version;
-  g.add(up);
-  g.add(toy("len", "length", {}, {{"in", {output_of("src", "out.txt")}}}));
-  g.add(toy("tail", "upper", {}, {{"in", {output_of("len", "out.txt")}}}));
-  g.add(toy("c", s.c_kind, {{"text", s.c_text}, {"message", "no light found"}}));
-  g.add(toy("all", "concat", {{"sep", "|"}},
-            {{"a", {output_of("up", "out.txt"), output_of("c", "out.txt")}}}));
-  g.add(toy("indep", "constant", {{"text", "i"}}));
-  g.publish("all", "out.txt", "all.txt");
-  g.publish("tail", "out.txt", "sub/tail.txt");
-  return g;
-}
-
-const NodeResult& result(const RunSummary& s, const std::string& id) {
-  for (const auto& r : s.nodes)
-    if (r.id == id) return r;
-  FAIL("no node " << id);
-  return s.nodes.front();
-}
 
 void set_mtime_past(const fs::path& p, int seconds_ago) {
   fs::last_write_time(p, fs::file_time_type::clock::now() - std::chrono::seconds(seconds_ago));
@@ -251,8 +147,11 @@ TEST_CASE("executor: after a failing node, independent nodes finish and the reru
   CHECK(fx.output.find("1 node failed: c; 1 skipped because an input failed: all\n"
                        "ran 6 of 7 nodes (0 cached) in ") != std::string::npos);
   CHECK(verify_cache(fx.root / "cache").empty());
+  // A failed run publishes nothing (not even the outputs of nodes that ran), only its record.
   CHECK_FALSE(fs::exists(fx.root / "out/all.txt"));
-  CHECK(fx.read("out/sub/tail.txt") == "6\n");
+  CHECK_FALSE(fs::exists(fx.root / "out/sub/tail.txt"));
+  CHECK_FALSE(fs::exists(fx.root / "out/run.json"));
+  CHECK(nlohmann::json::parse(fx.read("out/run.failed.json")).at("failed") == 1);
 
   s = fx.run(standard_graph(fx.root));
   CHECK(s.ok());
@@ -260,6 +159,8 @@ TEST_CASE("executor: after a failing node, independent nodes finish and the reru
   CHECK(fx.runner.runs("c") == 1);
   CHECK(fx.runner.runs("all") == 1);
   CHECK(fx.read("out/all.txt") == "HELLO\n|k");
+  CHECK(fx.read("out/sub/tail.txt") == "6\n");
+  CHECK_FALSE(fs::exists(fx.root / "out/run.failed.json"));  // a good run removes it
 }
 
 TEST_CASE("executor: a failed run leaves earlier published outputs and the cache intact") {
@@ -268,9 +169,17 @@ TEST_CASE("executor: a failed run leaves earlier published outputs and the cache
   fx.run(standard_graph(fx.root));
   Shape broken;
   broken.c_kind = "fail";
+  const std::string run_json = fx.read("out/run.json");
+  const std::string tail = fx.read("out/sub/tail.txt");
+  // The broken run also changes the source, so "tail" reruns with new bytes: still not published.
+  fx.write("a.txt", "hello, world\n");
   CHECK_FALSE(fx.run(standard_graph(fx.root, broken)).ok());
+  CHECK(fx.output.find("left as they were") != std::string::npos);
   CHECK(fx.read("out/all.txt") == "HELLO\n|k");
+  CHECK(fx.read("out/sub/tail.txt") == tail);
+  CHECK(fx.read("out/run.json") == run_json);
   CHECK(verify_cache(fx.root / "cache").empty());
+  fx.write("a.txt", "hello\n");
   // The good graph is still entirely cached.
   CHECK(fx.run(standard_graph(fx.root)).cached == 7);
 }
