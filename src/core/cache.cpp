@@ -168,7 +168,7 @@ void Cache::lock(double timeout_seconds, std::FILE* status, bool shared) {
       std::fflush(status);
       told = true;
     }
-    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));  // a waiting run starts soon
   }
   // Shared holders are many: they clear the pid so a waiting whole run says "another process".
   if (shared) {
@@ -177,6 +177,16 @@ void Cache::lock(double timeout_seconds, std::FILE* status, bool shared) {
   }
   const std::string pid = std::to_string(::getpid()) + "\n";
   if (::ftruncate(lock_fd_, 0) == 0) (void)::pwrite(lock_fd_, pid.data(), pid.size(), 0);
+}
+
+bool Cache::open_existing(double lock_timeout_seconds, std::string_view done) {
+  std::error_code ec;
+  if (!fs::exists(dir_, ec)) return false;
+  if (!exists())
+    fail("{}: not a relight cache (no CACHEDIR.TAG); nothing was {}", dir_.string(), done);
+  lock(lock_timeout_seconds, stdout);
+  wipe_debris();
+  return true;
 }
 
 void Cache::wipe_debris() {
@@ -239,7 +249,17 @@ void Cache::save_stat_cache(bool merge) {
         files[path] = {{"size", e.size}, {"mtime_ns", e.mtime_ns}, {"hash", e.hash}};
   }
   nlohmann::json j = {{"format", 1}, {"files", files}};
-  write_atomic(dir_ / "stat-cache.json", j.dump(1), "statcache");
+  const std::string text = j.dump(1);
+  // Unchanged (a cached run): not rewritten, which saves a flush while other runs wait.
+  std::error_code ec;
+  const fs::path path = dir_ / "stat-cache.json";
+  if (fs::file_size(path, ec) == text.size() && !ec) {
+    try {
+      if (read_file_text(path) == text) return;
+    } catch (const std::exception&) {
+    }
+  }
+  write_atomic(path, text, "statcache");
 }
 
 std::string Cache::source_hash(const fs::path& path, bool update) {
@@ -370,6 +390,17 @@ std::string Cache::commit_object(const fs::path& produced, const std::string& ou
   std::lock_guard<std::mutex> guard(mutex_);
   verified_[name] = true;  // hashed just now
   return name;
+}
+
+std::vector<std::string> Cache::record_keys() const {
+  std::vector<std::string> keys;
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator(dir_ / "nodes", ec)) {
+    const std::string name = e.path().filename().string();
+    if (is_temporary_name(name) || e.path().extension() != ".json") continue;
+    keys.push_back(e.path().stem().string());
+  }
+  return keys;
 }
 
 std::optional<NodeRecord> Cache::read_record(const std::string& key) const {

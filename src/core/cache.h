@@ -69,6 +69,11 @@ class Cache {
   /// kernel when the process dies.
   void lock(double timeout_seconds, std::FILE* status, bool shared = false);
 
+  /// For `clean` and `verify`: false when the folder does not exist (an empty cache), a
+  /// UserError "DIR: not a relight cache (no CACHEDIR.TAG); nothing was <done>" when it is not a
+  /// cache; else takes the lock (exclusive, printing the wait on stdout) and wipes debris.
+  bool open_existing(double lock_timeout_seconds, std::string_view done);
+
   /// Removes debris of interrupted runs: tmp/ contents and temporary files beside records.
   /// Call only while holding the lock.
   void wipe_debris();
@@ -78,6 +83,7 @@ class Cache {
   /// Writes the stat cache atomically (only entries for files not modified within the last
   /// second are kept, so a file rewritten within the clock's granularity is rehashed).
   /// `merge`: first adds the entries another process saved meanwhile (for shared-lock runs).
+  /// A file that already holds exactly these entries is not rewritten.
   void save_stat_cache(bool merge = false);
   /// Content hash of a source file, from the stat cache when path, size and mtime (ns) match,
   /// else by reading it. Thread-safe. Throws UserError naming the file when it is missing or
@@ -110,6 +116,8 @@ class Cache {
   /// record that names new objects.
   void sync_objects();
 
+  /// Keys of the node records in nodes/ (temporary files excluded).
+  std::vector<std::string> record_keys() const;
   /// The record of node key `key`, or nullopt when absent or unreadable.
   std::optional<NodeRecord> read_record(const std::string& key) const;
   /// Writes the record of `record.key` atomically (call after its objects are committed).

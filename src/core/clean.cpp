@@ -14,18 +14,6 @@ namespace fs = std::filesystem;
 
 namespace {
 
-/// Keys of node records in nodes/ (temporary files excluded).
-std::vector<std::string> record_keys(const fs::path& dir) {
-  std::vector<std::string> keys;
-  std::error_code ec;
-  for (const auto& e : fs::directory_iterator(dir / "nodes", ec)) {
-    const std::string name = e.path().filename().string();
-    if (is_temporary_name(name) || e.path().extension() != ".json") continue;
-    keys.push_back(e.path().stem().string());
-  }
-  return keys;
-}
-
 std::uint64_t size_of(const fs::path& p) {
   std::error_code ec;
   if (fs::is_regular_file(fs::symlink_status(p, ec))) return fs::file_size(p, ec);
@@ -40,13 +28,9 @@ std::uint64_t size_of(const fs::path& p) {
 
 CleanReport clean_cache(const fs::path& cache_dir, double lock_timeout_seconds) {
   CleanReport report;
-  std::error_code ec;
-  if (!fs::exists(cache_dir, ec)) return report;
   Cache cache(cache_dir, nullptr);
-  if (!cache.exists())
-    fail("{}: not a relight cache (no CACHEDIR.TAG); nothing was removed", cache_dir.string());
-  cache.lock(lock_timeout_seconds, stdout);
-  cache.wipe_debris();
+  if (!cache.open_existing(lock_timeout_seconds, "removed")) return report;
+  std::error_code ec;
 
   // The current result of each node id is the record its id record points to; older records
   // (superseded keys) and records whose objects are gone are dropped.
@@ -60,7 +44,7 @@ CleanReport clean_cache(const fs::path& cache_dir, double lock_timeout_seconds) 
     }
   }
   std::set<std::string> referenced;
-  for (const std::string& key : record_keys(cache_dir)) {
+  for (const std::string& key : cache.record_keys()) {
     std::optional<NodeRecord> rec = cache.read_record(key);
     bool keep = rec.has_value() && live_keys.count(key) != 0;
     if (keep)
@@ -86,7 +70,7 @@ CleanReport clean_cache(const fs::path& cache_dir, double lock_timeout_seconds) 
 std::vector<std::string> verify_cache(const fs::path& cache_dir) {
   std::vector<std::string> problems;
   Cache cache(cache_dir, nullptr);
-  for (const std::string& key : record_keys(cache_dir)) {
+  for (const std::string& key : cache.record_keys()) {
     const fs::path path = cache_dir / "nodes" / (key + ".json");
     std::optional<NodeRecord> rec = cache.read_record(key);
     if (!rec) {

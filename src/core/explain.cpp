@@ -19,6 +19,40 @@ void flatten(const nlohmann::json& j, const std::string& prefix,
   out[prefix.empty() ? "(params)" : prefix] = j.dump();
 }
 
+
+/// "--force ID" or "--force KIND" when --force names node `n`, else "".
+std::string forced_by(const Node& n, const std::set<std::string>& force) {
+  if (force.count(n.id) != 0) return "--force " + n.id;
+  if (force.count(n.kind) != 0) return "--force " + n.kind;
+  return "";
+}
+
+/// Sets a reason known without the node key and returns true: `forced`, else from the id record
+/// a new node, another stage kind (when `check_kind`), version or params. False otherwise (then
+/// `idr` is set).
+bool reason_before_key(const Node& n, const std::optional<IdRecord>& idr,
+                       const std::string& forced, bool check_kind, Reason& reason,
+                       std::string& detail) {
+  if (!forced.empty()) {
+    reason = Reason::forced;
+    detail = forced;
+  } else if (!idr) {
+    reason = Reason::new_node;
+  } else if (check_kind && idr->kind != n.kind) {
+    reason = Reason::other_changed;
+    detail = fmt::format("stage kind {} -> {}", idr->kind, n.kind);
+  } else if (idr->version != n.version) {
+    reason = Reason::version_changed;
+    detail = fmt::format("{} version {} -> {}", n.kind, idr->version, n.version);
+  } else if (idr->params != n.params) {
+    reason = Reason::params_changed;
+    detail = params_diff(idr->params, n.params);
+  } else {
+    return false;
+  }
+  return true;
+}
+
 }  // namespace
 
 std::string compute_key(const Node& n, const ResolvedInputs& in) {
@@ -84,7 +118,7 @@ std::string inputs_diff(const IdRecord& before, const ResolvedInputs& now) {
 Decision decide(const Node& n, const std::string& key, const ResolvedInputs& in, Cache& cache,
                 const std::set<std::string>& force, bool verify) {
   Decision d;
-  const bool forced = force.count(n.kind) != 0 || force.count(n.id) != 0;
+  const std::string forced = forced_by(n, force);
   std::optional<NodeRecord> rec = cache.read_record(key);
   if (rec) {
     std::string missing;
@@ -95,9 +129,9 @@ Decision decide(const Node& n, const std::string& key, const ResolvedInputs& in,
         break;
       }
     }
-    if (forced) {
+    if (!forced.empty()) {
       d.reason = Reason::forced;
-      d.detail = "--force " + (force.count(n.id) != 0 ? n.id : n.kind);
+      d.detail = forced;
     } else if (missing.empty()) {
       if (verify)
         for (const auto& o : n.outputs)
@@ -118,24 +152,9 @@ Decision decide(const Node& n, const std::string& key, const ResolvedInputs& in,
     }
     return d;
   }
-  if (forced) {
-    d.reason = Reason::forced;
-    d.detail = "--force " + (force.count(n.id) != 0 ? n.id : n.kind);
-    return d;
-  }
   std::optional<IdRecord> idr = cache.read_id_record(n.id);
-  if (!idr) {
-    d.reason = Reason::new_node;
-  } else if (idr->kind != n.kind) {
-    d.reason = Reason::other_changed;
-    d.detail = fmt::format("stage kind {} -> {}", idr->kind, n.kind);
-  } else if (idr->version != n.version) {
-    d.reason = Reason::version_changed;
-    d.detail = fmt::format("{} version {} -> {}", n.kind, idr->version, n.version);
-  } else if (idr->params != n.params) {
-    d.reason = Reason::params_changed;
-    d.detail = params_diff(idr->params, n.params);
-  } else if (std::string diff = inputs_diff(*idr, in); !diff.empty()) {
+  if (reason_before_key(n, idr, forced, true, d.reason, d.detail)) return d;
+  if (std::string diff = inputs_diff(*idr, in); !diff.empty()) {
     d.reason = Reason::input_changed;
     d.detail = diff;
   } else if (idr->outputs != n.outputs) {
@@ -152,26 +171,13 @@ Decision decide(const Node& n, const std::string& key, const ResolvedInputs& in,
 StaleUpstream explain_stale_upstream(const Node& n, const std::string& stale_dep, Cache& cache,
                                      const std::set<std::string>& force) {
   StaleUpstream r;
-  std::optional<IdRecord> idr = cache.read_id_record(n.id);
-  const bool forced = force.count(n.kind) != 0 || force.count(n.id) != 0;
-  r.state = NodeState::would_run;
-  if (forced) {
-    r.reason = Reason::forced;
-    r.detail = "--force " + (force.count(n.id) != 0 ? n.id : n.kind);
-  } else if (!idr) {
-    r.reason = Reason::new_node;
-  } else if (idr->version != n.version) {
-    r.reason = Reason::version_changed;
-    r.detail = fmt::format("{} version {} -> {}", n.kind, idr->version, n.version);
-  } else if (idr->params != n.params) {
-    r.reason = Reason::params_changed;
-    r.detail = params_diff(idr->params, n.params);
-  } else {
-    r.state = NodeState::maybe_run;
-    r.reason = Reason::input_changed;
-    r.detail =
-        fmt::format("node '{}' upstream would run; reruns only if its output changes", stale_dep);
-  }
+  if (reason_before_key(n, cache.read_id_record(n.id), forced_by(n, force), false, r.reason,
+                        r.detail))
+    return r;  // would_run
+  r.state = NodeState::maybe_run;
+  r.reason = Reason::input_changed;
+  r.detail =
+      fmt::format("node '{}' upstream would run; reruns only if its output changes", stale_dep);
   return r;
 }
 

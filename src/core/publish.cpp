@@ -25,6 +25,15 @@ namespace {
 /// Snakemake's flag file in directory outputs (written after a job; not an output of ours).
 constexpr std::string_view kSnakemakeFlag = ".snakemake_timestamp";
 
+/// Gives a published copy (made from a read-only object) the usual rw-r--r-- permissions.
+void make_user_file(const fs::path& path) {
+  std::error_code ec;
+  fs::permissions(path,
+                  fs::perms::owner_read | fs::perms::owner_write | fs::perms::group_read |
+                      fs::perms::others_read,
+                  ec);
+}
+
 /// Copies `from` (object file `name`, checked intact) to `to` atomically unless `to` already
 /// holds the same bytes (its digest is the object's name, so only `to` is hashed).
 void publish_file(Cache& cache, const fs::path& from, const std::string& name, const fs::path& to,
@@ -38,10 +47,7 @@ void publish_file(Cache& cache, const fs::path& from, const std::string& name, c
   const fs::path tmp = temporary_path_beside(to);
   fs::copy_file(from, tmp, fs::copy_options::overwrite_existing, ec);
   if (ec) fail("{}: cannot write output: {}", to.string(), ec.message());
-  fs::permissions(tmp,
-                  fs::perms::owner_read | fs::perms::owner_write | fs::perms::group_read |
-                      fs::perms::others_read,
-                  ec);
+  make_user_file(tmp);
   if (durable) sync_path(tmp);
   cache.fault("publish.before_rename");
   fs::rename(tmp, to, ec);
@@ -92,10 +98,7 @@ void place(const fs::path& from, const fs::path& to, Placement how) {
   }
   fs::copy_file(from, to, fs::copy_options::overwrite_existing, ec);
   if (ec) fail("{}: cannot write: {}", to.string(), ec.message());
-  fs::permissions(to,
-                  fs::perms::owner_read | fs::perms::owner_write | fs::perms::group_read |
-                      fs::perms::others_read,
-                  ec);
+  make_user_file(to);
 }
 
 /// True when `to` already is what place(from, to, how) would make.

@@ -172,6 +172,24 @@ class Session {
         n.id, n.kind, n.location.empty() ? "" : ", " + n.location, output));
   }
 
+  /// Computes node i's key and decision: sets its result's key, reason and detail, and when it
+  /// is up to date its state (cached), outputs and recorded time. `verify`: see decide().
+  Decision decide_node(std::size_t i, const ResolvedInputs& in, bool verify) {
+    const Node& n = graph_.nodes()[i];
+    NodeResult& r = results_[i];
+    r.key = compute_key(n, in);
+    Decision d = decide(n, r.key, in, cache_, options_.force, verify);
+    r.reason = d.reason;
+    r.detail = d.detail;
+    if (!d.damaged.empty()) warn_damaged(n, d.damaged);
+    if (d.reason == Reason::up_to_date) {
+      r.state = NodeState::cached;
+      r.outputs = d.record->outputs;
+      r.seconds = d.record->seconds;
+    }
+    return d;
+  }
+
   void plan_node(std::size_t i) {
     const Node& n = graph_.nodes()[i];
     NodeResult& r = results_[i];
@@ -197,16 +215,8 @@ class Session {
       r.detail = e.what();
       return;
     }
-    r.key = compute_key(n, in);
-    Decision d = decide(n, r.key, in, cache_, options_.force, printer_ != nullptr);
-    r.reason = d.reason;
-    r.detail = d.detail;
-    if (!d.damaged.empty()) warn_damaged(n, d.damaged);
-    if (d.reason == Reason::up_to_date) {
-      r.state = NodeState::cached;
-      r.outputs = d.record->outputs;
-      r.seconds = d.record->seconds;
-    } else {
+    const Decision d = decide_node(i, in, printer_ != nullptr);
+    if (d.reason != Reason::up_to_date) {
       r.state = NodeState::would_run;
       if (modes_[i] == Mode::lookup)
         fail(
@@ -281,15 +291,7 @@ class Session {
       printer_->node_failed(n.id, n.kind, n.location, r.error, 0);
       return;
     }
-    r.key = compute_key(n, in);
-    Decision d = decide(n, r.key, in, cache_, options_.force, true);
-    r.reason = d.reason;
-    r.detail = d.detail;
-    if (!d.damaged.empty()) warn_damaged(n, d.damaged);
-    if (d.reason == Reason::up_to_date) {
-      r.state = NodeState::cached;
-      r.outputs = d.record->outputs;
-      r.seconds = d.record->seconds;
+    if (decide_node(i, in, true).reason == Reason::up_to_date) {
       std::optional<IdRecord> idr = cache_.read_id_record(n.id);
       if (!idr || idr->key != r.key) cache_.write_id_record(make_id_record(n, r.key, in));
       printer_->node_cached();

@@ -25,11 +25,8 @@ namespace {
 /// For each object name: who names it ("node 'ID' (KIND): cached output 'NAME'").
 std::map<std::string, std::vector<std::string>> object_owners(Cache& cache) {
   std::map<std::string, std::vector<std::string>> owners;
-  std::error_code ec;
-  for (const auto& e : fs::directory_iterator(cache.dir() / "nodes", ec)) {
-    const std::string file = e.path().filename().string();
-    if (is_temporary_name(file) || e.path().extension() != ".json") continue;
-    const std::optional<NodeRecord> rec = cache.read_record(e.path().stem().string());
+  for (const std::string& key : cache.record_keys()) {
+    const std::optional<NodeRecord> rec = cache.read_record(key);
     if (!rec) continue;
     for (const auto& [output, object] : rec->outputs)
       owners[object].push_back(
@@ -42,13 +39,9 @@ std::map<std::string, std::vector<std::string>> object_owners(Cache& cache) {
 
 VerifyReport verify_and_evict(const fs::path& cache_dir, double lock_timeout_seconds) {
   VerifyReport report;
-  std::error_code ec;
-  if (!fs::exists(cache_dir, ec)) return report;
   Cache cache(cache_dir, nullptr);
-  if (!cache.exists())
-    fail("{}: not a relight cache (no CACHEDIR.TAG); nothing was checked", cache_dir.string());
-  cache.lock(lock_timeout_seconds, stdout);
-  cache.wipe_debris();
+  if (!cache.open_existing(lock_timeout_seconds, "checked")) return report;
+  std::error_code ec;
   const auto owners = object_owners(cache);
   std::vector<std::string> names;
   for (const auto& e : fs::directory_iterator(cache_dir / "objects", ec)) {

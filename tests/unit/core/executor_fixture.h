@@ -16,19 +16,25 @@ namespace relight::core::test {
 
 namespace fs = std::filesystem;
 
-class Fixture {
- public:
-  Fixture() {
+/// A fresh folder under the system's temporary folder, removed with everything in it.
+struct TempDir {
+  explicit TempDir(const std::string& prefix = "relight-core-test-") {
     std::random_device rd;
-    root = fs::temp_directory_path() / ("relight-core-test-" + std::to_string(rd()));
+    root = fs::temp_directory_path() / (prefix + std::to_string(rd()));
     fs::create_directories(root);
   }
-  ~Fixture() {
+  ~TempDir() {
     std::error_code ec;
     fs::remove_all(root, ec);
   }
-  Fixture(const Fixture&) = delete;
-  Fixture& operator=(const Fixture&) = delete;
+  TempDir(const TempDir&) = delete;
+  TempDir& operator=(const TempDir&) = delete;
+  fs::path root;
+};
+
+/// A scratch folder with a cache and an output folder, and a toy runner that counts runs.
+class Fixture : public TempDir {
+ public:
 
   void write(const std::string& name, const std::string& text) {
     fs::create_directories((root / name).parent_path());
@@ -73,7 +79,6 @@ class Fixture {
     return text;
   }
 
-  fs::path root;
   testexec::ToyRunner runner;
   std::string output;  ///< status text of the last run
 };

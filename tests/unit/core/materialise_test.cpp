@@ -15,6 +15,7 @@
 #include "base/error.h"
 #include "base/files.h"
 #include "core/executor.h"
+#include "executor_fixture.h"
 
 using namespace relight;
 using namespace relight::core;
@@ -22,18 +23,8 @@ namespace fs = std::filesystem;
 
 namespace {
 
-struct Scratch {
-  Scratch() {
-    std::random_device rd;
-    root = fs::temp_directory_path() / ("relight-materialise-test-" + std::to_string(rd()));
-    fs::create_directories(root);
-  }
-  ~Scratch() {
-    std::error_code ec;
-    fs::remove_all(root, ec);
-  }
-  Scratch(const Scratch&) = delete;
-  Scratch& operator=(const Scratch&) = delete;
+struct Scratch : test::TempDir {
+  Scratch() : TempDir("relight-materialise-test-") {}
 
   void write(const std::string& name, const std::string& text) const {
     std::ofstream(root / name, std::ios::binary) << text;
@@ -55,21 +46,10 @@ struct Scratch {
     std::fclose(f);
     return s;
   }
-  fs::path root;
   testexec::ToyRunner runner;
 };
 
-Node toy(std::string id, std::string kind, nlohmann::json params, std::vector<InputSlot> inputs,
-         std::vector<std::string> outputs = {"out.txt"}) {
-  Node n;
-  n.id = std::move(id);
-  n.kind = std::move(kind);
-  n.version = 1;
-  n.params = std::move(params);
-  n.inputs = std::move(inputs);
-  n.outputs = std::move(outputs);
-  return n;
-}
+using test::toy;
 
 Graph lines_graph(const fs::path& root, const std::string& sep = "") {
   Graph g;

@@ -7,18 +7,13 @@
 #include <string>
 #include <thread>
 
+#include "executor_fixture.h"
+
 using relight::core::StatusPrinter;
 
 namespace {
-std::string slurp(std::FILE* f) {
-  std::rewind(f);
-  std::string text;
-  char buf[4096];
-  std::size_t n;
-  while ((n = std::fread(buf, 1, sizeof buf, f)) > 0) text.append(buf, n);
-  std::fclose(f);
-  return text;
-}
+using relight::core::test::Fixture;
+std::string slurp(std::FILE* f) { return Fixture::slurp(f); }
 }  // namespace
 
 TEST_CASE("status printer: plain lines count finished nodes out of those left to run") {
