@@ -69,6 +69,11 @@ class Cache {
   /// kernel when the process dies.
   void lock(double timeout_seconds, std::FILE* status, bool shared = false);
 
+  /// For `clean` and `verify`: false when the folder does not exist (an empty cache), a
+  /// UserError "DIR: not a relight cache (no CACHEDIR.TAG); nothing was <done>" when it is not a
+  /// cache; else takes the lock (exclusive, printing the wait on stdout) and wipes debris.
+  bool open_existing(double lock_timeout_seconds, std::string_view done);
+
   /// Removes debris of interrupted runs: tmp/ contents and temporary files beside records.
   /// Call only while holding the lock.
   void wipe_debris();
@@ -78,6 +83,7 @@ class Cache {
   /// Writes the stat cache atomically (only entries for files not modified within the last
   /// second are kept, so a file rewritten within the clock's granularity is rehashed).
   /// `merge`: first adds the entries another process saved meanwhile (for shared-lock runs).
+  /// A file that already holds exactly these entries is not rewritten.
   void save_stat_cache(bool merge = false);
   /// Content hash of a source file, from the stat cache when path, size and mtime (ns) match,
   /// else by reading it. Thread-safe. Throws UserError naming the file when it is missing or
@@ -90,9 +96,19 @@ class Cache {
   std::filesystem::path object_path(const std::string& name) const;
   /// True when object `name` is present.
   bool has_object(const std::string& name) const;
+  /// Whether object `name` is present and its bytes still hash to its name (see
+  /// object_matches). Each object is hashed at most once per Cache (one run): later calls
+  /// return the first answer. Thread-safe.
+  bool verify_object(const std::string& name);
+  /// Removes object `name` from objects/ (renamed aside into tmp/ first, so no reader sees half
+  /// of it). Thread-safe.
+  void evict_object(const std::string& name);
+  /// Bytes hashed by verify_object so far.
+  std::uint64_t bytes_verified() const;
   /// Moves a finished output (file, or folder when `is_dir`) into objects/ under its content
-  /// hash plus the extension of `output_name`; returns the object name. When the object is
-  /// already present the produced copy is discarded. Thread-safe.
+  /// hash plus the extension of `output_name`; returns the object name. When an intact object
+  /// of that name is already present the produced copy is discarded; a damaged one is replaced
+  /// (so `--force` repairs it). Thread-safe.
   std::string commit_object(const std::filesystem::path& produced, const std::string& output_name,
                             bool is_dir);
 
@@ -100,6 +116,8 @@ class Cache {
   /// record that names new objects.
   void sync_objects();
 
+  /// Keys of the node records in nodes/ (temporary files excluded).
+  std::vector<std::string> record_keys() const;
   /// The record of node key `key`, or nullopt when absent or unreadable.
   std::optional<NodeRecord> read_record(const std::string& key) const;
   /// Writes the record of `record.key` atomically (call after its objects are committed).
@@ -135,6 +153,8 @@ class Cache {
   mutable std::mutex mutex_;
   std::map<std::string, StatEntry> stat_;
   int hashed_ = 0;
+  std::map<std::string, bool> verified_;  ///< object name -> intact, for verify_object
+  std::uint64_t bytes_verified_ = 0;
 };
 
 /// Name of the id-record file for node id `id` (ids may hold '/', so they are hashed).
@@ -143,6 +163,13 @@ std::string id_record_name(const std::string& id);
 /// Modification time of `path` in nanoseconds since the epoch, and its size, via lstat.
 /// Returns false when the file does not exist (or is not a regular file).
 bool stat_file(const std::filesystem::path& path, std::uint64_t& size, std::int64_t& mtime_ns);
+
+/// Whether the object at `path` holds what its file name `name` says: a file, whose xxh3-128
+/// digest is the first 32 characters of `name` (the rest is the output's extension), or a
+/// folder whose hash_tree is `name`. False when missing, of another type, or unreadable.
+/// `bytes` (optional) receives the number of bytes read.
+bool object_matches(const std::filesystem::path& path, const std::string& name,
+                    std::uint64_t* bytes = nullptr);
 
 /// fsync()s a file or folder (best effort for folders).
 void sync_path(const std::filesystem::path& path);
