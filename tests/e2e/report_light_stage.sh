@@ -121,13 +121,15 @@ check "$page" "${ids[@]}" --status no-work
   sort -k 2) > "$tmp/published2.txt"
 cmp -s "$tmp/published1.txt" "$tmp/published2.txt" || fail "published outputs changed"
 
-# A corrupt image object: the run still succeeds from the cache; the page shows a placeholder.
+# A corrupt image object: the cache catches it (issue 17), the node reruns, the page is whole.
 obj=$(python3 -c "
 import json,sys; d=json.load(open('$tmp/out/run.json'))
 print([n for n in d['nodes'] if n['id']=='cells/tiny_sky'][0]['outputs']['cells.png'])")
+chmod u+w "$tmp/cache/objects/$obj"
 printf 'garbage, not a PNG' | dd of="$tmp/cache/objects/$obj" bs=1 seek=40 conv=notrunc 2> /dev/null
 run || { cat "$tmp/log.txt"; fail "run with a corrupt cached image"; }
-check "$page" --missing "$r cells.png" --status no-work
+grep -q "warning: node 'cells/tiny_sky'" "$tmp/log.txt" || fail "the damaged object was not caught"
+check "$page" --status ok
 
 # A run that stops before any node runs (broken YAML): the previous report.html stays byte for
 # byte, the error is printed with a note that the page is the previous run's; into a new --out
@@ -153,9 +155,9 @@ if "$bin" run "$tmp/broken.yaml" --capture "$tmp/cap/capture.yaml" --out "$tmp/o
 # check, so the stack node fails): the page names the failed node and shows what exists.
 head -c 80 "$tmp/cap/images/light_3.png" > "$tmp/cut.png"
 mv "$tmp/cut.png" "$tmp/cap/images/light_3.png"
+cp "$page" "$tmp/report_good.html"
 if run; then fail "a run with a corrupt input image must fail"; fi
-check "$page" --status failed --id failed --id "$r-basis" --missing frames
-grep -q '<td>stack</td><td>stack</td><td>failed</td>' "$page" || fail "the failed node is not named"
-grep -q 'light_3.png' "$page" || fail "the cause of the failure is not shown"
-if render "$page" "$tmp/dom3.html"; then check "$page" --dom "$tmp/dom3.html"; fi
+# A failed run replaces no output (issue 17, item 3): report.html stays the last good run's.
+cmp -s "$page" "$tmp/report_good.html" || fail "a failed run changed report.html"
+python3 -c "import json,sys; d=json.load(open(sys.argv[1])); assert [n for n in d['nodes'] if n['id']=='stack'][0]['state']=='failed'" "$tmp/out/run.failed.json" || fail "run.failed.json does not name the failed node"
 echo "PASS"
