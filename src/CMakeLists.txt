@@ -9,6 +9,10 @@ target_compile_definitions(relight_manifest PRIVATE RELIGHT_SCHEMA_DIR="${CMAKE_
 relight_area(stages DEPS relight_math relight_io nlohmann_json::nlohmann_json NLopt::nlopt opencv::photo spdlog::spdlog exiv2lib)
 relight_area(synth  DEPS relight_math relight_io relight_manifest yaml-cpp nlohmann_json::nlohmann_json)
 relight_area(cli    DEPS relight_core relight_manifest relight_stages relight_synth CLI11::CLI11 spdlog::spdlog)
+# The table of stage kinds, generated from the RELIGHT_STAGE_KIND markers of the stage files.
+include(stage_table)
+relight_stage_table(relight_cli GLOBS
+  ${CMAKE_SOURCE_DIR}/src/stages/*.cpp ${CMAKE_SOURCE_DIR}/src/synth/*_stage.cpp ${CMAKE_SOURCE_DIR}/src/cli/stage_*.cpp)
 
 add_executable(relight-pipeline ${CMAKE_SOURCE_DIR}/src/main.cpp)
 target_link_libraries(relight-pipeline PRIVATE relight_cli)

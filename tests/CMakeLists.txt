@@ -10,6 +10,7 @@ relight_unit_tests(io       relight_io)
 relight_unit_tests(core     relight_core)
 relight_unit_tests(manifest relight_manifest)
 relight_unit_tests(stages   relight_stages)
+relight_stage_table(test_stages GLOBS ${CMAKE_SOURCE_DIR}/src/stages/*.cpp)  # the area's own kinds
 relight_unit_tests(synth    relight_synth)
 relight_unit_tests(cli      relight_cli)
 

@@ -4,7 +4,6 @@
 
 #include "base/error.h"
 #include "base/strings.h"
-#include "cli/stage_truth.h"
 #include "stages/stage.h"
 
 namespace relight::cli {
@@ -51,10 +50,10 @@ Plan plan_pipeline(const manifest::PipelineManifest& pipeline,
 
 core::Node stage_node(std::string id, std::string_view kind, nlohmann::json params,
                       std::string location) {
-  const stages::StageKind* k = find_pipeline_stage_kind(kind);
+  const stages::StageKind* k = stages::find_stage_kind(kind);
   if (k == nullptr) {
     std::vector<std::string> names;
-    for (const auto& s : stages::stage_kinds()) names.emplace_back(s.name);
+    for (const stages::StageKind* s : stages::stage_kinds()) names.emplace_back(s->name);
     fail("{}: unknown stage kind '{}'{}", location.empty() ? std::string("pipeline") : location,
          kind, did_you_mean(kind, names));
   }

@@ -3,7 +3,6 @@
 #include <fmt/format.h>
 
 #include <algorithm>
-#include <array>
 #include <cmath>
 #include <nlohmann/json.hpp>
 
@@ -13,6 +12,7 @@
 #include "stages/frames.h"
 #include "stages/integrate.h"
 #include "stages/params.h"
+#include "stages/shared_params.h"
 #include "synth/scene.h"
 #include "synth/truth.h"
 
@@ -20,9 +20,6 @@ namespace relight::cli {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
-
-/// Stage kinds of the cli library (constant; bump a version when its output changes).
-constexpr std::array<stages::StageKind, 1> kCliStageKinds = {{{"truth", 1, &run_truth}}};
 
 /// linear_scale of truth/light_stage.json, 1 without the file.
 double read_linear_scale(const stages::StageIO& io) {
@@ -47,13 +44,6 @@ double read_linear_scale(const stages::StageIO& io) {
 }
 
 }  // namespace
-
-const stages::StageKind* find_pipeline_stage_kind(std::string_view name) {
-  if (const stages::StageKind* k = stages::find_stage_kind(name)) return k;
-  for (const auto& k : kCliStageKinds)
-    if (k.name == name) return &k;
-  return nullptr;
-}
 
 void run_truth(const stages::StageIO& io) {
   stages::ParamReader pr("truth", io.params);
@@ -88,5 +78,26 @@ void run_truth(const stages::StageIO& io) {
               fmt::format("truth frame {}/{}", k + 1, w.rotations));
   }
 }
+
+namespace {
+using stages::Arity;
+using stages::ArtifactType;
+constexpr stages::SlotDecl kTruthInputs[] = {
+    {"scene", Arity::one, ArtifactType::scene},
+    {"envmap", Arity::one, ArtifactType::envmap},
+    {"weights", Arity::one, ArtifactType::weights},
+    {"angles", Arity::one, ArtifactType::angles},
+    {"light_stage", Arity::optional, ArtifactType::table},
+};
+constexpr stages::OutputDecl kTruthOutputs[] = {
+    {"frames", "truth_{:04d}.exr", ArtifactType::image, false, true},
+};
+constexpr stages::ParamDecl kTruthParams[] = {
+    stages::kNormaliseParam,
+    stages::kExposureStopsParam,
+};
+}  // namespace
+
+RELIGHT_STAGE_KIND(truth) = {"truth", 1, kTruthInputs, kTruthOutputs, kTruthParams, run_truth};
 
 }  // namespace relight::cli

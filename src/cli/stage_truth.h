@@ -1,15 +1,9 @@
 #pragma once
-/// Stage kinds that live in the cli library because they need src/synth, which the stages
-/// library must not depend on: `truth`, the ground-truth frames of a synthetic capture.
-#include <string_view>
-
+/// Stage kind `truth` lives in the cli library because it needs src/synth, which the stages
+/// library must not depend on (its kind is in the generated table all the same).
 #include "stages/stage.h"
 
 namespace relight::cli {
-
-/// The stage kind called `name`: the stages library's (stages::find_stage_kind) first, then
-/// the cli-level kinds of a constant table (`truth`); nullptr when neither knows it.
-const stages::StageKind* find_pipeline_stage_kind(std::string_view name);
 
 /// Stage `truth`: ground-truth relit frames of a synthetic light-stage capture, in the units
 /// of the relight stage's frames so that evaluate (mode truth) can compare them directly.

@@ -15,6 +15,7 @@
 #include "stages/frames.h"
 #include "stages/image_scale.h"
 #include "stages/params.h"
+#include "stages/shared_params.h"
 
 namespace relight::stages {
 
@@ -117,5 +118,29 @@ void run_background(const StageIO& io) {
   }
   write_frame_set_index(dir, in.angles_deg);
 }
+
+namespace {
+constexpr SlotDecl kBackgroundInputs[] = {
+    {"relit", Arity::one, ArtifactType::frames},
+    {"envmap", Arity::one, ArtifactType::envmap},
+    {"mask", Arity::one, ArtifactType::image},
+};
+constexpr OutputDecl kBackgroundOutputs[] = {
+    {"frames", "frames/", ArtifactType::frames},
+};
+constexpr ParamDecl kBackgroundParams[] = {
+    {.name = "fov_deg",
+     .type = ParamType::number,
+     .default_json = R"(53.13010235415598)",
+     .lo = 1.0,
+     .hi = 179.0,
+     .user = true,
+     .doc = "Horizontal field of view of the background's pinhole, degrees."},
+    kImageScaleParam,
+};
+}  // namespace
+
+RELIGHT_STAGE_KIND(background) = {
+    "background", 2, kBackgroundInputs, kBackgroundOutputs, kBackgroundParams, run_background};
 
 }  // namespace relight::stages

@@ -69,4 +69,17 @@ void run_collect_directions(const StageIO& io) {
   write_file_atomic(io.output("highlights.json"), out.dump(1));
 }
 
+namespace {
+constexpr SlotDecl kCollectDirectionsInputs[] = {
+    {"lights", Arity::many, ArtifactType::light},
+};
+constexpr OutputDecl kCollectDirectionsOutputs[] = {
+    {"directions", "directions.json", ArtifactType::directions},
+    {"highlights", "highlights.json", ArtifactType::table},
+};
+}  // namespace
+
+RELIGHT_STAGE_KIND(collect_directions) = {"collect_directions",      1,  kCollectDirectionsInputs,
+                                          kCollectDirectionsOutputs, {}, run_collect_directions};
+
 }  // namespace relight::stages

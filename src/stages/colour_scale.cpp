@@ -87,4 +87,25 @@ void run_colour_scale(const StageIO& io) {
   write_file_atomic(io.output("colour_scale.json"), table.dump(2) + "\n");
 }
 
+namespace {
+constexpr SlotDecl kColourScaleInputs[] = {
+    {"tinted", Arity::one, ArtifactType::image},
+    {"reference", Arity::one, ArtifactType::image},
+    {"targets", Arity::many, ArtifactType::image},
+};
+constexpr OutputDecl kColourScaleOutputs[] = {
+    {"scaled", "scaled_{}.exr", ArtifactType::image, false, true},
+    {"report", "colour_scale.json", ArtifactType::table},
+};
+constexpr ParamDecl kColourScaleParams[] = {
+    {.name = "rect",
+     .type = ParamType::array,
+     .doc = "[x, y, w, h] of the white-wall patch, pixels (planner, from colour_patches)."},
+};
+}  // namespace
+
+RELIGHT_STAGE_KIND(colour_scale) = {"colour_scale",     1,
+                                    kColourScaleInputs, kColourScaleOutputs,
+                                    kColourScaleParams, run_colour_scale};
+
 }  // namespace relight::stages

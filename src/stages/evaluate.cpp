@@ -14,6 +14,7 @@
 #include "stages/frames.h"
 #include "stages/image_scale.h"
 #include "stages/params.h"
+#include "stages/shared_params.h"
 
 namespace relight::stages {
 
@@ -221,5 +222,42 @@ void run_evaluate(const StageIO& io) {
   }
   write_file_atomic(io.output("metrics.json"), out.dump(1));
 }
+
+namespace {
+constexpr SlotDecl kEvaluateInputs[] = {
+    {"frames", Arity::optional, ArtifactType::frames},
+    {"truth", Arity::any, ArtifactType::image},
+    {"mask", Arity::optional, ArtifactType::image},
+    {"stack", Arity::optional, ArtifactType::stack},
+    {"pixels", Arity::optional, ArtifactType::pixel_list},
+    {"lights", Arity::optional, ArtifactType::directions},
+};
+constexpr OutputDecl kEvaluateOutputs[] = {
+    {"metrics", "metrics.json", ArtifactType::table},
+};
+constexpr ParamDecl kEvaluateParams[] = {
+    {.name = "mode",
+     .type = ParamType::choice,
+     .default_json = R"("truth")",
+     .choices = "truth|leave_one_light_out",
+     .doc = "Against ground truth, or leave one light out (light stage)."},
+    kImageScaleParam,
+    {.name = "interpolation",
+     .type = ParamType::array,
+     .default_json = R"(["nearest", "gaussian"])",
+     .user = true,
+     .doc = "Leave-one-light-out predictions: nearest and/or gaussian."},
+    {.name = "sigma_deg",
+     .type = ParamType::number,
+     .default_json = R"(10)",
+     .lo = 0.01,
+     .hi = 180.0,
+     .user = true,
+     .doc = "Leave-one-light-out gaussian width, degrees."},
+};
+}  // namespace
+
+RELIGHT_STAGE_KIND(evaluate) = {"evaluate",      2,           kEvaluateInputs, kEvaluateOutputs,
+                                kEvaluateParams, run_evaluate};
 
 }  // namespace relight::stages

@@ -212,4 +212,47 @@ void run_find_lights(const StageIO& io) {
   write_file_atomic(io.output("lights.json"), table.dump(2) + "\n");
 }
 
+namespace {
+constexpr SlotDecl kFindLightsInputs[] = {
+    {"probes", Arity::many, ArtifactType::envmap},
+};
+constexpr OutputDecl kFindLightsOutputs[] = {
+    {"directions", "directions.json", ArtifactType::directions},
+    {"lights", "lights.json", ArtifactType::table},
+};
+constexpr ParamDecl kFindLightsParams[] = {
+    {.name = "method",
+     .type = ParamType::choice,
+     .default_json = R"("centroid")",
+     .choices = "manual|importance|median|centroid",
+     .doc = "How each probe's lights are found."},
+    {.name = "samples",
+     .type = ParamType::integer,
+     .default_json = R"(4096)",
+     .lo = 1,
+     .hi = 1 << 24,
+     .user = true,
+     .doc = "Importance samples drawn per condition."},
+    {.name = "clusters",
+     .type = ParamType::integer,
+     .default_json = R"(1)",
+     .lo = 1,
+     .hi = 1000,
+     .user = true,
+     .doc = "k of the k-means on the sphere."},
+    {.name = "seed",
+     .type = ParamType::integer,
+     .default_json = R"(1)",
+     .lo = 0,
+     .hi = 2147483647,
+     .doc = "Seed of the importance sampler and k-means."},
+    {.name = "conditions",
+     .type = ParamType::array,
+     .doc = "Per condition: its id and manual lights (planner)."},
+};
+}  // namespace
+
+RELIGHT_STAGE_KIND(find_lights) = {
+    "find_lights", 1, kFindLightsInputs, kFindLightsOutputs, kFindLightsParams, run_find_lights};
+
 }  // namespace relight::stages

@@ -156,4 +156,49 @@ void run_frames(const StageIO& io) {
   write_frame_set_index(dir, in.angles_deg);
 }
 
+namespace {
+constexpr SlotDecl kFramesInputs[] = {
+    {"frames", Arity::one, ArtifactType::frames},
+};
+constexpr OutputDecl kFramesOutputs[] = {
+    {"frames", "frames/", ArtifactType::frames},
+};
+constexpr ParamDecl kFramesParams[] = {
+    {.name = "exr",
+     .type = ParamType::choice,
+     .default_json = R"("half")",
+     .choices = "half|float",
+     .doc = "EXR storage of the frames (outputs.exr)."},
+    {.name = "png",
+     .type = ParamType::boolean,
+     .default_json = R"(true)",
+     .doc = "Write a tone-mapped PNG per frame (outputs.png)."},
+    {.name = "display_stops",
+     .type = ParamType::number,
+     .default_json = R"(0)",
+     .lo = -30.0,
+     .hi = 30.0,
+     .doc = "Exposure of the PNGs, stops."},
+    {.name = "contact_sheet",
+     .type = ParamType::boolean,
+     .default_json = R"(true)",
+     .doc = "Write the contact sheet (outputs.contact_sheet)."},
+    {.name = "video",
+     .type = ParamType::choice,
+     .default_json = R"("auto")",
+     .choices = "auto|yes|no",
+     .doc = "Encode a video (outputs.video)."},
+    {.name = "fps",
+     .type = ParamType::integer,
+     .default_json = R"(30)",
+     .lo = 24,
+     .hi = 240,
+     .user = true,
+     .doc = "Frames per second of the video."},
+};
+}  // namespace
+
+RELIGHT_STAGE_KIND(frames) = {"frames",      1,         kFramesInputs, kFramesOutputs,
+                              kFramesParams, run_frames};
+
 }  // namespace relight::stages

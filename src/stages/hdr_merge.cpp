@@ -260,4 +260,76 @@ void run_hdr_merge(const StageIO& io) {
   write_file_atomic(io.output("hdr_merge.json"), table.dump(2) + "\n");
 }
 
+namespace {
+constexpr SlotDecl kHdrMergeInputs[] = {
+    {"brackets", Arity::many, ArtifactType::image},
+    {"valid_mask", Arity::optional, ArtifactType::image},
+};
+constexpr OutputDecl kHdrMergeOutputs[] = {
+    {"radiance", "radiance.exr", ArtifactType::image},
+    {"confidence", "confidence.exr", ArtifactType::image},
+    {"flags", "flags.exr", ArtifactType::image},
+    {"report", "hdr_merge.json", ArtifactType::table},
+};
+constexpr ParamDecl kHdrMergeParams[] = {
+    {.name = "exposures",
+     .type = ParamType::array,
+     .doc = "Exposure of each bracket relative to the reference (planner)."},
+    {.name = "response",
+     .type = ParamType::choice,
+     .default_json = R"("srgb")",
+     .choices = "linear|gamma|srgb|calibrate",
+     .doc = "Camera response curve (capture.camera.response)."},
+    {.name = "gamma",
+     .type = ParamType::number,
+     .default_json = R"(2.2)",
+     .lo = 0.1,
+     .hi = 10.0,
+     .doc = "Exponent of the gamma response."},
+    {.name = "smoothness",
+     .type = ParamType::number,
+     .default_json = R"(50)",
+     .lo = 0.0,
+     .hi = 1000000.0,
+     .doc = "Debevec-Malik smoothness lambda (response calibrate)."},
+    {.name = "samples",
+     .type = ParamType::integer,
+     .default_json = R"(200)",
+     .lo = 2,
+     .hi = 100000,
+     .user = true,
+     .doc = "Pixels sampled for the Debevec-Malik solve."},
+    {.name = "seed",
+     .type = ParamType::integer,
+     .default_json = R"(1)",
+     .lo = 0,
+     .hi = 2147483647,
+     .doc = "Seed of the calibration's pixel sampling."},
+    {.name = "low",
+     .type = ParamType::number,
+     .default_json = R"(0.00196078431372549)",
+     .lo = 0.0,
+     .hi = 1.0,
+     .doc = "Code value at or below which a pixel is too dark."},
+    {.name = "high",
+     .type = ParamType::number,
+     .default_json = R"(0.9980392156862745)",
+     .lo = 0.0,
+     .hi = 1.0,
+     .doc = "Code value at or above which a pixel is saturated."},
+    {.name = "domain",
+     .type = ParamType::choice,
+     .default_json = R"("log")",
+     .choices = "log|linear",
+     .user = true,
+     .doc = "Whether the weighted mean is over log radiances or radiances."},
+    {.name = "invalid_colour",
+     .type = ParamType::array,
+     .doc = "RGB code value of pixels the camera marks invalid (capture.invalid_pixels.color)."},
+};
+}  // namespace
+
+RELIGHT_STAGE_KIND(hdr_merge) = {
+    "hdr_merge", 1, kHdrMergeInputs, kHdrMergeOutputs, kHdrMergeParams, run_hdr_merge};
+
 }  // namespace relight::stages

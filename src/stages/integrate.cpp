@@ -9,6 +9,7 @@
 #include "io/image_io.h"
 #include "math/latlong.h"
 #include "stages/params.h"
+#include "stages/shared_params.h"
 
 namespace relight::stages {
 namespace {
@@ -230,5 +231,29 @@ void run_integrate(const StageIO& io) {
   Weights wt = integrate_weights(env, lights, angles, o, &cells);
   write_weights(io.output_dir, wt);
 }
+
+namespace {
+constexpr SlotDecl kIntegrateInputs[] = {
+    {"lights", Arity::one, ArtifactType::directions},
+    {"cells", Arity::one, ArtifactType::cells},
+    {"envmap", Arity::one, ArtifactType::envmap},
+};
+constexpr OutputDecl kIntegrateOutputs[] = {
+    {"weights", "weights.rla", ArtifactType::weights},
+    {"angles", "weights.json", ArtifactType::angles},
+};
+constexpr ParamDecl kIntegrateParams[] = {
+    kIntegrationKindParam,
+    kIntegrationVarianceParam,
+    kIntegrationSigmaParam,
+    kIntegrationIntensitiesParam,
+    {.name = "rotations_deg",
+     .type = ParamType::array,
+     .doc = "Rotations of the env map about +y, degrees (render.rotations)."},
+};
+}  // namespace
+
+RELIGHT_STAGE_KIND(integrate) = {
+    "integrate", 1, kIntegrateInputs, kIntegrateOutputs, kIntegrateParams, run_integrate};
 
 }  // namespace relight::stages

@@ -145,4 +145,30 @@ void run_light_directions(const StageIO& io) {
   write_file_atomic(io.output("directions.json"), light_set_to_json(lights).dump(1));
 }
 
+namespace {
+constexpr SlotDecl kLightDirectionsInputs[] = {
+    {"directions", Arity::one, ArtifactType::capture_file},
+    {"intensities", Arity::optional, ArtifactType::capture_file},
+};
+constexpr OutputDecl kLightDirectionsOutputs[] = {
+    {"directions", "directions.json", ArtifactType::directions},
+};
+constexpr ParamDecl kLightDirectionsParams[] = {
+    {.name = "convention",
+     .type = ParamType::choice,
+     .default_json = R"("from_object")",
+     .choices = "from_object|toward_object",
+     .doc = "Whether the file's vectors point from the object to the light."},
+    {.name = "count",
+     .type = ParamType::integer,
+     .lo = 1,
+     .hi = 1 << 20,
+     .doc = "Number of images the directions must match (planner)."},
+};
+}  // namespace
+
+RELIGHT_STAGE_KIND(light_directions) = {"light_directions",     1,
+                                        kLightDirectionsInputs, kLightDirectionsOutputs,
+                                        kLightDirectionsParams, run_light_directions};
+
 }  // namespace relight::stages

@@ -31,4 +31,27 @@ void run_probe_unwrap(const StageIO& io) {
   io::write_image(io.output("latlong.exr"), math::latlong_from_ball(ball, c, width));
 }
 
+namespace {
+constexpr SlotDecl kProbeUnwrapInputs[] = {
+    {"ball", Arity::one, ArtifactType::image},
+};
+constexpr OutputDecl kProbeUnwrapOutputs[] = {
+    {"latlong", "latlong.exr", ArtifactType::envmap},
+};
+constexpr ParamDecl kProbeUnwrapParams[] = {
+    {.name = "circle",
+     .type = ParamType::array,
+     .doc = "[cx, cy, r] of the ball in the image, pixels (planner)."},
+    {.name = "resolution",
+     .type = ParamType::array,
+     .default_json = R"([256, 128])",
+     .user = true,
+     .doc = "[W, H] of the lat-long probe (W = 2H)."},
+};
+}  // namespace
+
+RELIGHT_STAGE_KIND(probe_unwrap) = {"probe_unwrap",     1,
+                                    kProbeUnwrapInputs, kProbeUnwrapOutputs,
+                                    kProbeUnwrapParams, run_probe_unwrap};
+
 }  // namespace relight::stages

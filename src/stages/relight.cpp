@@ -24,6 +24,7 @@
 #include "math/blas.h"
 #include "stages/frames.h"
 #include "stages/params.h"
+#include "stages/shared_params.h"
 
 namespace relight::stages {
 namespace {
@@ -295,5 +296,24 @@ void run_relight(const StageIO& io) {
   index["scale"] = fw.scale;
   write_file_atomic(dir / "frames.json", index.dump(1));
 }
+
+namespace {
+constexpr SlotDecl kRelightInputs[] = {
+    {"stack", Arity::one, ArtifactType::stack},
+    {"pixels", Arity::optional, ArtifactType::pixel_list},
+    {"weights", Arity::one, ArtifactType::weights},
+    {"angles", Arity::one, ArtifactType::angles},
+};
+constexpr OutputDecl kRelightOutputs[] = {
+    {"relit", "relit/", ArtifactType::frames},
+};
+constexpr ParamDecl kRelightParams[] = {
+    kNormaliseParam,
+    kExposureStopsParam,
+};
+}  // namespace
+
+RELIGHT_STAGE_KIND(relight) = {"relight",      2,          kRelightInputs, kRelightOutputs,
+                               kRelightParams, run_relight};
 
 }  // namespace relight::stages

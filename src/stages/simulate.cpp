@@ -14,6 +14,7 @@
 #include "math/sphere.h"
 #include "stages/params.h"
 #include "stages/relight.h"
+#include "stages/shared_params.h"
 #include "stages/voronoi.h"
 
 namespace relight::stages {
@@ -130,5 +131,42 @@ void run_simulate(const StageIO& io) {
   }
   write_file_atomic(io.output("simulate.json"), report.dump(1));
 }
+
+namespace {
+constexpr SlotDecl kSimulateInputs[] = {
+    {"stack", Arity::one, ArtifactType::stack},
+    {"pixels", Arity::optional, ArtifactType::pixel_list},
+    {"lights", Arity::one, ArtifactType::directions},
+    {"probes", Arity::many, ArtifactType::envmap},
+};
+constexpr OutputDecl kSimulateOutputs[] = {
+    {"images", "sim_{:04d}.exr", ArtifactType::image, false, true},
+    {"report", "simulate.json", ArtifactType::table},
+};
+constexpr ParamDecl kSimulateParams[] = {
+    kIntegrationKindParam,
+    kIntegrationVarianceParam,
+    kIntegrationSigmaParam,
+    kIntegrationIntensitiesParam,
+    {.name = "width",
+     .type = ParamType::integer,
+     .default_json = R"(0)",
+     .lo = 0,
+     .hi = 1 << 15,
+     .doc = "Probe resolution width, 0 for the probes' own."},
+    {.name = "height",
+     .type = ParamType::integer,
+     .default_json = R"(0)",
+     .lo = 0,
+     .hi = 1 << 14,
+     .doc = "Probe resolution height, 0 for the probes' own."},
+    {.name = "conditions",
+     .type = ParamType::array,
+     .doc = "Condition id of each probe (planner)."},
+};
+}  // namespace
+
+RELIGHT_STAGE_KIND(simulate) = {"simulate",      1,           kSimulateInputs, kSimulateOutputs,
+                                kSimulateParams, run_simulate};
 
 }  // namespace relight::stages

@@ -9,6 +9,7 @@
 #include "stages/background.h"
 #include "stages/image_scale.h"
 #include "stages/params.h"
+#include "stages/shared_params.h"
 
 namespace relight::stages {
 
@@ -262,5 +263,39 @@ void run_stack(const StageIO& io) {
   write_stack(io.output("stack.rla"), stack);
   if (compacted) write_pixel_list(io.output("pixels.rla"), stack);
 }
+
+namespace {
+constexpr SlotDecl kStackInputs[] = {
+    {"images", Arity::many, ArtifactType::image},
+    {"mask", Arity::optional, ArtifactType::image},
+};
+constexpr OutputDecl kStackOutputs[] = {
+    {"stack", "stack.rla", ArtifactType::stack},
+    {"pixels", "pixels.rla", ArtifactType::pixel_list, true},
+};
+constexpr ParamDecl kStackParams[] = {
+    {.name = "precision",
+     .type = ParamType::choice,
+     .default_json = R"("f32")",
+     .choices = "f32|f16",
+     .user = true,
+     .doc = "Storage of the stack."},
+    {.name = "linearise",
+     .type = ParamType::choice,
+     .default_json = R"("auto")",
+     .choices = "auto|gamma|none",
+     .user = true,
+     .doc = "How the images are linearised."},
+    {.name = "gamma",
+     .type = ParamType::number,
+     .default_json = R"(2.2)",
+     .lo = 0.01,
+     .hi = 10.0,
+     .doc = "Exponent of linearise gamma (capture.camera.gamma)."},
+    kImageScaleParam,
+};
+}  // namespace
+
+RELIGHT_STAGE_KIND(stack) = {"stack", 1, kStackInputs, kStackOutputs, kStackParams, run_stack};
 
 }  // namespace relight::stages

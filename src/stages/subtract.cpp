@@ -60,4 +60,17 @@ void run_subtract(const StageIO& io) {
   write_file_atomic(io.output("subtract.json"), table.dump(2) + "\n");
 }
 
+namespace {
+constexpr SlotDecl kSubtractInputs[] = {
+    {"minuend", Arity::one, ArtifactType::image},
+    {"subtrahends", Arity::many, ArtifactType::image},
+};
+constexpr OutputDecl kSubtractOutputs[] = {
+    {"difference", "difference.exr", ArtifactType::image},
+    {"report", "subtract.json", ArtifactType::table},
+};
+}  // namespace
+
+RELIGHT_STAGE_KIND(subtract) = {"subtract", 1, kSubtractInputs, kSubtractOutputs, {}, run_subtract};
+
 }  // namespace relight::stages

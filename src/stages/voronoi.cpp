@@ -135,4 +135,33 @@ void run_voronoi(const StageIO& io) {
   io::write_display_png(io.output("cells.png"), draw_cells(cells, env, lights.directions));
 }
 
+namespace {
+constexpr SlotDecl kVoronoiInputs[] = {
+    {"lights", Arity::one, ArtifactType::directions},
+    {"envmap", Arity::one, ArtifactType::envmap},
+};
+constexpr OutputDecl kVoronoiOutputs[] = {
+    {"cells", "cells.rla", ArtifactType::cells},
+    {"envmap", "envmap.exr", ArtifactType::envmap},
+    {"preview", "cells.png", ArtifactType::preview},
+};
+constexpr ParamDecl kVoronoiParams[] = {
+    {.name = "width",
+     .type = ParamType::integer,
+     .default_json = R"(0)",
+     .lo = 0,
+     .hi = 1 << 15,
+     .doc = "Working resolution width, 0 for the env map's (render.working_resolution)."},
+    {.name = "height",
+     .type = ParamType::integer,
+     .default_json = R"(0)",
+     .lo = 0,
+     .hi = 1 << 14,
+     .doc = "Working resolution height, 0 for the env map's."},
+};
+}  // namespace
+
+RELIGHT_STAGE_KIND(voronoi) = {"voronoi",      2,          kVoronoiInputs, kVoronoiOutputs,
+                               kVoronoiParams, run_voronoi};
+
 }  // namespace relight::stages
