@@ -48,7 +48,7 @@ json integrate_params(const manifest::PipelineManifest& pipeline,
           "{}: integrate.sigma must be a number of degrees for the {} pipeline (auto is for "
           "office rooms), found {}",
           where(pipeline, "integrate"), pipeline_name, p["sigma"].dump());
-    integ["sigma_deg"] = p["sigma"];
+    integ["sigma"] = p["sigma"];
   }
   if (p.contains("variance")) integ["variance"] = p["variance"];
   if (p.contains("intensities")) integ["intensities"] = p["intensities"];

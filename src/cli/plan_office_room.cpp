@@ -65,8 +65,8 @@ json hdr_params(const PipelineManifest& pipeline, const CaptureManifest& capture
     p["invalid_colour"] = {c[0], c[1], c[2]};
   }
   const json user = stage_params(pipeline, "hdr_merge");
-  if (user.contains("saturation")) p["high"] = user["saturation"];
-  if (user.contains("darkness")) p["low"] = user["darkness"];
+  if (user.contains("saturation")) p["saturation"] = user["saturation"];
+  if (user.contains("darkness")) p["darkness"] = user["darkness"];
   if (user.contains("samples")) p["samples"] = user["samples"];
   if (user.contains("domain")) p["domain"] = user["domain"];
   if (user.contains("weighting") && user["weighting"] != "hat")
@@ -334,7 +334,8 @@ void plan_office_relighting(Plan& plan, const PipelineManifest& pipeline,
       conditions.push_back({{"id", cond->id.value}, {"lights", lights}});
     }
     const bool energy = method == "masks" || method == "energy";
-    json p = {{"method", energy ? direction : method}, {"conditions", conditions}};
+    json p = {{"method", energy ? "energy" : method}, {"conditions", conditions}};
+    if (energy) p["direction"] = direction;
     for (const char* k : {"samples", "clusters", "seed"})
       if (fl.contains(k)) p[k] = fl[k];
     core::Node n = stage_node("lights", "find_lights", p, where(pipeline, "find_lights"));
@@ -456,7 +457,7 @@ void plan_office_relighting(Plan& plan, const PipelineManifest& pipeline,
       for (const char* k :
            {"space", "components", "upper", "basis", "ridge", "rescale", "objective", "normals"})
         if (opt_user.contains(k)) op[k] = opt_user[k];
-      if (opt_user.contains("max_iterations")) op["max_evaluations"] = opt_user["max_iterations"];
+      if (opt_user.contains("max_iterations")) op["max_iterations"] = opt_user["max_iterations"];
       if (opt_user.value("lower", 0.0) != 0.0)
         fail("{}: optimise.lower must be 0 (weights are non-negative), found {}",
              where(pipeline, "optimise"), opt_user["lower"].dump());
@@ -464,10 +465,9 @@ void plan_office_relighting(Plan& plan, const PipelineManifest& pipeline,
         op["solver"] = opt_user["solver"] == "nlopt" ? json(opt_user.value("algorithm", "lbfgs"))
                                                      : opt_user["solver"];
       core::Node o = stage_node("optimise/" + e, "optimise", op, where(pipeline, "optimise"));
-      o.inputs = {
-          {"envmap", {core::output_of(wnode, "envmap.exr")}},
-          {"weights",
-           {core::output_of(wnode, "weights.rla"), core::output_of(wnode, "weights.json")}}};
+      o.inputs = {{"envmap", {core::output_of(wnode, "envmap.exr")}},
+                  {"weights", {core::output_of(wnode, "weights.rla")}},
+                  {"angles", {core::output_of(wnode, "weights.json")}}};
       // The probes basis and the masks objectives irradiance/radiance (the reconstruction by
       // the conditions' real light) read the probes; eq. 5.12 (objective thesis) the masks.
       if (op.value("basis", "masks") == "probes") {

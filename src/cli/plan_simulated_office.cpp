@@ -88,7 +88,7 @@ json simulate_params(const PipelineManifest& pipeline, const CaptureManifest& of
   std::string kind = user.value("kind", "point");
   if (kind == "gaussian") kind = "gaussian_angular";
   p["kind"] = kind;
-  if (user.contains("sigma") && user["sigma"].is_number()) p["sigma_deg"] = user["sigma"];
+  if (user.contains("sigma") && user["sigma"].is_number()) p["sigma"] = user["sigma"];
   if (user.contains("variance")) p["variance"] = user["variance"];
   if (user.contains("intensities")) p["intensities"] = user["intensities"];
   json ids = json::array();

@@ -45,11 +45,31 @@ double read_linear_scale(const stages::StageIO& io) {
 
 }  // namespace
 
+namespace {
+using stages::Arity;
+using stages::ArtifactType;
+constexpr stages::SlotDecl kTruthInputs[] = {
+    {"scene", Arity::one, ArtifactType::scene},
+    {"envmap", Arity::one, ArtifactType::envmap},
+    {"weights", Arity::one, ArtifactType::weights},
+    {"angles", Arity::one, ArtifactType::angles},
+    {"light_stage", Arity::optional, ArtifactType::table},
+};
+constexpr stages::OutputDecl kTruthOutputs[] = {
+    {"frames", "truth_{:04d}.exr", ArtifactType::image, false, true},
+};
+constexpr stages::ParamDecl kTruthParams[] = {
+    stages::kNormaliseParam,
+    stages::kExposureStopsParam,
+};
+}  // namespace
+
+RELIGHT_STAGE_KIND(truth) = {"truth", 1, kTruthInputs, kTruthOutputs, kTruthParams, run_truth};
+
 void run_truth(const stages::StageIO& io) {
-  stages::ParamReader pr("truth", io.params);
-  const bool normalise =
-      pr.choice("normalise", "max_channel_sum", {"max_channel_sum", "none"}) == "max_channel_sum";
-  const double exposure = std::exp2(pr.number_in("exposure_stops", 0.0, -64.0, 64.0));
+  stages::ParamReader pr(relight_stage_kind_truth, io.params);
+  const bool normalise = pr.choice("normalise") == "max_channel_sum";
+  const double exposure = std::exp2(pr.number("exposure_stops"));
   pr.finish();
   const double linear_scale = read_linear_scale(io);
   const synth::Scene scene = synth::load_scene(io.input("scene"));
@@ -78,26 +98,5 @@ void run_truth(const stages::StageIO& io) {
               fmt::format("truth frame {}/{}", k + 1, w.rotations));
   }
 }
-
-namespace {
-using stages::Arity;
-using stages::ArtifactType;
-constexpr stages::SlotDecl kTruthInputs[] = {
-    {"scene", Arity::one, ArtifactType::scene},
-    {"envmap", Arity::one, ArtifactType::envmap},
-    {"weights", Arity::one, ArtifactType::weights},
-    {"angles", Arity::one, ArtifactType::angles},
-    {"light_stage", Arity::optional, ArtifactType::table},
-};
-constexpr stages::OutputDecl kTruthOutputs[] = {
-    {"frames", "truth_{:04d}.exr", ArtifactType::image, false, true},
-};
-constexpr stages::ParamDecl kTruthParams[] = {
-    stages::kNormaliseParam,
-    stages::kExposureStopsParam,
-};
-}  // namespace
-
-RELIGHT_STAGE_KIND(truth) = {"truth", 1, kTruthInputs, kTruthOutputs, kTruthParams, run_truth};
 
 }  // namespace relight::cli

@@ -87,10 +87,42 @@ std::vector<double> read_frame_scales(const std::filesystem::path& dir, std::siz
   return scale;
 }
 
+namespace {
+constexpr SlotDecl kBackgroundInputs[] = {
+    {"relit", Arity::one, ArtifactType::frames},
+    {"envmap", Arity::one, ArtifactType::envmap},
+    {"mask", Arity::one, ArtifactType::image},
+};
+constexpr OutputDecl kBackgroundOutputs[] = {
+    {"frames", "frames/", ArtifactType::frames},
+};
+constexpr ParamDecl kBackgroundParams[] = {
+    {.name = "enabled",
+     .type = ParamType::boolean,
+     .default_json = R"(true)",
+     .user = true,
+     .doc = "Composite the env map behind the object.",
+     .planner = true},
+    {.name = "fov_deg",
+     .type = ParamType::number,
+     .default_json = R"(53.13010235415598)",
+     .lo = 0.0,
+     .hi = 180.0,
+     .lo_open = true,
+     .hi_open = true,
+     .user = true,
+     .doc = "Horizontal field of view of the background's pinhole, degrees."},
+    kImageScaleParam,
+};
+}  // namespace
+
+RELIGHT_STAGE_KIND(background) = {
+    "background", 2, kBackgroundInputs, kBackgroundOutputs, kBackgroundParams, run_background};
+
 void run_background(const StageIO& io) {
-  ParamReader p("background", io.params);
-  const double fov = p.number_in("fov_deg", kThesisBackgroundFovDeg, 1.0, 179.0);
-  const double image_scale = image_scale_param(p, "background");
+  ParamReader p(relight_stage_kind_background, io.params);
+  const double fov = p.number("fov_deg");
+  const double image_scale = image_scale_param(p);
   p.finish();
   const FrameSet in = read_frame_set(io.input("relit"));
   const Image env = io::read_image(io.input("envmap"));
@@ -118,29 +150,5 @@ void run_background(const StageIO& io) {
   }
   write_frame_set_index(dir, in.angles_deg);
 }
-
-namespace {
-constexpr SlotDecl kBackgroundInputs[] = {
-    {"relit", Arity::one, ArtifactType::frames},
-    {"envmap", Arity::one, ArtifactType::envmap},
-    {"mask", Arity::one, ArtifactType::image},
-};
-constexpr OutputDecl kBackgroundOutputs[] = {
-    {"frames", "frames/", ArtifactType::frames},
-};
-constexpr ParamDecl kBackgroundParams[] = {
-    {.name = "fov_deg",
-     .type = ParamType::number,
-     .default_json = R"(53.13010235415598)",
-     .lo = 1.0,
-     .hi = 179.0,
-     .user = true,
-     .doc = "Horizontal field of view of the background's pinhole, degrees."},
-    kImageScaleParam,
-};
-}  // namespace
-
-RELIGHT_STAGE_KIND(background) = {
-    "background", 2, kBackgroundInputs, kBackgroundOutputs, kBackgroundParams, run_background};
 
 }  // namespace relight::stages

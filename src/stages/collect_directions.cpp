@@ -11,8 +11,21 @@
 
 namespace relight::stages {
 
+namespace {
+constexpr SlotDecl kCollectDirectionsInputs[] = {
+    {"lights", Arity::many, ArtifactType::light},
+};
+constexpr OutputDecl kCollectDirectionsOutputs[] = {
+    {"directions", "directions.json", ArtifactType::directions},
+    {"highlights", "highlights.json", ArtifactType::table},
+};
+}  // namespace
+
+RELIGHT_STAGE_KIND(collect_directions) = {"collect_directions",      1,  kCollectDirectionsInputs,
+                                          kCollectDirectionsOutputs, {}, run_collect_directions};
+
 void run_collect_directions(const StageIO& io) {
-  ParamReader p("collect_directions", io.params);
+  ParamReader p(relight_stage_kind_collect_directions, io.params);
   p.finish();
   const auto& files = io.input_list("lights");
   if (files.empty()) fail("collect_directions: no light.json inputs");
@@ -68,18 +81,5 @@ void run_collect_directions(const StageIO& io) {
                           {"least_confident", least}}}};
   write_file_atomic(io.output("highlights.json"), out.dump(1));
 }
-
-namespace {
-constexpr SlotDecl kCollectDirectionsInputs[] = {
-    {"lights", Arity::many, ArtifactType::light},
-};
-constexpr OutputDecl kCollectDirectionsOutputs[] = {
-    {"directions", "directions.json", ArtifactType::directions},
-    {"highlights", "highlights.json", ArtifactType::table},
-};
-}  // namespace
-
-RELIGHT_STAGE_KIND(collect_directions) = {"collect_directions",      1,  kCollectDirectionsInputs,
-                                          kCollectDirectionsOutputs, {}, run_collect_directions};
 
 }  // namespace relight::stages

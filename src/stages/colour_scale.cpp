@@ -61,8 +61,42 @@ void scale_channels(Image& image, const std::array<double, 3>& factors) {
   }
 }
 
+namespace {
+constexpr SlotDecl kColourScaleInputs[] = {
+    {"tinted", Arity::one, ArtifactType::image},
+    {"reference", Arity::one, ArtifactType::image},
+    {"targets", Arity::many, ArtifactType::image},
+};
+constexpr OutputDecl kColourScaleOutputs[] = {
+    {"scaled", "scaled_{}.exr", ArtifactType::image, false, true},
+    {"report", "colour_scale.json", ArtifactType::table},
+};
+constexpr ParamDecl kColourScaleParams[] = {
+    {.name = "rect",
+     .type = ParamType::array,
+     .doc = "[x, y, w, h] of the white-wall patch, pixels (planner, from colour_patches)."},
+    {.name = "patch",
+     .type = ParamType::text,
+     .user = true,
+     .doc = "Name of the colour patch to use (default: the capture's first).",
+     .planner = true},
+    {.name = "statistic",
+     .type = ParamType::choice,
+     .default_json = R"("mean")",
+     .choices = "mean|median",
+     .user = true,
+     .doc = "How a patch's pixels are summarised: mean (the only one implemented: eq. 5.1-5.3; the "
+            "planner refuses median).",
+     .planner = true},
+};
+}  // namespace
+
+RELIGHT_STAGE_KIND(colour_scale) = {"colour_scale",     1,
+                                    kColourScaleInputs, kColourScaleOutputs,
+                                    kColourScaleParams, run_colour_scale};
+
 void run_colour_scale(const StageIO& io) {
-  ParamReader p("colour_scale", io.params);
+  ParamReader p(relight_stage_kind_colour_scale, io.params);
   const nlohmann::json& rect = p.raw("rect");
   p.finish();
   if (!rect.is_array() || rect.size() != 4)
@@ -86,26 +120,5 @@ void run_colour_scale(const StageIO& io) {
   const nlohmann::json table = {{"factors", alpha}, {"reference_mean", rm}, {"tinted_mean", tm}};
   write_file_atomic(io.output("colour_scale.json"), table.dump(2) + "\n");
 }
-
-namespace {
-constexpr SlotDecl kColourScaleInputs[] = {
-    {"tinted", Arity::one, ArtifactType::image},
-    {"reference", Arity::one, ArtifactType::image},
-    {"targets", Arity::many, ArtifactType::image},
-};
-constexpr OutputDecl kColourScaleOutputs[] = {
-    {"scaled", "scaled_{}.exr", ArtifactType::image, false, true},
-    {"report", "colour_scale.json", ArtifactType::table},
-};
-constexpr ParamDecl kColourScaleParams[] = {
-    {.name = "rect",
-     .type = ParamType::array,
-     .doc = "[x, y, w, h] of the white-wall patch, pixels (planner, from colour_patches)."},
-};
-}  // namespace
-
-RELIGHT_STAGE_KIND(colour_scale) = {"colour_scale",     1,
-                                    kColourScaleInputs, kColourScaleOutputs,
-                                    kColourScaleParams, run_colour_scale};
 
 }  // namespace relight::stages

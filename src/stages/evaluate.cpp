@@ -106,12 +106,56 @@ nlohmann::json summary(const std::vector<ImageError>& errors) {
 
 }  // namespace
 
+namespace {
+constexpr SlotDecl kEvaluateInputs[] = {
+    {"frames", Arity::optional, ArtifactType::frames},
+    {"truth", Arity::any, ArtifactType::image},
+    {"mask", Arity::optional, ArtifactType::image},
+    {"stack", Arity::optional, ArtifactType::stack},
+    {"pixels", Arity::optional, ArtifactType::pixel_list},
+    {"lights", Arity::optional, ArtifactType::directions},
+};
+constexpr OutputDecl kEvaluateOutputs[] = {
+    {"metrics", "metrics.json", ArtifactType::table},
+};
+constexpr ParamDecl kEvaluateParams[] = {
+    {.name = "mode",
+     .type = ParamType::choice,
+     .default_json = R"("truth")",
+     .choices = "truth|leave_one_light_out",
+     .doc = "Against ground truth, or leave one light out (light stage)."},
+    kImageScaleParam,
+    {.name = "interpolation",
+     .type = ParamType::array,
+     .default_json = R"(["nearest", "gaussian"])",
+     .user = true,
+     .doc = "Leave-one-light-out predictions: nearest and/or gaussian."},
+    {.name = "sigma_deg",
+     .type = ParamType::number,
+     .default_json = R"(10)",
+     .lo = 0.0,
+     .hi = 180.0,
+     .lo_open = true,
+     .user = true,
+     .doc = "Leave-one-light-out gaussian width, degrees."},
+    {.name = "metrics",
+     .type = ParamType::array,
+     .default_json = R"(["rmse", "psnr"])",
+     .user = true,
+     .doc = "Which metrics to compute (every metric is always computed).",
+     .planner = true},
+};
+}  // namespace
+
+RELIGHT_STAGE_KIND(evaluate) = {"evaluate",      2,           kEvaluateInputs, kEvaluateOutputs,
+                                kEvaluateParams, run_evaluate};
+
 void run_evaluate(const StageIO& io) {
-  ParamReader p("evaluate", io.params);
-  const std::string mode = p.choice("mode", "truth", {"truth", "leave_one_light_out"});
+  ParamReader p(relight_stage_kind_evaluate, io.params);
+  const std::string mode = p.choice("mode");
   // The image scale of the relit frames / the stack (render.image_scale): the capture's object
   // mask is reduced to it as the stack's was.
-  const double scale = image_scale_param(p, "evaluate");
+  const double scale = image_scale_param(p);
   nlohmann::json out;
   out["mode"] = mode;
   auto load_mask = [&](int w, int h, double s, const std::string& what) {
@@ -193,7 +237,7 @@ void run_evaluate(const StageIO& io) {
         methods.push_back(v.get<std::string>());
       }
     }
-    const double sigma = p.number_in("sigma_deg", 10.0, 0.01, 180.0) * math::kPi / 180.0;
+    const double sigma = p.number("sigma_deg") * math::kPi / 180.0;
     p.finish();
     const Stack stack = map_stack_input(io);
     const StackView v = stack.view();
@@ -222,42 +266,5 @@ void run_evaluate(const StageIO& io) {
   }
   write_file_atomic(io.output("metrics.json"), out.dump(1));
 }
-
-namespace {
-constexpr SlotDecl kEvaluateInputs[] = {
-    {"frames", Arity::optional, ArtifactType::frames},
-    {"truth", Arity::any, ArtifactType::image},
-    {"mask", Arity::optional, ArtifactType::image},
-    {"stack", Arity::optional, ArtifactType::stack},
-    {"pixels", Arity::optional, ArtifactType::pixel_list},
-    {"lights", Arity::optional, ArtifactType::directions},
-};
-constexpr OutputDecl kEvaluateOutputs[] = {
-    {"metrics", "metrics.json", ArtifactType::table},
-};
-constexpr ParamDecl kEvaluateParams[] = {
-    {.name = "mode",
-     .type = ParamType::choice,
-     .default_json = R"("truth")",
-     .choices = "truth|leave_one_light_out",
-     .doc = "Against ground truth, or leave one light out (light stage)."},
-    kImageScaleParam,
-    {.name = "interpolation",
-     .type = ParamType::array,
-     .default_json = R"(["nearest", "gaussian"])",
-     .user = true,
-     .doc = "Leave-one-light-out predictions: nearest and/or gaussian."},
-    {.name = "sigma_deg",
-     .type = ParamType::number,
-     .default_json = R"(10)",
-     .lo = 0.01,
-     .hi = 180.0,
-     .user = true,
-     .doc = "Leave-one-light-out gaussian width, degrees."},
-};
-}  // namespace
-
-RELIGHT_STAGE_KIND(evaluate) = {"evaluate",      2,           kEvaluateInputs, kEvaluateOutputs,
-                                kEvaluateParams, run_evaluate};
 
 }  // namespace relight::stages

@@ -150,13 +150,79 @@ std::vector<ManualLight> parse_manual(const nlohmann::json& lights, const std::s
 
 }  // namespace
 
+namespace {
+constexpr SlotDecl kFindLightsInputs[] = {
+    {"probes", Arity::many, ArtifactType::envmap},
+};
+constexpr OutputDecl kFindLightsOutputs[] = {
+    {"directions", "directions.json", ArtifactType::directions},
+    {"lights", "lights.json", ArtifactType::table},
+};
+constexpr ParamDecl kFindLightsParams[] = {
+    {.name = "method",
+     .type = ParamType::choice,
+     .default_json = R"("masks")",
+     .choices = "manual|importance|energy|masks|file",
+     .user = true,
+     .doc = "manual (the capture's points and rectangles), importance (importance sampling + "
+            "k-means on the sphere) or energy (see direction); masks (the capture's mask sets, "
+            "planned as lighting_basis) and file (light stage, planned as light_directions) never "
+            "reach this stage."},
+    {.name = "direction",
+     .type = ParamType::choice,
+     .default_json = R"("centroid")",
+     .choices = "median|centroid",
+     .user = true,
+     .doc = "method energy: the energy median (thesis 5.5.3) or centroid direction."},
+    {.name = "mask_set",
+     .type = ParamType::text,
+     .user = true,
+     .doc = "Name of the capture's mask set, or auto (planner).",
+     .planner = true},
+    {.name = "samples",
+     .type = ParamType::integer,
+     .default_json = R"(4096)",
+     .lo = 1,
+     .hi = 10000000,
+     .user = true,
+     .doc = "Importance samples drawn per condition (method importance)."},
+    {.name = "clusters",
+     .type = ParamType::integer,
+     .default_json = R"(1)",
+     .lo = 1,
+     .hi = 1000,
+     .user = true,
+     .doc = "k of the k-means on the sphere."},
+    {.name = "seed",
+     .type = ParamType::integer,
+     .default_json = R"(1)",
+     .lo = 0,
+     .hi = 2147483647,
+     .user = true,
+     .doc = "Seed of the importance sampler and k-means."},
+    {.name = "conditions",
+     .type = ParamType::array,
+     .doc = "Per condition: its id and manual lights (planner)."},
+};
+}  // namespace
+
+RELIGHT_STAGE_KIND(find_lights) = {
+    "find_lights", 1, kFindLightsInputs, kFindLightsOutputs, kFindLightsParams, run_find_lights};
+
 void run_find_lights(const StageIO& io) {
-  ParamReader p("find_lights", io.params);
-  const std::string method =
-      p.choice("method", "centroid", {"manual", "importance", "median", "centroid"});
-  const int samples = p.integer_in("samples", 4096, 1, 1 << 24);
-  const int default_clusters = p.integer_in("clusters", 1, 1, 1000);
-  const auto seed = static_cast<std::uint64_t>(p.integer_in("seed", 1, 0, 2147483647));
+  ParamReader p(relight_stage_kind_find_lights, io.params);
+  const std::string given = p.choice("method");
+  if (given == "masks" || given == "file")
+    fail(
+        "find_lights: method '{}' is planned as another stage (lighting_basis masks, "
+        "light_directions) and never runs find_lights",
+        given);
+  const std::string direction = p.choice("direction");
+  // The estimate run: manual, importance, or the energy median or centroid.
+  const std::string method = given == "energy" ? direction : given;
+  const int samples = p.integer("samples");
+  const int default_clusters = p.integer("clusters");
+  const auto seed = static_cast<std::uint64_t>(p.integer("seed"));
   const nlohmann::json conditions = p.raw("conditions");
   p.finish();
   const auto& probes = io.input_list("probes");
@@ -211,48 +277,5 @@ void run_find_lights(const StageIO& io) {
       {"method", method}, {"condition", owner}, {"ids", ids}, {"share", shares}};
   write_file_atomic(io.output("lights.json"), table.dump(2) + "\n");
 }
-
-namespace {
-constexpr SlotDecl kFindLightsInputs[] = {
-    {"probes", Arity::many, ArtifactType::envmap},
-};
-constexpr OutputDecl kFindLightsOutputs[] = {
-    {"directions", "directions.json", ArtifactType::directions},
-    {"lights", "lights.json", ArtifactType::table},
-};
-constexpr ParamDecl kFindLightsParams[] = {
-    {.name = "method",
-     .type = ParamType::choice,
-     .default_json = R"("centroid")",
-     .choices = "manual|importance|median|centroid",
-     .doc = "How each probe's lights are found."},
-    {.name = "samples",
-     .type = ParamType::integer,
-     .default_json = R"(4096)",
-     .lo = 1,
-     .hi = 1 << 24,
-     .user = true,
-     .doc = "Importance samples drawn per condition."},
-    {.name = "clusters",
-     .type = ParamType::integer,
-     .default_json = R"(1)",
-     .lo = 1,
-     .hi = 1000,
-     .user = true,
-     .doc = "k of the k-means on the sphere."},
-    {.name = "seed",
-     .type = ParamType::integer,
-     .default_json = R"(1)",
-     .lo = 0,
-     .hi = 2147483647,
-     .doc = "Seed of the importance sampler and k-means."},
-    {.name = "conditions",
-     .type = ParamType::array,
-     .doc = "Per condition: its id and manual lights (planner)."},
-};
-}  // namespace
-
-RELIGHT_STAGE_KIND(find_lights) = {
-    "find_lights", 1, kFindLightsInputs, kFindLightsOutputs, kFindLightsParams, run_find_lights};
 
 }  // namespace relight::stages

@@ -111,14 +111,66 @@ void encode_video(const std::string& png_pattern, const std::filesystem::path& v
   if (!ok) fail("{}: ffmpeg failed to encode the frames: {}", video.string(), output);
 }
 
+namespace {
+constexpr SlotDecl kFramesInputs[] = {
+    {"frames", Arity::one, ArtifactType::frames},
+};
+constexpr OutputDecl kFramesOutputs[] = {
+    {"frames", "frames/", ArtifactType::frames},
+};
+constexpr ParamDecl kFramesParams[] = {
+    {.name = "exr",
+     .type = ParamType::choice,
+     .default_json = R"("half")",
+     .choices = "half|float",
+     .doc = "EXR storage of the frames (outputs.exr)."},
+    {.name = "png",
+     .type = ParamType::boolean,
+     .default_json = R"(true)",
+     .doc = "Write a tone-mapped PNG per frame (outputs.png)."},
+    {.name = "display_stops",
+     .type = ParamType::number,
+     .default_json = R"(0)",
+     .lo = -30.0,
+     .hi = 30.0,
+     .doc = "Exposure of the PNGs, stops."},
+    {.name = "contact_sheet",
+     .type = ParamType::boolean,
+     .default_json = R"(true)",
+     .doc = "Write the contact sheet (outputs.contact_sheet)."},
+    {.name = "video",
+     .type = ParamType::choice,
+     .default_json = R"("auto")",
+     .choices = "auto|yes|no",
+     .doc = "Encode a video (outputs.video)."},
+    {.name = "fps",
+     .type = ParamType::integer,
+     .default_json = R"(30)",
+     .lo = 1,
+     .hi = 240,
+     .user = true,
+     .doc = "Frames per second of the video."},
+    {.name = "tone_map",
+     .type = ParamType::choice,
+     .default_json = R"("srgb")",
+     .choices = "srgb|reinhard",
+     .user = true,
+     .doc = "srgb (clamp + sRGB curve); reinhard is not implemented.",
+     .planner = true},
+};
+}  // namespace
+
+RELIGHT_STAGE_KIND(frames) = {"frames",      1,         kFramesInputs, kFramesOutputs,
+                              kFramesParams, run_frames};
+
 void run_frames(const StageIO& io) {
-  ParamReader p("frames", io.params);
-  const bool half = p.choice("exr", "half", {"half", "float"}) == "half";
-  const bool png = p.boolean("png", true);
-  const double stops = p.number_in("display_stops", 0.0, -30.0, 30.0);
-  const bool sheet = p.boolean("contact_sheet", true);
-  const std::string video = p.choice("video", "auto", {"auto", "yes", "no"});
-  const int fps = p.integer_in("fps", 30, 24, 240);
+  ParamReader p(relight_stage_kind_frames, io.params);
+  const bool half = p.choice("exr") == "half";
+  const bool png = p.boolean("png");
+  const double stops = p.number("display_stops");
+  const bool sheet = p.boolean("contact_sheet");
+  const std::string video = p.choice("video");
+  const int fps = p.integer("fps");
   p.finish();
   const FrameSet in = read_frame_set(io.input("frames"));
   const int n = static_cast<int>(in.files.size());
@@ -155,50 +207,5 @@ void run_frames(const StageIO& io) {
   }
   write_frame_set_index(dir, in.angles_deg);
 }
-
-namespace {
-constexpr SlotDecl kFramesInputs[] = {
-    {"frames", Arity::one, ArtifactType::frames},
-};
-constexpr OutputDecl kFramesOutputs[] = {
-    {"frames", "frames/", ArtifactType::frames},
-};
-constexpr ParamDecl kFramesParams[] = {
-    {.name = "exr",
-     .type = ParamType::choice,
-     .default_json = R"("half")",
-     .choices = "half|float",
-     .doc = "EXR storage of the frames (outputs.exr)."},
-    {.name = "png",
-     .type = ParamType::boolean,
-     .default_json = R"(true)",
-     .doc = "Write a tone-mapped PNG per frame (outputs.png)."},
-    {.name = "display_stops",
-     .type = ParamType::number,
-     .default_json = R"(0)",
-     .lo = -30.0,
-     .hi = 30.0,
-     .doc = "Exposure of the PNGs, stops."},
-    {.name = "contact_sheet",
-     .type = ParamType::boolean,
-     .default_json = R"(true)",
-     .doc = "Write the contact sheet (outputs.contact_sheet)."},
-    {.name = "video",
-     .type = ParamType::choice,
-     .default_json = R"("auto")",
-     .choices = "auto|yes|no",
-     .doc = "Encode a video (outputs.video)."},
-    {.name = "fps",
-     .type = ParamType::integer,
-     .default_json = R"(30)",
-     .lo = 24,
-     .hi = 240,
-     .user = true,
-     .doc = "Frames per second of the video."},
-};
-}  // namespace
-
-RELIGHT_STAGE_KIND(frames) = {"frames",      1,         kFramesInputs, kFramesOutputs,
-                              kFramesParams, run_frames};
 
 }  // namespace relight::stages

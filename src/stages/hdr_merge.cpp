@@ -196,70 +196,6 @@ math::CameraResponse calibrate_response(std::span<const HdrBracket> brackets,
   return resp;
 }
 
-void run_hdr_merge(const StageIO& io) {
-  ParamReader p("hdr_merge", io.params);
-  const nlohmann::json& exposures_json = p.raw("exposures");
-  const auto& files = io.input_list("brackets");
-  if (!exposures_json.is_array() || exposures_json.size() != files.size())
-    fail(
-        "hdr_merge: 'exposures' must list one relative exposure per bracket ({} brackets), "
-        "found {}",
-        files.size(), exposures_json.dump());
-  HdrMergeOptions options;
-  const std::string response =
-      p.choice("response", "srgb", {"linear", "gamma", "srgb", "calibrate"});
-  options.response.gamma = p.number_in("gamma", 2.2, 0.1, 10.0);
-  const double lambda = p.number_in("smoothness", 50.0, 0.0, 1e6);
-  const int samples = p.integer_in("samples", 200, 2, 100000);
-  const auto seed = static_cast<std::uint64_t>(p.integer_in("seed", 1, 0, 2147483647));
-  options.low = p.number_in("low", 0.5 / 255.0, 0.0, 1.0);
-  options.high = p.number_in("high", 254.5 / 255.0, 0.0, 1.0);
-  options.domain =
-      p.choice("domain", "log", {"log", "linear"}) == "log" ? HdrDomain::log : HdrDomain::linear;
-  const nlohmann::json& invalid = p.raw("invalid_colour");
-  if (!invalid.is_null()) {
-    if (!invalid.is_array() || invalid.size() != 3 || !invalid[0].is_number() ||
-        !invalid[1].is_number() || !invalid[2].is_number())
-      fail("hdr_merge: 'invalid_colour' must be [r, g, b] 8-bit codes, found {}", invalid.dump());
-    options.invalid_colour =
-        std::array<float, 3>{invalid[0].get<float>() / 255.0f, invalid[1].get<float>() / 255.0f,
-                             invalid[2].get<float>() / 255.0f};
-  }
-  p.finish();
-  std::vector<Image> images;
-  images.reserve(files.size());
-  for (const auto& f : files) images.push_back(io::read_image(f));
-  std::vector<HdrBracket> brackets;
-  for (std::size_t k = 0; k < images.size(); ++k) {
-    if (!exposures_json[k].is_number())
-      fail("hdr_merge: exposure {} must be a number, found {}", k, exposures_json[k].dump());
-    brackets.push_back({&images[k], exposures_json[k].get<double>()});
-  }
-  Image mask;
-  if (!io.input_list("valid_mask").empty()) {
-    mask = io::read_image(io.input("valid_mask"));
-    options.valid_mask = &mask;
-  }
-  nlohmann::json table;
-  if (response == "calibrate") {
-    options.response = calibrate_response(brackets, options, samples, lambda, seed);
-    table["curve"] = {options.response.log_table[0], options.response.log_table[1],
-                      options.response.log_table[2]};
-  } else {
-    options.response.curve = response == "linear"  ? math::ResponseCurve::linear
-                             : response == "gamma" ? math::ResponseCurve::gamma
-                                                   : math::ResponseCurve::srgb;
-  }
-  io.report(0.1, "merging");
-  const HdrMergeResult r = merge_hdr(brackets, options);
-  io::write_image(io.output("radiance.exr"), r.radiance);
-  io::write_image(io.output("confidence.exr"), r.confidence);
-  io::write_image(io.output("flags.exr"), r.flags);
-  table["response"] = response;
-  table["flags"] = r.summary();
-  write_file_atomic(io.output("hdr_merge.json"), table.dump(2) + "\n");
-}
-
 namespace {
 constexpr SlotDecl kHdrMergeInputs[] = {
     {"brackets", Arity::many, ArtifactType::image},
@@ -305,18 +241,32 @@ constexpr ParamDecl kHdrMergeParams[] = {
      .lo = 0,
      .hi = 2147483647,
      .doc = "Seed of the calibration's pixel sampling."},
-    {.name = "low",
+    {.name = "darkness",
      .type = ParamType::number,
      .default_json = R"(0.00196078431372549)",
      .lo = 0.0,
      .hi = 1.0,
-     .doc = "Code value at or below which a pixel is too dark."},
-    {.name = "high",
+     .hi_open = true,
+     .user = true,
+     .doc = "Code value [0..1) at or below which a pixel counts as too dark (weight 0). Default "
+            "0.5/255."},
+    {.name = "saturation",
      .type = ParamType::number,
      .default_json = R"(0.9980392156862745)",
      .lo = 0.0,
      .hi = 1.0,
-     .doc = "Code value at or above which a pixel is saturated."},
+     .lo_open = true,
+     .user = true,
+     .doc = "Code value (0..1] at or above which a pixel counts as saturated (weight 0). Default "
+            "254.5/255."},
+    {.name = "weighting",
+     .type = ParamType::choice,
+     .default_json = R"("hat")",
+     .choices = "hat|uniform|gaussian",
+     .user = true,
+     .doc = "Weight of a code value in the merge: hat (0 at the dark and saturation levels, 1 "
+            "midway), the only one implemented (the planner refuses the others).",
+     .planner = true},
     {.name = "domain",
      .type = ParamType::choice,
      .default_json = R"("log")",
@@ -331,5 +281,67 @@ constexpr ParamDecl kHdrMergeParams[] = {
 
 RELIGHT_STAGE_KIND(hdr_merge) = {
     "hdr_merge", 1, kHdrMergeInputs, kHdrMergeOutputs, kHdrMergeParams, run_hdr_merge};
+
+void run_hdr_merge(const StageIO& io) {
+  ParamReader p(relight_stage_kind_hdr_merge, io.params);
+  const nlohmann::json& exposures_json = p.raw("exposures");
+  const auto& files = io.input_list("brackets");
+  if (!exposures_json.is_array() || exposures_json.size() != files.size())
+    fail(
+        "hdr_merge: 'exposures' must list one relative exposure per bracket ({} brackets), "
+        "found {}",
+        files.size(), exposures_json.dump());
+  HdrMergeOptions options;
+  const std::string response = p.choice("response");
+  options.response.gamma = p.number("gamma");
+  const double lambda = p.number("smoothness");
+  const int samples = p.integer("samples");
+  const auto seed = static_cast<std::uint64_t>(p.integer("seed"));
+  options.low = p.number("darkness");
+  options.high = p.number("saturation");
+  options.domain = p.choice("domain") == "log" ? HdrDomain::log : HdrDomain::linear;
+  const nlohmann::json& invalid = p.raw("invalid_colour");
+  if (!invalid.is_null()) {
+    if (!invalid.is_array() || invalid.size() != 3 || !invalid[0].is_number() ||
+        !invalid[1].is_number() || !invalid[2].is_number())
+      fail("hdr_merge: 'invalid_colour' must be [r, g, b] 8-bit codes, found {}", invalid.dump());
+    options.invalid_colour =
+        std::array<float, 3>{invalid[0].get<float>() / 255.0f, invalid[1].get<float>() / 255.0f,
+                             invalid[2].get<float>() / 255.0f};
+  }
+  p.finish();
+  std::vector<Image> images;
+  images.reserve(files.size());
+  for (const auto& f : files) images.push_back(io::read_image(f));
+  std::vector<HdrBracket> brackets;
+  for (std::size_t k = 0; k < images.size(); ++k) {
+    if (!exposures_json[k].is_number())
+      fail("hdr_merge: exposure {} must be a number, found {}", k, exposures_json[k].dump());
+    brackets.push_back({&images[k], exposures_json[k].get<double>()});
+  }
+  Image mask;
+  if (!io.input_list("valid_mask").empty()) {
+    mask = io::read_image(io.input("valid_mask"));
+    options.valid_mask = &mask;
+  }
+  nlohmann::json table;
+  if (response == "calibrate") {
+    options.response = calibrate_response(brackets, options, samples, lambda, seed);
+    table["curve"] = {options.response.log_table[0], options.response.log_table[1],
+                      options.response.log_table[2]};
+  } else {
+    options.response.curve = response == "linear"  ? math::ResponseCurve::linear
+                             : response == "gamma" ? math::ResponseCurve::gamma
+                                                   : math::ResponseCurve::srgb;
+  }
+  io.report(0.1, "merging");
+  const HdrMergeResult r = merge_hdr(brackets, options);
+  io::write_image(io.output("radiance.exr"), r.radiance);
+  io::write_image(io.output("confidence.exr"), r.confidence);
+  io::write_image(io.output("flags.exr"), r.flags);
+  table["response"] = response;
+  table["flags"] = r.summary();
+  write_file_atomic(io.output("hdr_merge.json"), table.dump(2) + "\n");
+}
 
 }  // namespace relight::stages

@@ -218,108 +218,6 @@ Highlight find_highlight(const Image& image, const math::Circle& circle,
   return h;
 }
 
-void run_highlight_direction(const StageIO& io) {
-  ParamReader p("highlight_direction", io.params);
-  const std::string condition = p.text("condition", "?");
-  const std::string mode = p.choice("mode", "detect", {"detect", "direction", "ball_pixel"});
-  nlohmann::json out;
-  out["condition"] = condition;
-  math::Vec3 d{0, 0, 1};
-  double confidence = 1.0;
-  std::optional<math::Circle> circle;
-  if (mode == "direction") {
-    const nlohmann::json& v = p.raw("direction");
-    if (!v.is_array() || v.size() != 3 || !v[0].is_number() || !v[1].is_number() ||
-        !v[2].is_number())
-      fail("highlight_direction (condition {}): direction must be [x, y, z], found {}", condition,
-           v.dump());
-    d = {v[0].get<double>(), v[1].get<double>(), v[2].get<double>()};
-    if (!(math::length(d) > 1e-12) || !std::isfinite(math::length(d)))
-      fail("highlight_direction (condition {}): direction must be a non-zero vector, found {}",
-           condition, v.dump());
-    d = math::normalize(d);
-    out["source"] = "manual direction";
-    p.finish();
-  } else if (mode == "ball_pixel") {
-    circle = circle_param(p, condition);
-    const nlohmann::json& v = p.raw("ball_pixel");
-    if (!v.is_array() || v.size() != 2 || !v[0].is_number() || !v[1].is_number())
-      fail("highlight_direction (condition {}): ball_pixel must be [x, y], found {}", condition,
-           v.dump());
-    const double px = v[0].get<double>(), py = v[1].get<double>();
-    const math::DiskPoint dp = math::disk_from_image_coord(*circle, px + 0.5, py + 0.5);
-    if (dp.a * dp.a + dp.b * dp.b > 1.0 + 1e-9)
-      fail(
-          "condition '{}': lights[].ball_pixel [{}, {}] lies outside the ball's circle [{}, {}, "
-          "{}]; expected a pixel on the ball",
-          condition, px, py, circle->cx, circle->cy, circle->r);
-    d = direction_from_ball_pixel(*circle, px, py);
-    out["source"] = "manual ball pixel";
-    p.finish();
-  } else {
-    circle = circle_param(p, condition);
-    const std::string response = p.choice("response", "gamma", {"linear", "gamma", "srgb"});
-    const double gamma = p.number_in("gamma", 2.2, 0.01, 10.0);
-    HighlightOptions o;
-    o.quantile = p.number_in("quantile", o.quantile, 0.5, 0.99999);
-    o.peak_fraction = p.number_in("peak_fraction", o.peak_fraction, 0.01, 1.0);
-    o.min_contrast = p.number_in("min_contrast", o.min_contrast, 1.0, 1e6);
-    o.subsamples = p.integer_in("subsamples", o.subsamples, 1, 16);
-    o.rim_pixels = p.boolean("rim_pixels", o.rim_pixels);
-    o.min_cover = p.number_in("min_cover", o.min_cover, 0.01, 1.0);
-    const double min_confidence = p.number_in("min_confidence", 0.01, 0.0, 1.0);
-    p.finish();
-    const auto& path = io.input("ball");
-    const io::ImageInfo info = io::read_image_info(path);
-    Image img = io::read_image(path);
-    if (!math::circle_inside_image(*circle, img.width, img.height))
-      fail("condition '{}': the probe circle [{}, {}, {}] does not lie inside {} ({}x{})",
-           condition, circle->cx, circle->cy, circle->r, path.string(), img.width, img.height);
-    const bool integer = info.format == "png" || info.format == "tga" || info.format == "jpeg" ||
-                         info.format == "tiff";
-    if (integer && response != "linear") {
-      math::CameraResponse cr;
-      cr.curve = response == "gamma" ? math::ResponseCurve::gamma : math::ResponseCurve::srgb;
-      cr.gamma = gamma;
-      const int ch = img.channels;
-      for (std::size_t i = 0; i < img.data.size(); ++i)
-        img.data[i] =
-            static_cast<float>(cr.linear(img.data[i], std::min(2, static_cast<int>(i % ch))));
-    }
-    const Highlight h = find_highlight(img, *circle, o);
-    if (!h.found)
-      fail("condition '{}': no highlight found on the mirror ball in {}: {}; {}", condition,
-           path.string(), h.reason, override_hint(condition));
-    if (h.confidence < min_confidence)
-      fail(
-          "condition '{}': the highlight on the mirror ball in {} is uncertain (confidence {:.3f} "
-          "< min_confidence {}: contrast {:.2f}, dominance {:.2f} of {} bright regions, rim "
-          "{:.2f}); {}, or lower highlight_direction.min_confidence",
-          condition, path.string(), h.confidence, min_confidence, h.contrast, h.dominance,
-          h.components, h.rim, override_hint(condition));
-    d = h.direction;
-    confidence = h.confidence;
-    out["source"] = "detected";
-    out["image"] = path.filename().string();
-    out["detector"] = {
-        {"contrast", h.contrast},     {"dominance", h.dominance},   {"rim", h.rim},
-        {"spread_deg", h.spread_deg}, {"threshold", h.threshold},   {"peak", h.peak},
-        {"median", h.median},         {"pixels", h.pixels},         {"components", h.components},
-        {"pixel_deg", h.pixel_deg},   {"rim_pixels", h.rim_pixels}, {"background", h.background}};
-  }
-  const math::SphericalAngles a = math::angles_from_direction(d);
-  out["direction"] = vec_json(d);
-  out["theta_deg"] = a.theta * kRadToDeg;
-  out["phi_deg"] = a.phi * kRadToDeg;
-  out["confidence"] = confidence;
-  if (circle) {
-    double x = 0, y = 0;
-    math::image_coord_from_disk(*circle, math::ball_point_from_direction(d), x, y);
-    out["ball_pixel"] = {x - 0.5, y - 0.5};
-  }
-  write_file_atomic(io.output("light.json"), out.dump(1));
-}
-
 namespace {
 constexpr SlotDecl kHighlightDirectionInputs[] = {
     {"ball", Arity::optional, ArtifactType::image},
@@ -408,5 +306,107 @@ constexpr ParamDecl kHighlightDirectionParams[] = {
 RELIGHT_STAGE_KIND(highlight_direction) = {"highlight_direction",     2,
                                            kHighlightDirectionInputs, kHighlightDirectionOutputs,
                                            kHighlightDirectionParams, run_highlight_direction};
+
+void run_highlight_direction(const StageIO& io) {
+  ParamReader p(relight_stage_kind_highlight_direction, io.params);
+  const std::string condition = p.text("condition");
+  const std::string mode = p.choice("mode");
+  nlohmann::json out;
+  out["condition"] = condition;
+  math::Vec3 d{0, 0, 1};
+  double confidence = 1.0;
+  std::optional<math::Circle> circle;
+  if (mode == "direction") {
+    const nlohmann::json& v = p.raw("direction");
+    if (!v.is_array() || v.size() != 3 || !v[0].is_number() || !v[1].is_number() ||
+        !v[2].is_number())
+      fail("highlight_direction (condition {}): direction must be [x, y, z], found {}", condition,
+           v.dump());
+    d = {v[0].get<double>(), v[1].get<double>(), v[2].get<double>()};
+    if (!(math::length(d) > 1e-12) || !std::isfinite(math::length(d)))
+      fail("highlight_direction (condition {}): direction must be a non-zero vector, found {}",
+           condition, v.dump());
+    d = math::normalize(d);
+    out["source"] = "manual direction";
+    p.finish();
+  } else if (mode == "ball_pixel") {
+    circle = circle_param(p, condition);
+    const nlohmann::json& v = p.raw("ball_pixel");
+    if (!v.is_array() || v.size() != 2 || !v[0].is_number() || !v[1].is_number())
+      fail("highlight_direction (condition {}): ball_pixel must be [x, y], found {}", condition,
+           v.dump());
+    const double px = v[0].get<double>(), py = v[1].get<double>();
+    const math::DiskPoint dp = math::disk_from_image_coord(*circle, px + 0.5, py + 0.5);
+    if (dp.a * dp.a + dp.b * dp.b > 1.0 + 1e-9)
+      fail(
+          "condition '{}': lights[].ball_pixel [{}, {}] lies outside the ball's circle [{}, {}, "
+          "{}]; expected a pixel on the ball",
+          condition, px, py, circle->cx, circle->cy, circle->r);
+    d = direction_from_ball_pixel(*circle, px, py);
+    out["source"] = "manual ball pixel";
+    p.finish();
+  } else {
+    circle = circle_param(p, condition);
+    const std::string response = p.choice("response");
+    const double gamma = p.number("gamma");
+    HighlightOptions o;
+    o.quantile = p.number("quantile");
+    o.peak_fraction = p.number("peak_fraction");
+    o.min_contrast = p.number("min_contrast");
+    o.subsamples = p.integer("subsamples");
+    o.rim_pixels = p.boolean("rim_pixels");
+    o.min_cover = p.number("min_cover");
+    const double min_confidence = p.number("min_confidence");
+    p.finish();
+    const auto& path = io.input("ball");
+    const io::ImageInfo info = io::read_image_info(path);
+    Image img = io::read_image(path);
+    if (!math::circle_inside_image(*circle, img.width, img.height))
+      fail("condition '{}': the probe circle [{}, {}, {}] does not lie inside {} ({}x{})",
+           condition, circle->cx, circle->cy, circle->r, path.string(), img.width, img.height);
+    const bool integer = info.format == "png" || info.format == "tga" || info.format == "jpeg" ||
+                         info.format == "tiff";
+    if (integer && response != "linear") {
+      math::CameraResponse cr;
+      cr.curve = response == "gamma" ? math::ResponseCurve::gamma : math::ResponseCurve::srgb;
+      cr.gamma = gamma;
+      const int ch = img.channels;
+      for (std::size_t i = 0; i < img.data.size(); ++i)
+        img.data[i] =
+            static_cast<float>(cr.linear(img.data[i], std::min(2, static_cast<int>(i % ch))));
+    }
+    const Highlight h = find_highlight(img, *circle, o);
+    if (!h.found)
+      fail("condition '{}': no highlight found on the mirror ball in {}: {}; {}", condition,
+           path.string(), h.reason, override_hint(condition));
+    if (h.confidence < min_confidence)
+      fail(
+          "condition '{}': the highlight on the mirror ball in {} is uncertain (confidence {:.3f} "
+          "< min_confidence {}: contrast {:.2f}, dominance {:.2f} of {} bright regions, rim "
+          "{:.2f}); {}, or lower highlight_direction.min_confidence",
+          condition, path.string(), h.confidence, min_confidence, h.contrast, h.dominance,
+          h.components, h.rim, override_hint(condition));
+    d = h.direction;
+    confidence = h.confidence;
+    out["source"] = "detected";
+    out["image"] = path.filename().string();
+    out["detector"] = {
+        {"contrast", h.contrast},     {"dominance", h.dominance},   {"rim", h.rim},
+        {"spread_deg", h.spread_deg}, {"threshold", h.threshold},   {"peak", h.peak},
+        {"median", h.median},         {"pixels", h.pixels},         {"components", h.components},
+        {"pixel_deg", h.pixel_deg},   {"rim_pixels", h.rim_pixels}, {"background", h.background}};
+  }
+  const math::SphericalAngles a = math::angles_from_direction(d);
+  out["direction"] = vec_json(d);
+  out["theta_deg"] = a.theta * kRadToDeg;
+  out["phi_deg"] = a.phi * kRadToDeg;
+  out["confidence"] = confidence;
+  if (circle) {
+    double x = 0, y = 0;
+    math::image_coord_from_disk(*circle, math::ball_point_from_direction(d), x, y);
+    out["ball_pixel"] = {x - 0.5, y - 0.5};
+  }
+  write_file_atomic(io.output("light.json"), out.dump(1));
+}
 
 }  // namespace relight::stages

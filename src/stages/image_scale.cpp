@@ -7,12 +7,7 @@
 
 namespace relight::stages {
 
-double image_scale_param(ParamReader& params, const std::string& stage) {
-  const double s = params.number_in("image_scale", 1.0, 0.0, 1.0);
-  if (!(s > 0.0))
-    fail("{}: 'image_scale' must be in (0, 1] (render.image_scale), found {}", stage, s);
-  return s;
-}
+double image_scale_param(ParamReader& params) { return params.number("image_scale"); }
 
 Image working_object_mask(const std::filesystem::path& path, int width, int height, double scale,
                           const std::string& what) {

@@ -11,9 +11,9 @@
 
 namespace relight::stages {
 
-/// Param "image_scale" of stage `stage`: a number in (0, 1], default 1 (capture resolution).
-/// Throws UserError naming the stage otherwise.
-double image_scale_param(ParamReader& params, const std::string& stage);
+/// Param "image_scale" (kImageScaleParam, render.image_scale): a number in (0, 1], default 1
+/// (capture resolution). Throws UserError naming the stage otherwise.
+double image_scale_param(ParamReader& params);
 
 /// The capture's object mask `path` (grey, RGB or RGBA; see object_mask_from_image) as one
 /// channel in [0, 1], reduced by the area filter to image scale `scale`: each pixel then holds

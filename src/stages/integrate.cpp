@@ -189,22 +189,45 @@ Weights read_weights(const std::filesystem::path& rla, const std::filesystem::pa
 
 IntegrateOptions read_integrate_options(ParamReader& p) {
   IntegrateOptions o;
-  const std::string kind =
-      p.choice("kind", "point", {"point", "gaussian_pixel", "gaussian_angular"});
+  const std::string kind = p.choice("kind");  // gaussian is gaussian_angular
   o.kind = kind == "point"            ? IntegrationKind::point
            : kind == "gaussian_pixel" ? IntegrationKind::gaussian_pixel
                                       : IntegrationKind::gaussian_angular;
-  o.pixel_variance = p.number_in("variance", 300.0, 1e-6, 1e12);
-  o.angular_sigma = p.number_in("sigma_deg", 5.0, 1e-3, 1e6) * math::kPi / 180.0;
-  const std::string use = p.choice("intensities", "divide", {"divide", "multiply", "ignore"});
+  o.pixel_variance = p.number("variance");
+  o.angular_sigma = p.number("sigma") * math::kPi / 180.0;
+  const std::string use = p.choice("intensities");
   o.intensities = use == "divide"     ? IntensityUse::divide
                   : use == "multiply" ? IntensityUse::multiply
                                       : IntensityUse::ignore;
   return o;
 }
 
+namespace {
+constexpr SlotDecl kIntegrateInputs[] = {
+    {"lights", Arity::one, ArtifactType::directions},
+    {"cells", Arity::one, ArtifactType::cells},
+    {"envmap", Arity::one, ArtifactType::envmap},
+};
+constexpr OutputDecl kIntegrateOutputs[] = {
+    {"weights", "weights.rla", ArtifactType::weights},
+    {"angles", "weights.json", ArtifactType::angles},
+};
+constexpr ParamDecl kIntegrateParams[] = {
+    user_param(kIntegrationKindParam),
+    user_param(kIntegrationVarianceParam),
+    user_param(kIntegrationSigmaParam),
+    user_param(kIntegrationIntensitiesParam),
+    {.name = "rotations_deg",
+     .type = ParamType::array,
+     .doc = "Rotations of the env map about +y, degrees (render.rotations)."},
+};
+}  // namespace
+
+RELIGHT_STAGE_KIND(integrate) = {
+    "integrate", 1, kIntegrateInputs, kIntegrateOutputs, kIntegrateParams, run_integrate};
+
 void run_integrate(const StageIO& io) {
-  ParamReader p("integrate", io.params);
+  ParamReader p(relight_stage_kind_integrate, io.params);
   const IntegrateOptions o = read_integrate_options(p);
   std::vector<double> angles{0.0};
   const auto& r = p.raw("rotations_deg");
@@ -231,29 +254,5 @@ void run_integrate(const StageIO& io) {
   Weights wt = integrate_weights(env, lights, angles, o, &cells);
   write_weights(io.output_dir, wt);
 }
-
-namespace {
-constexpr SlotDecl kIntegrateInputs[] = {
-    {"lights", Arity::one, ArtifactType::directions},
-    {"cells", Arity::one, ArtifactType::cells},
-    {"envmap", Arity::one, ArtifactType::envmap},
-};
-constexpr OutputDecl kIntegrateOutputs[] = {
-    {"weights", "weights.rla", ArtifactType::weights},
-    {"angles", "weights.json", ArtifactType::angles},
-};
-constexpr ParamDecl kIntegrateParams[] = {
-    kIntegrationKindParam,
-    kIntegrationVarianceParam,
-    kIntegrationSigmaParam,
-    kIntegrationIntensitiesParam,
-    {.name = "rotations_deg",
-     .type = ParamType::array,
-     .doc = "Rotations of the env map about +y, degrees (render.rotations)."},
-};
-}  // namespace
-
-RELIGHT_STAGE_KIND(integrate) = {
-    "integrate", 1, kIntegrateInputs, kIntegrateOutputs, kIntegrateParams, run_integrate};
 
 }  // namespace relight::stages

@@ -124,27 +124,6 @@ LightSet read_light_set(const std::filesystem::path& path) {
   return light_set_from_json(j, path.string());
 }
 
-void run_light_directions(const StageIO& io) {
-  ParamReader p("light_directions", io.params);
-  auto convention = direction_convention_from_name(
-      p.choice("convention", "from_object", {"from_object", "toward_object"}), "light_directions");
-  std::optional<int> count;
-  if (p.has("count")) count = p.integer_in("count", 1, 1, 1 << 20);
-  p.finish();
-  const auto& dir_path = io.input("directions");
-  LightSet lights;
-  lights.directions =
-      parse_light_directions(read_file_text(dir_path), dir_path.string(), convention, count);
-  const int n = static_cast<int>(lights.directions.size());
-  if (!io.input_list("intensities").empty()) {
-    const auto& int_path = io.input("intensities");
-    lights.intensities = parse_light_intensities(read_file_text(int_path), int_path.string(), n);
-  } else {
-    lights.intensities.assign(lights.directions.size(), {1.0, 1.0, 1.0});
-  }
-  write_file_atomic(io.output("directions.json"), light_set_to_json(lights).dump(1));
-}
-
 namespace {
 constexpr SlotDecl kLightDirectionsInputs[] = {
     {"directions", Arity::one, ArtifactType::capture_file},
@@ -170,5 +149,25 @@ constexpr ParamDecl kLightDirectionsParams[] = {
 RELIGHT_STAGE_KIND(light_directions) = {"light_directions",     1,
                                         kLightDirectionsInputs, kLightDirectionsOutputs,
                                         kLightDirectionsParams, run_light_directions};
+
+void run_light_directions(const StageIO& io) {
+  ParamReader p(relight_stage_kind_light_directions, io.params);
+  auto convention = direction_convention_from_name(p.choice("convention"), "light_directions");
+  std::optional<int> count;
+  if (p.has("count")) count = p.integer("count");
+  p.finish();
+  const auto& dir_path = io.input("directions");
+  LightSet lights;
+  lights.directions =
+      parse_light_directions(read_file_text(dir_path), dir_path.string(), convention, count);
+  const int n = static_cast<int>(lights.directions.size());
+  if (!io.input_list("intensities").empty()) {
+    const auto& int_path = io.input("intensities");
+    lights.intensities = parse_light_intensities(read_file_text(int_path), int_path.string(), n);
+  } else {
+    lights.intensities.assign(lights.directions.size(), {1.0, 1.0, 1.0});
+  }
+  write_file_atomic(io.output("directions.json"), light_set_to_json(lights).dump(1));
+}
 
 }  // namespace relight::stages

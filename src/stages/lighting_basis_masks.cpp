@@ -186,22 +186,112 @@ std::vector<std::vector<std::uint8_t>> load_masks(const std::vector<std::filesys
 
 }  // namespace
 
+namespace {
+constexpr SlotDecl kLightingBasisInputs[] = {
+    {"envmap", Arity::one, ArtifactType::envmap},
+    {"probes", Arity::any, ArtifactType::envmap},
+    {"cells", Arity::optional, ArtifactType::cells},
+    {"lights", Arity::optional, ArtifactType::table},
+    {"masks", Arity::any, ArtifactType::image},
+    {"masks_low", Arity::any, ArtifactType::image},
+    {"masks_high", Arity::any, ArtifactType::image},
+};
+constexpr OutputDecl kLightingBasisOutputs[] = {
+    {"weights", "weights.rla", ArtifactType::weights},
+    {"angles", "weights.json", ArtifactType::angles},
+    {"envmap", "envmap.exr", ArtifactType::envmap},
+    {"masks", "masks.rla", ArtifactType::masks},
+    {"report", "basis.json", ArtifactType::table},
+};
+constexpr ParamDecl kLightingBasisParams[] = {
+    {.name = "conditions",
+     .type = ParamType::integer,
+     .lo = 1,
+     .hi = 100000,
+     .doc = "Number of conditions (planner)."},
+    {.name = "mask_set",
+     .type = ParamType::choice,
+     .choices = "given|low_freq|high_freq|auto",
+     .doc = "given, or auto between masks_low and masks_high (default when both are given)."},
+    {.name = "threshold",
+     .type = ParamType::number,
+     .default_json = R"(0.5)",
+     .lo = 0.0,
+     .hi = 1.0,
+     .user = true,
+     .doc = "Bright-energy fraction at or above which auto picks high_freq."},
+    {.name = "white_is_light",
+     .type = ParamType::boolean,
+     .default_json = R"(true)",
+     .user = true,
+     .doc = "Whether white mask pixels are the light."},
+    {.name = "dark_index",
+     .type = ParamType::integer,
+     .default_json = R"(-1)",
+     .lo = -1,
+     .hi = 100000,
+     .doc = "Index of the dark-room condition, -1 for none (planner)."},
+    {.name = "residual",
+     .type = ParamType::boolean,
+     .default_json = R"(true)",
+     .user = true,
+     .doc = "Give the dark room the residual mask."},
+    {.name = "rotations_deg",
+     .type = ParamType::array,
+     .doc = "Rotations of the env map about +y, degrees (render.rotations)."},
+    {.name = "width",
+     .type = ParamType::integer,
+     .default_json = R"(0)",
+     .lo = 0,
+     .hi = 1 << 16,
+     .doc = "Working resolution width, 0 for the env map's (planner)."},
+    {.name = "height",
+     .type = ParamType::integer,
+     .default_json = R"(0)",
+     .lo = 0,
+     .hi = 1 << 16,
+     .doc = "Working resolution height, 0 for the env map's (planner)."},
+    {.name = "mask_of", .type = ParamType::array, .doc = "Condition index of each mask (planner)."},
+    {.name = "overlaps",
+     .type = ParamType::array,
+     .doc = "[k, j] pairs: condition k is the overlap of condition j (planner)."},
+    {.name = "units",
+     .type = ParamType::choice,
+     .default_json = R"("probe")",
+     .choices = "probe|envmap",
+     .user = true,
+     .doc = "Weight units: probe (relit frames in the capture's radiance units) or envmap (eq. 5.9 "
+            "as written)."},
+    {.name = "kind",
+     .type = ParamType::choice,
+     .choices = "voronoi|masks|mask_sets",
+     .user = true,
+     .doc = "voronoi, masks or mask_sets (the planner decides from find_lights.method and the "
+            "capture).",
+     .planner = true},
+};
+}  // namespace
+
+RELIGHT_STAGE_KIND(lighting_basis) = {"lighting_basis",     5,
+                                      kLightingBasisInputs, kLightingBasisOutputs,
+                                      kLightingBasisParams, run_lighting_basis};
+
 void run_lighting_basis(const StageIO& io) {
-  ParamReader p("lighting_basis", io.params);
-  const int conditions = p.integer_in("conditions", 0, 1, 100000);
+  ParamReader p(relight_stage_kind_lighting_basis, io.params);
+  const int conditions = p.integer("conditions");
   const bool two_sets = !io.input_list("masks_low").empty() || !io.input_list("masks_high").empty();
   const std::string mask_set =
-      p.choice("mask_set", two_sets ? "auto" : "given", {"given", "low_freq", "high_freq", "auto"});
-  const double threshold = p.number_in("threshold", 0.5, 0.0, 1.0);
-  const bool white_is_light = p.boolean("white_is_light", true);
-  const int dark_index = p.integer_in("dark_index", -1, -1, 100000);
-  const bool residual = p.boolean("residual", true);
+      p.has("mask_set") ? p.choice("mask_set") : std::string(two_sets ? "auto" : "given");
+  const double threshold = p.number("threshold");
+  const bool white_is_light = p.boolean("white_is_light");
+  const int dark_index = p.integer("dark_index");
+  const bool residual = p.boolean("residual");
   const nlohmann::json& rot = p.raw("rotations_deg");
-  const int width = p.integer_in("width", 0, 0, 1 << 16);
-  const int height = p.integer_in("height", 0, 0, 1 << 16);
+  const int width = p.integer("width");
+  const int height = p.integer("height");
   const nlohmann::json& mask_of = p.raw("mask_of");
   const nlohmann::json& overlaps = p.raw("overlaps");
-  const bool probe_units = p.choice("units", "envmap", {"envmap", "probe"}) == "probe";
+  const bool probe_units = p.choice("units") == "probe";
   p.finish();
   std::vector<double> angles = {0.0};
   if (!rot.is_null()) {
@@ -371,87 +461,5 @@ void run_lighting_basis(const StageIO& io) {
   info["pixels"] = pixels;
   write_file_atomic(io.output("basis.json"), info.dump(2) + "\n");
 }
-
-namespace {
-constexpr SlotDecl kLightingBasisInputs[] = {
-    {"envmap", Arity::one, ArtifactType::envmap},
-    {"probes", Arity::any, ArtifactType::envmap},
-    {"cells", Arity::optional, ArtifactType::cells},
-    {"lights", Arity::optional, ArtifactType::table},
-    {"masks", Arity::any, ArtifactType::image},
-    {"masks_low", Arity::any, ArtifactType::image},
-    {"masks_high", Arity::any, ArtifactType::image},
-};
-constexpr OutputDecl kLightingBasisOutputs[] = {
-    {"weights", "weights.rla", ArtifactType::weights},
-    {"angles", "weights.json", ArtifactType::angles},
-    {"envmap", "envmap.exr", ArtifactType::envmap},
-    {"masks", "masks.rla", ArtifactType::masks},
-    {"report", "basis.json", ArtifactType::table},
-};
-constexpr ParamDecl kLightingBasisParams[] = {
-    {.name = "conditions",
-     .type = ParamType::integer,
-     .lo = 1,
-     .hi = 100000,
-     .doc = "Number of conditions (planner)."},
-    {.name = "mask_set",
-     .type = ParamType::choice,
-     .choices = "given|low_freq|high_freq|auto",
-     .doc = "given, or auto between masks_low and masks_high (default when both are given)."},
-    {.name = "threshold",
-     .type = ParamType::number,
-     .default_json = R"(0.5)",
-     .lo = 0.0,
-     .hi = 1.0,
-     .user = true,
-     .doc = "Bright-energy fraction at or above which auto picks high_freq."},
-    {.name = "white_is_light",
-     .type = ParamType::boolean,
-     .default_json = R"(true)",
-     .user = true,
-     .doc = "Whether white mask pixels are the light."},
-    {.name = "dark_index",
-     .type = ParamType::integer,
-     .default_json = R"(-1)",
-     .lo = -1,
-     .hi = 100000,
-     .doc = "Index of the dark-room condition, -1 for none (planner)."},
-    {.name = "residual",
-     .type = ParamType::boolean,
-     .default_json = R"(true)",
-     .user = true,
-     .doc = "Give the dark room the residual mask."},
-    {.name = "rotations_deg",
-     .type = ParamType::array,
-     .doc = "Rotations of the env map about +y, degrees (render.rotations)."},
-    {.name = "width",
-     .type = ParamType::integer,
-     .default_json = R"(0)",
-     .lo = 0,
-     .hi = 1 << 16,
-     .doc = "Working resolution width, 0 for the env map's (planner)."},
-    {.name = "height",
-     .type = ParamType::integer,
-     .default_json = R"(0)",
-     .lo = 0,
-     .hi = 1 << 16,
-     .doc = "Working resolution height, 0 for the env map's (planner)."},
-    {.name = "mask_of", .type = ParamType::array, .doc = "Condition index of each mask (planner)."},
-    {.name = "overlaps",
-     .type = ParamType::array,
-     .doc = "[k, j] pairs: condition k is the overlap of condition j (planner)."},
-    {.name = "units",
-     .type = ParamType::choice,
-     .default_json = R"("envmap")",
-     .choices = "envmap|probe",
-     .user = true,
-     .doc = "Weight units: probe or envmap (eq. 5.9)."},
-};
-}  // namespace
-
-RELIGHT_STAGE_KIND(lighting_basis) = {"lighting_basis",     5,
-                                      kLightingBasisInputs, kLightingBasisOutputs,
-                                      kLightingBasisParams, run_lighting_basis};
 
 }  // namespace relight::stages

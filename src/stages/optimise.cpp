@@ -356,40 +356,119 @@ QuadraticProblem probe_problem(const std::vector<Image>& probes, const Image& en
   return q;
 }
 
+namespace {
+constexpr SlotDecl kOptimiseInputs[] = {
+    {"envmap", Arity::one, ArtifactType::envmap}, {"weights", Arity::one, ArtifactType::weights},
+    {"angles", Arity::one, ArtifactType::angles}, {"masks", Arity::optional, ArtifactType::masks},
+    {"probes", Arity::any, ArtifactType::envmap},
+};
+constexpr OutputDecl kOptimiseOutputs[] = {
+    {"weights", "weights.rla", ArtifactType::weights},
+    {"angles", "weights.json", ArtifactType::angles},
+    {"report", "optimise.json", ArtifactType::table},
+};
+constexpr ParamDecl kOptimiseParams[] = {
+    {.name = "basis",
+     .type = ParamType::choice,
+     .default_json = R"("masks")",
+     .choices = "masks|probes",
+     .user = true,
+     .doc = "Design matrix: masks (eq. 5.12) or probes."},
+    {.name = "space",
+     .type = ParamType::choice,
+     .default_json = R"("original")",
+     .choices = "original|pca",
+     .user = true,
+     .doc = "original (eq. 5.12) or pca (eq. 2.9)."},
+    {.name = "solver",
+     .type = ParamType::choice,
+     .default_json = R"("nnls")",
+     .choices = "nnls|nlopt|lbfgs|mma",
+     .user = true,
+     .doc = "nnls (exact Lawson-Hanson), nlopt (= lbfgs), lbfgs (NLopt LD_LBFGS) or mma (NLopt "
+            "LD_MMA)."},
+    {.name = "lower",
+     .type = ParamType::number,
+     .default_json = R"(0)",
+     .lo = -1000000.0,
+     .hi = 1000000.0,
+     .user = true,
+     .doc = "Lower bound of every variable: only 0 is supported (the planner refuses others).",
+     .planner = true},
+    {.name = "upper",
+     .type = ParamType::number,
+     .lo = 0.0,
+     .hi = 1000000.0,
+     .lo_open = true,
+     .user = true,
+     .doc = "Upper bound of every variable (none by default)."},
+    {.name = "ridge",
+     .type = ParamType::number,
+     .default_json = R"(1e-9)",
+     .lo = 0.0,
+     .hi = 1.0,
+     .user = true,
+     .doc = "Tikhonov regularisation relative to the mean diagonal of A^T A."},
+    {.name = "components",
+     .type = ParamType::integer,
+     .default_json = R"(0)",
+     .lo = 0,
+     .hi = 100000,
+     .user = true,
+     .doc = "Principal components kept (space pca)."},
+    {.name = "max_iterations",
+     .type = ParamType::integer,
+     .default_json = R"(5000)",
+     .lo = 1,
+     .hi = 100000000,
+     .user = true,
+     .doc = "Solver iteration limit."},
+    {.name = "objective",
+     .type = ParamType::choice,
+     .default_json = R"("irradiance")",
+     .choices = "irradiance|radiance|thesis",
+     .user = true,
+     .doc = "What the optimised weights fit."},
+    {.name = "normals",
+     .type = ParamType::choice,
+     .default_json = R"("visible")",
+     .choices = "visible|sphere",
+     .user = true,
+     .doc = "Normals of the irradiance objective."},
+    {.name = "rescale",
+     .type = ParamType::choice,
+     .default_json = R"("mask_size")",
+     .choices = "mask_size|none",
+     .user = true,
+     .doc = "Mask weight rescaling of the thesis objective."},
+};
+}  // namespace
+
+RELIGHT_STAGE_KIND(optimise) = {"optimise",      3,           kOptimiseInputs, kOptimiseOutputs,
+                                kOptimiseParams, run_optimise};
+
 void run_optimise(const StageIO& io) {
-  ParamReader p("optimise", io.params);
-  const std::string basis = p.choice("basis", "masks", {"masks", "probes"});
+  ParamReader p(relight_stage_kind_optimise, io.params);
+  const std::string basis = p.choice("basis");
   OptimiseOptions options;
-  options.space = p.choice("space", "original", {"original", "pca"}) == "pca"
-                      ? OptimiseSpace::pca
-                      : OptimiseSpace::original;
-  const std::string solver = p.choice("solver", "nnls", {"nnls", "lbfgs", "mma"});
-  options.solver = solver == "nnls"    ? OptimiseSolver::nnls
-                   : solver == "lbfgs" ? OptimiseSolver::lbfgs
-                                       : OptimiseSolver::mma;
-  if (p.has("upper")) options.upper = p.number_in("upper", 1e300, 1e-300, 1e300);
-  options.ridge = p.number_in("ridge", 1e-9, 0.0, 1.0);
-  options.components = p.integer_in("components", 0, 0, 100000);
-  options.max_evaluations = p.integer_in("max_evaluations", 5000, 1, 100000000);
-  const std::string objective_name =
-      p.choice("objective", "irradiance", {"irradiance", "radiance", "thesis"});
+  options.space = p.choice("space") == "pca" ? OptimiseSpace::pca : OptimiseSpace::original;
+  const std::string solver = p.choice("solver");  // nlopt is lbfgs
+  options.solver = solver == "nnls"  ? OptimiseSolver::nnls
+                   : solver == "mma" ? OptimiseSolver::mma
+                                     : OptimiseSolver::lbfgs;
+  if (p.has("upper")) options.upper = p.number("upper");
+  options.ridge = p.number("ridge");
+  options.components = p.integer("components");
+  options.max_evaluations = p.integer("max_iterations");
+  const std::string objective_name = p.choice("objective");
   const IrradianceNormals normals =
-      p.choice("normals", "visible", {"visible", "sphere"}) == "visible"
-          ? IrradianceNormals::visible
-          : IrradianceNormals::sphere;
+      p.choice("normals") == "visible" ? IrradianceNormals::visible : IrradianceNormals::sphere;
   const MaskObjective objective = objective_name == "irradiance" ? MaskObjective::irradiance
                                   : objective_name == "radiance" ? MaskObjective::radiance
                                                                  : MaskObjective::thesis;
-  const bool rescale_by_size =
-      p.choice("rescale", "mask_size", {"mask_size", "none"}) == "mask_size";
+  const bool rescale_by_size = p.choice("rescale") == "mask_size";
   p.finish();
-  const auto& wfiles = io.input_list("weights");
-  if (wfiles.size() != 2)
-    fail("optimise: the 'weights' input must be weights.rla and weights.json, found {} files",
-         wfiles.size());
-  const bool rla_first = wfiles[0].extension() == ".rla";
-  const Weights in =
-      read_weights(rla_first ? wfiles[0] : wfiles[1], rla_first ? wfiles[1] : wfiles[0]);
+  const Weights in = read_weights(io.input("weights"), io.input("angles"));
   const Image envmap = io::read_image(io.input("envmap"));
   const int n = in.lights;
   std::vector<float> masks;
@@ -506,86 +585,5 @@ void run_optimise(const StageIO& io) {
   write_weights(io.output_dir, out);
   write_file_atomic(io.output("optimise.json"), report.dump(2) + "\n");
 }
-
-namespace {
-constexpr SlotDecl kOptimiseInputs[] = {
-    {"envmap", Arity::one, ArtifactType::envmap},
-    {"weights", Arity::many, ArtifactType::weights},
-    {"masks", Arity::optional, ArtifactType::masks},
-    {"probes", Arity::any, ArtifactType::envmap},
-};
-constexpr OutputDecl kOptimiseOutputs[] = {
-    {"weights", "weights.rla", ArtifactType::weights},
-    {"angles", "weights.json", ArtifactType::angles},
-    {"report", "optimise.json", ArtifactType::table},
-};
-constexpr ParamDecl kOptimiseParams[] = {
-    {.name = "basis",
-     .type = ParamType::choice,
-     .default_json = R"("masks")",
-     .choices = "masks|probes",
-     .user = true,
-     .doc = "Design matrix: masks (eq. 5.12) or probes."},
-    {.name = "space",
-     .type = ParamType::choice,
-     .default_json = R"("original")",
-     .choices = "original|pca",
-     .user = true,
-     .doc = "original (eq. 5.12) or pca (eq. 2.9)."},
-    {.name = "solver",
-     .type = ParamType::choice,
-     .default_json = R"("nnls")",
-     .choices = "nnls|lbfgs|mma",
-     .user = true,
-     .doc = "nnls, or the NLopt LD_LBFGS or LD_MMA."},
-    {.name = "upper",
-     .type = ParamType::number,
-     .lo = 1e-300,
-     .hi = 1e300,
-     .user = true,
-     .doc = "Upper bound of every variable (none by default)."},
-    {.name = "ridge",
-     .type = ParamType::number,
-     .default_json = R"(1e-9)",
-     .lo = 0.0,
-     .hi = 1.0,
-     .user = true,
-     .doc = "Tikhonov regularisation relative to the mean diagonal of A^T A."},
-    {.name = "components",
-     .type = ParamType::integer,
-     .default_json = R"(0)",
-     .lo = 0,
-     .hi = 100000,
-     .user = true,
-     .doc = "Principal components kept (space pca)."},
-    {.name = "max_evaluations",
-     .type = ParamType::integer,
-     .default_json = R"(5000)",
-     .lo = 1,
-     .hi = 100000000,
-     .doc = "Solver iteration limit."},
-    {.name = "objective",
-     .type = ParamType::choice,
-     .default_json = R"("irradiance")",
-     .choices = "irradiance|radiance|thesis",
-     .user = true,
-     .doc = "What the optimised weights fit."},
-    {.name = "normals",
-     .type = ParamType::choice,
-     .default_json = R"("visible")",
-     .choices = "visible|sphere",
-     .user = true,
-     .doc = "Normals of the irradiance objective."},
-    {.name = "rescale",
-     .type = ParamType::choice,
-     .default_json = R"("mask_size")",
-     .choices = "mask_size|none",
-     .user = true,
-     .doc = "Mask weight rescaling of the thesis objective."},
-};
-}  // namespace
-
-RELIGHT_STAGE_KIND(optimise) = {"optimise",      3,           kOptimiseInputs, kOptimiseOutputs,
-                                kOptimiseParams, run_optimise};
 
 }  // namespace relight::stages

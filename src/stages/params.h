@@ -1,38 +1,58 @@
 #pragma once
-/// Reading a stage's params from JSON with defaults, range checks, and an error for any key
-/// nobody read (a typo in a pipeline must not be silently ignored; pbrt's ReportUnused).
+/// Reading a stage's params through its kind's declaration (stages/stage.h): defaults,
+/// ranges and choices come from the ParamDecl, and any key the node was given that the run
+/// function never read is an error (a typo in a pipeline must not be silently ignored;
+/// pbrt's ReportUnused), with a `did you mean` hint among the declared names.
+#include <map>
+#include <nlohmann/json.hpp>
 #include <set>
 #include <string>
-#include <vector>
+#include <string_view>
 
-#include <nlohmann/json.hpp>
+#include "stages/stage.h"
 
 namespace relight::stages {
 
+/// The parsed default of `decl` (null when it declares none).
+nlohmann::json param_default(const ParamDecl& decl);
+
 class ParamReader {
  public:
-  /// `stage` names the stage kind in messages ("integrate: 'sigma' must be > 0, found -1").
-  ParamReader(std::string stage, const nlohmann::json& params);
+  /// Messages name the kind ("integrate: 'sigma' must be in (0, 180], found -1").
+  ParamReader(const StageKind& kind, const nlohmann::json& params);
+  /// A reader without a declaration, for exposure_scale.cpp only (a kind that is not in the
+  /// table and is being removed): number(key, fallback) and finish().
+  ParamReader(std::string kind_name, const nlohmann::json& params);
+  double number(std::string_view key, double fallback);
 
-  double number(const std::string& key, double fallback);
-  /// A number checked to lie in [lo, hi]; throws UserError naming the stage and key.
-  double number_in(const std::string& key, double fallback, double lo, double hi);
-  int integer_in(const std::string& key, int fallback, int lo, int hi);
-  bool boolean(const std::string& key, bool fallback);
-  std::string text(const std::string& key, const std::string& fallback);
-  /// A string that must be one of `choices`.
-  std::string choice(const std::string& key, const std::string& fallback,
-                     const std::vector<std::string>& choices);
-  /// The raw value (null when absent), marked as read.
-  const nlohmann::json& raw(const std::string& key);
-  bool has(const std::string& key) const;
-  /// Throws UserError listing every key that was never read, with `did you mean` hints.
+  /// A number in the declared range: the given value, else the declared default. Throws
+  /// UserError naming the kind and key when it is not a finite number, out of range, or
+  /// absent without a default.
+  double number(std::string_view key);
+  int integer(std::string_view key);
+  bool boolean(std::string_view key);
+  std::string text(std::string_view key);
+  /// A string that must be one of the declared choices.
+  std::string choice(std::string_view key);
+  /// The raw value: the given one, else the declared default, else null; marked as read.
+  const nlohmann::json& raw(std::string_view key);
+  /// Whether the node was given `key` (defaults do not count).
+  bool has(std::string_view key) const;
+  /// Throws UserError for the first key the node was given that is not a declared param
+  /// (with `did you mean`), is read by the planner only, or was never read.
   void finish() const;
 
  private:
-  std::string stage_;
+  /// The declaration of `key`; a key the kind does not declare is a bug of the stage.
+  const ParamDecl& decl(std::string_view key, ParamType type) const;
+  const nlohmann::json& value(const ParamDecl& d);
+
+  static const StageKind kUndeclared;
+  const StageKind& kind_;
+  std::string name_;  ///< the kind's name in messages
   const nlohmann::json& params_;
-  std::set<std::string> read_;
+  std::set<std::string, std::less<>> read_;
+  std::map<std::string, nlohmann::json, std::less<>> defaults_;
 };
 
 }  // namespace relight::stages

@@ -7,8 +7,40 @@
 
 namespace relight::stages {
 
+namespace {
+constexpr SlotDecl kProbeUnwrapInputs[] = {
+    {"ball", Arity::one, ArtifactType::image},
+};
+constexpr OutputDecl kProbeUnwrapOutputs[] = {
+    {"latlong", "latlong.exr", ArtifactType::envmap},
+};
+constexpr ParamDecl kProbeUnwrapParams[] = {
+    {.name = "circle",
+     .type = ParamType::array,
+     .doc = "[cx, cy, r] of the ball in the image, pixels (planner)."},
+    {.name = "resolution",
+     .type = ParamType::array,
+     .default_json = R"([256, 128])",
+     .user = true,
+     .doc = "[W, H] of the lat-long probe (W = 2H)."},
+    {.name = "samples",
+     .type = ParamType::integer,
+     .default_json = R"(2)",
+     .lo = 1,
+     .hi = 64,
+     .user = true,
+     .doc =
+         "Supersampling per pixel per axis (not implemented: the unwrap samples each pixel once).",
+     .planner = true},
+};
+}  // namespace
+
+RELIGHT_STAGE_KIND(probe_unwrap) = {"probe_unwrap",     1,
+                                    kProbeUnwrapInputs, kProbeUnwrapOutputs,
+                                    kProbeUnwrapParams, run_probe_unwrap};
+
 void run_probe_unwrap(const StageIO& io) {
-  ParamReader p("probe_unwrap", io.params);
+  ParamReader p(relight_stage_kind_probe_unwrap, io.params);
   const nlohmann::json& circle = p.raw("circle");
   const nlohmann::json& res = p.raw("resolution");
   p.finish();
@@ -30,28 +62,5 @@ void run_probe_unwrap(const StageIO& io) {
          c.r, ball.width, ball.height, io.input("ball").string());
   io::write_image(io.output("latlong.exr"), math::latlong_from_ball(ball, c, width));
 }
-
-namespace {
-constexpr SlotDecl kProbeUnwrapInputs[] = {
-    {"ball", Arity::one, ArtifactType::image},
-};
-constexpr OutputDecl kProbeUnwrapOutputs[] = {
-    {"latlong", "latlong.exr", ArtifactType::envmap},
-};
-constexpr ParamDecl kProbeUnwrapParams[] = {
-    {.name = "circle",
-     .type = ParamType::array,
-     .doc = "[cx, cy, r] of the ball in the image, pixels (planner)."},
-    {.name = "resolution",
-     .type = ParamType::array,
-     .default_json = R"([256, 128])",
-     .user = true,
-     .doc = "[W, H] of the lat-long probe (W = 2H)."},
-};
-}  // namespace
-
-RELIGHT_STAGE_KIND(probe_unwrap) = {"probe_unwrap",     1,
-                                    kProbeUnwrapInputs, kProbeUnwrapOutputs,
-                                    kProbeUnwrapParams, run_probe_unwrap};
 
 }  // namespace relight::stages

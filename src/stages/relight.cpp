@@ -264,13 +264,38 @@ void release_free_heap() {
 #endif
 }
 
+namespace {
+constexpr SlotDecl kRelightInputs[] = {
+    {"stack", Arity::one, ArtifactType::stack},
+    {"pixels", Arity::optional, ArtifactType::pixel_list},
+    {"weights", Arity::one, ArtifactType::weights},
+    {"angles", Arity::one, ArtifactType::angles},
+};
+constexpr OutputDecl kRelightOutputs[] = {
+    {"relit", "relit/", ArtifactType::frames},
+};
+constexpr ParamDecl kRelightParams[] = {
+    kNormaliseParam,
+    kExposureStopsParam,
+    {.name = "precision",
+     .type = ParamType::choice,
+     .default_json = R"("float")",
+     .choices = "float|half",
+     .user = true,
+     .doc = "Arithmetic of the stack product (the stack's precision decides: see stack.precision).",
+     .planner = true},
+};
+}  // namespace
+
+RELIGHT_STAGE_KIND(relight) = {"relight",      2,          kRelightInputs, kRelightOutputs,
+                               kRelightParams, run_relight};
+
 void run_relight(const StageIO& io) {
-  ParamReader pr("relight", io.params);
+  ParamReader pr(relight_stage_kind_relight, io.params);
   RelightOptions o;
-  o.normalise = pr.choice("normalise", "max_channel_sum", {"max_channel_sum", "none"}) == "none"
-                    ? Normalisation::none
-                    : Normalisation::max_channel_sum;
-  o.exposure_stops = pr.number_in("exposure_stops", 0.0, -64.0, 64.0);
+  o.normalise =
+      pr.choice("normalise") == "none" ? Normalisation::none : Normalisation::max_channel_sum;
+  o.exposure_stops = pr.number("exposure_stops");
   pr.finish();
   release_free_heap();
   const Stack stack = map_stack_input(io);
@@ -296,24 +321,5 @@ void run_relight(const StageIO& io) {
   index["scale"] = fw.scale;
   write_file_atomic(dir / "frames.json", index.dump(1));
 }
-
-namespace {
-constexpr SlotDecl kRelightInputs[] = {
-    {"stack", Arity::one, ArtifactType::stack},
-    {"pixels", Arity::optional, ArtifactType::pixel_list},
-    {"weights", Arity::one, ArtifactType::weights},
-    {"angles", Arity::one, ArtifactType::angles},
-};
-constexpr OutputDecl kRelightOutputs[] = {
-    {"relit", "relit/", ArtifactType::frames},
-};
-constexpr ParamDecl kRelightParams[] = {
-    kNormaliseParam,
-    kExposureStopsParam,
-};
-}  // namespace
-
-RELIGHT_STAGE_KIND(relight) = {"relight",      2,          kRelightInputs, kRelightOutputs,
-                               kRelightParams, run_relight};
 
 }  // namespace relight::stages

@@ -6,6 +6,12 @@
 
 namespace relight::stages {
 
+/// `decl` as a key of the kind's stages.<kind> section of the schema.
+constexpr ParamDecl user_param(ParamDecl decl) {
+  decl.user = true;
+  return decl;
+}
+
 inline constexpr ParamDecl kImageScaleParam = {
     .name = "image_scale",
     .type = ParamType::number,
@@ -19,21 +25,25 @@ inline constexpr ParamDecl kIntegrationKindParam = {
     .name = "kind",
     .type = ParamType::choice,
     .default_json = R"("point")",
-    .choices = "point|gaussian_pixel|gaussian_angular",
-    .doc = "Point weights, or a Gaussian in pixels or on the sphere."};
+    .choices = "point|gaussian|gaussian_angular|gaussian_pixel",
+    .doc =
+        "point (eq. 4.3-4.5), gaussian or gaussian_angular (an angular Gaussian of width sigma "
+        "on the sphere), or gaussian_pixel (the thesis's pixel-space Gaussian, eq. 4.6-4.8)."};
 inline constexpr ParamDecl kIntegrationVarianceParam = {
     .name = "variance",
     .type = ParamType::number,
     .default_json = "300",
-    .lo = 1e-6,
+    .lo = 0.0,
     .hi = 1e12,
+    .lo_open = true,
     .doc = "gaussian_pixel: variance in working-resolution pixels^2."};
 inline constexpr ParamDecl kIntegrationSigmaParam = {
-    .name = "sigma_deg",
+    .name = "sigma",
     .type = ParamType::number,
     .default_json = "5",
-    .lo = 1e-3,
-    .hi = 1e6,
+    .lo = 0.0,
+    .hi = 180.0,
+    .lo_open = true,
     .doc = "gaussian_angular: angular standard deviation, degrees."};
 inline constexpr ParamDecl kIntegrationIntensitiesParam = {
     .name = "intensities",

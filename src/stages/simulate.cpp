@@ -63,11 +63,53 @@ Image simulate_under_probe(const StackView& stack, const LightSet& lights, const
   return out;
 }
 
+namespace {
+constexpr SlotDecl kSimulateInputs[] = {
+    {"stack", Arity::one, ArtifactType::stack},
+    {"pixels", Arity::optional, ArtifactType::pixel_list},
+    {"lights", Arity::one, ArtifactType::directions},
+    {"probes", Arity::many, ArtifactType::envmap},
+};
+constexpr OutputDecl kSimulateOutputs[] = {
+    {"images", "sim_{:04d}.exr", ArtifactType::image, false, true},
+    {"report", "simulate.json", ArtifactType::table},
+};
+constexpr ParamDecl kSimulateParams[] = {
+    kIntegrationKindParam,
+    kIntegrationVarianceParam,
+    kIntegrationSigmaParam,
+    kIntegrationIntensitiesParam,
+    {.name = "width",
+     .type = ParamType::integer,
+     .default_json = R"(0)",
+     .lo = 0,
+     .hi = 1 << 15,
+     .doc = "Probe resolution width, 0 for the probes' own."},
+    {.name = "height",
+     .type = ParamType::integer,
+     .default_json = R"(0)",
+     .lo = 0,
+     .hi = 1 << 14,
+     .doc = "Probe resolution height, 0 for the probes' own."},
+    {.name = "conditions",
+     .type = ParamType::array,
+     .doc = "Condition id of each probe (planner)."},
+    {.name = "office",
+     .type = ParamType::text,
+     .user = true,
+     .doc = "Capture manifest of the office room whose probes are used (simulated_office planner).",
+     .planner = true},
+};
+}  // namespace
+
+RELIGHT_STAGE_KIND(simulate) = {"simulate",      1,           kSimulateInputs, kSimulateOutputs,
+                                kSimulateParams, run_simulate};
+
 void run_simulate(const StageIO& io) {
-  ParamReader p("simulate", io.params);
+  ParamReader p(relight_stage_kind_simulate, io.params);
   const IntegrateOptions o = read_integrate_options(p);
-  const int width = p.integer_in("width", 0, 0, 1 << 15);
-  const int height = p.integer_in("height", 0, 0, 1 << 14);
+  const int width = p.integer("width");
+  const int height = p.integer("height");
   const nlohmann::json& ids = p.raw("conditions");
   p.finish();
   if ((width == 0) != (height == 0))
@@ -131,42 +173,5 @@ void run_simulate(const StageIO& io) {
   }
   write_file_atomic(io.output("simulate.json"), report.dump(1));
 }
-
-namespace {
-constexpr SlotDecl kSimulateInputs[] = {
-    {"stack", Arity::one, ArtifactType::stack},
-    {"pixels", Arity::optional, ArtifactType::pixel_list},
-    {"lights", Arity::one, ArtifactType::directions},
-    {"probes", Arity::many, ArtifactType::envmap},
-};
-constexpr OutputDecl kSimulateOutputs[] = {
-    {"images", "sim_{:04d}.exr", ArtifactType::image, false, true},
-    {"report", "simulate.json", ArtifactType::table},
-};
-constexpr ParamDecl kSimulateParams[] = {
-    kIntegrationKindParam,
-    kIntegrationVarianceParam,
-    kIntegrationSigmaParam,
-    kIntegrationIntensitiesParam,
-    {.name = "width",
-     .type = ParamType::integer,
-     .default_json = R"(0)",
-     .lo = 0,
-     .hi = 1 << 15,
-     .doc = "Probe resolution width, 0 for the probes' own."},
-    {.name = "height",
-     .type = ParamType::integer,
-     .default_json = R"(0)",
-     .lo = 0,
-     .hi = 1 << 14,
-     .doc = "Probe resolution height, 0 for the probes' own."},
-    {.name = "conditions",
-     .type = ParamType::array,
-     .doc = "Condition id of each probe (planner)."},
-};
-}  // namespace
-
-RELIGHT_STAGE_KIND(simulate) = {"simulate",      1,           kSimulateInputs, kSimulateOutputs,
-                                kSimulateParams, run_simulate};
 
 }  // namespace relight::stages

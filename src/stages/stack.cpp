@@ -220,13 +220,47 @@ Stack map_stack_input(const StageIO& io) {
                                                 : std::optional<std::filesystem::path>(pixels[0]));
 }
 
+namespace {
+constexpr SlotDecl kStackInputs[] = {
+    {"images", Arity::many, ArtifactType::image},
+    {"mask", Arity::optional, ArtifactType::image},
+};
+constexpr OutputDecl kStackOutputs[] = {
+    {"stack", "stack.rla", ArtifactType::stack},
+    {"pixels", "pixels.rla", ArtifactType::pixel_list, true},
+};
+constexpr ParamDecl kStackParams[] = {
+    {.name = "precision",
+     .type = ParamType::choice,
+     .default_json = R"("f32")",
+     .choices = "f32|f16",
+     .user = true,
+     .doc = "Storage of the stack."},
+    {.name = "linearise",
+     .type = ParamType::choice,
+     .default_json = R"("auto")",
+     .choices = "auto|gamma|none",
+     .user = true,
+     .doc = "How the images are linearised."},
+    {.name = "gamma",
+     .type = ParamType::number,
+     .default_json = R"(2.2)",
+     .lo = 0.01,
+     .hi = 10.0,
+     .doc = "Exponent of linearise gamma (capture.camera.gamma)."},
+    kImageScaleParam,
+};
+}  // namespace
+
+RELIGHT_STAGE_KIND(stack) = {"stack", 1, kStackInputs, kStackOutputs, kStackParams, run_stack};
+
 void run_stack(const StageIO& io) {
-  ParamReader p("stack", io.params);
-  const std::string precision = p.choice("precision", "f32", {"f32", "f16"});
-  const std::string linearise = p.choice("linearise", "auto", {"auto", "gamma", "none"});
-  const double gamma = p.number_in("gamma", 2.2, 0.01, 10.0);
+  ParamReader p(relight_stage_kind_stack, io.params);
+  const std::string precision = p.choice("precision");
+  const std::string linearise = p.choice("linearise");
+  const double gamma = p.number("gamma");
   // Image scale: every image (after linearisation) and the mask reduced by the same box filter.
-  const double scale = image_scale_param(p, "stack");
+  const double scale = image_scale_param(p);
   p.finish();
   const auto& paths = io.input_list("images");
   if (paths.empty()) fail("stack: no images given");
@@ -263,39 +297,5 @@ void run_stack(const StageIO& io) {
   write_stack(io.output("stack.rla"), stack);
   if (compacted) write_pixel_list(io.output("pixels.rla"), stack);
 }
-
-namespace {
-constexpr SlotDecl kStackInputs[] = {
-    {"images", Arity::many, ArtifactType::image},
-    {"mask", Arity::optional, ArtifactType::image},
-};
-constexpr OutputDecl kStackOutputs[] = {
-    {"stack", "stack.rla", ArtifactType::stack},
-    {"pixels", "pixels.rla", ArtifactType::pixel_list, true},
-};
-constexpr ParamDecl kStackParams[] = {
-    {.name = "precision",
-     .type = ParamType::choice,
-     .default_json = R"("f32")",
-     .choices = "f32|f16",
-     .user = true,
-     .doc = "Storage of the stack."},
-    {.name = "linearise",
-     .type = ParamType::choice,
-     .default_json = R"("auto")",
-     .choices = "auto|gamma|none",
-     .user = true,
-     .doc = "How the images are linearised."},
-    {.name = "gamma",
-     .type = ParamType::number,
-     .default_json = R"(2.2)",
-     .lo = 0.01,
-     .hi = 10.0,
-     .doc = "Exponent of linearise gamma (capture.camera.gamma)."},
-    kImageScaleParam,
-};
-}  // namespace
-
-RELIGHT_STAGE_KIND(stack) = {"stack", 1, kStackInputs, kStackOutputs, kStackParams, run_stack};
 
 }  // namespace relight::stages

@@ -44,8 +44,42 @@ SubtractResult subtract_images(const Image& minuend, std::span<const Image* cons
   return r;
 }
 
+namespace {
+constexpr SlotDecl kSubtractInputs[] = {
+    {"minuend", Arity::one, ArtifactType::image},
+    {"subtrahends", Arity::many, ArtifactType::image},
+};
+constexpr OutputDecl kSubtractOutputs[] = {
+    {"difference", "difference.exr", ArtifactType::image},
+    {"report", "subtract.json", ArtifactType::table},
+};
+constexpr ParamDecl kSubtractParams[] = {
+    {.name = "indirect",
+     .type = ParamType::boolean,
+     .default_json = R"(true)",
+     .user = true,
+     .doc = "Subtract the dark-room condition from every condition.",
+     .planner = true},
+    {.name = "overlaps",
+     .type = ParamType::boolean,
+     .default_json = R"(true)",
+     .user = true,
+     .doc = "Subtract each overlap_of half from its full condition.",
+     .planner = true},
+    {.name = "clamp_negative",
+     .type = ParamType::boolean,
+     .default_json = R"(true)",
+     .user = true,
+     .doc = "Clamp negative results to 0 (the subtraction always does; false is not implemented).",
+     .planner = true},
+};
+}  // namespace
+
+RELIGHT_STAGE_KIND(subtract) = {"subtract",      1,           kSubtractInputs, kSubtractOutputs,
+                                kSubtractParams, run_subtract};
+
 void run_subtract(const StageIO& io) {
-  ParamReader p("subtract", io.params);
+  ParamReader p(relight_stage_kind_subtract, io.params);
   p.finish();
   const Image minuend = io::read_image(io.input("minuend"));
   std::vector<Image> subs;
@@ -59,18 +93,5 @@ void run_subtract(const StageIO& io) {
                                 {"clamped_fraction", r.clamped_fraction()}};
   write_file_atomic(io.output("subtract.json"), table.dump(2) + "\n");
 }
-
-namespace {
-constexpr SlotDecl kSubtractInputs[] = {
-    {"minuend", Arity::one, ArtifactType::image},
-    {"subtrahends", Arity::many, ArtifactType::image},
-};
-constexpr OutputDecl kSubtractOutputs[] = {
-    {"difference", "difference.exr", ArtifactType::image},
-    {"report", "subtract.json", ArtifactType::table},
-};
-}  // namespace
-
-RELIGHT_STAGE_KIND(subtract) = {"subtract", 1, kSubtractInputs, kSubtractOutputs, {}, run_subtract};
 
 }  // namespace relight::stages

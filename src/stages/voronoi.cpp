@@ -105,36 +105,6 @@ CellMap read_cell_map(const std::filesystem::path& path, int light_count) {
   return m;
 }
 
-void run_voronoi(const StageIO& io) {
-  ParamReader p("voronoi", io.params);
-  const int width = p.integer_in("width", 0, 0, 1 << 15);
-  const int height = p.integer_in("height", 0, 0, 1 << 14);
-  p.finish();
-  if ((width == 0) != (height == 0))
-    fail("voronoi: give both 'width' and 'height' of the working resolution, or neither");
-  const LightSet lights = read_light_set(io.input("lights"));
-  // Linear RGB whatever the file: grey/RGBA, LDR pictures (sRGB) and negatives (-> 0).
-  Image env = io::read_envmap(io.input("envmap"));
-  if (width > 0 && (width != env.width || height != env.height))
-    env = math::resample_latlong(env, width, height);
-  if (env.channels != 3) {
-    Image rgb(env.width, env.height, 3);
-    for (std::size_t q = 0; q < env.pixel_count(); ++q)
-      for (int c = 0; c < 3; ++c)
-        rgb.data[q * 3 + c] = env.data[q * env.channels + std::min(c, env.channels - 1)];
-    rgb.attributes = env.attributes;
-    env = std::move(rgb);
-  }
-  CellMap cells = voronoi_cells(lights.directions, env.width, env.height);
-  std::vector<float> v(cells.cell.begin(), cells.cell.end());
-  io::ArrayHeader h{
-      io::DType::f32,
-      {static_cast<std::uint64_t>(env.height), static_cast<std::uint64_t>(env.width)}};
-  io::write_array(io.output("cells.rla"), h, v.data());
-  io::write_image(io.output("envmap.exr"), env);
-  io::write_display_png(io.output("cells.png"), draw_cells(cells, env, lights.directions));
-}
-
 namespace {
 constexpr SlotDecl kVoronoiInputs[] = {
     {"lights", Arity::one, ArtifactType::directions},
@@ -163,5 +133,35 @@ constexpr ParamDecl kVoronoiParams[] = {
 
 RELIGHT_STAGE_KIND(voronoi) = {"voronoi",      2,          kVoronoiInputs, kVoronoiOutputs,
                                kVoronoiParams, run_voronoi};
+
+void run_voronoi(const StageIO& io) {
+  ParamReader p(relight_stage_kind_voronoi, io.params);
+  const int width = p.integer("width");
+  const int height = p.integer("height");
+  p.finish();
+  if ((width == 0) != (height == 0))
+    fail("voronoi: give both 'width' and 'height' of the working resolution, or neither");
+  const LightSet lights = read_light_set(io.input("lights"));
+  // Linear RGB whatever the file: grey/RGBA, LDR pictures (sRGB) and negatives (-> 0).
+  Image env = io::read_envmap(io.input("envmap"));
+  if (width > 0 && (width != env.width || height != env.height))
+    env = math::resample_latlong(env, width, height);
+  if (env.channels != 3) {
+    Image rgb(env.width, env.height, 3);
+    for (std::size_t q = 0; q < env.pixel_count(); ++q)
+      for (int c = 0; c < 3; ++c)
+        rgb.data[q * 3 + c] = env.data[q * env.channels + std::min(c, env.channels - 1)];
+    rgb.attributes = env.attributes;
+    env = std::move(rgb);
+  }
+  CellMap cells = voronoi_cells(lights.directions, env.width, env.height);
+  std::vector<float> v(cells.cell.begin(), cells.cell.end());
+  io::ArrayHeader h{
+      io::DType::f32,
+      {static_cast<std::uint64_t>(env.height), static_cast<std::uint64_t>(env.width)}};
+  io::write_array(io.output("cells.rla"), h, v.data());
+  io::write_image(io.output("envmap.exr"), env);
+  io::write_display_png(io.output("cells.png"), draw_cells(cells, env, lights.directions));
+}
 
 }  // namespace relight::stages

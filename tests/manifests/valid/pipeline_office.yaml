@@ -3,7 +3,6 @@ pipeline: office_room
 description: every section, with non-default values
 stages:
   hdr_merge: {weighting: hat, saturation: 0.95, samples: 100}
-  exposure_scale:
   colour_scale: {statistic: median}
   subtract: {indirect: true, overlaps: true}
   probe_unwrap: {resolution: [64, 32]}

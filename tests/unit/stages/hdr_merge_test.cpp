@@ -1,5 +1,7 @@
 // HDR merge (eq. 2.1) against known radiance: brackets are rendered from a radiance map through
 // a camera (response, 8-bit quantisation, clipping), merged, and compared with the truth.
+#include "stages/hdr_merge.h"
+
 #include <doctest/doctest.h>
 
 #include <cmath>
@@ -8,7 +10,6 @@
 
 #include "base/error.h"
 #include "math/response.h"
-#include "stages/hdr_merge.h"
 
 using namespace relight;
 using namespace relight::stages;

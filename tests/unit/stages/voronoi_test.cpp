@@ -1,9 +1,10 @@
+#include "stages/voronoi.h"
+
 #include <doctest/doctest.h>
 
-#include "ls_helpers.h"
 #include "math/latlong.h"
 #include "math/sphere.h"
-#include "stages/voronoi.h"
+#include "stage_test_helpers.h"
 
 using namespace relight;
 using namespace relight::stages;

@@ -1,5 +1,7 @@
 // Light directions of office-room conditions (thesis 5.5): manual, importance sampling +
 // k-means, energy median and energy centroid.
+#include "stages/find_lights.h"
+
 #include <doctest/doctest.h>
 
 #include <cmath>
@@ -7,7 +9,6 @@
 #include "base/error.h"
 #include "math/latlong.h"
 #include "math/sphere.h"
-#include "stages/find_lights.h"
 
 using namespace relight;
 using namespace relight::stages;

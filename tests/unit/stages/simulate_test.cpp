@@ -1,4 +1,6 @@
 // The simulate stage (thesis 6.2): a dense capture relit under an office probe.
+#include "stages/simulate.h"
+
 #include <doctest/doctest.h>
 
 #include <cmath>
@@ -12,7 +14,6 @@
 #include "math/latlong.h"
 #include "stages/evaluate.h"
 #include "stages/light_directions.h"
-#include "stages/simulate.h"
 #include "stages/stack.h"
 
 using namespace relight;

@@ -1,10 +1,11 @@
+#include "stages/integrate.h"
+
 #include <doctest/doctest.h>
 
 #include <cmath>
 
-#include "ls_helpers.h"
 #include "math/latlong.h"
-#include "stages/integrate.h"
+#include "stage_test_helpers.h"
 
 using namespace relight;
 using namespace relight::stages;

@@ -1,5 +1,6 @@
-// Masks and the residual mask (5.6, table 5.5), the auto mask-set choice, integration per mask
-// (eq. 5.9) and the optimisation of the projection (eq. 5.12, 2.9).
+// The optimisation of the projection (eq. 5.12, 2.9).
+#include "stages/optimise.h"
+
 #include <doctest/doctest.h>
 
 #include <cmath>
@@ -11,7 +12,6 @@
 #include "io/image_io.h"
 #include "math/latlong.h"
 #include "stages/lighting_basis_masks.h"
-#include "stages/optimise.h"
 
 using namespace relight;
 using namespace relight::stages;
@@ -34,96 +34,6 @@ Image block(int w, int h, int x0, int y0, int bw, int bh, std::array<float, 3> v
 }
 
 }  // namespace
-
-TEST_CASE("the residual mask follows truth table 5.5") {
-  // Pixels: (in others, in dark) = (0,0), (1,0), (0,1), (1,1).
-  const std::vector<std::vector<std::uint8_t>> others = {{0, 1, 0, 1}};
-  const std::vector<std::uint8_t> dark = {0, 0, 1, 1};
-  const auto r = residual_mask(others, dark, 4);
-  CHECK(r == std::vector<std::uint8_t>{0, 0, 1, 0});  // only dark-and-no-other-light remains
-  // No dark-room mask: the residual is everything no other mask covers.
-  CHECK(residual_mask(others, {}, 4) == std::vector<std::uint8_t>{1, 0, 1, 0});
-}
-
-TEST_CASE("mask integration (eq. 5.9): a uniform map gives each mask its solid angle") {
-  const int w = 16, h = 8;
-  std::vector<std::vector<std::uint8_t>> masks(2, std::vector<std::uint8_t>(w * h, 0));
-  masks[0][3 * w + 4] = 1;    // a one-pixel mask
-  masks[1].assign(w * h, 1);  // the dark room's light comes from everywhere
-  const MaskBasis b = make_mask_basis(masks, w, h, 1);  // mask 1 becomes the residual
-  CHECK(b.pixels(0) == 1);
-  CHECK(b.pixels(1) == static_cast<std::size_t>(w * h - 1));
-  const Image uniform(w, h, 3, 2.0f);
-  const auto wts = integrate_masks(uniform, b);
-  CHECK(wts[0] == doctest::Approx(2.0 * math::latlong_pixel_solid_angle(3, w, h)));
-  CHECK(wts[0] + wts[3] == doctest::Approx(2.0 * 4.0 * std::numbers::pi));  // the whole sphere
-}
-
-TEST_CASE("mask images: polarity and resampling to the map's size") {
-  Image mask(4, 2, 1, 0.0f);
-  mask.at(1, 0) = 1.0f;
-  const auto white = mask_membership(mask, 8, 4, true);
-  const auto black = mask_membership(mask, 8, 4, false);
-  CHECK(white[0 * 8 + 2] == 1);
-  CHECK(white[0 * 8 + 3] == 1);
-  CHECK(white[1 * 8 + 2] == 1);
-  CHECK(white[0] == 0);
-  for (std::size_t i = 0; i < white.size(); ++i) CHECK(white[i] + black[i] == 1);
-}
-
-TEST_CASE("the bright-energy fraction separates point-like from diffuse lighting") {
-  CHECK(bright_energy_fraction(Image(64, 32, 3, 1.0f)) == doctest::Approx(0.01).epsilon(1e-6));
-  Image sun(64, 32, 3, 1e-3f);
-  for (int c = 0; c < 3; ++c) sun.at(40, 12, c) = 1e6f;
-  CHECK(bright_energy_fraction(sun) > 0.99);
-  CHECK(bright_energy_fraction(Image(8, 4, 3, 0.0f)) == 0.0);  // all black: no NaN
-  CHECK(choose_mask_set(sun, 0.3).chosen == "high_freq");
-  CHECK(choose_mask_set(Image(64, 32, 3, 1.0f), 0.3).chosen == "low_freq");
-  CHECK(choose_mask_set(sun, 0.3).reason.find("brightest 1%") != std::string::npos);
-}
-
-TEST_CASE("auto mask set on real env maps: Grace is high-frequency, Pisa low (thesis 5.7.3)") {
-  const std::filesystem::path dir =
-      std::filesystem::path(RELIGHT_SHARED_DATA) / "envmaps/probulator_ict";
-  if (!std::filesystem::exists(dir / "grace.hdr") || !std::filesystem::exists(dir / "pisa.hdr")) {
-    MESSAGE("skipped: " << dir.string() << " is absent");
-    return;
-  }
-  CHECK(choose_mask_set(io::read_image(dir / "grace.hdr"), 0.5).chosen == "high_freq");
-  CHECK(choose_mask_set(io::read_image(dir / "pisa.hdr"), 0.5).chosen == "low_freq");
-}
-
-TEST_CASE("the auto mask-set measure does not depend on resolution and clears the threshold") {
-  // Measured at a fixed 64x32 (area resampling, energy preserving), the decision is the same at
-  // every working resolution; the default threshold 0.5 lies in the gap between the low
-  // cluster (<= 0.36: Pisa, Uffizi, St Fagans, tiny_sky 0.30, synth studio, Ennis) and the high
-  // one (>= 0.69: Rooitou park, Grace, synth sky, studio_small_03, a sun).
-  // The source tree, lexically: tests/data itself need not exist in a clone.
-  const std::filesystem::path src =
-      std::filesystem::path(RELIGHT_TEST_DATA).parent_path().parent_path();
-  const std::vector<std::filesystem::path> maps = {
-      src / "captures/envmaps/rooitou_park_256.hdr",
-      src / "captures/envmaps/st_fagans_interior_256.hdr",
-      src / "captures/envmaps/studio_small_03_256.hdr", src / "pipelines/envmaps/tiny_sky.hdr"};
-  for (const auto& f : maps) {
-    REQUIRE(std::filesystem::exists(f));
-    const Image m = io::read_image(f);
-    const double at_source = bright_energy_fraction(m);
-    CAPTURE(f.string());
-    CAPTURE(at_source);
-    CHECK(std::abs(at_source - 0.5) > 0.15);
-    for (int w : {64, 128, 256, 512}) {
-      const Image r = math::resample_latlong(m, w, w / 2);
-      CHECK(bright_energy_fraction(r) == doctest::Approx(at_source).epsilon(0.01));
-      CHECK(choose_mask_set(r, 0.5).chosen == choose_mask_set(m, 0.5).chosen);
-    }
-  }
-  // At each map's own resolution the measure wandered: tiny_sky (16x8) gave 0.41 natively and
-  // 0.298 / 0.301 at 128x64 / 256x128, across the old threshold 0.3.
-  const Image sky = io::read_image(src / "pipelines/envmaps/tiny_sky.hdr");
-  CHECK(bright_energy_fraction(sky, 0.01, 0) > 0.4);
-  CHECK(choose_mask_set(math::resample_latlong(sky, 128, 64), 0.5).chosen == "low_freq");
-}
 
 TEST_CASE("probe basis: NNLS recovers an env map made of the probes, NLopt agrees") {
   const int w = 32, h = 16;

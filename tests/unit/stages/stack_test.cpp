@@ -1,4 +1,6 @@
 // Compacted stacks (object pixels only) and the background in the relit frames' units.
+#include "stages/stack.h"
+
 #include <doctest/doctest.h>
 
 #include <cmath>
@@ -9,15 +11,14 @@
 #include "base/error.h"
 #include "base/files.h"
 #include "io/image_io.h"
-#include "ls_helpers.h"
 #include "math/latlong.h"
+#include "stage_test_helpers.h"
 #include "stages/background.h"
 #include "stages/evaluate.h"
 #include "stages/frames.h"
 #include "stages/integrate.h"
 #include "stages/light_directions.h"
 #include "stages/relight.h"
-#include "stages/stack.h"
 
 using namespace relight;
 using namespace relight::stages;

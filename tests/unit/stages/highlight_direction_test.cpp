@@ -2,6 +2,8 @@
 // the directions it gathers (stages/collect_directions), on balls rendered here with a wide
 // specular lobe, a second (table) reflection and an exposure set for the object, so the lobe
 // saturates: the situation of thesis 6.1.2.
+#include "stages/highlight_direction.h"
+
 #include <doctest/doctest.h>
 
 #include <algorithm>
@@ -17,7 +19,6 @@
 #include "math/probe.h"
 #include "math/sphere.h"
 #include "stages/collect_directions.h"
-#include "stages/highlight_direction.h"
 #include "stages/light_directions.h"
 
 using namespace relight;

@@ -1,7 +1,8 @@
+#include "stages/light_directions.h"
+
 #include <doctest/doctest.h>
 
 #include "base/error.h"
-#include "stages/light_directions.h"
 
 using namespace relight::stages;
 

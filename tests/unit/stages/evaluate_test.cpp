@@ -1,0 +1,54 @@
+#include "stages/evaluate.h"
+
+#include <doctest/doctest.h>
+
+#include <cmath>
+
+#include "base/error.h"
+#include "math/latlong.h"
+#include "math/sphere.h"
+#include "stage_test_helpers.h"
+
+using namespace relight;
+using namespace relight::stages;
+
+TEST_CASE("evaluate: relative RMSE and PSNR by their definitions") {
+  Image ref(2, 1, 1), img(2, 1, 1);
+  ref.data = {1.0f, 0.5f};
+  img.data = {1.0f, 0.25f};
+  ImageError e = compare_images(img, ref, nullptr);
+  CHECK(e.relative_rmse == doctest::Approx(std::sqrt(0.0625 / 1.25)));
+  CHECK(e.psnr_db == doctest::Approx(10 * std::log10(1.0 / (0.0625 / 2))));
+  CHECK(compare_images(ref, ref, nullptr).psnr_db == 200.0);
+  Image mask(2, 1, 1, 0.0f);
+  mask.data[0] = 1.0f;
+  CHECK(compare_images(img, ref, &mask).relative_rmse == 0.0);
+}
+
+TEST_CASE("evaluate: leave-one-light-out predicts a Lambertian image from its neighbours") {
+  auto surfels = ls_test::random_surfels(30, 5);
+  std::vector<std::array<double, 3>> inten;
+  for (int i = 0; i < 200; ++i) inten.push_back({1.0 + 0.01 * (i % 7), 1.0, 0.9});
+  auto lights = ls_test::light_set(ls_test::fibonacci_directions(200), inten);
+  Stack stack = ls_test::lambert_stack(surfels, lights);
+  double nearest = 0, gaussian = 0;
+  int counted = 0;
+  for (int k = 0; k < 200; k += 9) {
+    if (lights.directions[k].z < 0.5) continue;  // lights that light most surfels
+    Image truth = stack_image(stack.view(), k);
+    nearest +=
+        compare_images(predict_left_out(stack.view(), lights, k, LooInterpolation::nearest, 0.1),
+                       truth, nullptr)
+            .relative_rmse;
+    gaussian +=
+        compare_images(predict_left_out(stack.view(), lights, k, LooInterpolation::gaussian, 0.15),
+                       truth, nullptr)
+            .relative_rmse;
+    ++counted;
+  }
+  REQUIRE(counted > 3);
+  // Both are rough (one light is missing), but a smooth blend of the neighbours beats
+  // copying the nearest one for a smooth (Lambertian) reflectance.
+  CHECK(nearest / counted < 0.5);
+  CHECK(gaussian < nearest);
+}
