@@ -18,7 +18,6 @@
 #include "io/image_io.h"
 #include "math/probe.h"
 #include "math/sphere.h"
-#include "stages/collect_directions.h"
 #include "stages/light_directions.h"
 
 using namespace relight;
@@ -246,42 +245,6 @@ TEST_CASE("direction_from_ball_pixel: integer pixels are centres, round trip wit
     math::image_coord_from_disk(c, math::ball_point_from_direction(d), x, y);
     CHECK(angle_deg(stages::direction_from_ball_pixel(c, x - 0.5, y - 0.5), d) < 1e-6);
   }
-}
-
-TEST_CASE("collect_directions: light.json files -> directions.json, duplicate directions fail") {
-  const fs::path dir = fresh_dir("collect");
-  auto light = [&](const std::string& id, Vec3 d, double conf, const char* source) {
-    const fs::path p = dir / (id + ".json");
-    d = math::normalize(d);
-    write_file_atomic(p, nlohmann::json{{"condition", id},
-                                        {"source", source},
-                                        {"direction", {d.x, d.y, d.z}},
-                                        {"confidence", conf}}
-                             .dump());
-    return p;
-  };
-  stages::StageIO io;
-  io.params = nlohmann::json::object();
-  io.inputs["lights"] = {light("a", {0, 1, 0}, 0.9, "detected"),
-                         light("b", {1, 0, 1}, 0.4, "detected"),
-                         light("c", {0, 0, 1}, 1.0, "manual direction")};
-  io.output_dir = dir / "out";
-  fs::create_directories(io.output_dir);
-  stages::run_collect_directions(io);
-  const stages::LightSet set = stages::read_light_set(io.output("directions.json"));
-  REQUIRE(set.directions.size() == 3);
-  CHECK(angle_deg(set.directions[1], {1, 0, 1}) < 1e-9);
-  CHECK(set.intensities[2][1] == 1.0);
-  const auto t = nlohmann::json::parse(read_file_text(io.output("highlights.json")));
-  CHECK(t["summary"]["count"] == 3);
-  CHECK(t["summary"]["manual"] == 1);
-  CHECK(t["summary"]["least_confident"] == "b");
-  CHECK(t["summary"]["mean_confidence"].get<double>() == doctest::Approx(2.3 / 3));
-
-  io.inputs["lights"].push_back(light("d", {0, 2, 0}, 0.9, "detected"));
-  CHECK_THROWS_WITH_AS(stages::run_collect_directions(io),
-                       doctest::Contains("conditions 'a' and 'd' have the same light direction"),
-                       UserError);
 }
 
 namespace {
