@@ -85,7 +85,7 @@ constexpr ParamDecl kColourScaleParams[] = {
      .default_json = R"("mean")",
      .choices = "mean|median",
      .user = true,
-     .doc = "How a patch's pixels are summarised: mean (the only one implemented: eq. 5.1-5.3; the "
+     .doc = "How a patch's pixels are summarised: mean (what the stage computes: eq. 5.1-5.3; the "
             "planner refuses median).",
      .planner = true},
 };

@@ -155,7 +155,7 @@ constexpr ParamDecl kFramesParams[] = {
      .default_json = R"("srgb")",
      .choices = "srgb|reinhard",
      .user = true,
-     .doc = "srgb (clamp + sRGB curve); reinhard is not implemented.",
+     .doc = "srgb (clamp + sRGB curve); the frames are always srgb, whatever this says.",
      .planner = true},
 };
 }  // namespace

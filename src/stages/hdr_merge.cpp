@@ -265,7 +265,7 @@ constexpr ParamDecl kHdrMergeParams[] = {
      .choices = "hat|uniform|gaussian",
      .user = true,
      .doc = "Weight of a code value in the merge: hat (0 at the dark and saturation levels, 1 "
-            "midway), the only one implemented (the planner refuses the others).",
+            "midway), the one the merge computes (the planner refuses the others).",
      .planner = true},
     {.name = "domain",
      .type = ParamType::choice,

@@ -29,8 +29,7 @@ constexpr ParamDecl kProbeUnwrapParams[] = {
      .lo = 1,
      .hi = 64,
      .user = true,
-     .doc =
-         "Supersampling per pixel per axis (not implemented: the unwrap samples each pixel once).",
+     .doc = "Supersampling per pixel per axis; the unwrap takes one sample per pixel.",
      .planner = true},
 };
 }  // namespace

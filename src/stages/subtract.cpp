@@ -70,7 +70,7 @@ constexpr ParamDecl kSubtractParams[] = {
      .type = ParamType::boolean,
      .default_json = R"(true)",
      .user = true,
-     .doc = "Clamp negative results to 0 (the subtraction always does; false is not implemented).",
+     .doc = "Clamp negative results to 0; the subtraction always clamps.",
      .planner = true},
 };
 }  // namespace
