@@ -15,9 +15,21 @@ using artifacts::LightRecord;
 using artifacts::LightSet;
 using artifacts::read_light_record;
 using artifacts::write_light_set;
+namespace {
+constexpr SlotDecl kCollectDirectionsInputs[] = {
+    {"lights", Arity::many, ArtifactType::light},
+};
+constexpr OutputDecl kCollectDirectionsOutputs[] = {
+    {"directions", "directions.json", ArtifactType::directions},
+    {"highlights", "highlights.json", ArtifactType::table},
+};
+}  // namespace
+
+RELIGHT_STAGE_KIND(collect_directions) = {"collect_directions",      1,  kCollectDirectionsInputs,
+                                          kCollectDirectionsOutputs, {}, run_collect_directions};
 
 void run_collect_directions(const StageIO& io) {
-  ParamReader p("collect_directions", io.params);
+  ParamReader p(relight_stage_kind_collect_directions, io.params);
   p.finish();
   const auto& files = io.input_list("lights");
   if (files.empty()) fail("collect_directions: no light.json inputs");

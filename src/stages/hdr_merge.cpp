@@ -196,8 +196,94 @@ math::CameraResponse calibrate_response(std::span<const HdrBracket> brackets,
   return resp;
 }
 
+namespace {
+constexpr SlotDecl kHdrMergeInputs[] = {
+    {"brackets", Arity::many, ArtifactType::image},
+    {"valid_mask", Arity::optional, ArtifactType::image},
+};
+constexpr OutputDecl kHdrMergeOutputs[] = {
+    {"radiance", "radiance.exr", ArtifactType::image},
+    {"confidence", "confidence.exr", ArtifactType::image},
+    {"flags", "flags.exr", ArtifactType::image},
+    {"report", "hdr_merge.json", ArtifactType::table},
+};
+constexpr ParamDecl kHdrMergeParams[] = {
+    {.name = "exposures",
+     .type = ParamType::array,
+     .doc = "Exposure of each bracket relative to the reference (planner)."},
+    {.name = "response",
+     .type = ParamType::choice,
+     .default_json = R"("srgb")",
+     .choices = "linear|gamma|srgb|calibrate",
+     .doc = "Camera response curve (capture.camera.response)."},
+    {.name = "gamma",
+     .type = ParamType::number,
+     .default_json = R"(2.2)",
+     .lo = 0.1,
+     .hi = 10.0,
+     .doc = "Exponent of the gamma response."},
+    {.name = "smoothness",
+     .type = ParamType::number,
+     .default_json = R"(50)",
+     .lo = 0.0,
+     .hi = 1000000.0,
+     .doc = "Debevec-Malik smoothness lambda (response calibrate)."},
+    {.name = "samples",
+     .type = ParamType::integer,
+     .default_json = R"(200)",
+     .lo = 2,
+     .hi = 100000,
+     .user = true,
+     .doc = "Pixels sampled for the Debevec-Malik solve."},
+    {.name = "seed",
+     .type = ParamType::integer,
+     .default_json = R"(1)",
+     .lo = 0,
+     .hi = 2147483647,
+     .doc = "Seed of the calibration's pixel sampling."},
+    {.name = "darkness",
+     .type = ParamType::number,
+     .default_json = R"(0.00196078431372549)",
+     .lo = 0.0,
+     .hi = 1.0,
+     .hi_open = true,
+     .user = true,
+     .doc = "Code value [0..1) at or below which a pixel counts as too dark (weight 0). Default "
+            "0.5/255."},
+    {.name = "saturation",
+     .type = ParamType::number,
+     .default_json = R"(0.9980392156862745)",
+     .lo = 0.0,
+     .hi = 1.0,
+     .lo_open = true,
+     .user = true,
+     .doc = "Code value (0..1] at or above which a pixel counts as saturated (weight 0). Default "
+            "254.5/255."},
+    {.name = "weighting",
+     .type = ParamType::choice,
+     .default_json = R"("hat")",
+     .choices = "hat|uniform|gaussian",
+     .user = true,
+     .doc = "Weight of a code value in the merge: hat (0 at the dark and saturation levels, 1 "
+            "midway), the one the merge computes (the planner refuses the others).",
+     .planner = true},
+    {.name = "domain",
+     .type = ParamType::choice,
+     .default_json = R"("log")",
+     .choices = "log|linear",
+     .user = true,
+     .doc = "Whether the weighted mean is over log radiances or radiances."},
+    {.name = "invalid_colour",
+     .type = ParamType::array,
+     .doc = "RGB code value of pixels the camera marks invalid (capture.invalid_pixels.color)."},
+};
+}  // namespace
+
+RELIGHT_STAGE_KIND(hdr_merge) = {
+    "hdr_merge", 1, kHdrMergeInputs, kHdrMergeOutputs, kHdrMergeParams, run_hdr_merge};
+
 void run_hdr_merge(const StageIO& io) {
-  ParamReader p("hdr_merge", io.params);
+  ParamReader p(relight_stage_kind_hdr_merge, io.params);
   const nlohmann::json& exposures_json = p.raw("exposures");
   const auto& files = io.input_list("brackets");
   if (!exposures_json.is_array() || exposures_json.size() != files.size())
@@ -206,16 +292,14 @@ void run_hdr_merge(const StageIO& io) {
         "found {}",
         files.size(), exposures_json.dump());
   HdrMergeOptions options;
-  const std::string response =
-      p.choice("response", "srgb", {"linear", "gamma", "srgb", "calibrate"});
-  options.response.gamma = p.number_in("gamma", 2.2, 0.1, 10.0);
-  const double lambda = p.number_in("smoothness", 50.0, 0.0, 1e6);
-  const int samples = p.integer_in("samples", 200, 2, 100000);
-  const auto seed = static_cast<std::uint64_t>(p.integer_in("seed", 1, 0, 2147483647));
-  options.low = p.number_in("low", 0.5 / 255.0, 0.0, 1.0);
-  options.high = p.number_in("high", 254.5 / 255.0, 0.0, 1.0);
-  options.domain =
-      p.choice("domain", "log", {"log", "linear"}) == "log" ? HdrDomain::log : HdrDomain::linear;
+  const std::string response = p.choice("response");
+  options.response.gamma = p.number("gamma");
+  const double lambda = p.number("smoothness");
+  const int samples = p.integer("samples");
+  const auto seed = static_cast<std::uint64_t>(p.integer("seed"));
+  options.low = p.number("darkness");
+  options.high = p.number("saturation");
+  options.domain = p.choice("domain") == "log" ? HdrDomain::log : HdrDomain::linear;
   const nlohmann::json& invalid = p.raw("invalid_colour");
   if (!invalid.is_null()) {
     if (!invalid.is_array() || invalid.size() != 3 || !invalid[0].is_number() ||

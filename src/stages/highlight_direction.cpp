@@ -222,10 +222,99 @@ Highlight find_highlight(const Image& image, const math::Circle& circle,
   return h;
 }
 
+namespace {
+constexpr SlotDecl kHighlightDirectionInputs[] = {
+    {"ball", Arity::optional, ArtifactType::image},
+};
+constexpr OutputDecl kHighlightDirectionOutputs[] = {
+    {"light", "light.json", ArtifactType::light},
+};
+constexpr ParamDecl kHighlightDirectionParams[] = {
+    {.name = "condition",
+     .type = ParamType::text,
+     .default_json = R"("?")",
+     .doc = "Id of the condition, for messages (planner)."},
+    {.name = "mode",
+     .type = ParamType::choice,
+     .default_json = R"("detect")",
+     .choices = "detect|direction|ball_pixel",
+     .doc = "Detect the highlight, or take a manual direction or ball pixel."},
+    {.name = "direction",
+     .type = ParamType::array,
+     .doc = "mode direction: the light direction [x, y, z]."},
+    {.name = "circle", .type = ParamType::array, .doc = "[cx, cy, r] of the mirror ball, pixels."},
+    {.name = "ball_pixel",
+     .type = ParamType::array,
+     .doc = "mode ball_pixel: [x, y] of the highlight on the ball image."},
+    {.name = "response",
+     .type = ParamType::choice,
+     .default_json = R"("gamma")",
+     .choices = "linear|gamma|srgb",
+     .doc = "Response of the ball image (linear after an HDR merge)."},
+    {.name = "gamma",
+     .type = ParamType::number,
+     .default_json = R"(2.2)",
+     .lo = 0.01,
+     .hi = 10.0,
+     .doc = "Exponent of the gamma response."},
+    {.name = "quantile",
+     .type = ParamType::number,
+     .default_json = R"(0.99)",
+     .lo = 0.5,
+     .hi = 0.99999,
+     .user = true,
+     .doc = "Quantile of the ball's luminance in the threshold."},
+    {.name = "peak_fraction",
+     .type = ParamType::number,
+     .default_json = R"(0.5)",
+     .lo = 0.01,
+     .hi = 1.0,
+     .user = true,
+     .doc = "Share of the peak below which pixels are not the highlight."},
+    {.name = "min_contrast",
+     .type = ParamType::number,
+     .default_json = R"(4)",
+     .lo = 1.0,
+     .hi = 1000000.0,
+     .user = true,
+     .doc = "Least peak over the ball's median luminance."},
+    {.name = "subsamples",
+     .type = ParamType::integer,
+     .default_json = R"(4)",
+     .lo = 1,
+     .hi = 16,
+     .user = true,
+     .doc = "Per-axis samples per pixel."},
+    {.name = "rim_pixels",
+     .type = ParamType::boolean,
+     .default_json = R"(true)",
+     .user = true,
+     .doc = "Include the ball's partial rim pixels."},
+    {.name = "min_cover",
+     .type = ParamType::number,
+     .default_json = R"(0.2)",
+     .lo = 0.01,
+     .hi = 1.0,
+     .user = true,
+     .doc = "Least cover of a partial rim pixel."},
+    {.name = "min_confidence",
+     .type = ParamType::number,
+     .default_json = R"(0.01)",
+     .lo = 0.0,
+     .hi = 1.0,
+     .user = true,
+     .doc = "Least confidence of a detected highlight."},
+};
+}  // namespace
+
+RELIGHT_STAGE_KIND(highlight_direction) = {"highlight_direction",     2,
+                                           kHighlightDirectionInputs, kHighlightDirectionOutputs,
+                                           kHighlightDirectionParams, run_highlight_direction};
+
 void run_highlight_direction(const StageIO& io) {
-  ParamReader p("highlight_direction", io.params);
-  const std::string condition = p.text("condition", "?");
-  const std::string mode = p.choice("mode", "detect", {"detect", "direction", "ball_pixel"});
+  ParamReader p(relight_stage_kind_highlight_direction, io.params);
+  const std::string condition = p.text("condition");
+  const std::string mode = p.choice("mode");
   nlohmann::json out;
   out["condition"] = condition;
   math::Vec3 d{0, 0, 1};
@@ -262,16 +351,16 @@ void run_highlight_direction(const StageIO& io) {
     p.finish();
   } else {
     circle = circle_param(p, condition);
-    const std::string response = p.choice("response", "gamma", {"linear", "gamma", "srgb"});
-    const double gamma = p.number_in("gamma", 2.2, 0.01, 10.0);
+    const std::string response = p.choice("response");
+    const double gamma = p.number("gamma");
     HighlightOptions o;
-    o.quantile = p.number_in("quantile", o.quantile, 0.5, 0.99999);
-    o.peak_fraction = p.number_in("peak_fraction", o.peak_fraction, 0.01, 1.0);
-    o.min_contrast = p.number_in("min_contrast", o.min_contrast, 1.0, 1e6);
-    o.subsamples = p.integer_in("subsamples", o.subsamples, 1, 16);
-    o.rim_pixels = p.boolean("rim_pixels", o.rim_pixels);
-    o.min_cover = p.number_in("min_cover", o.min_cover, 0.01, 1.0);
-    const double min_confidence = p.number_in("min_confidence", 0.01, 0.0, 1.0);
+    o.quantile = p.number("quantile");
+    o.peak_fraction = p.number("peak_fraction");
+    o.min_contrast = p.number("min_contrast");
+    o.subsamples = p.integer("subsamples");
+    o.rim_pixels = p.boolean("rim_pixels");
+    o.min_cover = p.number("min_cover");
+    const double min_confidence = p.number("min_confidence");
     p.finish();
     const auto& path = io.input("ball");
     const io::ImageInfo info = io::read_image_info(path);

@@ -78,12 +78,37 @@ std::vector<std::array<double, 3>> parse_light_intensities(std::string_view text
   return out;
 }
 
+namespace {
+constexpr SlotDecl kLightDirectionsInputs[] = {
+    {"directions", Arity::one, ArtifactType::capture_file},
+    {"intensities", Arity::optional, ArtifactType::capture_file},
+};
+constexpr OutputDecl kLightDirectionsOutputs[] = {
+    {"directions", "directions.json", ArtifactType::directions},
+};
+constexpr ParamDecl kLightDirectionsParams[] = {
+    {.name = "convention",
+     .type = ParamType::choice,
+     .default_json = R"("from_object")",
+     .choices = "from_object|toward_object",
+     .doc = "Whether the file's vectors point from the object to the light."},
+    {.name = "count",
+     .type = ParamType::integer,
+     .lo = 1,
+     .hi = 1 << 20,
+     .doc = "Number of images the directions must match (planner)."},
+};
+}  // namespace
+
+RELIGHT_STAGE_KIND(light_directions) = {"light_directions",     1,
+                                        kLightDirectionsInputs, kLightDirectionsOutputs,
+                                        kLightDirectionsParams, run_light_directions};
+
 void run_light_directions(const StageIO& io) {
-  ParamReader p("light_directions", io.params);
-  auto convention = direction_convention_from_name(
-      p.choice("convention", "from_object", {"from_object", "toward_object"}), "light_directions");
+  ParamReader p(relight_stage_kind_light_directions, io.params);
+  auto convention = direction_convention_from_name(p.choice("convention"), "light_directions");
   std::optional<int> count;
-  if (p.has("count")) count = p.integer_in("count", 1, 1, 1 << 20);
+  if (p.has("count")) count = p.integer("count");
   p.finish();
   const auto& dir_path = io.input("directions");
   LightSet lights;

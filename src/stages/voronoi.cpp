@@ -92,10 +92,39 @@ Image draw_cells(const CellMap& cells, const Image& envmap,
   return out;
 }
 
+namespace {
+constexpr SlotDecl kVoronoiInputs[] = {
+    {"lights", Arity::one, ArtifactType::directions},
+    {"envmap", Arity::one, ArtifactType::envmap},
+};
+constexpr OutputDecl kVoronoiOutputs[] = {
+    {"cells", "cells.rla", ArtifactType::cells},
+    {"envmap", "envmap.exr", ArtifactType::envmap},
+    {"preview", "cells.png", ArtifactType::preview},
+};
+constexpr ParamDecl kVoronoiParams[] = {
+    {.name = "width",
+     .type = ParamType::integer,
+     .default_json = R"(0)",
+     .lo = 0,
+     .hi = 1 << 15,
+     .doc = "Working resolution width, 0 for the env map's (render.working_resolution)."},
+    {.name = "height",
+     .type = ParamType::integer,
+     .default_json = R"(0)",
+     .lo = 0,
+     .hi = 1 << 14,
+     .doc = "Working resolution height, 0 for the env map's."},
+};
+}  // namespace
+
+RELIGHT_STAGE_KIND(voronoi) = {"voronoi",      2,          kVoronoiInputs, kVoronoiOutputs,
+                               kVoronoiParams, run_voronoi};
+
 void run_voronoi(const StageIO& io) {
-  ParamReader p("voronoi", io.params);
-  const int width = p.integer_in("width", 0, 0, 1 << 15);
-  const int height = p.integer_in("height", 0, 0, 1 << 14);
+  ParamReader p(relight_stage_kind_voronoi, io.params);
+  const int width = p.integer("width");
+  const int height = p.integer("height");
   p.finish();
   if ((width == 0) != (height == 0))
     fail("voronoi: give both 'width' and 'height' of the working resolution, or neither");
