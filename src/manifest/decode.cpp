@@ -1,17 +1,12 @@
-// GCC 12 reports -Wmaybe-uninitialized inside libstdc++'s <regex> automaton (std::function
-// moved in _State) when optimising with sanitizers: a known false positive in the library's
-// code, not ours. It must be silenced before any header is seen (the warning's location is
-// in std_function.h).
-#if defined(__GNUC__) && !defined(__clang__)
-#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
-#endif
 #include "manifest/decode.h"
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
-#include <regex>
+#include <cstdlib>
 #include <set>
+#include <string_view>
 
 #include "base/files.h"
 #include "base/strings.h"
@@ -19,16 +14,53 @@
 namespace relight::manifest::detail {
 namespace {
 
-// YAML 1.1 implicit resolvers, as PyYAML applies them (sexagesimal forms left out).
-const std::regex& float_regex() {
-  static const std::regex re(
-      R"(^([-+]?[0-9][0-9_]*\.[0-9_]*([eE][-+][0-9]+)?|\.[0-9][0-9_]*([eE][-+][0-9]+)?|[-+]?\.(inf|Inf|INF)|\.(nan|NaN|NAN))$)");
-  return re;
+// YAML 1.2 core schema resolution of plain scalars (https://yaml.org/spec/1.2.2/#103-core-schema),
+// by hand: each check is one linear pass, never a backtracking regex.
+bool digits(std::string_view s, bool (*is)(char)) {
+  if (s.empty()) return false;
+  for (char c : s)
+    if (!is(c)) return false;
+  return true;
 }
-const std::regex& int_regex() {
-  static const std::regex re(
-      R"(^([-+]?0b[0-1_]+|[-+]?0[0-7_]+|[-+]?(0|[1-9][0-9_]*)|[-+]?0x[0-9a-fA-F_]+)$)");
-  return re;
+bool dec(char c) { return c >= '0' && c <= '9'; }
+bool oct(char c) { return c >= '0' && c <= '7'; }
+bool hex(char c) { return dec(c) || (c >= 'a' && c <= 'f') || (c >= 'A' && c <= 'F'); }
+std::string_view unsigned_part(std::string_view s) {
+  if (!s.empty() && (s[0] == '-' || s[0] == '+')) s.remove_prefix(1);
+  return s;
+}
+
+// [-+]?[0-9]+ | 0o[0-7]+ | 0x[0-9a-fA-F]+
+bool core_int(std::string_view s) {
+  if (s.size() > 2 && s[0] == '0' && s[1] == 'o') return digits(s.substr(2), oct);
+  if (s.size() > 2 && s[0] == '0' && s[1] == 'x') return digits(s.substr(2), hex);
+  return digits(unsigned_part(s), dec);
+}
+
+bool inf_word(std::string_view s) { return s == ".inf" || s == ".Inf" || s == ".INF"; }
+bool nan_word(std::string_view s) { return s == ".nan" || s == ".NaN" || s == ".NAN"; }
+
+// [-+]?(\.[0-9]+|[0-9]+(\.[0-9]*)?)([eE][-+]?[0-9]+)? | [-+]?\.(inf|Inf|INF) | \.(nan|NaN|NAN)
+bool core_float(std::string_view s) {
+  if (nan_word(s) || inf_word(unsigned_part(s))) return true;
+  std::string_view b = unsigned_part(s);
+  std::size_t i = 0, int_digits = 0, frac_digits = 0;
+  while (i < b.size() && dec(b[i])) ++i, ++int_digits;
+  if (i < b.size() && b[i] == '.') {
+    ++i;
+    while (i < b.size() && dec(b[i])) ++i, ++frac_digits;
+    if (int_digits == 0 && frac_digits == 0) return false;
+  } else if (int_digits == 0) {
+    return false;
+  }
+  if (i < b.size() && (b[i] == 'e' || b[i] == 'E')) {
+    ++i;
+    if (i < b.size() && (b[i] == '-' || b[i] == '+')) ++i;
+    std::size_t exp_digits = 0;
+    while (i < b.size() && dec(b[i])) ++i, ++exp_digits;
+    if (exp_digits == 0) return false;
+  }
+  return i == b.size();
 }
 
 bool is_bool_word(const std::string& s) {
@@ -45,31 +77,18 @@ bool bool_value(const std::string& s) {
 
 bool plain(const YAML::Node& node) { return node.Tag() == "?"; }
 
-std::string without_underscores(std::string s) {
-  s.erase(std::remove(s.begin(), s.end(), '_'), s.end());
-  return s;
-}
-
-// The numeric value of a scalar that ytype() classed as integer or number.
-double numeric_value(const std::string& text) {
-  std::string s = without_underscores(text);
-  std::string body = s;
-  double sign = 1;
-  if (!body.empty() && (body[0] == '-' || body[0] == '+')) {
-    if (body[0] == '-') sign = -1;
-    body.erase(0, 1);
-  }
-  if (body == ".inf" || body == ".Inf" || body == ".INF") return sign * HUGE_VAL;
-  if (body == ".nan" || body == ".NaN" || body == ".NAN") return std::nan("");
-  if (std::regex_match(s, int_regex())) {
-    if (body.size() > 2 && body[0] == '0' && body[1] == 'b')
-      return sign * static_cast<double>(std::stoull(body.substr(2), nullptr, 2));
-    if (body.size() > 2 && body[0] == '0' && body[1] == 'x')
-      return sign * static_cast<double>(std::stoull(body.substr(2), nullptr, 16));
-    if (body.size() > 1 && body[0] == '0')
-      return sign * static_cast<double>(std::stoull(body.substr(1), nullptr, 8));
-  }
-  return std::strtod(s.c_str(), nullptr);
+// The numeric value of a scalar that ytype() classed as integer or number (or that carries an
+// !!int/!!float tag: whatever strtod makes of it, NaN when nothing).
+double numeric_value(const std::string& s) {
+  std::string_view body = unsigned_part(s);
+  double sign = !s.empty() && s[0] == '-' ? -1 : 1;
+  if (inf_word(body)) return sign * HUGE_VAL;
+  if (nan_word(s)) return std::nan("");
+  if (s.size() > 2 && s[0] == '0' && (s[1] == 'o' || s[1] == 'x') && core_int(s))
+    return static_cast<double>(std::strtoull(s.c_str() + 2, nullptr, s[1] == 'o' ? 8 : 16));
+  char* end = nullptr;
+  double v = std::strtod(s.c_str(), &end);
+  return end == s.c_str() ? std::nan("") : v;
 }
 
 std::string range_text(double lo, double hi, bool lo_ex, bool hi_ex) {
@@ -140,8 +159,8 @@ YType ytype(const YAML::Node& node) {
   if (!plain(node)) return YType::string;
   if (s.empty() || s == "~" || s == "null" || s == "Null" || s == "NULL") return YType::null;
   if (is_bool_word(s)) return YType::boolean;
-  if (std::regex_match(s, int_regex())) return YType::integer;
-  if (std::regex_match(s, float_regex())) return YType::number;
+  if (core_int(s)) return YType::integer;
+  if (core_float(s)) return YType::number;
   return YType::string;
 }
 
@@ -274,8 +293,11 @@ std::optional<Located<std::string>> Reader::identifier(const YAML::Node& node,
                                                        const std::string& field) {
   auto s = string(node, field);
   if (!s) return s;
-  static const std::regex re("^[A-Za-z0-9_.-]+$");
-  if (!std::regex_match(s->value, re)) {
+  auto id_char = [](char c) {
+    return (c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') ||
+           c == '_' || c == '.' || c == '-';
+  };
+  if (!std::all_of(s->value.begin(), s->value.end(), id_char)) {
     problem(node, field,
             fmt::format("expected an identifier (letters, digits, '_', '.', '-'), found '{}'",
                         s->value));
@@ -299,8 +321,9 @@ std::optional<Located<double>> Reader::number(const YAML::Node& node, const std:
       std::isfinite(v) && (lo_exclusive ? v > lo : v >= lo) && (hi_exclusive ? v < hi : v <= hi);
   if (!ok) {
     problem(node, field,
-            fmt::format("expected a {}number in {}, found {}", std::isfinite(v) ? "" : "finite ",
-                        range_text(lo, hi, lo_exclusive, hi_exclusive), node.Scalar()));
+            fmt::format("expected a {}number in {}, found {}{}", std::isfinite(v) ? "" : "finite ",
+                        range_text(lo, hi, lo_exclusive, hi_exclusive), node.Scalar(),
+                        std::isfinite(v) ? "" : " (.inf and .nan are not allowed here)"));
     return std::nullopt;
   }
   return Located<double>{v, loc(node)};

@@ -1,8 +1,10 @@
 #pragma once
 /// Internal to src/manifest: a YAML reader that records every problem (with its location and
-/// field path) instead of stopping at the first, and classifies scalars the way YAML 1.1
-/// resolvers (PyYAML, editors' schema checkers) do, so `id: 123` is a number, not a string,
-/// for the C++ checks exactly as for the JSON Schema.
+/// field path) instead of stopping at the first, and classifies scalars so that `id: 123` is
+/// a number, not a string, for the C++ checks exactly as for the JSON Schema. Numbers follow
+/// YAML 1.2's core schema (what the editors' YAML language server reads): `1e-3`, `1e1`,
+/// `.5`, `0x1F`, `0o17`, `.inf`, `.nan`; `1_000` and `0b1` are strings there. Booleans also
+/// accept YAML 1.1's yes/no/on/off, as before.
 #include <yaml-cpp/yaml.h>
 
 #include <filesystem>
@@ -19,8 +21,8 @@ namespace relight::manifest::detail {
 /// The JSON type a YAML node resolves to.
 enum class YType { null, boolean, integer, number, string, sequence, mapping };
 
-/// The type of `node` under YAML 1.1 implicit resolution (plain scalars only; quoted or
-/// !!str-tagged scalars are strings).
+/// The type of `node` under the resolution above (plain scalars only; quoted or !!str-tagged
+/// scalars are strings).
 YType ytype(const YAML::Node& node);
 
 /// "a mapping", "a list", "nothing", or the scalar quoted: 'abc' (what messages call "found").

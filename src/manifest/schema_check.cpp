@@ -1,23 +1,16 @@
-// GCC 12 reports -Wmaybe-uninitialized inside libstdc++'s <regex> automaton (std::function
-// moved in _State) when optimising with sanitizers: a known false positive in the library's
-// code, not ours. It must be silenced before any header is seen (the warning's location is
-// in std_function.h).
-#if defined(__GNUC__) && !defined(__clang__)
-#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
-#endif
 // A small JSON Schema (draft 2020-12) checker for YAML trees: only the keywords the project's
 // schemas use, with messages in the manifest style (field path, expected, found).
 #include <fmt/format.h>
 
 #include <cmath>
 #include <cstdlib>
-#include <regex>
 #include <set>
 #include <stdexcept>
 
 #include "base/files.h"
 #include "base/strings.h"
 #include "manifest/decode.h"
+#include "manifest/pattern.h"
 
 namespace relight::manifest::detail {
 namespace {
@@ -175,8 +168,9 @@ bool check_against_schema(Reader& r, const YAML::Node& node, const nlohmann::jso
         hi = fmt::format("{}", m);
       }
       if (!ok)
-        return fail_with(fmt::format("expected a number in {}{}, {}{}, found {}", lb, lo, hi, rb,
-                                     node.Scalar()));
+        return fail_with(fmt::format("expected a number in {}{}, {}{}, found {}{}", lb, lo, hi, rb,
+                                     node.Scalar(),
+                                     std::isfinite(v) ? "" : " (.inf and .nan are not allowed here)"));
     }
   }
   if (t == YType::string) {
@@ -185,8 +179,7 @@ bool check_against_schema(Reader& r, const YAML::Node& node, const nlohmann::jso
       return fail_with(fmt::format("expected a string of at least {} characters, found '{}'",
                                    schema["minLength"].get<std::size_t>(), s));
     if (schema.contains("pattern") &&
-        !std::regex_search(
-            s, std::regex(schema["pattern"].get<std::string>(), std::regex::ECMAScript)))
+        !cached_pattern(schema["pattern"].get<std::string>()).search(s))
       return fail_with(fmt::format("expected a string matching {}, found '{}'",
                                    schema["pattern"].get<std::string>(), s));
   }

@@ -10,6 +10,7 @@ points at the right schema.
 Usage: schema_agreement.py RELIGHT_BIN SOURCE_DIR. Exit 0 pass, 1 fail, 77 skip."""
 import json
 import os
+import re
 import subprocess
 import sys
 
@@ -52,16 +53,41 @@ for kind, schema in schemas.items():
 
 
 class Loader(yaml.SafeLoader):
-    """YAML 1.1 as PyYAML reads it, except that .nan/.inf become strings: JSON (the data
-    model of JSON Schema) has no non-finite numbers, and the C++ side converts them the same
-    way (manifest::detail::json_from_yaml)."""
+    """PyYAML's loader with numbers as YAML 1.2's core schema reads them (what the editors'
+    YAML language server and the C++ validator read: 1e-3 and 0x1F are numbers, 1_000 and 0b1
+    are strings), and .nan/.inf as strings: JSON (the data model of JSON Schema) has no
+    non-finite numbers, and the C++ side converts them the same way
+    (manifest::detail::json_from_yaml). Booleans and null stay YAML 1.1's, as in the C++."""
+
+
+Loader.yaml_implicit_resolvers = {
+    k: [(tag, rx) for tag, rx in v if tag not in ("tag:yaml.org,2002:int", "tag:yaml.org,2002:float")]
+    for k, v in yaml.SafeLoader.yaml_implicit_resolvers.items()}
+_INT12 = re.compile(r"^(?:[-+]?[0-9]+|0o[0-7]+|0x[0-9a-fA-F]+)$")
+_FLOAT12 = re.compile(r"^(?:[-+]?(?:\.[0-9]+|[0-9]+(?:\.[0-9]*)?)(?:[eE][-+]?[0-9]+)?"
+                      r"|[-+]?\.(?:inf|Inf|INF)|\.(?:nan|NaN|NAN))$")
+Loader.add_implicit_resolver("tag:yaml.org,2002:int", _INT12, list("-+0123456789"))
+Loader.add_implicit_resolver("tag:yaml.org,2002:float", _FLOAT12, list("-+0123456789."))
+
+
+def _int12(loader, node):
+    t = node.value
+    if t.startswith("0o"):
+        return int(t[2:], 8)
+    if t.startswith("0x"):
+        return int(t[2:], 16)
+    return int(t, 10)
 
 
 def _float_or_text(loader, node):
-    value = yaml.SafeLoader.construct_yaml_float(loader, node)
+    try:
+        value = float(node.value)
+    except ValueError:
+        return node.value
     return value if value == value and abs(value) != float("inf") else node.value
 
 
+Loader.add_constructor("tag:yaml.org,2002:int", _int12)
 Loader.add_constructor("tag:yaml.org,2002:float", _float_or_text)
 
 
