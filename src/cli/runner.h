@@ -18,13 +18,22 @@ namespace relight::cli {
 
 /// Runs a node by looking up its stage kind (stages::find_stage_kind) and calling it with a
 /// StageIO built from the node's params and the job's inputs and output folder. A stage's
-/// UserError passes through; any other exception (from OpenCV, OpenEXR, NLopt...) becomes a
-/// UserError "KIND: MESSAGE" so the FAILED block names the stage. Throws UserError when the
-/// kind is unknown or its version differs from the node's (the plan is stale).
+/// UserError passes through (cache paths replaced, see without_cache_paths); any other exception
+/// (from OpenCV, OpenEXR, NLopt...) becomes a UserError "KIND: MESSAGE" so the FAILED block names
+/// the stage. Throws UserError when the kind is unknown or its version differs from the node's (the
+/// plan is stale).
 class StageRunner : public core::NodeRunner {
  public:
   void run(const core::Node& node, const core::NodeJob& job) override;
 };
+
+/// `message` (a stage's error) with every cache path in it replaced by what the user knows: an
+/// input that is another node's output becomes "'directions.json' (output of node 'lights')",
+/// the node's own output folder "node 'frames/sky' output frames/0000.exr"; when anything was
+/// replaced, the node and its manifest location are appended. The one place where a stage's
+/// message crosses to the user (StageRunner::run), so no message names the cache.
+std::string without_cache_paths(const core::Node& node, const core::NodeJob& job,
+                                std::string message);
 
 /// Both manifests and the graph planned from them.
 struct LoadedPipeline {

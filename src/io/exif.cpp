@@ -4,6 +4,8 @@
 #include <optional>
 #include <string>
 
+#include "io/input_file.h"
+
 // exiv2 0.27's API hands out std::auto_ptr, deprecated since C++11.
 #pragma GCC diagnostic push
 #pragma GCC diagnostic ignored "-Wdeprecated-declarations"
@@ -28,8 +30,8 @@ std::optional<double> positive(const Exiv2::ExifData& data, const char* key) {
 }  // namespace
 
 ExifExposure read_exif(const std::filesystem::path& path) {
-  if (!std::filesystem::exists(path))
-    fail("{}: cannot read EXIF data: no such file", path.string());
+  if (auto why = input_file_problem(path, "an image file"))
+    fail("{}: cannot read EXIF data: {}", path.string(), *why);
   try {
     Exiv2::Image::AutoPtr image = Exiv2::ImageFactory::open(path.string());
     if (image.get() == nullptr) fail("{}: exiv2 cannot open this file", path.string());

@@ -9,6 +9,7 @@
 #include "base/error.h"
 #include "base/files.h"
 #include "io/codecs.h"
+#include "io/input_file.h"
 
 namespace relight::io {
 namespace detail {
@@ -129,10 +130,25 @@ std::string_view format_name(ImageFormat format) {
   return "unknown";
 }
 
+std::optional<std::string> image_size_problem(const ImageInfo& info) {
+  const std::uint64_t pixels =
+      static_cast<std::uint64_t>(info.width) * static_cast<std::uint64_t>(info.height);
+  if (pixels > kMaxImagePixels)
+    return fmt::format("is {}x{} ({} pixels), more than the limit of {} pixels", info.width,
+                       info.height, pixels, kMaxImagePixels);
+  const double bytes = static_cast<double>(pixels) * std::max(info.channels, 1) * sizeof(float);
+  if (auto avail = available_memory_bytes(); avail && bytes > static_cast<double>(*avail))
+    return fmt::format("is {}x{}: decoding it needs {}, more than the {} of memory available",
+                       info.width, info.height, bytes_text(bytes),
+                       bytes_text(static_cast<double>(*avail)));
+  return std::nullopt;
+}
+
 Image read_image(const std::filesystem::path& path) {
   const std::string name = path.string();
-  if (!std::filesystem::exists(path)) fail("{}: no such file", name);
-  if (std::filesystem::is_directory(path)) fail("{}: is a folder, expected an image file", name);
+  // The header first: an image too large to hold is refused before any pixel is decoded.
+  const ImageInfo info = read_image_info(path);
+  if (auto why = image_size_problem(info)) fail("{}: {}", name, *why);
   const ImageFormat format = detect_format(name, path, read_prefix(path, 16));
   Image image;
   if (format == ImageFormat::exr) {
@@ -161,8 +177,7 @@ Image read_image(const std::filesystem::path& path) {
 
 ImageInfo read_image_info(const std::filesystem::path& path) {
   const std::string name = path.string();
-  if (!std::filesystem::exists(path)) fail("{}: no such file", name);
-  if (std::filesystem::is_directory(path)) fail("{}: is a folder, expected an image file", name);
+  require_input_file(path, "an image file");
   // Text headers and fixed headers fit in the first 64 KiB; JPEG markers and TIFF directories
   // may sit anywhere, so those read the bytes (without decoding pixels).
   const std::vector<std::uint8_t> head = read_prefix(path, 65536);

@@ -16,6 +16,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -37,6 +38,10 @@ struct ImageInfo {
   int channels = 0;    ///< channels read_image() would return: 1, 3 or 4
   std::string format;  ///< format_name() of the detected format
 };
+
+/// Why an image of this size cannot be decoded (more than kMaxImagePixels, or more bytes than
+/// the memory available), or nullopt. read_image() checks it before decoding.
+std::optional<std::string> image_size_problem(const ImageInfo& info);
 
 /// Reads a whole image file (any format listed above) into linear float RGB(A)/grey, top row
 /// first. EXR: half, float or uint channels; R,G,B[,A], luminance/chroma (Y,RY,BY) or a single

@@ -4,6 +4,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <map>
@@ -15,6 +16,7 @@
 #include "base/strings.h"
 #include "io/exif.h"
 #include "io/image_io.h"
+#include "io/input_file.h"
 #include "io/number_table.h"
 #include "manifest/decode.h"
 
@@ -121,7 +123,7 @@ class CaptureDecoder {
         m_.camera.response = {static_cast<Response>(c->value), c->loc};
     }
     if (has(n, "gamma")) {
-      if (auto g = r_.number(at(n, "gamma"), "camera.gamma", 0, 10, true)) m_.camera.gamma = *g;
+      if (auto g = r_.number(at(n, "gamma"), "camera.gamma", 0.1, 10)) m_.camera.gamma = *g;
     }
     if (has(n, "smoothness")) {
       if (auto s = r_.number(at(n, "smoothness"), "camera.smoothness", 0, 1e6))
@@ -570,7 +572,7 @@ class CaptureDecoder {
         ls.convention = {static_cast<DirectionConvention>(c->value), c->loc};
     }
     if (has(n, "gamma")) {
-      if (auto g = r_.number(at(n, "gamma"), "light_stage.gamma", 0, 10, true)) ls.gamma = *g;
+      if (auto g = r_.number(at(n, "gamma"), "light_stage.gamma", 0.01, 10)) ls.gamma = *g;
     }
     bool im = has(n, "images"), pat = has(n, "pattern");
     if (im == pat)
@@ -637,6 +639,11 @@ class CaptureDecoder {
 // ---------------------------------------------------------------------------------------------
 // Meaning: checks that need the whole manifest or the files it names.
 
+// Bounds of light-stage tables, checked where they are read (validate and run alike).
+constexpr double kMinDirectionLength = 1e-100, kMaxDirectionLength = 1e100;
+constexpr double kMinIntensity = 1e-6, kMaxIntensity = 1e6;
+constexpr float kHalfMax = 65504.0f;
+
 std::string size_text(const io::ImageInfo& i) { return fmt::format("{}x{}", i.width, i.height); }
 
 class CaptureChecker {
@@ -664,11 +671,16 @@ class CaptureChecker {
     std::error_code ec;
     std::optional<io::ImageInfo> info;
     std::string error;
-    if (!fs::exists(p.value, ec)) {
-      error = fmt::format("file not found: {}", p.value.string());
+    if (auto why = io::input_file_problem(p.value, "an image file")) {
+      error = *why == "no such file" ? fmt::format("file not found: {}", p.value.string())
+                                     : fmt::format("{}: {}", p.value.string(), *why);
     } else {
       try {
         info = io::read_image_info(p.value);
+        if (auto big = io::image_size_problem(*info)) {
+          error = fmt::format("{}: {}", p.value.string(), *big);
+          info.reset();
+        }
       } catch (const UserError& e) {
         error = fmt::format("expected a readable image, found: {}", e.what());
       }
@@ -677,14 +689,50 @@ class CaptureChecker {
     if (!info) {
       errors_[p.value] = error;
       r_.problem(p.loc, field, error);
+    } else {
+      saturation_warning(p, field, *info);
     }
     return info;
   }
 
+  // An HDR image with pixels beyond the largest half float makes every relit frame saturate
+  // there (at 65504 in half EXR outputs): a warning here, at the input, with the count.
+  void saturation_warning(const Located<fs::path>& p, const std::string& field,
+                          const io::ImageInfo& info) {
+    if (info.format != "exr" && info.format != "pfm" && info.format != "hdr" &&
+        info.format != "tiff")
+      return;
+    std::size_t count = 0;
+    float peak = 0;
+    try {
+      const Image image = io::read_image(p.value);
+      const auto ch = static_cast<std::size_t>(image.channels);
+      for (std::size_t i = 0; i + ch <= image.data.size(); i += ch) {
+        float m = *std::max_element(image.data.begin() + static_cast<std::ptrdiff_t>(i),
+                                    image.data.begin() + static_cast<std::ptrdiff_t>(i + ch));
+        if (m > kHalfMax) ++count;
+        peak = std::max(peak, m);
+      }
+    } catch (const UserError&) {
+      return;  // a decoding error is reported by the stage that reads the pixels
+    }
+    if (count > 0)
+      r_.problems().warn(
+          p.loc,
+          fmt::format("{}: {}: {} pixel{} above {} (the largest half float; peak {:g}): "
+                      "relit frames saturate there in half-float outputs",
+                      field, p.value.string(), count, count == 1 ? "" : "s", kHalfMax, peak));
+  }
+
   bool readable(const Located<fs::path>& p, const std::string& field) {
-    std::ifstream in(p.value);
-    std::error_code ec;
-    if (!fs::is_regular_file(p.value, ec) || !in) {
+    if (auto why = io::input_file_problem(p.value)) {
+      r_.problem(p.loc, field,
+                 *why == "no such file"
+                     ? fmt::format("file not found or unreadable: {}", p.value.string())
+                     : fmt::format("{}: {}", p.value.string(), *why));
+      return false;
+    }
+    if (!std::ifstream(p.value)) {
       r_.problem(p.loc, field, fmt::format("file not found or unreadable: {}", p.value.string()));
       return false;
     }
@@ -869,10 +917,22 @@ class CaptureChecker {
       if (auto rows = light_table(ls.directions, "light_stage.directions", false)) {
         bool ok = true;
         for (const auto& row : *rows) {
-          if (row.values.size() == 3) continue;
+          std::string why;
+          if (row.values.size() != 3) {
+            why = fmt::format("expected three numbers 'x y z' (a direction), found {}",
+                              row.values.size());
+          } else {
+            // The stage normalises each direction: its length must survive squaring.
+            double len = std::hypot(row.values[0], row.values[1], row.values[2]);
+            if (!(len >= kMinDirectionLength && len <= kMaxDirectionLength))
+              why = fmt::format(
+                  "expected a direction of length in [{:g}, {:g}] (it is normalised), "
+                  "found length {}",
+                  kMinDirectionLength, kMaxDirectionLength, len);
+          }
+          if (why.empty()) continue;
           r_.problem(ls.directions.loc, "light_stage.directions",
-                     fmt::format("{}:{}: expected three numbers 'x y z' (a direction), found {}",
-                                 ls.directions.value.string(), row.line, row.values.size()));
+                     fmt::format("{}:{}: {}", ls.directions.value.string(), row.line, why));
           ok = false;
           break;
         }
@@ -883,6 +943,20 @@ class CaptureChecker {
       if (auto rows = light_table(*ls.intensities, "light_stage.intensities", true, lights)) {
         bool ok = true;
         for (const auto& row : *rows) ok = ok && (row.values.size() == 1 || row.values.size() == 3);
+        for (const auto& row : *rows) {
+          auto bad = std::find_if(row.values.begin(), row.values.end(), [](double v) {
+            return !(v >= kMinIntensity && v <= kMaxIntensity);
+          });
+          if (bad == row.values.end()) continue;
+          r_.problem(
+              ls.intensities->loc, "light_stage.intensities",
+              fmt::format("{}:{}: expected intensities in [{:g}, {:g}] (the relighting weights "
+                          "are divided by them: outside this range they leave the range "
+                          "of the half-float frames), found {}",
+                          ls.intensities->value.string(), row.line, kMinIntensity, kMaxIntensity,
+                          *bad));
+          break;
+        }
         if (!ok || (lights && rows->size() != *lights))
           r_.problem(ls.intensities->loc, "light_stage.intensities",
                      fmt::format("expected {} lines of 'i' or 'r g b' (one per light) in {}, "
@@ -1000,7 +1074,12 @@ std::optional<CaptureManifest> check_capture_node(const YAML::Node& root, const 
 std::optional<CaptureManifest> check_capture(const fs::path& path, Problems& problems) {
   auto root = detail::load_yaml_file(path, problems);
   if (!root) return std::nullopt;
-  return detail::check_capture_node(*root, path, problems);
+  const std::size_t warnings_before = problems.warnings.size();
+  auto m = detail::check_capture_node(*root, path, problems);
+  if (m)
+    m->warnings.assign(problems.warnings.begin() + static_cast<std::ptrdiff_t>(warnings_before),
+                       problems.warnings.end());
+  return m;
 }
 
 CaptureManifest load_capture(const fs::path& path) {

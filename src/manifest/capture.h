@@ -202,6 +202,9 @@ struct CaptureManifest {
   std::vector<MaskSet> mask_sets;
   std::optional<LightStage> light_stage;
   std::optional<GroundTruth> ground_truth;
+  /// Warnings found while checking (e.g. HDR pixels beyond the half-float range); `run` logs
+  /// them.
+  std::vector<Problem> warnings;
 
   /// The condition with Role::reference, or nullptr (a valid manifest has exactly one when it
   /// has conditions).

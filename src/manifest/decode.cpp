@@ -1,6 +1,7 @@
 #include "manifest/decode.h"
 
 #include <fmt/format.h>
+#include <yaml-cpp/depthguard.h>
 
 #include <algorithm>
 #include <cmath>
@@ -10,6 +11,7 @@
 
 #include "base/files.h"
 #include "base/strings.h"
+#include "io/input_file.h"
 
 namespace relight::manifest::detail {
 namespace {
@@ -185,19 +187,74 @@ std::string field_index(const std::string& parent, std::size_t index) {
   return fmt::format("{}[{}]", parent, index);
 }
 
+std::optional<std::string> tree_problem(const YAML::Node& root, Loc& where) {
+  // An explicit stack: the walk itself must not recurse on the input.
+  std::vector<std::pair<YAML::Node, std::size_t>> stack{{root, 1}};
+  std::size_t nodes = 0;
+  auto at = [&](const YAML::Node& n) {
+    if (!n.Mark().is_null()) {
+      where.line = n.Mark().line + 1;
+      where.col = n.Mark().column + 1;
+    }
+  };
+  while (!stack.empty()) {
+    auto [node, depth] = stack.back();
+    stack.pop_back();
+    if (++nodes > kMaxYamlNodes) {
+      at(node);
+      return fmt::format("more than {} values in one manifest (the limit)", kMaxYamlNodes);
+    }
+    if (depth > kMaxYamlDepth) {
+      at(node);
+      return fmt::format("nested more than {} levels deep (the limit)", kMaxYamlDepth);
+    }
+    if (!node.IsSequence() && !node.IsMap()) continue;
+    if (node.size() > kMaxYamlEntries) {
+      at(node);
+      return fmt::format("a {} of {} entries, more than the limit of {}",
+                         node.IsMap() ? "mapping" : "list", node.size(), kMaxYamlEntries);
+    }
+    for (auto it = node.begin(); it != node.end(); ++it) {
+      if (node.IsMap()) {
+        stack.emplace_back(it->first, depth + 1);
+        stack.emplace_back(it->second, depth + 1);
+      } else {
+        stack.emplace_back(*it, depth + 1);
+      }
+    }
+  }
+  return std::nullopt;
+}
+
 std::optional<YAML::Node> load_yaml_file(const std::filesystem::path& path, Problems& problems) {
   std::string text;
   try {
+    io::require_input_file(path, "a YAML manifest", io::kMaxManifestBytes);
     text = read_file_text(path);
   } catch (const std::exception& e) {
     problems.add({path.string(), 0, 0}, fmt::format("cannot read the manifest: {}", e.what()));
     return std::nullopt;
   }
+  return parse_yaml_text(text, path.string(), problems);
+}
+
+std::optional<YAML::Node> parse_yaml_text(const std::string& text, const std::string& source,
+                                          Problems& problems) {
   try {
     YAML::Node root = YAML::Load(text);
+    Loc where{source, 1, 1};
+    if (auto why = tree_problem(root, where)) {
+      problems.add(where, *why);
+      return std::nullopt;
+    }
     return root;
+  } catch (const YAML::DeepRecursion& e) {
+    Loc loc{source, e.mark.is_null() ? 0 : e.mark.line + 1,
+            e.mark.is_null() ? 0 : e.mark.column + 1};
+    problems.add(loc, fmt::format("nested more than {} levels deep (the limit)", kMaxYamlDepth));
+    return std::nullopt;
   } catch (const YAML::Exception& e) {
-    Loc loc{path.string(), e.mark.is_null() ? 0 : e.mark.line + 1,
+    Loc loc{source, e.mark.is_null() ? 0 : e.mark.line + 1,
             e.mark.is_null() ? 0 : e.mark.column + 1};
     problems.add(loc, fmt::format("YAML syntax error: {}", e.msg));
     return std::nullopt;
@@ -294,8 +351,8 @@ std::optional<Located<std::string>> Reader::identifier(const YAML::Node& node,
   auto s = string(node, field);
   if (!s) return s;
   auto id_char = [](char c) {
-    return (c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') ||
-           c == '_' || c == '.' || c == '-';
+    return (c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '_' ||
+           c == '.' || c == '-';
   };
   if (!std::all_of(s->value.begin(), s->value.end(), id_char)) {
     problem(node, field,

@@ -40,9 +40,23 @@ double scalar_number(const YAML::Node& node);
 /// The JSON value of a YAML tree under the same resolution rules as ytype().
 nlohmann::json json_from_yaml(const YAML::Node& node);
 
-/// Loads a YAML file; on failure (unreadable, syntax error) adds a problem with the location
-/// and returns nullopt.
+/// Caps on a manifest's YAML tree (checked right after parsing, before anything walks it
+/// recursively): nesting depth, entries of one list or mapping, and values in all. Real
+/// manifests nest 6 levels and hold a few hundred values.
+inline constexpr std::size_t kMaxYamlDepth = 64;
+inline constexpr std::size_t kMaxYamlEntries = 100000;
+inline constexpr std::size_t kMaxYamlNodes = 400000;
+
+/// Why the tree under `root` exceeds a cap above (and where, in `where`), or nullopt.
+std::optional<std::string> tree_problem(const YAML::Node& root, Loc& where);
+
+/// Loads a YAML file; on failure (not a regular file, larger than io::kMaxManifestBytes,
+/// unreadable, syntax error, a cap above) adds a problem with the location and returns nullopt.
 std::optional<YAML::Node> load_yaml_file(const std::filesystem::path& path, Problems& problems);
+
+/// Parses YAML text (of `source`, for locations) with the checks of load_yaml_file().
+std::optional<YAML::Node> parse_yaml_text(const std::string& text, const std::string& source,
+                                          Problems& problems);
 
 /// Reads values out of one manifest's YAML tree into Located values, adding a problem for
 /// each value that is missing, of the wrong type or out of range.

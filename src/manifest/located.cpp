@@ -16,10 +16,13 @@ std::string Problem::str() const { return fmt::format("{}: {}", loc.str(), messa
 
 std::string Problems::str() const {
   std::string out;
-  for (const auto& p : items) {
+  for (std::size_t i = 0; i < items.size() && i < kMaxShown; ++i) {
     if (!out.empty()) out += '\n';
-    out += p.str();
+    out += items[i].str();
   }
+  if (items.size() > kMaxShown)
+    out += fmt::format("\n... and {} more problems ({} in all; the first {} are shown)",
+                       items.size() - kMaxShown, items.size(), kMaxShown);
   return out;
 }
 

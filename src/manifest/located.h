@@ -2,6 +2,7 @@
 /// Source locations for manifest values, and the list of problems a manifest check collects.
 /// Every value decoded from a manifest keeps the place it was written, so that a stage or the
 /// executor can say `captures/egg.yaml:14:7: ...` long after the YAML is gone.
+#include <cstddef>
 #include <string>
 #include <utility>
 #include <vector>
@@ -49,7 +50,10 @@ struct Problems {
   /// Records a warning.
   void warn(const Loc& loc, std::string message) { warnings.push_back({loc, std::move(message)}); }
   bool empty() const { return items.empty(); }
-  /// Every problem, one "FILE:LINE:COL: message" per line, in file order.
+  /// How many problems str() prints before it only counts the rest.
+  static constexpr std::size_t kMaxShown = 50;
+  /// The problems, one "FILE:LINE:COL: message" per line, in file order: the first kMaxShown,
+  /// then a line counting the others (a manifest with 700,000 bad keys printed 700,000 lines).
   std::string str() const;
   /// Sorts by line then column (stable), so the report reads top to bottom.
   void sort();

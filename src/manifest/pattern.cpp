@@ -44,10 +44,10 @@ class Parser {
 
  private:
   [[noreturn]] void unsupported(const std::string& what) const {
-    throw std::logic_error(fmt::format(
-        "schema pattern {}: {} at offset {} is not supported by the linear matcher "
-        "(src/manifest/pattern.h lists the subset)",
-        s_, what, i_));
+    throw std::logic_error(
+        fmt::format("schema pattern {}: {} at offset {} is not supported by the linear matcher "
+                    "(src/manifest/pattern.h lists the subset)",
+                    s_, what, i_));
   }
   bool more() const { return i_ < s_.size(); }
   char peek() const { return s_[i_]; }
@@ -356,9 +356,9 @@ struct Pattern::Program {
           case Inst::look: {
             auto key = std::make_pair(in.sub, at);
             auto it = memo.known.find(key);
-            bool found = it != memo.known.end() ? it->second
-                                                : (memo.known[key] = run(in.sub, text, at, false,
-                                                                         memo));
+            bool found = it != memo.known.end()
+                             ? it->second
+                             : (memo.known[key] = run(in.sub, text, at, false, memo));
             if (found != in.negative) stack.push_back(pc + 1);
             break;
           }

@@ -8,6 +8,7 @@
 #include "base/error.h"
 #include "io/envmap.h"
 #include "io/image_io.h"
+#include "io/input_file.h"
 #include "manifest/decode.h"
 #include "manifest/overrides.h"
 
@@ -46,6 +47,25 @@ const StageParams* PipelineManifest::stage(const std::string& name) const {
 }
 
 namespace {
+
+// Bytes a working-resolution pixel costs while the env maps are resampled and the lights'
+// cells found (the map and its resampled copy in float RGB, the cell index, luminance and
+// its sorted copy): the estimate checked against the memory available before any allocation.
+constexpr double kBytesPerWorkingPixel = 48;
+
+std::optional<std::string> working_resolution_problem(long long w, long long h) {
+  const auto pixels = static_cast<std::uint64_t>(w) * static_cast<std::uint64_t>(h);
+  if (pixels > io::kMaxImagePixels)
+    return fmt::format(
+        "expected at most {} pixels (e.g. [16384, 8192]), found [{}, {}] = {} "
+        "pixels",
+        io::kMaxImagePixels, w, h, pixels);
+  const double need = static_cast<double>(pixels) * kBytesPerWorkingPixel;
+  if (auto avail = io::available_memory_bytes(); avail && need > static_cast<double>(*avail))
+    return fmt::format("[{}, {}] needs about {} of memory, more than the {} available", w, h,
+                       io::bytes_text(need), io::bytes_text(static_cast<double>(*avail)));
+  return std::nullopt;
+}
 
 bool has(const YAML::Node& map, const char* key) { return map.IsMap() && map[key].IsDefined(); }
 YAML::Node at(const YAML::Node& map, const char* key) { return map[key]; }
@@ -113,13 +133,16 @@ class PipelineDecoder {
                                wr.IsSequence() ? fmt::format("a list of {}", wr.size())
                                                : detail::describe(wr)));
       } else {
-        auto w = r_.integer(wr[0], "render.working_resolution[0] (W)", 2, 65536);
-        auto h = r_.integer(wr[1], "render.working_resolution[1] (H)", 1, 32768);
+        // The stages' limits (voronoi, simulate: W <= 2^15, H <= 2^14), as the schema says.
+        auto w = r_.integer(wr[0], "render.working_resolution[0] (W)", 2, 32768);
+        auto h = r_.integer(wr[1], "render.working_resolution[1] (H)", 1, 16384);
         if (w && h) {
           if (w->value != 2 * h->value)
             r_.problem(wr, "render.working_resolution",
                        fmt::format("expected a lat-long size with W = 2 x H, found [{}, {}]",
                                    w->value, h->value));
+          else if (auto why = working_resolution_problem(w->value, h->value))
+            r_.problem(wr, "render.working_resolution", *why);
           else
             out.working_resolution = Located<std::array<int, 2>>{
                 {static_cast<int>(w->value), static_cast<int>(h->value)}, r_.loc(wr)};
@@ -240,9 +263,10 @@ void check_meaning(Reader& r, const PipelineManifest& m) {
   for (std::size_t i = 0; i < m.render.envmaps.size(); ++i) {
     const auto& p = m.render.envmaps[i];
     std::string f = field_index("render.envmaps", i);
-    std::error_code ec;
-    if (!fs::exists(p.value, ec)) {
-      r.problem(p.loc, f, fmt::format("file not found: {}", p.value.string()));
+    if (auto why = io::input_file_problem(p.value, "an env map image")) {
+      r.problem(p.loc, f,
+                *why == "no such file" ? fmt::format("file not found: {}", p.value.string())
+                                       : fmt::format("{}: {}", p.value.string(), *why));
       continue;
     }
     try {

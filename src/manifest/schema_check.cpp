@@ -168,9 +168,9 @@ bool check_against_schema(Reader& r, const YAML::Node& node, const nlohmann::jso
         hi = fmt::format("{}", m);
       }
       if (!ok)
-        return fail_with(fmt::format("expected a number in {}{}, {}{}, found {}{}", lb, lo, hi, rb,
-                                     node.Scalar(),
-                                     std::isfinite(v) ? "" : " (.inf and .nan are not allowed here)"));
+        return fail_with(fmt::format(
+            "expected a number in {}{}, {}{}, found {}{}", lb, lo, hi, rb, node.Scalar(),
+            std::isfinite(v) ? "" : " (.inf and .nan are not allowed here)"));
     }
   }
   if (t == YType::string) {

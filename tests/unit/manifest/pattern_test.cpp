@@ -7,6 +7,8 @@
 // with std::regex_search on every pattern the schemas use (random short texts from the
 // patterns' own alphabet), handles 1,000,000 characters (std::regex crashed on 40,000 with a
 // stack overflow), and refuses what it cannot handle instead of ignoring it.
+#include "manifest/pattern.h"
+
 #include <doctest/doctest.h>
 
 #include <chrono>
@@ -18,8 +20,6 @@
 #include <set>
 #include <stdexcept>
 #include <string>
-
-#include "manifest/pattern.h"
 
 namespace fs = std::filesystem;
 using relight::manifest::detail::Pattern;

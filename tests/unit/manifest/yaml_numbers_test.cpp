@@ -3,7 +3,6 @@
 // number"; 0x1F and 0o17 are integers; .inf/.nan are numbers that no field allows, and the
 // message says so.
 #include <doctest/doctest.h>
-
 #include <yaml-cpp/yaml.h>
 
 #include <filesystem>
@@ -53,8 +52,7 @@ std::string exposure_problems_in_file(const std::string& text) {
 TEST_CASE("plain scalars resolve as YAML 1.2's core schema says") {
   for (const char* t : {"0", "-3", "+12", "0x1F", "0o17", "017"})
     CHECK_MESSAGE(type_of(t) == YType::integer, t);
-  for (const char* t : {"1e-3", "1e1", "1E+2", ".5", "-.5e2", "3.", "1.5", ".inf", "-.inf",
-                        ".NaN"})
+  for (const char* t : {"1e-3", "1e1", "1E+2", ".5", "-.5e2", "3.", "1.5", ".inf", "-.inf", ".NaN"})
     CHECK_MESSAGE(type_of(t) == YType::number, t);
   for (const char* t : {"1_000", "0b101", "1e", "e3", ".", "1.2.3", "0x", "0o8", "-0x1F", "1/60",
                         "12abc", "inf", "nan", "'1'"})
