@@ -127,10 +127,12 @@ def text(v):
 
 def run(args):
     p = subprocess.run(args, capture_output=True, text=True, cwd=source, timeout=300)
-    return p.returncode, p.stderr
+    return p.returncode, p.stdout + p.stderr
 
 
 counter = 0
+verdicts = {"accepted": 0, "refused": 0}
+inside_accepted = 0
 for key, (where, field) in sorted(FIELDS.items()):
     if key not in found:
         failures.append(f"{key}: in FIELDS but the schema has no range there")
@@ -178,8 +180,17 @@ for key, (where, field) in sorted(FIELDS.items()):
                             f"{(v_err if v_rc else r_err).strip()[-400:]}")
         elif not inside and v_rc == 0:
             failures.append(f"{label}: accepted by validate and run")
+        else:
+            verdicts["accepted" if v_rc == 0 else "refused"] += 1
+            if inside and v_rc == 0:
+                inside_accepted += 1
 
-print(f"{counter} values of {len(FIELDS)} ranged fields tried in validate and run")
+print(f"{counter} values of {len(FIELDS)} ranged fields tried in validate and run: "
+      f"{verdicts['accepted']} accepted and {verdicts['refused']} refused by both")
+# Most values just inside a bound are usable (some are refused by a check of meaning, e.g. a
+# patch outside the image, by both alike): a walk that refused everything would prove nothing.
+if inside_accepted < counter // 4:
+    failures.append(f"only {inside_accepted} of the {counter // 2} inside values were accepted")
 for f in failures:
     print("FAIL:", f)
 shutil.rmtree(tmp, ignore_errors=True)
