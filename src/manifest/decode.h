@@ -1,8 +1,10 @@
 #pragma once
 /// Internal to src/manifest: a YAML reader that records every problem (with its location and
-/// field path) instead of stopping at the first, and classifies scalars the way YAML 1.1
-/// resolvers (PyYAML, editors' schema checkers) do, so `id: 123` is a number, not a string,
-/// for the C++ checks exactly as for the JSON Schema.
+/// field path) instead of stopping at the first, and classifies scalars so that `id: 123` is
+/// a number, not a string, for the C++ checks exactly as for the JSON Schema. Numbers follow
+/// YAML 1.2's core schema (what the editors' YAML language server reads): `1e-3`, `1e1`,
+/// `.5`, `0x1F`, `0o17`, `.inf`, `.nan`; `1_000` and `0b1` are strings there. Booleans also
+/// accept YAML 1.1's yes/no/on/off, as before.
 #include <yaml-cpp/yaml.h>
 
 #include <filesystem>
@@ -19,8 +21,8 @@ namespace relight::manifest::detail {
 /// The JSON type a YAML node resolves to.
 enum class YType { null, boolean, integer, number, string, sequence, mapping };
 
-/// The type of `node` under YAML 1.1 implicit resolution (plain scalars only; quoted or
-/// !!str-tagged scalars are strings).
+/// The type of `node` under the resolution above (plain scalars only; quoted or !!str-tagged
+/// scalars are strings).
 YType ytype(const YAML::Node& node);
 
 /// "a mapping", "a list", "nothing", or the scalar quoted: 'abc' (what messages call "found").
@@ -38,9 +40,23 @@ double scalar_number(const YAML::Node& node);
 /// The JSON value of a YAML tree under the same resolution rules as ytype().
 nlohmann::json json_from_yaml(const YAML::Node& node);
 
-/// Loads a YAML file; on failure (unreadable, syntax error) adds a problem with the location
-/// and returns nullopt.
+/// Caps on a manifest's YAML tree (checked right after parsing, before anything walks it
+/// recursively): nesting depth, entries of one list or mapping, and values in all. Real
+/// manifests nest 6 levels and hold a few hundred values.
+inline constexpr std::size_t kMaxYamlDepth = 64;
+inline constexpr std::size_t kMaxYamlEntries = 100000;
+inline constexpr std::size_t kMaxYamlNodes = 400000;
+
+/// Why the tree under `root` exceeds a cap above (and where, in `where`), or nullopt.
+std::optional<std::string> tree_problem(const YAML::Node& root, Loc& where);
+
+/// Loads a YAML file; on failure (not a regular file, larger than io::kMaxManifestBytes,
+/// unreadable, syntax error, a cap above) adds a problem with the location and returns nullopt.
 std::optional<YAML::Node> load_yaml_file(const std::filesystem::path& path, Problems& problems);
+
+/// Parses YAML text (of `source`, for locations) with the checks of load_yaml_file().
+std::optional<YAML::Node> parse_yaml_text(const std::string& text, const std::string& source,
+                                          Problems& problems);
 
 /// Reads values out of one manifest's YAML tree into Located values, adding a problem for
 /// each value that is missing, of the wrong type or out of range.
