@@ -16,6 +16,12 @@ relight_unit_tests(cli      relight_cli)
 # Test-only driver of the executor with toy stages (tests/exec/; used by e2e/executor_*.sh).
 add_subdirectory(exec)
 
+# libFuzzer harnesses (tests/fuzz/), only in the "fuzz" preset: they need clang's libFuzzer.
+option(RELIGHT_FUZZ "Build the libFuzzer harnesses of tests/fuzz (clang++ only)" OFF)
+if(RELIGHT_FUZZ)
+  add_subdirectory(fuzz)
+endif()
+
 # End-to-end tests: tests/e2e/*.sh run the real executable (label "e2e").
 file(GLOB _e2e CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/e2e/*.sh)
 foreach(_t ${_e2e})
