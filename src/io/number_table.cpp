@@ -1,5 +1,6 @@
 #include "io/number_table.h"
 
+#include <cctype>
 #include <cmath>
 #include <cstdlib>
 #include <sstream>
@@ -7,6 +8,13 @@
 #include "base/error.h"
 
 namespace relight::io {
+namespace {
+
+/// True when the count line's value `declared` (an integer, maybe negative or beyond any
+/// size_t) is `n`: compared as doubles, since converting such a value to size_t is undefined.
+bool count_is(double declared, std::size_t n) { return declared == static_cast<double>(n); }
+
+}  // namespace
 
 std::vector<NumberLine> number_lines(std::string_view text, const std::string& source) {
   std::vector<NumberLine> out;
@@ -20,8 +28,10 @@ std::vector<NumberLine> number_lines(std::string_view text, const std::string& s
     std::string line(text.substr(pos, end - pos));
     pos = end + 1;
     ++line_no;
+    // Every character the number scan skips as white space (\t \r \v \f too) is a separator,
+    // so a line of only such characters is blank, not a line without numbers.
     for (char& ch : line)
-      if (ch == ',' || ch == '\t' || ch == '\r') ch = ' ';
+      if (ch == ',' || std::isspace(static_cast<unsigned char>(ch))) ch = ' ';
     std::size_t first = line.find_first_not_of(' ');
     if (first == std::string::npos || line[first] == '#') {
       if (end == text.size()) break;
@@ -54,11 +64,11 @@ std::vector<NumberLine> strip_count(std::vector<NumberLine> lines, const std::st
   if (expected && lines.size() == *expected) return lines;
   if (lines.size() >= 2 && lines.front().single_integer &&
       (!single_values_allowed || lines[1].values.size() != 1 ||
-       static_cast<std::size_t>(lines.front().values[0]) == lines.size() - 1)) {
+       count_is(lines.front().values[0], lines.size() - 1))) {
     const double declared = lines.front().values[0];
     const int line_no = lines.front().line;
     lines.erase(lines.begin());
-    if (declared < 0 || static_cast<std::size_t>(declared) != lines.size())
+    if (!count_is(declared, lines.size()))
       fail("{}:{}: the count line says {} lights, but {} follow", source, line_no, declared,
            lines.size());
   }

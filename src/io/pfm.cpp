@@ -77,12 +77,14 @@ ImageInfo pfm_info(const std::string& name, Bytes bytes) {
 
 Image decode_pfm(const std::string& name, Bytes bytes) {
   const PfmHeader h = parse_header(name, bytes);
-  Image image(static_cast<int>(h.width), static_cast<int>(h.height), h.channels);
-  const std::size_t need = image.data.size() * 4;
+  // Checked before the image is allocated: a header of a few bytes can claim 2^28 pixels.
+  const std::size_t need = static_cast<std::size_t>(h.width) * static_cast<std::size_t>(h.height) *
+                           static_cast<std::size_t>(h.channels) * 4;
   const std::size_t have = bytes.size() - std::min(bytes.size(), h.data_offset);
   if (have < need)
     fail("{}: truncated PFM file: {} x {} x {} floats need {} bytes of pixel data, found {}", name,
          h.width, h.height, h.channels, need, have);
+  Image image(static_cast<int>(h.width), static_cast<int>(h.height), h.channels);
   const std::size_t row = static_cast<std::size_t>(h.width) * h.channels;
   const bool swap = h.little_endian != (std::endian::native == std::endian::little);
   for (std::size_t y = 0; y < static_cast<std::size_t>(h.height); ++y) {

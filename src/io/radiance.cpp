@@ -109,12 +109,22 @@ Image decode_hdr(const std::string& name, Bytes bytes) {
   HdrHeader h = parse_header(name, bytes);
   const int width = static_cast<int>(h.width);
   const int height = static_cast<int>(h.height);
-  Image image(width, height, 3);
-  image.attributes = std::move(h.attributes);
-  std::vector<std::uint8_t> rgbe(static_cast<std::size_t>(width) * 4);
-  const std::array<float, 256> scale_of_exponent = exponent_scales();
   std::size_t pos = h.data_offset;
   const std::size_t end = bytes.size();
+  // A header of a few bytes can claim 2^28 pixels: every scanline takes at least 4 bytes, and
+  // the image grows one decoded row at a time (in file order, flipped at the end), so a
+  // truncated or corrupt file fails before more than its decodable rows are allocated.
+  if ((end - std::min(end, pos)) / 4 < static_cast<std::size_t>(height))
+    fail("{}: truncated Radiance file: {} scanlines need at least {} bytes, found {}", name, height,
+         4 * static_cast<std::size_t>(height), end - std::min(end, pos));
+  Image image;
+  image.width = width;
+  image.height = height;
+  image.channels = 3;
+  image.attributes = std::move(h.attributes);
+  const std::size_t row_floats = static_cast<std::size_t>(width) * 3;
+  std::vector<std::uint8_t> rgbe(static_cast<std::size_t>(width) * 4);
+  const std::array<float, 256> scale_of_exponent = exponent_scales();
   for (int y = 0; y < height; ++y) {
     auto truncated = [&](const char* kind) {
       fail("{}: truncated {} scanline {} of {}", name, kind, y + 1, height);
@@ -177,14 +187,15 @@ Image decode_hdr(const std::string& name, Bytes bytes) {
         }
       }
     }
-    const int row = h.bottom_up ? height - 1 - y : y;
-    float* dst = image.pixel(0, row);
+    image.data.resize(image.data.size() + row_floats);
+    float* dst = image.data.data() + static_cast<std::size_t>(y) * row_floats;
     for (int x = 0; x < width; ++x) {
       const std::uint8_t* p = &rgbe[static_cast<std::size_t>(x) * 4];
       const float f = scale_of_exponent[p[3]];
       for (int c = 0; c < 3; ++c) dst[x * 3 + c] = static_cast<float>(p[c]) * f;
     }
   }
+  if (h.bottom_up) flip_rows(image);
   // Bytes after the last scanline (some writers add a newline) are ignored.
   return image;
 }

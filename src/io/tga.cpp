@@ -72,15 +72,20 @@ Image decode_tga(const std::string& name, Bytes bytes) {
   const TgaHeader h = parse_header(name, bytes);
   const std::size_t pixels = static_cast<std::size_t>(h.width) * h.height;
   const std::size_t bpp = static_cast<std::size_t>(h.bytes_per_pixel);
-  std::vector<std::uint8_t> raw(pixels * bpp);
   if (h.data_offset > bytes.size())
     fail("{}: truncated TGA file: the header and ID fields end past the end of the file", name);
   std::size_t pos = h.data_offset;
+  const std::size_t have = bytes.size() - pos;
+  // The sizes are checked before anything is allocated: a header of a few bytes can claim
+  // 2^28 pixels. An RLE packet covers at most 128 pixels and takes at least 1 + bpp bytes.
+  if ((h.type == 2 || h.type == 3) && have < pixels * bpp)
+    fail("{}: truncated TGA file: {} x {} pixels need {} bytes of pixel data, found {}", name,
+         h.width, h.height, pixels * bpp, have);
+  if ((h.type == 10 || h.type == 11) && have < (pixels + 127) / 128 * (1 + bpp))
+    fail("{}: truncated TGA RLE data: {} x {} pixels need at least {} bytes, found {}", name,
+         h.width, h.height, (pixels + 127) / 128 * (1 + bpp), have);
+  std::vector<std::uint8_t> raw(pixels * bpp);
   if (h.type == 2 || h.type == 3) {
-    const std::size_t have = bytes.size() - pos;
-    if (have < raw.size())
-      fail("{}: truncated TGA file: {} x {} pixels need {} bytes of pixel data, found {}", name,
-           h.width, h.height, raw.size(), have);
     std::copy_n(bytes.data() + pos, raw.size(), raw.data());
   } else {
     // Packets may cross row boundaries (many writers do), so decode one pixel stream.

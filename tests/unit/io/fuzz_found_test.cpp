@@ -1,0 +1,129 @@
+// Inputs the libFuzzer harnesses (tests/fuzz/) found that broke a reader, one test each, so the
+// fix stays. The fuzz inputs themselves are kept in tests/fuzz/corpus/TARGET/regress-* and
+// replayed by every scripts/fuzz run (undefined behaviour that a GCC build does not show, e.g.
+// a float-to-size_t conversion out of range, is caught there by clang's UBSan).
+#include <doctest/doctest.h>
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <string>
+
+#include "base/error.h"
+#include "io/image_io.h"
+#include "io/number_table.h"
+#include "io_test_util.h"
+
+using namespace relight;
+using namespace relight::io;
+using relight::io::test::ScratchDir;
+using relight::io::test::user_error;
+using relight::io::test::write_bytes;
+
+namespace {
+
+/// Peak resident memory of this process so far (KiB).
+long peak_rss_kib() {
+  rusage usage{};
+  getrusage(RUSAGE_SELF, &usage);
+  return usage.ru_maxrss;
+}
+
+/// Reads the file in a child process (whose peak memory starts at the parent's current
+/// resident size, so earlier tests do not hide it) and checks that the read is refused with a
+/// UserError containing `expected` and raised the peak by less than 32 MiB: a header of a few
+/// bytes claiming a large image must be refused before the image (here 128 MiB or more) is
+/// allocated.
+void refused_without_allocating(const ScratchDir& dir, const std::string& name,
+                                const std::string& bytes, const std::string& expected) {
+  write_bytes(dir / name, bytes);
+  const pid_t child = fork();
+  REQUIRE(child >= 0);
+  if (child == 0) {
+    const long before = peak_rss_kib();
+    int status = 2;  // no UserError, or not the expected one
+    try {
+      read_image(dir / name);
+    } catch (const UserError& e) {
+      if (std::string(e.what()).find(expected) != std::string::npos) status = 0;
+    } catch (...) {
+    }
+    if (status == 0 && peak_rss_kib() - before >= 32 * 1024) status = 1;
+    _exit(status);
+  }
+  int status = 0;
+  REQUIRE(waitpid(child, &status, 0) == child);
+  REQUIRE(WIFEXITED(status));
+  INFO(name << ": 1 = the read allocated 32 MiB or more, 2 = no UserError with '" << expected
+            << "'");
+  CHECK(WEXITSTATUS(status) == 0);
+}
+
+}  // namespace
+
+TEST_CASE("a short PFM, TGA or Radiance file claiming a large image is refused before allocating") {
+  // Found by fuzz_image_pfm, fuzz_image_tga and fuzz_image_hdr: each reader allocated the
+  // image (up to 3 GiB for 2^28 pixels) before checking that the file holds its pixels.
+  ScratchDir dir;
+  refused_without_allocating(dir, "big.pfm", "PF\n4096 4096\n-1.0\n" + std::string(64, '\0'),
+                             "truncated PFM file");
+  std::string tga(18, '\0');
+  tga[2] = 2;                      // uncompressed colour
+  tga[12] = 0x00, tga[13] = 0x20;  // width 8192
+  tga[14] = 0x00, tga[15] = 0x10;  // height 4096
+  tga[16] = 32;                    // BGRA
+  refused_without_allocating(dir, "big.tga", tga + std::string(64, '\0'), "truncated TGA file");
+  tga[2] = 10;  // RLE: a packet covers at most 128 pixels, so 64 bytes cannot hold 2^25
+  refused_without_allocating(dir, "rle.tga", tga + std::string(64, '\0'),
+                             "truncated TGA RLE data");
+  refused_without_allocating(
+      dir, "big.hdr",
+      "#?RADIANCE\nFORMAT=32-bit_rle_rgbe\n\n-Y 4096 +X 4096\n" + std::string(64, '\x7f'),
+      "truncated");
+}
+
+TEST_CASE("a Radiance file stored bottom-up still reads top row first") {
+  // The reader now grows the image row by row in file order and flips at the end.
+  ScratchDir dir;
+  std::string hdr = "#?RADIANCE\nFORMAT=32-bit_rle_rgbe\n\n+Y 2 +X 1\n";
+  hdr += std::string("\x80\x00\x00\x81", 4);  // file row 0 (bottom): R = 1
+  hdr += std::string("\x00\x80\x00\x81", 4);  // file row 1 (top): G = 1
+  write_bytes(dir / "up.hdr", hdr);
+  const Image im = read_image(dir / "up.hdr");
+  REQUIRE(im.width == 1);
+  REQUIRE(im.height == 2);
+  CHECK(im.at(0, 0, 1) == 1.0f);
+  CHECK(im.at(0, 0, 0) == 0.0f);
+  CHECK(im.at(0, 1, 0) == 1.0f);
+}
+
+TEST_CASE("number_lines: a line of vertical tabs or form feeds is blank") {
+  // Found by fuzz_number_table ("\v\n"): such a line became a NumberLine without numbers,
+  // which the directions and intensities readers index as if it had some.
+  for (const std::string blank : {"\v", "\f", " \v\f\t\r"}) {
+    const auto lines = number_lines(blank + "\n0 0 1\n" + blank, "t.txt");
+    REQUIRE(lines.size() == 1);
+    CHECK(lines[0].line == 2);
+    CHECK(lines[0].values.size() == 3);
+  }
+  // Only white space: no lights (not one line without numbers).
+  CHECK_THROWS_AS(number_lines("\v\f\n", "t.txt"), UserError);
+}
+
+TEST_CASE("number_lines: vertical tab and form feed separate numbers") {
+  const auto lines = number_lines("1\v2\f3\n", "t.txt");
+  REQUIRE(lines.size() == 1);
+  CHECK(lines[0].values == std::vector<double>{1, 2, 3});
+}
+
+TEST_CASE("strip_count: a count line beyond any size or negative is refused, not converted") {
+  // Found by fuzz_number_table: the count was converted to size_t, undefined for these values.
+  for (const char* count : {"18446744073709551616", "-3", "100000000000000000000000"}) {
+    const auto lines = number_lines(std::string(count) + "\n0 0 1\n", "t.txt");
+    CHECK_THROWS_WITH_AS(strip_count(lines, "t.txt", false),
+                         doctest::Contains("the count line says"), UserError);
+    const auto grey = number_lines(std::string(count) + "\n1\n", "t.txt");
+    // With single values allowed, a count that does not match is a first intensity.
+    CHECK(strip_count(grey, "t.txt", true).size() == 2);
+  }
+}
