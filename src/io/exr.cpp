@@ -13,6 +13,7 @@
 #include <algorithm>
 #include <cstring>
 #include <exception>
+#include <fstream>
 
 #include "base/error.h"
 #include "base/strings.h"
@@ -109,6 +110,48 @@ auto guarded(const std::string& name, const char* action, Fn&& fn) {
   }
 }
 
+/// Walks the header attributes of an OpenEXR file (name, type name, int32 size, value; an
+/// empty name ends a header; a multi-part file has several headers, ended by an empty one)
+/// and fails when an attribute claims more bytes than the file has left. OpenEXR 3.1
+/// allocates an attribute's claimed size before reading it: a 300-byte file could make it
+/// allocate 2 GiB. A small attribute cut short by the end of the file is left to OpenEXR's own
+/// "early end of file" message, as is everything else about the header.
+void check_attribute_sizes(const std::filesystem::path& path, const std::string& name) {
+  constexpr long long kSmallAttribute = 1 << 20;
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return;  // OpenEXR reports the open failure in its own words
+  in.seekg(0, std::ios::end);
+  const auto file_size = static_cast<long long>(in.tellg());
+  in.seekg(0);
+  char start[8] = {};
+  if (!in.read(start, 8) || std::memcmp(start, "\x76\x2f\x31\x01", 4) != 0) return;
+  const bool multi_part = (static_cast<unsigned char>(start[5]) & 0x10) != 0;
+  auto read_word = [&](std::string& word) {  // a NUL-terminated name; false at end of file
+    word.clear();
+    for (char c; in.get(c);) {
+      if (c == '\0') return true;
+      if (word.size() < 256) word.push_back(c);
+    }
+    return false;
+  };
+  std::string attribute, type;
+  for (int headers = 0; headers < 1024; ++headers) {
+    bool empty_header = true;
+    while (read_word(attribute) && !attribute.empty()) {
+      empty_header = false;
+      std::int32_t size = 0;
+      if (!read_word(type) || !in.read(reinterpret_cast<char*>(&size), 4)) return;
+      const long long left = file_size - static_cast<long long>(in.tellg());
+      if (size > left && size <= kSmallAttribute) return;  // truncated: OpenEXR says so
+      if (size < 0 || size > left)
+        fail("{}: corrupt OpenEXR header: attribute '{}' claims {} bytes, the file has {} left",
+             name, attribute, size, left);
+      in.seekg(size, std::ios::cur);
+    }
+    if (!in || !multi_part || empty_header) return;
+  }
+}
+
 /// The pixels of the data window `dw` placed where they belong in the display window `disp`
 /// (OpenEXR's image: a crop render or a file with overscan has a data window that differs);
 /// display pixels the data window does not cover are 0. Unchanged when the windows agree.
@@ -135,6 +178,7 @@ Image place_in_display_window(Image data, const Imath::Box2i& dw, const Imath::B
 
 ImageInfo exr_info(const std::filesystem::path& path) {
   const std::string name = path.string();
+  check_attribute_sizes(path, name);
   return guarded(name, "read", [&] {
     Imf::InputFile file(path.c_str());
     // The image is the display window (what viewers show); see place_in_display_window().
@@ -154,6 +198,7 @@ ImageInfo exr_info(const std::filesystem::path& path) {
 
 Image read_exr(const std::filesystem::path& path) {
   const std::string name = path.string();
+  check_attribute_sizes(path, name);
   return guarded(name, "read", [&] {
     Imf::InputFile file(path.c_str());
     const Imf::Header& header = file.header();

@@ -315,6 +315,11 @@ Image decode_with_opencv(const std::string& name, Bytes bytes, ImageFormat forma
   if (channels != 1 && channels != 3 && channels != 4)
     fail("{}: unsupported {} with {} channels: expected 1, 3 or 4", name, format_name(format),
          channels);
+  // read_image_info promises read_image's channel count: a header that contradicts its data
+  // (e.g. a TIFF saying 1 sample per pixel and RGB photometric) is corrupt.
+  if (channels != info.channels)
+    fail("{}: corrupt {} header: it says {} channels, the data decodes to {}", name,
+         format_name(format), info.channels, channels);
   double scale = 1.0;
   switch (decoded.depth()) {
     case CV_8U:

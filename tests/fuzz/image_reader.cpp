@@ -57,7 +57,10 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     if (!info) fz::invariant_failed("read_image accepted a file read_image_info refused");
     if (info->width != image.width || info->height != image.height ||
         info->channels != image.channels)
-      fz::invariant_failed("read_image_info and read_image disagree on size or channels");
+      fz::invariant_failed("read_image_info says " + std::to_string(info->width) + " x " +
+                           std::to_string(info->height) + " x " + std::to_string(info->channels) +
+                           ", read_image gives " + std::to_string(image.width) + " x " +
+                           std::to_string(image.height) + " x " + std::to_string(image.channels));
   } catch (const UserError&) {
   }
   try {

@@ -7,6 +7,8 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <filesystem>
+#include <optional>
 #include <string>
 
 #include "base/error.h"
@@ -125,5 +127,54 @@ TEST_CASE("strip_count: a count line beyond any size or negative is refused, not
     const auto grey = number_lines(std::string(count) + "\n1\n", "t.txt");
     // With single values allowed, a count that does not match is a first intensity.
     CHECK(strip_count(grey, "t.txt", true).size() == 2);
+  }
+}
+
+TEST_CASE("the image inputs the fuzzers found keep read_image_info's promise") {
+  // Every tests/fuzz/corpus/image_EXT/regress-* file (inputs that once broke a reader), read as
+  // input.EXT: read_image either refuses it or gives the size and channels read_image_info
+  // said. Found by fuzz_image_tiff: a TIFF saying 1 sample per pixel with RGB photometric
+  // read as 1 channel in the header and 3 in the data.
+  namespace fs = std::filesystem;
+  ScratchDir dir;
+  int files = 0;
+  for (const auto& folder : fs::directory_iterator(fs::path(RELIGHT_SOURCE_DIR) / "tests/fuzz/corpus")) {
+    const std::string target = folder.path().filename().string();
+    if (target.rfind("image_", 0) != 0) continue;
+    for (const auto& entry : fs::directory_iterator(folder.path())) {
+      if (entry.path().filename().string().rfind("regress-", 0) != 0) continue;
+      ++files;
+      const fs::path copy = dir / ("input." + target.substr(6));
+      fs::copy_file(entry.path(), copy, fs::copy_options::overwrite_existing);
+      INFO(entry.path().string());
+      std::optional<ImageInfo> info;
+      try {
+        info = read_image_info(copy);
+      } catch (const UserError&) {
+      }
+      try {
+        const Image image = read_image(copy);
+        REQUIRE(info.has_value());
+        CHECK(info->width == image.width);
+        CHECK(info->height == image.height);
+        CHECK(info->channels == image.channels);
+      } catch (const UserError&) {
+      }
+    }
+  }
+  CHECK(files > 0);
+}
+
+TEST_CASE("an EXR attribute claiming more bytes than the file has is refused, naming it") {
+  // Found by fuzz_image_exr: OpenEXR 3.1 allocates an attribute's claimed size (here 1.6 GB
+  // in a 291-byte file) before reading it; 10 s and gigabytes per such file.
+  ScratchDir dir;
+  const auto source = std::filesystem::path(RELIGHT_SOURCE_DIR) /
+                      "tests/fuzz/corpus/image_exr/regress-attribute-claims-1.6GB.exr";
+  std::filesystem::copy_file(source, dir / "a.exr");
+  for (const std::string& message : {user_error([&] { read_image(dir / "a.exr"); }),
+                                     user_error([&] { read_image_info(dir / "a.exr"); })}) {
+    CHECK(message.find("a.exr: corrupt OpenEXR header: attribute '") != std::string::npos);
+    CHECK(message.find(" bytes, the file has ") != std::string::npos);
   }
 }
