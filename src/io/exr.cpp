@@ -14,6 +14,8 @@
 #include <cstring>
 #include <exception>
 #include <fstream>
+#include <limits>
+#include <map>
 
 #include "base/error.h"
 #include "base/strings.h"
@@ -110,14 +112,28 @@ auto guarded(const std::string& name, const char* action, Fn&& fn) {
   }
 }
 
-/// Walks the header attributes of an OpenEXR file (name, type name, int32 size, value; an
-/// empty name ends a header; a multi-part file has several headers, ended by an empty one)
-/// and fails when an attribute claims more bytes than the file has left. OpenEXR 3.1
-/// allocates an attribute's claimed size before reading it: a 300-byte file could make it
-/// allocate 2 GiB. A small attribute cut short by the end of the file is left to OpenEXR's own
-/// "early end of file" message, as is everything else about the header.
+/// Bytes OpenEXR 3.1 reads for the value of a known fixed-size attribute type (whatever size
+/// the file declares), or 0 for a type whose value it reads by the declared size.
+std::size_t fixed_value_size(const std::string& type) {
+  static const std::map<std::string, std::size_t> sizes = {
+      {"box2i", 16},    {"box2f", 16},  {"chromaticities", 32}, {"compression", 1},
+      {"double", 8},    {"envmap", 1},  {"float", 4},           {"int", 4},
+      {"keycode", 28},  {"lineOrder", 1}, {"m33f", 36},         {"m33d", 72},
+      {"m44f", 64},     {"m44d", 128},  {"rational", 8},        {"tiledesc", 9},
+      {"timecode", 8},  {"v2i", 8},     {"v2f", 8},             {"v2d", 16},
+      {"v3i", 12},      {"v3f", 12},    {"v3d", 24},            {"deepImageState", 1}};
+  const auto it = sizes.find(type);
+  return it == sizes.end() ? 0 : it->second;
+}
+
+/// Walks the header attributes of an OpenEXR file the way OpenEXR 3.1 reads them (name, type
+/// name, int32 size, value; an empty name ends a header; a multi-part file has several
+/// headers, ended by an empty one) and fails when a value would need more bytes than the file
+/// has left. OpenEXR allocates (and for strings zero-fills) a value's claimed size before
+/// reading it: a 300-byte file could make it allocate 2 GiB. A small value cut short by the end
+/// of the file is left to OpenEXR's own "early end of file" message, as is everything else.
 void check_attribute_sizes(const std::filesystem::path& path, const std::string& name) {
-  constexpr long long kSmallAttribute = 1 << 20;
+  constexpr long long kSmallValue = 1 << 20;
   std::ifstream in(path, std::ios::binary);
   if (!in) return;  // OpenEXR reports the open failure in its own words
   in.seekg(0, std::ios::end);
@@ -134,19 +150,37 @@ void check_attribute_sizes(const std::filesystem::path& path, const std::string&
     }
     return false;
   };
-  std::string attribute, type;
+  auto read_u32 = [&](std::uint32_t& v) { return static_cast<bool>(in.read(reinterpret_cast<char*>(&v), 4)); };
+  auto need = [&](const std::string& attribute, long long bytes) {
+    const long long left = file_size - static_cast<long long>(in.tellg());
+    if (bytes <= left || bytes <= kSmallValue) return bytes <= left;
+    fail("{}: corrupt OpenEXR header: attribute '{}' claims {} bytes, the file has {} left", name,
+         attribute, bytes, left);
+  };
+  std::string attribute, type, channel;
   for (int headers = 0; headers < 1024; ++headers) {
     bool empty_header = true;
     while (read_word(attribute) && !attribute.empty()) {
       empty_header = false;
-      std::int32_t size = 0;
-      if (!read_word(type) || !in.read(reinterpret_cast<char*>(&size), 4)) return;
-      const long long left = file_size - static_cast<long long>(in.tellg());
-      if (size > left && size <= kSmallAttribute) return;  // truncated: OpenEXR says so
-      if (size < 0 || size > left)
-        fail("{}: corrupt OpenEXR header: attribute '{}' claims {} bytes, the file has {} left",
-             name, attribute, size, left);
-      in.seekg(size, std::ios::cur);
+      std::uint32_t size = 0;
+      if (!read_word(type) || !read_u32(size)) return;
+      long long value = fixed_value_size(type);
+      if (type == "chlist") {  // channel names and 16 bytes each, to an empty name
+        while (read_word(channel) && !channel.empty()) in.seekg(16, std::ios::cur);
+        continue;
+      }
+      if (type == "preview") {  // width, height, then 4 bytes a pixel
+        std::uint32_t w = 0, h = 0;
+        if (!read_u32(w) || !read_u32(h)) return;
+        value = static_cast<double>(w) * h > 1e18 ? std::numeric_limits<long long>::max()
+                                                  : 4LL * w * h;
+      } else if (value == 0) {
+        if (static_cast<std::int32_t>(size) < 0)
+          fail("{}: corrupt OpenEXR header: attribute '{}' has a negative size", name, attribute);
+        value = size;
+      }
+      if (!need(attribute, value)) return;
+      in.seekg(value, std::ios::cur);
     }
     if (!in || !multi_part || empty_header) return;
   }

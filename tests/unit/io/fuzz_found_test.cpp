@@ -167,14 +167,19 @@ TEST_CASE("the image inputs the fuzzers found keep read_image_info's promise") {
 
 TEST_CASE("an EXR attribute claiming more bytes than the file has is refused, naming it") {
   // Found by fuzz_image_exr: OpenEXR 3.1 allocates an attribute's claimed size (here 1.6 GB
-  // in a 291-byte file) before reading it; 10 s and gigabytes per such file.
+  // in a file of 300 bytes) before reading it; 10 s and gigabytes per such file. In the second
+  // file the attribute follows a channel list whose declared size is not the size OpenEXR
+  // reads, so the check walks the header as OpenEXR does.
   ScratchDir dir;
-  const auto source = std::filesystem::path(RELIGHT_SOURCE_DIR) /
-                      "tests/fuzz/corpus/image_exr/regress-attribute-claims-1.6GB.exr";
-  std::filesystem::copy_file(source, dir / "a.exr");
-  for (const std::string& message : {user_error([&] { read_image(dir / "a.exr"); }),
-                                     user_error([&] { read_image_info(dir / "a.exr"); })}) {
-    CHECK(message.find("a.exr: corrupt OpenEXR header: attribute '") != std::string::npos);
-    CHECK(message.find(" bytes, the file has ") != std::string::npos);
+  for (const char* file : {"regress-attribute-claims-1.6GB.exr", "regress-chlist-then-huge-attribute.exr"}) {
+    INFO(file);
+    std::filesystem::copy_file(
+        std::filesystem::path(RELIGHT_SOURCE_DIR) / "tests/fuzz/corpus/image_exr" / file,
+        dir / "a.exr", std::filesystem::copy_options::overwrite_existing);
+    for (const std::string& message : {user_error([&] { read_image(dir / "a.exr"); }),
+                                       user_error([&] { read_image_info(dir / "a.exr"); })}) {
+      CHECK(message.find("a.exr: corrupt OpenEXR header: attribute '") != std::string::npos);
+      CHECK(message.find(" bytes, the file has ") != std::string::npos);
+    }
   }
 }
