@@ -13,11 +13,13 @@
 
 namespace relight::fuzz {
 
-/// The process's scratch folder (created on first use, under /dev/shm when it exists so the
-/// per-input writes stay in memory, else under TMPDIR or /tmp).
+/// The process's scratch folder (created on first use, under RELIGHT_FUZZ_SCRATCH when set
+/// (scripts/fuzz sets it, and empties it, since a crashing process leaves its folder), else
+/// under /dev/shm when it exists so the per-input writes stay in memory, else TMPDIR or /tmp).
 inline const std::filesystem::path& scratch_dir() {
   static const std::filesystem::path dir = [] {
-    std::string base = std::filesystem::is_directory("/dev/shm") ? "/dev/shm" : "";
+    std::string base = std::getenv("RELIGHT_FUZZ_SCRATCH") ? std::getenv("RELIGHT_FUZZ_SCRATCH") : "";
+    if (base.empty() && std::filesystem::is_directory("/dev/shm")) base = "/dev/shm";
     if (base.empty()) base = std::getenv("TMPDIR") ? std::getenv("TMPDIR") : "/tmp";
     std::string templ = base + "/relight-fuzz-XXXXXX";
     if (!mkdtemp(templ.data())) {
