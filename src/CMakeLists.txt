@@ -1,14 +1,15 @@
 # Areas, leaves first. A target may link only the areas listed before it (one-way deps).
 relight_area(base   DEPS fmt::fmt)
 relight_area(math   DEPS relight_base PkgConfig::OPENBLAS)
-find_package(exiv2 REQUIRED)  # EXIF exposure data (io/exif.cpp: manifests and office-room stages)
+find_package(exiv2 REQUIRED)  # EXIF exposure data (io/exif.cpp: manifests, and before planning)
 relight_area(io     DEPS relight_math opencv::core opencv::imgproc opencv::imgcodecs OpenEXR::OpenEXR exiv2lib)
 relight_area(core   DEPS relight_base nlohmann_json::nlohmann_json PkgConfig::XXHASH spdlog::spdlog Threads::Threads)
 relight_area(manifest DEPS relight_base relight_io yaml-cpp nlohmann_json::nlohmann_json)
 target_compile_definitions(relight_manifest PRIVATE RELIGHT_SCHEMA_DIR="${CMAKE_SOURCE_DIR}/schemas")  # pipeline stage params are checked against the schema
-relight_area(stages DEPS relight_math relight_io nlohmann_json::nlohmann_json NLopt::nlopt opencv::photo spdlog::spdlog exiv2lib)
-relight_area(synth  DEPS relight_math relight_io relight_manifest yaml-cpp nlohmann_json::nlohmann_json)
-relight_area(cli    DEPS relight_core relight_manifest relight_stages relight_synth CLI11::CLI11 spdlog::spdlog)
+relight_area(stages DEPS relight_math relight_io nlohmann_json::nlohmann_json NLopt::nlopt opencv::photo spdlog::spdlog)
+relight_area(synth  DEPS relight_math relight_io relight_manifest relight_stages yaml-cpp nlohmann_json::nlohmann_json)
+relight_area(plan   DEPS relight_core relight_manifest relight_stages relight_synth spdlog::spdlog)
+relight_area(cli    DEPS relight_plan relight_core relight_manifest relight_stages relight_synth CLI11::CLI11 spdlog::spdlog)
 
 add_executable(relight-pipeline ${CMAKE_SOURCE_DIR}/src/main.cpp)
 target_link_libraries(relight-pipeline PRIVATE relight_cli)

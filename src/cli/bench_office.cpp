@@ -28,7 +28,7 @@
 
 #include "base/error.h"
 #include "base/files.h"
-#include "cli/plan_common.h"
+#include "plan/common.h"
 #include "cli/runner.h"
 #include "cli/verb_bench.h"
 #include "core/executor.h"
@@ -236,7 +236,7 @@ int run_office_bench(const OfficeBenchOptions& o) {
   std::vector<std::string> env_names;
   {
     std::set<std::string> used;
-    for (const auto& e : envs) env_names.push_back(env_name(e, used));
+    for (const auto& e : envs) env_names.push_back(plan::env_name(e, used));
   }
 
   // The true change under 2 degrees (same working-resolution maps as the pipeline).

@@ -8,13 +8,13 @@
 
 #include "base/error.h"
 #include "cli/app.h"
-#include "cli/stage_truth.h"
+#include "plan/kinds.h"
 #include "stages/stage.h"
 
 namespace relight::cli {
 
 void StageRunner::run(const core::Node& node, const core::NodeJob& job) {
-  const stages::StageKind* kind = find_pipeline_stage_kind(node.kind);
+  const stages::StageKind* kind = plan::find_pipeline_stage_kind(node.kind);
   if (kind == nullptr) fail("unknown stage kind '{}'", node.kind);
   if (kind->version != node.version)
     fail("stage '{}' is version {} but the plan was made for version {}", node.kind, kind->version,
@@ -40,7 +40,7 @@ LoadedPipeline load_and_plan(const std::filesystem::path& pipeline,
   manifest::PipelineManifest p = manifest::load_pipeline(pipeline, overrides);
   for (const auto& w : p.warnings) spdlog::warn("{}", w.str());
   manifest::CaptureManifest c = manifest::load_capture(capture);
-  Plan plan = plan_pipeline(p, c);
+  plan::Plan plan = plan::plan_pipeline(p, c);
   return {std::move(p), std::move(c), std::move(plan)};
 }
 
@@ -55,7 +55,7 @@ std::filesystem::path default_out_dir(const manifest::CaptureManifest& capture) 
 }
 
 void add_executor_verbs(CLI::App& app, int& exit_code) {
-  if (!have_pipeline_planners()) return;
+  if (!plan::have_pipeline_planners()) return;
   add_run_verb(app, exit_code);
   add_status_verb(app, exit_code);
   add_dag_verb(app, exit_code);

@@ -5,7 +5,7 @@
 #include <string>
 #include <vector>
 
-#include "cli/plan.h"
+#include "plan/plan.h"
 #include "core/executor.h"
 #include "manifest/capture.h"
 #include "manifest/pipeline.h"
@@ -30,7 +30,7 @@ class StageRunner : public core::NodeRunner {
 struct LoadedPipeline {
   manifest::PipelineManifest pipeline;
   manifest::CaptureManifest capture;
-  Plan plan;
+  plan::Plan plan;
 };
 
 /// Loads the pipeline (with `overrides`, each "key.path=value") and the capture, and plans the

@@ -26,7 +26,7 @@
 #include "base/error.h"
 #include "base/files.h"
 #include "cli/app.h"
-#include "cli/plan.h"
+#include "plan/plan.h"
 #include "cli/runner.h"
 #include "core/cache.h"
 #include "core/executor.h"
@@ -288,7 +288,7 @@ void print_snakefile(std::FILE* out, const std::vector<ExportedCapture>& capture
 }  // namespace
 
 void add_export_verb(CLI::App& app, int& exit_code) {
-  if (!have_pipeline_planners()) return;
+  if (!plan::have_pipeline_planners()) return;
   struct Options {
     std::string pipeline, format, cache, out = "out", refresh;
     std::vector<std::string> captures, overrides;

@@ -46,5 +46,10 @@ ExifExposure read_exif(const std::filesystem::path& path) {
   }
 }
 
+math::ExposureSettings read_exif_exposure(const std::filesystem::path& path) {
+  const ExifExposure e = read_exif(path);
+  return {e.exposure_time, e.f_number, e.iso};
+}
+
 }  // namespace relight::io
 #pragma GCC diagnostic pop

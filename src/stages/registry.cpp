@@ -8,7 +8,6 @@ namespace relight::stages {
 // Each stage file declares its entry point here; the table below is the only list of kinds.
 // (declarations: void run_<kind>(const StageIO&);)
 void run_hdr_merge(const StageIO&);
-void run_exposure_scale(const StageIO&);
 void run_colour_scale(const StageIO&);
 void run_subtract(const StageIO&);
 void run_find_lights(const StageIO&);
@@ -32,7 +31,6 @@ namespace {
 constexpr StageKind kKinds[] = {
     {"", 0, nullptr},  // sentinel so the table is never empty; skipped by lookups
     {"hdr_merge", 1, run_hdr_merge},
-    {"exposure_scale", 1, run_exposure_scale},
     {"colour_scale", 1, run_colour_scale},
     {"subtract", 1, run_subtract},
     {"find_lights", 1, run_find_lights},

@@ -22,7 +22,7 @@
 // read from the first bracket's EXIF block (a bracket's missing shutter is filled from its
 // EXIF exposure time by the manifest loader); a disagreement is a warning and the manifest
 // wins.
-#include "cli/plan_office_room.h"
+#include "plan/office_room.h"
 
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
@@ -35,16 +35,14 @@
 #include <vector>
 
 #include "base/error.h"
-#include "cli/plan.h"
-#include "cli/plan_common.h"
-#include "cli/plan_exposure.h"
+#include "plan/plan.h"
+#include "plan/common.h"
+#include "plan/exposure.h"
 #include "math/probe.h"
 #include "math/sphere.h"
-#include "stages/exif.h"
-#include "stages/exposure_scale.h"
 #include "stages/highlight_direction.h"
 
-namespace relight::cli {
+namespace relight::plan {
 namespace {
 
 using manifest::CaptureManifest;
@@ -85,7 +83,8 @@ bool is_float_image(const std::filesystem::path& p) {
 
 }  // namespace
 
-Plan plan_office_room(const PipelineManifest& pipeline, const CaptureManifest& capture) {
+Plan plan_office_room(const PipelineManifest& pipeline, const CaptureManifest& capture,
+                      const PlanInputs& inputs) {
   if (capture.conditions.empty())
     fail("{}: an office_room pipeline needs a capture with conditions, but {} has none",
          pipeline.kind.loc.str(), capture.file.string());
@@ -94,8 +93,8 @@ Plan plan_office_room(const PipelineManifest& pipeline, const CaptureManifest& c
   const Condition* ref = capture.reference();
   if (ref == nullptr) fail("{}: the capture has no reference condition", capture.file.string());
   const Condition* dark = capture.dark_room();
-  const auto ref_settings = condition_settings(*ref, plan.decisions);
-  const double ref_exposure = bracket_exposures(ref->brackets, *ref, ref_settings).front();
+  const auto ref_settings = condition_settings(*ref, inputs, plan.decisions);
+  const double ref_exposure = bracket_exposures(ref->brackets, *ref, ref_settings, inputs).front();
 
   // 1. HDR of the object and the probe of every condition, in reference units.
   struct Planned {
@@ -106,12 +105,12 @@ Plan plan_office_room(const PipelineManifest& pipeline, const CaptureManifest& c
   std::vector<Planned> conds;
   bool any_probe = false;
   for (const Condition& c : capture.conditions) {
-    const auto s = condition_settings(c, plan.decisions);
+    const auto s = condition_settings(c, inputs, plan.decisions);
     const std::string id = c.id.value;
     core::Node n =
         stage_node("hdr/" + id, "hdr_merge",
                    hdr_params(pipeline, capture,
-                              bracket_exposures(c.brackets, c, s, &plan.decisions), ref_exposure),
+                              bracket_exposures(c.brackets, c, s, inputs, &plan.decisions), ref_exposure),
                    c.loc.str());
     std::vector<core::InputRef> files;
     for (const auto& b : c.brackets) files.push_back(core::source(b.image.value));
@@ -132,7 +131,7 @@ Plan plan_office_room(const PipelineManifest& pipeline, const CaptureManifest& c
       if (!single_hdr || pr.brackets.front().shutter || pr.brackets.front().stops) {
         core::Node h = stage_node(
             "hdr_probe/" + id, "hdr_merge",
-            hdr_params(pipeline, capture, bracket_exposures(pr.brackets, c, s), ref_exposure),
+            hdr_params(pipeline, capture, bracket_exposures(pr.brackets, c, s, inputs), ref_exposure),
             pr.loc.str());
         std::vector<core::InputRef> pf;
         for (const auto& b : pr.brackets) pf.push_back(core::source(b.image.value));
@@ -246,6 +245,7 @@ Plan plan_office_room(const PipelineManifest& pipeline, const CaptureManifest& c
   // The image scale applies to the merged, scaled and subtracted object radiance (linear), in
   // the stack: HDR merge, colour patches and subtraction stay at capture resolution.
   in.image_scale = pipeline.render.image_scale.value;
+  in.truth_scale = inputs.truth_scale;
   plan_office_relighting(plan, pipeline, capture, in);
   return plan;
 }
@@ -492,10 +492,7 @@ void plan_office_relighting(Plan& plan, const PipelineManifest& pipeline,
     // Synthetic captures: the analytic scene under the same working-resolution map and
     // rotations, times synth's recorded radiance -> merged-image scale (the reference
     // condition's first bracket), against the relit frames within the object mask.
-    std::optional<std::filesystem::path> scale_file;
     if (capture.ground_truth) {
-      const auto f = capture.ground_truth->scene.value.parent_path() / "office_room.json";
-      if (std::filesystem::exists(f)) scale_file = f;
       if (units != "probe")
         plan.decisions["truth.units"] = {
             {"value", units},
@@ -504,8 +501,8 @@ void plan_office_relighting(Plan& plan, const PipelineManifest& pipeline,
              "sr x image units, so metrics against truth measure the scale, not the method"}};
     }
     add_truth_nodes(plan, pipeline, capture, e, core::output_of("basis/" + e, "envmap.exr"), wnode,
-                    scale_file);
+                    in.truth_scale);
   }
 }
 
-}  // namespace relight::cli
+}  // namespace relight::plan

@@ -1,16 +1,13 @@
-#include "stages/exposure_scale.h"
+#include "math/exposure.h"
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
-#include <nlohmann/json.hpp>
 
 #include "base/error.h"
-#include "base/files.h"
-#include "io/image_io.h"
-#include "stages/params.h"
 
-namespace relight::stages {
+namespace relight::math {
 
 namespace {
 
@@ -52,28 +49,4 @@ ExposureSettings reconcile_exposure(const ExposureSettings& manifest, const Expo
           pick(manifest.aperture, exif.aperture, "aperture"), pick(manifest.iso, exif.iso, "ISO")};
 }
 
-void scale_image(Image& image, double factor) {
-  const int colour = image.channels == 4 ? 3 : image.channels;
-  const auto f = static_cast<float>(factor);
-  for (std::size_t p = 0; p < image.pixel_count(); ++p)
-    for (int c = 0; c < colour; ++c)
-      image.data[p * static_cast<std::size_t>(image.channels) + static_cast<std::size_t>(c)] *= f;
-}
-
-void run_exposure_scale(const StageIO& io) {
-  ParamReader p("exposure_scale", io.params);
-  const double exposure = p.number("exposure", 0.0);
-  const double reference = p.number("reference_exposure", 0.0);
-  p.finish();
-  const double factor = exposure_scale_factor(exposure, reference, "exposure_scale");
-  const auto& targets = io.input_list("targets");
-  for (std::size_t k = 0; k < targets.size(); ++k) {
-    Image im = io::read_image(targets[k]);
-    scale_image(im, factor);
-    io::write_image(io.output(fmt::format("scaled_{}.exr", k)), im);
-  }
-  const nlohmann::json table = {{"factor", factor}, {"stops", stops_between(exposure, reference)}};
-  write_file_atomic(io.output("exposure_scale.json"), table.dump(2) + "\n");
-}
-
-}  // namespace relight::stages
+}  // namespace relight::math

@@ -1,8 +1,9 @@
 #pragma once
 /// The planner registry: turns a pipeline manifest and a capture manifest into the stage graph
 /// the executor runs. One planner per pipeline kind, each in its own file
-/// (src/cli/plan_<kind>.cpp, e.g. plan_light_stage.cpp), listed in the constant table of
-/// plan.cpp. A planner only builds nodes: it never reads images or touches the cache.
+/// (src/plan/<kind>.cpp, e.g. light_stage.cpp), listed in the constant table of plan.cpp. A
+/// planner only builds nodes: it does no I/O (what it needs from files is read before, into
+/// PlanInputs, plan/inputs.h) and never touches the cache.
 #include <nlohmann/json.hpp>
 #include <span>
 #include <string>
@@ -11,8 +12,9 @@
 #include "core/graph.h"
 #include "manifest/capture.h"
 #include "manifest/pipeline.h"
+#include "plan/inputs.h"
 
-namespace relight::cli {
+namespace relight::plan {
 
 /// What a planner returns.
 struct Plan {
@@ -27,7 +29,7 @@ struct Plan {
 /// file and line) when the two manifests do not fit together (e.g. an office-room pipeline
 /// on a light-stage capture).
 using PlanFn = Plan (*)(const manifest::PipelineManifest& pipeline,
-                        const manifest::CaptureManifest& capture);
+                        const manifest::CaptureManifest& capture, const PlanInputs& inputs);
 
 /// One row of the planner table.
 struct PipelinePlanner {
@@ -42,9 +44,13 @@ std::span<const PipelinePlanner> pipeline_planners();
 /// registered (and listed in --help) only then.
 bool have_pipeline_planners();
 
-/// Plans `pipeline` on `capture` by dispatching on pipeline.kind, then validates the graph.
-/// Throws UserError "FILE:LINE:COL: unknown pipeline kind 'x' (known: ...)" when no planner
-/// handles the kind, and whatever the planner throws.
+/// Plans `pipeline` on `capture` with `inputs` by dispatching on pipeline.kind, then
+/// validates the graph. Throws UserError "FILE:LINE:COL: unknown pipeline kind 'x' (known:
+/// ...)" when no planner handles the kind, and whatever the planner throws.
+Plan plan_pipeline(const manifest::PipelineManifest& pipeline,
+                   const manifest::CaptureManifest& capture, const PlanInputs& inputs);
+
+/// read_plan_inputs, then plan_pipeline: what the verbs call.
 Plan plan_pipeline(const manifest::PipelineManifest& pipeline,
                    const manifest::CaptureManifest& capture);
 
@@ -54,4 +60,4 @@ Plan plan_pipeline(const manifest::PipelineManifest& pipeline,
 core::Node stage_node(std::string id, std::string_view kind, nlohmann::json params,
                       std::string location);
 
-}  // namespace relight::cli
+}  // namespace relight::plan

@@ -1,15 +1,17 @@
 #pragma once
-/// The office-room planner's building blocks (src/cli/plan_office_room.cpp), for planners that
+/// The office-room planner's building blocks (src/plan/office_room.cpp), for planners that
 /// reuse the office method on other inputs (e.g. a simulated office capture made from a dense
 /// one): plan_office_relighting plans everything after HDR, scaling and subtraction.
+#include <filesystem>
+#include <optional>
 #include <vector>
 
-#include "cli/plan.h"
+#include "plan/plan.h"
 #include "core/graph.h"
 #include "manifest/capture.h"
 #include "manifest/pipeline.h"
 
-namespace relight::cli {
+namespace relight::plan {
 
 /// The processed per-condition inputs of the relighting part, in condition order.
 struct OfficeRelightInputs {
@@ -20,6 +22,8 @@ struct OfficeRelightInputs {
   /// Image scale the stack reduces `objects` by (render.image_scale for capture-resolution
   /// images; 1 when they are already at the working scale, e.g. simulated from a reduced stack).
   double image_scale = 1.0;
+  /// Synth's radiance -> image scale table for the truth nodes (PlanInputs::truth_scale).
+  std::optional<std::filesystem::path> truth_scale;
 };
 
 /// Plans the relighting of `in` under every env map of `pipeline`: stack, lighting basis
@@ -36,6 +40,6 @@ void plan_office_relighting(Plan& plan, const manifest::PipelineManifest& pipeli
 /// The whole office-room pipeline (HDR merge, exposure and colour scaling, subtraction, then
 /// plan_office_relighting).
 Plan plan_office_room(const manifest::PipelineManifest& pipeline,
-                      const manifest::CaptureManifest& capture);
+                      const manifest::CaptureManifest& capture, const PlanInputs& inputs);
 
-}  // namespace relight::cli
+}  // namespace relight::plan

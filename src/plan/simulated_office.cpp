@@ -31,15 +31,16 @@
 #include <vector>
 
 #include "base/error.h"
-#include "cli/plan.h"
-#include "cli/plan_common.h"
-#include "cli/plan_office_room.h"
+#include "plan/plan.h"
+#include "plan/common.h"
+#include "plan/office_room.h"
 #include "stages/frames.h"
 #include "stages/simulate.h"
 
-namespace relight::cli {
+namespace relight::plan {
 
-Plan plan_light_stage(const manifest::PipelineManifest&, const manifest::CaptureManifest&);
+Plan plan_light_stage(const manifest::PipelineManifest&, const manifest::CaptureManifest&,
+                      const PlanInputs&);
 
 namespace {
 
@@ -52,32 +53,6 @@ bool is_float_image(const std::filesystem::path& p) {
   std::string e = p.extension().string();
   for (char& ch : e) ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
   return e == ".exr" || e == ".hdr" || e == ".pfm";
-}
-
-/// The office capture named by stages.simulate.office, resolved from the pipeline's folder.
-CaptureManifest load_office(const PipelineManifest& pipeline) {
-  const manifest::StageParams* sp = pipeline.stage("simulate");
-  if (sp == nullptr || !sp->params.contains("office") || !sp->params["office"].is_string())
-    fail(
-        "{}: stages.simulate.office: expected the office capture manifest whose probes light the "
-        "simulation (e.g. stages: {{simulate: {{office: office/capture.yaml}}}})",
-        sp ? sp->loc.str() : pipeline.kind.loc.str());
-  std::filesystem::path office = sp->params["office"].get<std::string>();
-  if (office.is_relative()) office = pipeline.folder / office;
-  if (!std::filesystem::exists(office))
-    fail("{}: stages.simulate.office: file not found: {}", sp->where("office").str(),
-         office.string());
-  CaptureManifest oc = manifest::load_capture(office);
-  if (oc.conditions.empty())
-    fail("{}: stages.simulate.office: {} has no conditions (expected an office-room capture)",
-         sp->where("office").str(), office.string());
-  for (const Condition& c : oc.conditions)
-    if (!c.probe)
-      fail(
-          "{}: condition '{}' of the office capture has no probe; the simulation needs every "
-          "condition's probe",
-          c.loc.str(), c.id.value);
-  return oc;
 }
 
 /// Integration params of the simulation: the light-stage pipeline's own (integrate section),
@@ -210,19 +185,23 @@ void merge_prefixed(Plan& into, const Plan& sub, const std::string& prefix,
 
 }  // namespace
 
-Plan plan_simulated_office(const PipelineManifest& pipeline, const CaptureManifest& capture) {
+Plan plan_simulated_office(const PipelineManifest& pipeline, const CaptureManifest& capture,
+                           const PlanInputs& inputs) {
   if (!capture.light_stage)
     fail(
         "{}: a simulated_office pipeline needs the dense capture: a capture with a light_stage "
         "section, but {} has none (the office capture is named by stages.simulate.office)",
         pipeline.kind.loc.str(), capture.file.string());
-  const CaptureManifest office = load_office(pipeline);
+  if (!inputs.office)
+    fail("{}: stages.simulate.office: the office capture was not read before planning",
+         pipeline.kind.loc.str());
+  const CaptureManifest& office = *inputs.office;
 
   // (a) The dense method, exactly as the light-stage pipeline plans it; its publications go
   // under dense/ so that metrics.json is the office-vs-dense comparison.
   Plan plan;
   {
-    Plan dense = plan_light_stage(pipeline, capture);
+    Plan dense = plan_light_stage(pipeline, capture, inputs);
     for (const core::Node& n : dense.graph.nodes()) plan.graph.add(n);
     for (const core::Publication& p : dense.graph.publications())
       plan.graph.publish(p.from.node, p.from.output, std::filesystem::path("dense") / p.to);
@@ -330,4 +309,4 @@ Plan plan_simulated_office(const PipelineManifest& pipeline, const CaptureManife
   return plan;
 }
 
-}  // namespace relight::cli
+}  // namespace relight::plan

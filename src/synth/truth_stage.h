@@ -1,15 +1,24 @@
 #pragma once
-/// Stage kinds that live in the cli library because they need src/synth, which the stages
-/// library must not depend on: `truth`, the ground-truth frames of a synthetic capture.
+/// Stage kind `truth`, the ground-truth frames of a synthetic capture: it lives beside synth
+/// because it renders synth's analytic scene (the stages library must not depend on synth).
+/// Its row of the pipeline's kind table is truth_stage_kind(); src/plan lists it.
+
+#include <filesystem>
 #include <string_view>
 
 #include "stages/stage.h"
 
-namespace relight::cli {
+namespace relight::synth {
 
-/// The stage kind called `name`: the stages library's (stages::find_stage_kind) first, then
-/// the cli-level kinds of a constant table (`truth`); nullptr when neither knows it.
-const stages::StageKind* find_pipeline_stage_kind(std::string_view name);
+/// The table a synth capture of kind `capture_kind` ("light_stage", "office_room",
+/// "free_form") writes beside its ground-truth scene `scene`: truth/<kind>.json, whose
+/// linear_scale maps radiance to the capture's image units (the truth stage's "light_stage"
+/// input).
+std::filesystem::path truth_scale_table(const std::filesystem::path& scene,
+                                        std::string_view capture_kind);
+
+/// The kind `truth` (name, version, entry point): bump its version when its output changes.
+const stages::StageKind& truth_stage_kind();
 
 /// Stage `truth`: ground-truth relit frames of a synthetic light-stage capture, in the units
 /// of the relight stage's frames so that evaluate (mode truth) can compare them directly.
@@ -27,4 +36,4 @@ const stages::StageKind* find_pipeline_stage_kind(std::string_view name);
 /// input is malformed or a value is not finite.
 void run_truth(const stages::StageIO& io);
 
-}  // namespace relight::cli
+}  // namespace relight::synth

@@ -11,12 +11,12 @@
 #include <string>
 #include <vector>
 
-#include "cli/plan.h"
+#include "plan/plan.h"
 #include "core/graph.h"
 #include "manifest/capture.h"
 #include "manifest/pipeline.h"
 
-namespace relight::cli {
+namespace relight::plan {
 
 /// The pipeline manifest's params for stage `kind` (an empty object when it has none).
 nlohmann::json stage_params(const manifest::PipelineManifest& pipeline, const std::string& kind);
@@ -87,4 +87,4 @@ void add_voronoi_relighting(Plan& plan, const manifest::PipelineManifest& pipeli
                             const std::vector<core::InputRef>& pixels,
                             const std::optional<std::filesystem::path>& scale_file);
 
-}  // namespace relight::cli
+}  // namespace relight::plan

@@ -1,4 +1,4 @@
-#include "cli/plan_common.h"
+#include "plan/common.h"
 
 #include <fmt/format.h>
 
@@ -8,7 +8,7 @@
 #include "base/error.h"
 #include "stages/frames.h"
 
-namespace relight::cli {
+namespace relight::plan {
 
 using nlohmann::json;
 
@@ -207,4 +207,4 @@ void add_voronoi_relighting(Plan& plan, const manifest::PipelineManifest& pipeli
   }
 }
 
-}  // namespace relight::cli
+}  // namespace relight::plan

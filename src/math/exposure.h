@@ -1,17 +1,14 @@
 #pragma once
-/// Global exposure scaling factors (thesis 5.4.1). A picture's relative exposure is
-/// t (ISO/100) / N^2 (shutter t in seconds, aperture f-number N, ISO speed); one f-stop is a
-/// factor 2. Scaling a picture by reference_exposure / exposure brings it to the reference
-/// condition's exposure, so a capture shot in Program mode (a different shutter per condition)
-/// becomes radiometrically consistent.
+/// Exposure arithmetic (thesis 5.4.1). A picture's relative exposure is t (ISO/100) / N^2
+/// (shutter t in seconds, aperture f-number N, ISO speed); one f-stop is a factor 2. Scaling a
+/// picture by reference_exposure / exposure brings it to the reference condition's exposure,
+/// so a capture shot in Program mode (a different shutter per condition) becomes
+/// radiometrically consistent. The planners turn these into hdr_merge's exposures.
 #include <optional>
 #include <string>
 #include <vector>
 
-#include "math/image.h"
-#include "stages/stage.h"
-
-namespace relight::stages {
+namespace relight::math {
 
 /// Exposure settings of one picture; any of them may be unknown.
 struct ExposureSettings {
@@ -38,12 +35,4 @@ double exposure_scale_factor(double exposure, double reference,
 ExposureSettings reconcile_exposure(const ExposureSettings& manifest, const ExposureSettings& exif,
                                     const std::string& where, std::vector<std::string>& warnings);
 
-/// Multiplies every colour value of `image` by `factor` (alpha, when present, is left alone).
-void scale_image(Image& image, double factor);
-
-/// Stage `exposure_scale`. Inputs: "targets" (images of one condition: object picture, probe).
-/// Params: exposure (the condition's relative exposure, > 0), reference_exposure (> 0).
-/// Outputs: scaled_<k>.exr for each target k, exposure_scale.json {factor, stops}.
-void run_exposure_scale(const StageIO& io);
-
-}  // namespace relight::stages
+}  // namespace relight::math

@@ -25,15 +25,15 @@
 #include <vector>
 
 #include "base/error.h"
-#include "cli/plan.h"
-#include "cli/plan_common.h"
+#include "plan/plan.h"
+#include "plan/common.h"
 
-namespace relight::cli {
+namespace relight::plan {
 
 using nlohmann::json;
 
 Plan plan_light_stage(const manifest::PipelineManifest& pipeline,
-                      const manifest::CaptureManifest& capture) {
+                      const manifest::CaptureManifest& capture, const PlanInputs& inputs) {
   if (!capture.light_stage)
     fail("{}: a light_stage pipeline needs a capture with a light_stage section, but {} has none",
          pipeline.kind.loc.str(), capture.file.string());
@@ -84,12 +84,7 @@ Plan plan_light_stage(const manifest::PipelineManifest& pipeline,
   // weights/<env> only), relight, background, frames, and for synthetic captures truth frames in
   // the relit frames' units, compared with the object-only relit frames within the object mask.
   // The synth light stage records the radiance -> image scale next to the scene.
-  std::optional<std::filesystem::path> scale_file;
-  if (capture.ground_truth) {
-    const auto f = capture.ground_truth->scene.value.parent_path() / "light_stage.json";
-    if (std::filesystem::exists(f)) scale_file = f;
-  }
-  add_voronoi_relighting(plan, pipeline, capture, "light-stage", pixels, scale_file);
+  add_voronoi_relighting(plan, pipeline, capture, "light-stage", pixels, inputs.truth_scale);
 
   // Leave-one-light-out works on any light-stage capture (no ground truth needed).
   json ev = stage_params(pipeline, "evaluate");
@@ -111,4 +106,4 @@ Plan plan_light_stage(const manifest::PipelineManifest& pipeline,
   return plan;
 }
 
-}  // namespace relight::cli
+}  // namespace relight::plan

@@ -29,13 +29,12 @@
 #include <vector>
 
 #include "base/error.h"
-#include "cli/plan.h"
-#include "cli/plan_common.h"
-#include "cli/plan_exposure.h"
+#include "plan/plan.h"
+#include "plan/common.h"
+#include "plan/exposure.h"
 #include "math/sphere.h"
-#include "stages/exposure_scale.h"
 
-namespace relight::cli {
+namespace relight::plan {
 namespace {
 
 using manifest::CaptureManifest;
@@ -57,7 +56,8 @@ json hdr_params(const CaptureManifest& capture, const std::vector<double>& ex, d
 
 /// The highlight_direction node of condition `c`.
 core::Node light_node(const PipelineManifest& pipeline, const CaptureManifest& capture,
-                      const Condition& c, const stages::ExposureSettings& s, core::Graph& g) {
+                      const Condition& c, const math::ExposureSettings& s,
+                      const PlanInputs& inputs, core::Graph& g) {
   const std::string id = c.id.value;
   const std::string node = "light/" + id;
   const manifest::Probe* probe = c.probe ? &*c.probe : nullptr;
@@ -120,7 +120,7 @@ core::Node light_node(const PipelineManifest& pipeline, const CaptureManifest& c
   } else {
     // Several exposures of the ball (or a curve to calibrate): merge them first.
     core::Node h = stage_node("hdr_probe/" + id, "hdr_merge",
-                              hdr_params(capture, bracket_exposures(probe->brackets, c, s), 1.0),
+                              hdr_params(capture, bracket_exposures(probe->brackets, c, s, inputs), 1.0),
                               probe->loc.str());
     std::vector<core::InputRef> files;
     for (const auto& b : probe->brackets) files.push_back(core::source(b.image.value));
@@ -137,7 +137,8 @@ core::Node light_node(const PipelineManifest& pipeline, const CaptureManifest& c
 
 }  // namespace
 
-Plan plan_free_form(const PipelineManifest& pipeline, const CaptureManifest& capture) {
+Plan plan_free_form(const PipelineManifest& pipeline, const CaptureManifest& capture,
+                    const PlanInputs& inputs) {
   if (capture.conditions.empty())
     fail(
         "{}: a free_form pipeline needs a capture with conditions (one picture per position of "
@@ -161,15 +162,15 @@ Plan plan_free_form(const PipelineManifest& pipeline, const CaptureManifest& cap
   }
 
   // Aperture and ISO per condition (manifest, else EXIF), shared with the office planner.
-  std::vector<stages::ExposureSettings> settings;
+  std::vector<math::ExposureSettings> settings;
   for (const Condition& c : capture.conditions)
-    settings.push_back(condition_settings(c, plan.decisions));
+    settings.push_back(condition_settings(c, inputs, plan.decisions));
 
   // 1. One light direction per condition, then the directions.json voronoi/integrate take.
   std::vector<core::InputRef> lights;
   for (std::size_t k = 0; k < capture.conditions.size(); ++k) {
     const Condition& c = capture.conditions[k];
-    core::Node n = light_node(pipeline, capture, c, settings[k], g);
+    core::Node n = light_node(pipeline, capture, c, settings[k], inputs, g);
     n.outputs = {"light.json"};
     lights.push_back(core::output_of(n.id, "light.json"));
     g.add(std::move(n));
@@ -190,7 +191,7 @@ Plan plan_free_form(const PipelineManifest& pipeline, const CaptureManifest& cap
   double ref_exposure = 0.0;
   for (std::size_t k = 0; k < capture.conditions.size(); ++k) {
     const Condition& c = capture.conditions[k];
-    object_exposures.push_back(bracket_exposures(c.brackets, c, settings[k], &plan.decisions));
+    object_exposures.push_back(bracket_exposures(c.brackets, c, settings[k], inputs, &plan.decisions));
     if (&c == ref) ref_exposure = object_exposures.back().front();
   }
   bool direct = capture.camera.response.value == manifest::Response::gamma ||
@@ -249,13 +250,8 @@ Plan plan_free_form(const PipelineManifest& pipeline, const CaptureManifest& cap
   }
 
   // 3. Per env map: cells, weights (all rotations), relight, display, truth (as the light stage).
-  std::optional<std::filesystem::path> scale_file;
-  if (capture.ground_truth) {
-    const auto f = capture.ground_truth->scene.value.parent_path() / "free_form.json";
-    if (std::filesystem::exists(f)) scale_file = f;
-  }
-  add_voronoi_relighting(plan, pipeline, capture, "free-form", pixels, scale_file);
+  add_voronoi_relighting(plan, pipeline, capture, "free-form", pixels, inputs.truth_scale);
   return plan;
 }
 
-}  // namespace relight::cli
+}  // namespace relight::plan

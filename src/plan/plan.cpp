@@ -1,21 +1,25 @@
-#include "cli/plan.h"
+#include "plan/plan.h"
 
 #include <vector>
 
 #include "base/error.h"
 #include "base/strings.h"
-#include "cli/stage_truth.h"
+#include "plan/kinds.h"
 #include "stages/stage.h"
 
-namespace relight::cli {
+namespace relight::plan {
 
-// Each planner file (plan_<kind>.cpp) defines its entry point; declare it here and add one
-// row to the table below. (declarations: Plan plan_<kind>(const manifest::PipelineManifest&,
-// const manifest::CaptureManifest&);)
-Plan plan_light_stage(const manifest::PipelineManifest&, const manifest::CaptureManifest&);
-Plan plan_office_room(const manifest::PipelineManifest&, const manifest::CaptureManifest&);
-Plan plan_free_form(const manifest::PipelineManifest&, const manifest::CaptureManifest&);
-Plan plan_simulated_office(const manifest::PipelineManifest&, const manifest::CaptureManifest&);
+// Each planner file (<kind>.cpp) defines its entry point; declare it here and add one row to
+// the table below. (declarations: Plan plan_<kind>(const manifest::PipelineManifest&,
+// const manifest::CaptureManifest&, const PlanInputs&);)
+Plan plan_light_stage(const manifest::PipelineManifest&, const manifest::CaptureManifest&,
+                 const PlanInputs&);
+Plan plan_office_room(const manifest::PipelineManifest&, const manifest::CaptureManifest&,
+                 const PlanInputs&);
+Plan plan_free_form(const manifest::PipelineManifest&, const manifest::CaptureManifest&,
+                 const PlanInputs&);
+Plan plan_simulated_office(const manifest::PipelineManifest&, const manifest::CaptureManifest&,
+                 const PlanInputs&);
 
 namespace {
 constexpr PipelinePlanner kPlanners[] = {
@@ -35,9 +39,14 @@ bool have_pipeline_planners() { return !pipeline_planners().empty(); }
 
 Plan plan_pipeline(const manifest::PipelineManifest& pipeline,
                    const manifest::CaptureManifest& capture) {
+  return plan_pipeline(pipeline, capture, read_plan_inputs(pipeline, capture));
+}
+
+Plan plan_pipeline(const manifest::PipelineManifest& pipeline,
+                   const manifest::CaptureManifest& capture, const PlanInputs& inputs) {
   for (const auto& p : pipeline_planners()) {
     if (p.kind != pipeline.kind.value) continue;
-    Plan plan = p.plan(pipeline, capture);
+    Plan plan = p.plan(pipeline, capture, inputs);
     plan.graph.validate();
     return plan;
   }
@@ -54,7 +63,7 @@ core::Node stage_node(std::string id, std::string_view kind, nlohmann::json para
   const stages::StageKind* k = find_pipeline_stage_kind(kind);
   if (k == nullptr) {
     std::vector<std::string> names;
-    for (const auto& s : stages::stage_kinds()) names.emplace_back(s.name);
+    for (const auto* s : pipeline_stage_kinds()) names.emplace_back(s->name);
     fail("{}: unknown stage kind '{}'{}", location.empty() ? std::string("pipeline") : location,
          kind, did_you_mean(kind, names));
   }
@@ -67,4 +76,4 @@ core::Node stage_node(std::string id, std::string_view kind, nlohmann::json para
   return n;
 }
 
-}  // namespace relight::cli
+}  // namespace relight::plan

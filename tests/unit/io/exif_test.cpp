@@ -1,4 +1,4 @@
-// EXIF exposure reading (libexiv2) on a picture whose EXIF block the test writes itself.
+// EXIF exposure reading (libexiv2, io/exif.h) on a picture whose EXIF block the test writes itself.
 #include <doctest/doctest.h>
 
 #include <filesystem>
@@ -10,10 +10,11 @@
 
 #include "base/error.h"
 #include "io/image_io.h"
-#include "stages/exif.h"
+#include "io/exif.h"
 
 using namespace relight;
-using namespace relight::stages;
+using namespace relight::io;
+using relight::math::ExposureSettings;
 
 namespace {
 

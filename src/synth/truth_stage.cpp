@@ -1,9 +1,8 @@
-#include "cli/stage_truth.h"
+#include "synth/truth_stage.h"
 
 #include <fmt/format.h>
 
 #include <algorithm>
-#include <array>
 #include <cmath>
 #include <nlohmann/json.hpp>
 
@@ -16,13 +15,10 @@
 #include "synth/scene.h"
 #include "synth/truth.h"
 
-namespace relight::cli {
+namespace relight::synth {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
-
-/// Stage kinds of the cli library (constant; bump a version when its output changes).
-constexpr std::array<stages::StageKind, 1> kCliStageKinds = {{{"truth", 1, &run_truth}}};
 
 /// linear_scale of truth/light_stage.json, 1 without the file.
 double read_linear_scale(const stages::StageIO& io) {
@@ -48,11 +44,14 @@ double read_linear_scale(const stages::StageIO& io) {
 
 }  // namespace
 
-const stages::StageKind* find_pipeline_stage_kind(std::string_view name) {
-  if (const stages::StageKind* k = stages::find_stage_kind(name)) return k;
-  for (const auto& k : kCliStageKinds)
-    if (k.name == name) return &k;
-  return nullptr;
+std::filesystem::path truth_scale_table(const std::filesystem::path& scene,
+                                        std::string_view capture_kind) {
+  return scene.parent_path() / (std::string(capture_kind) + ".json");
+}
+
+const stages::StageKind& truth_stage_kind() {
+  static constexpr stages::StageKind kind{"truth", 1, &run_truth};
+  return kind;
 }
 
 void run_truth(const stages::StageIO& io) {
@@ -89,4 +88,4 @@ void run_truth(const stages::StageIO& io) {
   }
 }
 
-}  // namespace relight::cli
+}  // namespace relight::synth

@@ -15,7 +15,7 @@
 #include <string>
 #include <variant>
 
-#include "cli/plan.h"
+#include "plan/plan.h"
 #include "core/graph.h"
 #include "manifest/capture.h"
 #include "manifest/pipeline.h"
@@ -53,7 +53,7 @@ void write_jpeg(const fs::path& p, int t_num, int t_den, double f_number, int is
 void write_text(const fs::path& p, const std::string& s) { std::ofstream(p) << s; }
 
 /// Two conditions lit by manual lights (no ball needed); `b_bracket` is condition b's bracket.
-cli::Plan plan_of(const fs::path& d, const std::string& b_bracket, bool mask) {
+plan::Plan plan_of(const fs::path& d, const std::string& b_bracket, bool mask) {
   write_text(d / "pipeline.yaml",
              "pipeline: free_form\nstages: {}\nrender:\n  envmaps: [env.hdr]\n  rotations: 1\n");
   std::string y = "capture: ff_exif\ncamera: {response: gamma, gamma: 2.2}\n" +
@@ -66,7 +66,7 @@ cli::Plan plan_of(const fs::path& d, const std::string& b_bracket, bool mask) {
   write_text(d / "capture.yaml", y);
   const auto pipeline = manifest::load_pipeline(d / "pipeline.yaml");
   const auto capture = manifest::load_capture(d / "capture.yaml");
-  return cli::plan_pipeline(pipeline, capture);
+  return plan::plan_pipeline(pipeline, capture);
 }
 
 bool has_input(const core::Node& n, const std::string& slot) {
@@ -83,7 +83,7 @@ TEST_CASE("free-form planner: aperture and ISO from EXIF, like the office planne
   write_jpeg(d / "ref.jpg", 1, 100, 8.0, 100);
   write_jpeg(d / "b.jpg", 1, 100, 8.0, 400);
   cv::imwrite((d / "env.hdr").string(), cv::Mat(8, 16, CV_32FC3, cv::Scalar(1, 1, 1)));
-  const cli::Plan plan = plan_of(d, "{image: b.jpg}", false);
+  const plan::Plan plan = plan_of(d, "{image: b.jpg}", false);
   // Exposures differ, so every condition is merged into the reference's units.
   const core::Node* h = plan.graph.find("hdr/b");
   REQUIRE(h != nullptr);
@@ -95,7 +95,7 @@ TEST_CASE("free-form planner: aperture and ISO from EXIF, like the office planne
   CHECK(plan.decisions["stack.input"]["value"] == "hdr_merge");
 
   // A manifest shutter that disagrees with EXIF wins, with a warning in the decisions.
-  const cli::Plan p2 = plan_of(d, "{image: b.jpg, shutter: '1/25'}", false);
+  const plan::Plan p2 = plan_of(d, "{image: b.jpg, shutter: '1/25'}", false);
   CHECK(p2.graph.find("hdr/b")->params["exposures"][0].get<double>() == doctest::Approx(16.0));
   REQUIRE(p2.decisions.contains("exposure.b.warnings"));
   CHECK(p2.decisions["exposure.b.warnings"][0].get<std::string>().find("EXIF exposure time") !=
@@ -103,7 +103,7 @@ TEST_CASE("free-form planner: aperture and ISO from EXIF, like the office planne
 
   // Same exposure everywhere (ISO 100 both): one picture per condition straight into the stack.
   write_jpeg(d / "b.jpg", 1, 100, 8.0, 100);
-  const cli::Plan p3 = plan_of(d, "{image: b.jpg}", false);
+  const plan::Plan p3 = plan_of(d, "{image: b.jpg}", false);
   CHECK(p3.graph.find("hdr/b") == nullptr);
   CHECK(p3.decisions["stack.input"]["value"] == "pictures");
 }
@@ -114,7 +114,7 @@ TEST_CASE("free-form planner: the stack holds only the object's pixels with a ma
   write_jpeg(d / "b.jpg", 1, 100, 8.0, 100);
   cv::imwrite((d / "env.hdr").string(), cv::Mat(8, 16, CV_32FC3, cv::Scalar(1, 1, 1)));
   cv::imwrite((d / "mask.png").string(), cv::Mat(12, 16, CV_8UC1, cv::Scalar(255)));
-  const cli::Plan plan = plan_of(d, "{image: b.jpg}", true);
+  const plan::Plan plan = plan_of(d, "{image: b.jpg}", true);
   const core::Node* stack = plan.graph.find("stack");
   REQUIRE(stack != nullptr);
   CHECK(has_input(*stack, "mask"));
@@ -125,7 +125,7 @@ TEST_CASE("free-form planner: the stack holds only the object's pixels with a ma
   CHECK(has_input(*relight, "pixels"));
   CHECK(plan.decisions["stack_object_pixels_only"]["value"] == true);
   // Without the mask: the full frames.
-  const cli::Plan full = plan_of(d, "{image: b.jpg}", false);
+  const plan::Plan full = plan_of(d, "{image: b.jpg}", false);
   CHECK_FALSE(has_input(*full.graph.find("stack"), "mask"));
   CHECK_FALSE(has_input(*full.graph.find("relight/env"), "pixels"));
   CHECK(full.decisions["stack_object_pixels_only"]["value"] == false);
