@@ -8,13 +8,12 @@
 
 #include "base/error.h"
 #include "cli/app.h"
-#include "plan/kinds.h"
 #include "stages/stage.h"
 
 namespace relight::cli {
 
 void StageRunner::run(const core::Node& node, const core::NodeJob& job) {
-  const stages::StageKind* kind = plan::find_pipeline_stage_kind(node.kind);
+  const stages::StageKind* kind = stages::find_stage_kind(node.kind);
   if (kind == nullptr) fail("unknown stage kind '{}'", node.kind);
   if (kind->version != node.version)
     fail("stage '{}' is version {} but the plan was made for version {}", node.kind, kind->version,

@@ -26,11 +26,13 @@
 #include "base/error.h"
 #include "base/files.h"
 #include "cli/app.h"
+#include "plan/builder.h"
 #include "plan/plan.h"
 #include "cli/runner.h"
 #include "core/cache.h"
 #include "core/executor.h"
 #include "core/hash.h"
+#include "stages/stage.h"
 
 namespace relight::cli {
 
@@ -271,7 +273,9 @@ void print_snakefile(std::FILE* out, const std::vector<ExportedCapture>& capture
         const std::string path =
             py(snakemake_file(core::materialised_path(c.materialise, n.id, o), "the cache folder"));
         every_output.push_back(path);
-        r.outputs.push_back(o.back() == '/' ? "directory(" + path + ")" : path);
+        // A folder of frames is a directory() output; the declaration says which it is.
+        const bool folder = plan::declared_output(n, o).type == stages::ArtifactType::frames;
+        r.outputs.push_back(folder ? "directory(" + path + ")" : path);
       }
       r.shell = run + " --node {params.node:q} --materialise {MATERIALISE_" + c.prefix + ":q}";
       print_rule(out, r);

@@ -7,7 +7,9 @@
 #include <vector>
 
 #include "cli/app.h"
+#include "manifest/pipeline.h"
 #include "manifest/validate.h"
+#include "plan/stage_use.h"
 
 namespace relight::cli {
 
@@ -30,7 +32,12 @@ void add_validate_verb(CLI::App& app, int& exit_code) {
     bool all_ok = true;
     for (const auto& file : options->files) {
       manifest::Problems problems;
-      manifest::validate_manifest(file, problems, options->overrides);
+      const manifest::ManifestKind kind =
+          manifest::validate_manifest(file, problems, options->overrides);
+      // A valid pipeline: every stages.<kind> section and key must be one it uses.
+      if (kind == manifest::ManifestKind::pipeline && problems.empty())
+        if (auto p = manifest::check_pipeline(file, problems, options->overrides))
+          plan::check_stage_use(*p, problems);
       // Warnings (an LDR env map) once the file is valid: problems come first.
       if (problems.empty())
         for (const auto& w : problems.warnings)

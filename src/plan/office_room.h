@@ -6,6 +6,7 @@
 #include <optional>
 #include <vector>
 
+#include "plan/builder.h"
 #include "plan/plan.h"
 #include "core/graph.h"
 #include "manifest/capture.h"
@@ -33,7 +34,7 @@ struct OfficeRelightInputs {
 /// (lighting_basis.units), so relit frames are in the capture's radiance units. Node ids:
 /// stack, lights, cells/<env>, basis/<env>, optimise/<env>, relight/<env>, ... Throws
 /// UserError for params the office method does not support.
-void plan_office_relighting(Plan& plan, const manifest::PipelineManifest& pipeline,
+void plan_office_relighting(NodeBuilder& b, Plan& plan, const manifest::PipelineManifest& pipeline,
                             const manifest::CaptureManifest& capture,
                             const OfficeRelightInputs& in);
 

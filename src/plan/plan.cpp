@@ -4,8 +4,7 @@
 
 #include "base/error.h"
 #include "base/strings.h"
-#include "plan/kinds.h"
-#include "stages/stage.h"
+#include "plan/stage_use.h"
 
 namespace relight::plan {
 
@@ -22,12 +21,28 @@ Plan plan_simulated_office(const manifest::PipelineManifest&, const manifest::Ca
                  const PlanInputs&);
 
 namespace {
+using namespace std::string_view_literals;
+
+// The stages.<kind> sections each pipeline reads (every other one is refused: stage_use.h).
+constexpr std::string_view kLightStageUses[] = {"stack",      "integrate", "relight",
+                                                "background", "frames",    "evaluate"};
+constexpr std::string_view kOfficeRoomUses[] = {
+    "hdr_merge",      "colour_scale", "subtract", "probe_unwrap", "find_lights",
+    "lighting_basis", "optimise",     "relight",  "background",   "frames"};
+constexpr std::string_view kFreeFormUses[] = {"highlight_direction", "hdr_merge", "stack",
+                                              "integrate",           "relight",   "background",
+                                              "frames"};
+constexpr std::string_view kSimulatedOfficeUses[] = {
+    "simulate",    "stack",          "integrate", "relight",  "background", "frames",
+    "evaluate",    "probe_unwrap",   "subtract",  "optimise", "find_lights",
+    "lighting_basis"};
+
 constexpr PipelinePlanner kPlanners[] = {
-    {manifest::PipelineKind::light_stage, nullptr},  // sentinel so the table is never empty
-    {manifest::PipelineKind::light_stage, plan_light_stage},
-    {manifest::PipelineKind::office_room, plan_office_room},
-    {manifest::PipelineKind::free_form, plan_free_form},
-    {manifest::PipelineKind::simulated_office, plan_simulated_office},
+    {manifest::PipelineKind::light_stage, nullptr, {}},  // sentinel: the table is never empty
+    {manifest::PipelineKind::light_stage, plan_light_stage, kLightStageUses},
+    {manifest::PipelineKind::office_room, plan_office_room, kOfficeRoomUses},
+    {manifest::PipelineKind::free_form, plan_free_form, kFreeFormUses},
+    {manifest::PipelineKind::simulated_office, plan_simulated_office, kSimulatedOfficeUses},
 };
 }  // namespace
 
@@ -35,10 +50,17 @@ std::span<const PipelinePlanner> pipeline_planners() {
   return {kPlanners + 1, std::size(kPlanners) - 1};
 }
 
+const PipelinePlanner* find_planner(manifest::PipelineKind kind) {
+  for (const auto& p : pipeline_planners())
+    if (p.kind == kind) return &p;
+  return nullptr;
+}
+
 bool have_pipeline_planners() { return !pipeline_planners().empty(); }
 
 Plan plan_pipeline(const manifest::PipelineManifest& pipeline,
                    const manifest::CaptureManifest& capture) {
+  require_stage_use(pipeline);
   return plan_pipeline(pipeline, capture, read_plan_inputs(pipeline, capture));
 }
 
@@ -46,6 +68,7 @@ Plan plan_pipeline(const manifest::PipelineManifest& pipeline,
                    const manifest::CaptureManifest& capture, const PlanInputs& inputs) {
   for (const auto& p : pipeline_planners()) {
     if (p.kind != pipeline.kind.value) continue;
+    require_stage_use(pipeline);
     Plan plan = p.plan(pipeline, capture, inputs);
     plan.graph.validate();
     return plan;
@@ -56,24 +79,6 @@ Plan plan_pipeline(const manifest::PipelineManifest& pipeline,
   fail("{}: unknown pipeline kind '{}' (known: {})", pipeline.kind.loc.str(),
        manifest::pipeline_kind_name(pipeline.kind.value),
        known.empty() ? std::string("none yet") : join(known, ", "));
-}
-
-core::Node stage_node(std::string id, std::string_view kind, nlohmann::json params,
-                      std::string location) {
-  const stages::StageKind* k = find_pipeline_stage_kind(kind);
-  if (k == nullptr) {
-    std::vector<std::string> names;
-    for (const auto* s : pipeline_stage_kinds()) names.emplace_back(s->name);
-    fail("{}: unknown stage kind '{}'{}", location.empty() ? std::string("pipeline") : location,
-         kind, did_you_mean(kind, names));
-  }
-  core::Node n;
-  n.id = std::move(id);
-  n.kind = std::string(kind);
-  n.version = k->version;
-  n.params = std::move(params);
-  n.location = std::move(location);
-  return n;
 }
 
 }  // namespace relight::plan

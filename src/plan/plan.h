@@ -35,17 +35,24 @@ using PlanFn = Plan (*)(const manifest::PipelineManifest& pipeline,
 struct PipelinePlanner {
   manifest::PipelineKind kind;
   PlanFn plan;
+  /// The stage kinds whose stages.<kind> sections this pipeline reads (any other section is
+  /// an error: stage_use.h).
+  std::span<const std::string_view> uses;
 };
 
 /// Every pipeline kind that can be planned (the constant table in plan.cpp; may be empty).
 std::span<const PipelinePlanner> pipeline_planners();
+
+/// The planner of pipeline kind `kind`, or nullptr.
+const PipelinePlanner* find_planner(manifest::PipelineKind kind);
 
 /// True when at least one pipeline kind can be planned: the verbs run/status/dag/clean are
 /// registered (and listed in --help) only then.
 bool have_pipeline_planners();
 
 /// Plans `pipeline` on `capture` with `inputs` by dispatching on pipeline.kind, then
-/// validates the graph. Throws UserError "FILE:LINE:COL: unknown pipeline kind 'x' (known:
+/// validates the graph. Throws UserError listing every stages.<kind> section or key the
+/// pipeline does not use (stage_use.h), UserError "FILE:LINE:COL: unknown pipeline kind 'x' (known:
 /// ...)" when no planner handles the kind, and whatever the planner throws.
 Plan plan_pipeline(const manifest::PipelineManifest& pipeline,
                    const manifest::CaptureManifest& capture, const PlanInputs& inputs);
@@ -53,11 +60,5 @@ Plan plan_pipeline(const manifest::PipelineManifest& pipeline,
 /// read_plan_inputs, then plan_pipeline: what the verbs call.
 Plan plan_pipeline(const manifest::PipelineManifest& pipeline,
                    const manifest::CaptureManifest& capture);
-
-/// A node of stage kind `kind` with its version taken from the stage registry
-/// (stages/registry.cpp), for planners. Throws UserError "LOCATION: unknown stage kind 'x'"
-/// when the registry has no such kind.
-core::Node stage_node(std::string id, std::string_view kind, nlohmann::json params,
-                      std::string location);
 
 }  // namespace relight::plan

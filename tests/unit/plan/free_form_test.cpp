@@ -1,7 +1,7 @@
-// The free-form planner (src/cli/plan_free_form.cpp): exposures read as the office planner
-// reads them (cli/plan_exposure.h: aperture and ISO from EXIF when the manifest leaves them
-// out, shutters checked against EXIF), and the compacted stack when the capture has an object
-// mask and the background is composited.
+// The free-form planner (src/plan/free_form.cpp): exposures read as the office planner reads
+// them (plan/exposure.h: aperture and ISO from EXIF when the manifest leaves them out, shutters
+// checked against EXIF), stages.hdr_merge reaching its merges, the compacted stack when the
+// capture has an object mask and the background is composited, and the graph's shape.
 #include <doctest/doctest.h>
 
 #include <algorithm>
@@ -53,9 +53,10 @@ void write_jpeg(const fs::path& p, int t_num, int t_den, double f_number, int is
 void write_text(const fs::path& p, const std::string& s) { std::ofstream(p) << s; }
 
 /// Two conditions lit by manual lights (no ball needed); `b_bracket` is condition b's bracket.
-plan::Plan plan_of(const fs::path& d, const std::string& b_bracket, bool mask) {
-  write_text(d / "pipeline.yaml",
-             "pipeline: free_form\nstages: {}\nrender:\n  envmaps: [env.hdr]\n  rotations: 1\n");
+plan::Plan plan_of(const fs::path& d, const std::string& b_bracket, bool mask,
+                   const std::string& stages = "{}") {
+  write_text(d / "pipeline.yaml", "pipeline: free_form\nstages: " + stages +
+                                      "\nrender:\n  envmaps: [env.hdr]\n  rotations: 1\n");
   std::string y = "capture: ff_exif\ncamera: {response: gamma, gamma: 2.2}\n" +
                   std::string(mask ? "object_mask: mask.png\n" : "") +
                   "conditions:\n"
@@ -129,4 +130,37 @@ TEST_CASE("free-form planner: the stack holds only the object's pixels with a ma
   CHECK_FALSE(has_input(*full.graph.find("stack"), "mask"));
   CHECK_FALSE(has_input(*full.graph.find("relight/env"), "pixels"));
   CHECK(full.decisions["stack_object_pixels_only"]["value"] == false);
+}
+
+TEST_CASE("free-form planner: stages.hdr_merge reaches every merge") {
+  const fs::path d = fresh_dir("hdr_params");
+  write_jpeg(d / "ref.jpg", 1, 100, 8.0, 100);
+  write_jpeg(d / "b.jpg", 1, 100, 8.0, 400);  // exposures differ: both conditions merged
+  cv::imwrite((d / "env.hdr").string(), cv::Mat(8, 16, CV_32FC3, cv::Scalar(1, 1, 1)));
+  const plan::Plan plain = plan_of(d, "{image: b.jpg}", false);
+  CHECK_FALSE(plain.graph.find("hdr/b")->params.contains("domain"));
+  const plan::Plan p = plan_of(d, "{image: b.jpg}", false, "{hdr_merge: {domain: linear}}");
+  for (const char* id : {"hdr/ref", "hdr/b"}) CHECK(p.graph.find(id)->params["domain"] == "linear");
+}
+
+TEST_CASE("free-form planner: one light node per condition feeding the light set") {
+  const fs::path d = fresh_dir("shape");
+  write_jpeg(d / "ref.jpg", 1, 100, 8.0, 100);
+  write_jpeg(d / "b.jpg", 1, 100, 8.0, 100);
+  cv::imwrite((d / "env.hdr").string(), cv::Mat(8, 16, CV_32FC3, cv::Scalar(1, 1, 1)));
+  const plan::Plan p = plan_of(d, "{image: b.jpg}", false);
+  // light/ref, light/b, directions, stack; per env map cells, weights, relight, frames (no
+  // mask: no background; no ground truth: no truth).
+  CHECK(p.graph.nodes().size() == 8);
+  const core::Node* dirs = p.graph.find("directions");
+  REQUIRE(dirs != nullptr);
+  CHECK(dirs->kind == "collect_directions");
+  REQUIRE(dirs->inputs.size() == 1);
+  REQUIRE(dirs->inputs[0].refs.size() == 2);
+  CHECK(std::get<core::NodeOutputRef>(dirs->inputs[0].refs[0]).node == "light/ref");
+  CHECK(std::get<core::NodeOutputRef>(dirs->inputs[0].refs[1]).node == "light/b");
+  const core::Node* relight = p.graph.find("relight/env");
+  REQUIRE(relight != nullptr);
+  CHECK(p.graph.find("frames/env")->inputs.at(0).refs.at(0) ==
+        core::output_of("relight/env", relight->outputs.at(0)));
 }

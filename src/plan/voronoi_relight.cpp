@@ -1,0 +1,61 @@
+#include "plan/voronoi_relight.h"
+
+#include <set>
+
+#include "base/error.h"
+#include "plan/common.h"
+#include "plan/display.h"
+#include "plan/stack.h"
+#include "plan/truth.h"
+
+namespace relight::plan {
+
+using nlohmann::json;
+
+json integrate_params(const manifest::PipelineManifest& pipeline,
+                      const std::string& pipeline_name) {
+  json p = section(pipeline, "integrate");
+  if (p.contains("sigma") && !p["sigma"].is_number())
+    fail(
+        "{}: integrate.sigma must be a number of degrees for the {} pipeline (auto is for "
+        "office rooms), found {}",
+        where(pipeline, "integrate"), pipeline_name, p["sigma"].dump());
+  return p;
+}
+
+void add_voronoi_relighting(NodeBuilder& b, Plan& plan, const manifest::PipelineManifest& pipeline,
+                            const manifest::CaptureManifest& capture,
+                            const std::string& pipeline_name, const NodeHandle& directions,
+                            const NodeHandle& stack,
+                            const std::optional<std::filesystem::path>& truth_scale) {
+  json integ = integrate_params(pipeline, pipeline_name);
+  integ["rotations_deg"] = rotations_deg(pipeline);
+  if (pipeline.render.envmaps.empty())
+    fail("{}: render.envmaps is empty: give at least one lat-long env map",
+         pipeline.render.loc.str());
+  std::set<std::string> used;
+  for (const auto& env : pipeline.render.envmaps) {
+    const std::string e = env_name(env.value, used);
+    const std::string loc = env.loc.str();
+    const NodeHandle cells =
+        b.add("voronoi", "cells/" + e, working_resolution(pipeline),
+              {{"lights", {directions.out("directions")}}, {"envmap", {core::source(env.value)}}},
+              loc);
+    const NodeHandle w = b.add("integrate", "weights/" + e, integ,
+                               {{"lights", {directions.out("directions")}},
+                                {"cells", {cells.out("cells")}},
+                                {"envmap", {cells.out("envmap")}}},
+                               where(pipeline, "integrate"));
+    const NodeHandle r = b.add("relight", "relight/" + e, relight_params(pipeline),
+                               {{"stack", {stack.out("stack")}},
+                                {"weights", {w.out("weights")}},
+                                {"angles", {w.out("angles")}},
+                                {"pixels", pixels_of(stack)}},
+                               loc);
+    add_display_nodes(b, plan, pipeline, capture, e, loc, r.out("relit"), cells.out("envmap"));
+    b.publish(cells, "preview", "cells/" + e + ".png");
+    add_truth_nodes(b, pipeline, capture, e, cells.out("envmap"), w, r.out("relit"), truth_scale);
+  }
+}
+
+}  // namespace relight::plan

@@ -1,0 +1,102 @@
+// Graph shape of the office-room planner (src/plan/office_room.cpp, office_relight.cpp): HDR,
+// colour scaling and subtraction per condition, the lighting basis per env map, and which
+// nodes a param change reruns.
+#include "plan_test_util.h"
+
+using namespace plan_test;
+
+namespace {
+
+const char* kPipeline =
+    "pipeline: office_room\n"
+    "stages:\n  probe_unwrap: {resolution: 16}\n"
+    "render:\n  envmaps: [a.hdr]\n  rotations: 2\n";
+
+struct Office {
+  fs::path dir, capture;
+};
+
+Office office(const std::string& name) {
+  Office o{fresh_dir(name), {}};
+  synth::CaptureOptions opt;
+  opt.probe_width = 16;
+  opt.ball_size = 16;
+  o.capture = synth_capture(o.dir, synth::CaptureKind::office_room, 24, opt);
+  write_envmaps(o.dir);
+  return o;
+}
+
+}  // namespace
+
+TEST_CASE("office_room planner: per-condition processing and the basis per env map") {
+  const Office o = office("office_shape");
+  const plan::Plan p = plan_of(o.dir, kPipeline, o.capture);
+  const auto capture = manifest::load_capture(o.capture);
+  const std::size_t n = capture.conditions.size();
+  int tinted = 0, subtracted = 0, balls = 0;
+  for (const auto& c : capture.conditions) {
+    tinted += c.tinted.value ? 1 : 0;
+    // Overlaps subtract their half, every other condition but the dark room the dark room.
+    subtracted += c.overlap_of || c.role.value != manifest::Role::dark_room ? 1 : 0;
+    balls += c.probe && c.probe->format.value == manifest::ProbeFormat::mirror_ball ? 1 : 0;
+  }
+  REQUIRE(capture.dark_room() != nullptr);
+  const auto counts = kind_counts(p);
+  CHECK(ids_of_kind(p, "hdr_merge").size() >= n);  // objects, plus bracketed probes
+  CHECK(counts.at("probe_unwrap") == balls);
+  CHECK(counts.at("colour_scale") == tinted);
+  CHECK(counts.at("subtract") == 2 * subtracted);  // object and probe
+  CHECK(counts.at("stack") == 1);
+  CHECK(counts.at("lighting_basis") == 1);
+  CHECK(counts.at("relight") == 1);
+  CHECK(counts.at("frames") == 1);
+
+  // The stack reads each condition's processed image in condition order; the basis reads
+  // every processed probe (weights in probe units).
+  const auto stack_in = feeders(p, "stack", "images");
+  REQUIRE(stack_in.size() == n);
+  for (std::size_t k = 0; k < n; ++k) {
+    const auto& c = capture.conditions[k];
+    const std::string id = c.id.value;
+    const bool sub = c.overlap_of || c.role.value != manifest::Role::dark_room;
+    const std::string expect =
+        sub ? "sub/" + id + "/object" : (c.tinted.value ? "colour/" + id : "hdr/" + id);
+    CHECK(stack_in[k] == expect);
+  }
+  CHECK(feeders(p, "basis/a", "probes").size() == n);
+  CHECK(feeders(p, "relight/a", "weights") == std::vector<std::string>{"basis/a"});
+  CHECK(feeders(p, "relight/a", "stack") == std::vector<std::string>{"stack"});
+  CHECK(feeders(p, "background/a", "envmap") == std::vector<std::string>{"basis/a"});
+  const std::string ref = capture.reference()->id.value;
+  for (const auto& id : ids_of_kind(p, "colour_scale"))
+    CHECK(feeders(p, id, "reference") == std::vector<std::string>{"hdr/" + ref});
+}
+
+TEST_CASE("office_room planner: optimise when listed; what a param change reruns") {
+  const Office o = office("office_rerun");
+  const plan::Plan base = plan_of(o.dir, kPipeline, o.capture);
+  CHECK(ids_of_kind(base, "optimise").empty());
+  const std::string with_opt =
+      "pipeline: office_room\n"
+      "stages:\n  probe_unwrap: {resolution: 16}\n  optimise: {space: original}\n"
+      "render:\n  envmaps: [a.hdr]\n  rotations: 2\n";
+  const plan::Plan opt = plan_of(o.dir, with_opt, o.capture);
+  CHECK(ids_of_kind(opt, "optimise") == std::vector<std::string>{"optimise/a"});
+  CHECK(feeders(opt, "optimise/a", "weights") == std::vector<std::string>{"basis/a", "basis/a"});
+  CHECK(feeders(opt, "relight/a", "weights") == std::vector<std::string>{"optimise/a"});
+
+  // The exposure change: relight and what follows it only.
+  const auto exposure =
+      rerun(base, plan_of(o.dir, kPipeline, o.capture, {"render.exposure_stops=-1"}));
+  CHECK(kinds_of(base, exposure) ==
+        std::set<std::string>{"relight", "truth", "background", "frames", "evaluate"});
+  // A probe_unwrap param: the probes, their subtraction and everything reading probes, never
+  // an object image's HDR merge or the stack.
+  const auto unwrap = rerun(
+      base, plan_of(o.dir, kPipeline, o.capture, {"stages.probe_unwrap.resolution=8"}));
+  CHECK(kinds_of(base, unwrap).count("probe_unwrap"));
+  CHECK(unwrap.count("basis/a"));
+  CHECK_FALSE(unwrap.count("stack"));
+  for (const auto& id : ids_of_kind(base, "hdr_merge"))
+    if (id.rfind("hdr/", 0) == 0) CHECK_FALSE(unwrap.count(id));
+}
