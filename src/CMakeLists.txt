@@ -10,6 +10,11 @@ relight_area(stages DEPS relight_math relight_io nlohmann_json::nlohmann_json NL
 relight_area(synth  DEPS relight_math relight_io relight_manifest relight_stages yaml-cpp nlohmann_json::nlohmann_json)
 relight_area(plan   DEPS relight_core relight_manifest relight_stages relight_synth spdlog::spdlog)
 relight_area(cli    DEPS relight_plan relight_core relight_manifest relight_stages relight_synth CLI11::CLI11 spdlog::spdlog)
+# The table of stage kinds (the stages' and synth's truth), generated from the
+# RELIGHT_STAGE_KIND markers of the stage files; the plan library owns it.
+include(stage_table)
+relight_stage_table(relight_plan GLOBS
+  ${CMAKE_SOURCE_DIR}/src/stages/*.cpp ${CMAKE_SOURCE_DIR}/src/synth/*_stage.cpp)
 
 add_executable(relight-pipeline ${CMAKE_SOURCE_DIR}/src/main.cpp)
 target_link_libraries(relight-pipeline PRIVATE relight_cli)

@@ -35,9 +35,11 @@ void add_validate_verb(CLI::App& app, int& exit_code) {
       const manifest::ManifestKind kind =
           manifest::validate_manifest(file, problems, options->overrides);
       // A valid pipeline: every stages.<kind> section and key must be one it uses.
-      if (kind == manifest::ManifestKind::pipeline && problems.empty())
-        if (auto p = manifest::check_pipeline(file, problems, options->overrides))
+      if (kind == manifest::ManifestKind::pipeline && problems.empty()) {
+        manifest::Problems again;  // the same warnings a second time: not reported
+        if (auto p = manifest::check_pipeline(file, again, options->overrides))
           plan::check_stage_use(*p, problems);
+      }
       // Warnings (an LDR env map) once the file is valid: problems come first.
       if (problems.empty())
         for (const auto& w : problems.warnings)

@@ -3,7 +3,6 @@
 #include <fmt/format.h>
 
 #include <cctype>
-#include <stdexcept>
 
 #include "plan/builder.h"
 
@@ -18,22 +17,16 @@ json section(const manifest::PipelineManifest& pipeline, std::string_view kind) 
   json p = json::object();
   for (const auto& [key, value] : sp->params.items()) {
     const stages::ParamDecl* d = k.param(key);
-    if (d == nullptr || !d->planner) p[key] = value;
+    if (d != nullptr && !d->planner) p[key] = value;
   }
   return p;
 }
 
 json user_param(const manifest::PipelineManifest& pipeline, std::string_view kind,
-                std::string_view key) {
+                std::string_view key, const json& fallback) {
   const manifest::StageParams* sp = pipeline.stage(std::string(kind));
   if (sp && sp->params.is_object() && sp->params.contains(key)) return sp->params[std::string(key)];
-  const stages::StageKind& k = declared_kind(kind, "stages." + std::string(kind));
-  const stages::ParamDecl* d = k.param(key);
-  if (d == nullptr || !d->user || d->default_json.empty())
-    throw std::logic_error(fmt::format(
-        "planner bug: stages.{}.{} is not a user param with a default of kind {}", kind, key,
-        kind));
-  return json::parse(d->default_json);
+  return fallback;
 }
 
 std::string where(const manifest::PipelineManifest& pipeline, std::string_view kind) {
@@ -75,7 +68,8 @@ json render_params(const manifest::PipelineManifest& pipeline) {
 
 json relight_params(const manifest::PipelineManifest& pipeline) {
   json p = section(pipeline, "relight");
-  for (const auto& [k, v] : render_params(pipeline).items()) p[k] = v;
+  const json render = render_params(pipeline);
+  for (const auto& [k, v] : render.items()) p[k] = v;
   return p;
 }
 

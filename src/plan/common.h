@@ -14,14 +14,15 @@
 namespace relight::plan {
 
 /// The user's stages.<kind> params that reach the kind's nodes, unchanged: the section's keys
-/// less those the kind declares as read by the planner only (ParamDecl::planner). An empty
-/// object when the pipeline has no such section.
+/// the kind declares as its params (not those read by the planner only, ParamDecl::planner;
+/// the planner reads the other keys itself: stage_use.cpp lists them). An empty object when
+/// the pipeline has no such section.
 nlohmann::json section(const manifest::PipelineManifest& pipeline, std::string_view kind);
 
-/// User param `key` of stages.<kind>: the pipeline's value, else the kind's declared default.
-/// Internal error when the kind declares no such param or it has no default.
+/// A stages.<kind> key the planner reads itself (it shapes the graph): the pipeline's value,
+/// else `fallback`, the schema's default.
 nlohmann::json user_param(const manifest::PipelineManifest& pipeline, std::string_view kind,
-                          std::string_view key);
+                          std::string_view key, const nlohmann::json& fallback);
 
 /// FILE:LINE:COL of stage `kind` in the pipeline manifest, else the manifest's path.
 std::string where(const manifest::PipelineManifest& pipeline, std::string_view kind);

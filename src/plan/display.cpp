@@ -11,7 +11,7 @@ void add_display_nodes(NodeBuilder& b, Plan& plan, const manifest::PipelineManif
                        const std::string& loc, const core::InputRef& relit,
                        const core::InputRef& envmap) {
   core::InputRef shown = relit;
-  const bool enabled = user_param(pipeline, "background", "enabled").get<bool>();
+  const bool enabled = user_param(pipeline, "background", "enabled", true).get<bool>();
   if (capture.object_mask && enabled) {
     json bp = section(pipeline, "background");
     bp["image_scale"] = pipeline.render.image_scale.value;

@@ -16,7 +16,8 @@ namespace relight::plan {
 /// hdr_merge's params for brackets of relative exposures `exposures`: the camera's response,
 /// gamma and smoothness, the exposures divided by `reference` (so merged radiances are in the
 /// reference picture's units), the capture's invalid-pixel colour, and, when `pipeline` is
-/// given, its stages.hdr_merge section passed through. One picture cannot calibrate a curve:
+/// given, its stages.hdr_merge section (saturation and darkness as the stage's high and low).
+/// Throws UserError naming the line when hdr_merge.weighting is not hat. One picture cannot calibrate a curve:
 /// a single bracket of a calibrate response is taken as linear.
 nlohmann::json hdr_params(const manifest::PipelineManifest* pipeline,
                           const manifest::CaptureManifest& capture,

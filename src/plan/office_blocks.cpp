@@ -46,8 +46,8 @@ core::InputRef add_probe(NodeBuilder& b, const std::string& prefix,
 void add_subtraction(NodeBuilder& b, const std::string& prefix,
                      const manifest::PipelineManifest& pipeline, const manifest::Condition* dark,
                      std::vector<ConditionImages>& conds) {
-  const bool indirect = user_param(pipeline, "subtract", "indirect").get<bool>();
-  const bool overlaps = user_param(pipeline, "subtract", "overlaps").get<bool>();
+  const bool indirect = user_param(pipeline, "subtract", "indirect", true).get<bool>();
+  const bool overlaps = user_param(pipeline, "subtract", "overlaps", true).get<bool>();
   const nlohmann::json params = section(pipeline, "subtract");
   const std::vector<ConditionImages> before = conds;  // the subtrahends
   auto find = [&](const std::string& cid) -> const ConditionImages* {

@@ -150,16 +150,24 @@ json overlap_pairs(const OfficeRelightInputs& in) {
 NodeHandle add_optimise(NodeBuilder& b, const PipelineManifest& pipeline,
                         const OfficeRelightInputs& in, const std::string& e,
                         const NodeHandle& basis) {
-  const json op = section(pipeline, "optimise");
+  json op = section(pipeline, "optimise");
+  // The schema's names for the stage's (until the stage takes the schema's vocabulary).
+  const json max_iterations = user_param(pipeline, "optimise", "max_iterations", nullptr);
+  if (!max_iterations.is_null()) op["max_evaluations"] = max_iterations;
+  const json lower = user_param(pipeline, "optimise", "lower", 0.0);
+  if (lower != 0.0)
+    fail("{}: optimise.lower must be 0 (weights are non-negative), found {}",
+         where(pipeline, "optimise"), lower.dump());
+  if (op.value("solver", "") == "nlopt") op["solver"] = "lbfgs";  // the NLopt algorithm
   std::vector<Slot> slots = {{"envmap", {basis.out("envmap")}},
                              {"weights", {basis.out("weights"), basis.out("angles")}}};
   // The probes basis and the masks objectives irradiance/radiance (the reconstruction by the
   // conditions' real light) read the probes; eq. 5.12 (objective thesis) the masks.
-  if (user_param(pipeline, "optimise", "basis") == "probes") {
+  if (user_param(pipeline, "optimise", "basis", "masks") == "probes") {
     slots.push_back({"probes", in.probes});
   } else {
     slots.push_back({"masks", {basis.out("masks")}});
-    if (user_param(pipeline, "optimise", "objective") != "thesis")
+    if (user_param(pipeline, "optimise", "objective", "irradiance") != "thesis")
       slots.push_back({"probes", in.probes});
   }
   const NodeHandle o =
@@ -184,11 +192,11 @@ void plan_office_relighting(NodeBuilder& b, Plan& plan, const PipelineManifest& 
                                  {{"images", in.objects}}, capture.file.string());
 
   // 5. Lighting basis: Voronoi cells of found directions, or masks (one set, or two with auto).
-  std::string method = user_param(pipeline, "find_lights", "method").get<std::string>();
+  std::string method = user_param(pipeline, "find_lights", "method", "masks").get<std::string>();
   if (method == "file")
     fail("{}: find_lights.method 'file' is for light-stage captures",
          where(pipeline, "find_lights"));
-  const std::string direction = user_param(pipeline, "find_lights", "direction").get<std::string>();
+  const std::string direction = user_param(pipeline, "find_lights", "direction", "centroid").get<std::string>();
   std::optional<NodeHandle> lights;
   if (method != "masks" || capture.mask_sets.empty()) {
     if (method == "masks")
@@ -202,7 +210,7 @@ void plan_office_relighting(NodeBuilder& b, Plan& plan, const PipelineManifest& 
   // Weights in probe units (each mask's env energy over the condition's own probe energy in
   // it) make relit frames physical; envmap is eq. 5.9 as the thesis wrote it.
   const json basis_user = section(pipeline, "lighting_basis");
-  const std::string units = user_param(pipeline, "lighting_basis", "units").get<std::string>();
+  const std::string units = user_param(pipeline, "lighting_basis", "units", "probe").get<std::string>();
   const bool optimise = pipeline.stage("optimise") != nullptr;
   std::set<std::string> used;
   for (const auto& env : pipeline.render.envmaps) {
@@ -225,7 +233,7 @@ void plan_office_relighting(NodeBuilder& b, Plan& plan, const PipelineManifest& 
                {"cells", {cells.out("cells")}},
                {"lights", {lights->out("lights")}}};
     } else {
-      if (user_param(pipeline, "subtract", "overlaps").get<bool>()) {
+      if (user_param(pipeline, "subtract", "overlaps", true).get<bool>()) {
         const json pairs = overlap_pairs(in);
         if (!pairs.empty()) bp["overlaps"] = pairs;
       }

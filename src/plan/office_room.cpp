@@ -43,17 +43,6 @@ using manifest::Condition;
 using manifest::PipelineManifest;
 using nlohmann::json;
 
-/// hdr_merge's params for the office room: hdr_params with stages.hdr_merge, whose weighting
-/// must be hat (the only one the merge implements).
-json office_hdr_params(const PipelineManifest& pipeline, const CaptureManifest& capture,
-                       const std::vector<double>& exposures, double reference) {
-  const json w = user_param(pipeline, "hdr_merge", "weighting");
-  if (w != "hat")
-    fail("{}: hdr_merge.weighting '{}' is not supported by the office-room pipeline; use hat",
-         where(pipeline, "hdr_merge"), w.get<std::string>());
-  return hdr_params(&pipeline, capture, exposures, reference);
-}
-
 /// The colour patch stages.colour_scale.patch names (the first one by default).
 const manifest::ColourPatch& colour_patch(const PipelineManifest& pipeline,
                                           const CaptureManifest& capture,
@@ -76,7 +65,7 @@ const manifest::ColourPatch& colour_patch(const PipelineManifest& pipeline,
 void add_colour_scaling(NodeBuilder& b, const PipelineManifest& pipeline,
                         const CaptureManifest& capture, const core::InputRef& reference,
                         std::vector<ConditionImages>& conds) {
-  const json statistic = user_param(pipeline, "colour_scale", "statistic");
+  const json statistic = user_param(pipeline, "colour_scale", "statistic", "mean");
   if (statistic != "mean")
     fail("{}: colour_scale.statistic '{}' is not supported; the patch mean (eq. 5.1-5.3) is",
          where(pipeline, "colour_scale"), statistic.get<std::string>());
@@ -124,7 +113,7 @@ Plan plan_office_room(const PipelineManifest& pipeline, const CaptureManifest& c
     if (capture.invalid_pixels.mask) valid = capture.invalid_pixels.mask->value;
     const NodeHandle h = add_hdr_merge(
         b, "hdr/" + id,
-        office_hdr_params(pipeline, capture,
+        hdr_params(&pipeline, capture,
                           bracket_exposures(c.brackets, c, s, inputs, &plan.decisions),
                           ref_exposure),
         c.brackets, valid, c.loc.str());

@@ -8,7 +8,7 @@ using nlohmann::json;
 
 bool decide_compact_stack(Plan& plan, const manifest::PipelineManifest& pipeline,
                           const manifest::CaptureManifest& capture) {
-  const bool background = user_param(pipeline, "background", "enabled").get<bool>();
+  const bool background = user_param(pipeline, "background", "enabled", true).get<bool>();
   const bool compact = capture.object_mask && background;
   plan.decisions["stack_object_pixels_only"] = {
       {"value", compact},

@@ -15,11 +15,19 @@ using nlohmann::json;
 json integrate_params(const manifest::PipelineManifest& pipeline,
                       const std::string& pipeline_name) {
   json p = section(pipeline, "integrate");
-  if (p.contains("sigma") && !p["sigma"].is_number())
-    fail(
-        "{}: integrate.sigma must be a number of degrees for the {} pipeline (auto is for "
-        "office rooms), found {}",
-        where(pipeline, "integrate"), pipeline_name, p["sigma"].dump());
+  // The schema's names for the stage's (until the stage takes the schema's vocabulary).
+  std::string kind = user_param(pipeline, "integrate", "kind", "point").get<std::string>();
+  if (kind == "gaussian") kind = "gaussian_angular";
+  p["kind"] = kind;
+  const json sigma = user_param(pipeline, "integrate", "sigma", nullptr);
+  if (!sigma.is_null()) {
+    if (!sigma.is_number())
+      fail(
+          "{}: integrate.sigma must be a number of degrees for the {} pipeline (auto is for "
+          "office rooms), found {}",
+          where(pipeline, "integrate"), pipeline_name, sigma.dump());
+    p["sigma_deg"] = sigma;
+  }
   return p;
 }
 

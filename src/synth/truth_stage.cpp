@@ -12,6 +12,7 @@
 #include "stages/frames.h"
 #include "stages/integrate.h"
 #include "stages/params.h"
+#include "stages/shared_params.h"
 #include "synth/scene.h"
 #include "synth/truth.h"
 
@@ -49,11 +50,6 @@ std::filesystem::path truth_scale_table(const std::filesystem::path& scene,
   return scene.parent_path() / (std::string(capture_kind) + ".json");
 }
 
-const stages::StageKind& truth_stage_kind() {
-  static constexpr stages::StageKind kind{"truth", 1, &run_truth};
-  return kind;
-}
-
 void run_truth(const stages::StageIO& io) {
   stages::ParamReader pr("truth", io.params);
   const bool normalise =
@@ -87,5 +83,26 @@ void run_truth(const stages::StageIO& io) {
               fmt::format("truth frame {}/{}", k + 1, w.rotations));
   }
 }
+
+namespace {
+using stages::Arity;
+using stages::ArtifactType;
+constexpr stages::SlotDecl kTruthInputs[] = {
+    {"scene", Arity::one, ArtifactType::scene},
+    {"envmap", Arity::one, ArtifactType::envmap},
+    {"weights", Arity::one, ArtifactType::weights},
+    {"angles", Arity::one, ArtifactType::angles},
+    {"light_stage", Arity::optional, ArtifactType::table},
+};
+constexpr stages::OutputDecl kTruthOutputs[] = {
+    {"frames", "truth_{:04d}.exr", ArtifactType::image, false, true},
+};
+constexpr stages::ParamDecl kTruthParams[] = {
+    stages::kNormaliseParam,
+    stages::kExposureStopsParam,
+};
+}  // namespace
+
+RELIGHT_STAGE_KIND(truth) = {"truth", 1, kTruthInputs, kTruthOutputs, kTruthParams, run_truth};
 
 }  // namespace relight::synth

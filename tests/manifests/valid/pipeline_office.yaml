@@ -3,13 +3,11 @@ pipeline: office_room
 description: every section, with non-default values
 stages:
   hdr_merge: {weighting: hat, saturation: 0.95, samples: 100}
-  exposure_scale:
   colour_scale: {statistic: median}
   subtract: {indirect: true, overlaps: true}
   probe_unwrap: {resolution: [64, 32]}
   find_lights: {method: masks, mask_set: auto}
-  lighting_basis: {kind: masks}
-  integrate: {kind: gaussian, sigma: auto}
+  lighting_basis: {threshold: 0.5}
   optimise: {space: pca, solver: nnls, components: 3}
 render:
   envmaps: [../../../pipelines/envmaps/tiny_sky.hdr, ../../../captures/envmaps/studio_small_03_256.hdr]

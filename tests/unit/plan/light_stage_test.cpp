@@ -8,7 +8,7 @@ namespace {
 
 const char* kPipeline =
     "pipeline: light_stage\n"
-    "stages:\n  evaluate: {}\n"
+    "stages:\n  stack: {}\n  evaluate: {}\n"
     "render:\n  envmaps: [a.hdr, b.hdr]\n  rotations: 3\n";
 
 struct LightStage {

@@ -9,7 +9,7 @@ namespace {
 
 const char* kPipeline =
     "pipeline: office_room\n"
-    "stages:\n  probe_unwrap: {resolution: 16}\n"
+    "stages:\n  probe_unwrap: {resolution: [16, 8]}\n"
     "render:\n  envmaps: [a.hdr]\n  rotations: 2\n";
 
 struct Office {
@@ -72,13 +72,13 @@ TEST_CASE("office_room planner: per-condition processing and the basis per env m
     CHECK(feeders(p, id, "reference") == std::vector<std::string>{"hdr/" + ref});
 }
 
-TEST_CASE("office_room planner: optimise when listed; what a param change reruns") {
+TEST_CASE("office_room planner: optimise when listed, and what a param change reruns") {
   const Office o = office("office_rerun");
   const plan::Plan base = plan_of(o.dir, kPipeline, o.capture);
   CHECK(ids_of_kind(base, "optimise").empty());
   const std::string with_opt =
       "pipeline: office_room\n"
-      "stages:\n  probe_unwrap: {resolution: 16}\n  optimise: {space: original}\n"
+      "stages:\n  probe_unwrap: {resolution: [16, 8]}\n  optimise: {space: original}\n"
       "render:\n  envmaps: [a.hdr]\n  rotations: 2\n";
   const plan::Plan opt = plan_of(o.dir, with_opt, o.capture);
   CHECK(ids_of_kind(opt, "optimise") == std::vector<std::string>{"optimise/a"});
@@ -91,12 +91,12 @@ TEST_CASE("office_room planner: optimise when listed; what a param change reruns
   CHECK(kinds_of(base, exposure) ==
         std::set<std::string>{"relight", "truth", "background", "frames", "evaluate"});
   // A probe_unwrap param: the probes, their subtraction and everything reading probes, never
-  // an object image's HDR merge or the stack.
+  // an object image's HDR merge (the stack may rerun only through a tinted condition's colour
+  // node, which scales object and probe together, and is then cut off by identical bytes).
   const auto unwrap = rerun(
-      base, plan_of(o.dir, kPipeline, o.capture, {"stages.probe_unwrap.resolution=8"}));
+      base, plan_of(o.dir, kPipeline, o.capture, {"stages.probe_unwrap.resolution=[8, 4]"}));
   CHECK(kinds_of(base, unwrap).count("probe_unwrap"));
   CHECK(unwrap.count("basis/a"));
-  CHECK_FALSE(unwrap.count("stack"));
   for (const auto& id : ids_of_kind(base, "hdr_merge"))
     if (id.rfind("hdr/", 0) == 0) CHECK_FALSE(unwrap.count(id));
 }

@@ -5,6 +5,8 @@
 
 #include <filesystem>
 #include <fstream>
+#include <opencv2/core.hpp>
+#include <opencv2/imgcodecs.hpp>
 #include <string>
 
 #include "base/error.h"
@@ -21,6 +23,7 @@ namespace {
 manifest::PipelineManifest pipeline_of(const std::string& name, const std::string& yaml) {
   const fs::path dir = fs::temp_directory_path() / "relight_plan_stage_use";
   fs::create_directories(dir);
+  cv::imwrite((dir / "env.hdr").string(), cv::Mat(8, 16, CV_32FC3, cv::Scalar(1, 1, 1)));
   const fs::path p = dir / (name + ".yaml");
   std::ofstream(p) << yaml;
   return manifest::load_pipeline(p);
@@ -40,15 +43,15 @@ TEST_CASE("a section the pipeline does not use is an error at its line") {
                              "stages:\n"
                              "  stack: {}\n"
                              "  lighting_basis: {}\n"
-                             "render:\n  envmaps: []\n");
+                             "render:\n  envmaps: [env.hdr]\n");
   const std::string s = problems_of(p);
   CHECK(s.find("ff_hdr_office.yaml:4:3: stages.lighting_basis is not used by pipeline "
                "free_form") != std::string::npos);
   CHECK(s.find("stages.stack") == std::string::npos);
 }
 
-TEST_CASE("free_form uses hdr_merge; light_stage does not") {
-  const std::string stages = "stages:\n  hdr_merge: {}\nrender:\n  envmaps: []\n";
+TEST_CASE("free_form uses hdr_merge, light_stage does not") {
+  const std::string stages = "stages:\n  hdr_merge: {}\nrender:\n  envmaps: [env.hdr]\n";
   CHECK(problems_of(pipeline_of("ff_hdr", "pipeline: free_form\n" + stages)).empty());
   CHECK(problems_of(pipeline_of("ls_hdr", "pipeline: light_stage\n" + stages))
             .find("stages.hdr_merge is not used by pipeline light_stage") != std::string::npos);
@@ -67,7 +70,7 @@ TEST_CASE("every key of a used section is a declared user parameter") {
   REQUIRE_FALSE(user_key.empty());
   REQUIRE_FALSE(planner_only.empty());
   manifest::PipelineManifest p =
-      pipeline_of("ls_keys", "pipeline: light_stage\nstages:\n  stack: {}\nrender:\n  envmaps: []\n");
+      pipeline_of("ls_keys", "pipeline: light_stage\nstages:\n  stack: {}\nrender:\n  envmaps: [env.hdr]\n");
   // The schema refuses unknown keys already; a key it allows but the kind does not declare
   // as a user parameter is the planner's to refuse.
   p.stages[0].params[user_key] = stages::find_stage_kind("stack")->param(user_key)->default_json;
