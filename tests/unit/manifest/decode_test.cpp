@@ -2,9 +2,12 @@
 #include <doctest/doctest.h>
 
 #include <filesystem>
+#include <fstream>
+#include <string>
 #include <numbers>
 
 #include "base/error.h"
+#include "base/files.h"
 #include "manifest/capture.h"
 #include "manifest/pipeline.h"
 
@@ -81,8 +84,24 @@ TEST_CASE("load_capture throws every problem at once, each with FILE:LINE:COL") 
   }
 }
 
+namespace {
+// The valid office pipeline with an integrate section (which the office-room planner does not
+// use, so the valid corpus leaves it out; decoding keeps any stage's params).
+fs::path office_with_integrate() {
+  std::string text = relight::read_file_text(repo() / "tests/manifests/valid/pipeline_office.yaml");
+  const auto at = text.find("stages:\n");
+  REQUIRE(at != std::string::npos);
+  text.insert(at + 8, "  integrate: {kind: gaussian, sigma: auto}\n");
+  for (auto up = text.find("../../../"); up != std::string::npos; up = text.find("../../../"))
+    text.replace(up, 9, repo().string() + "/");  // paths from the corpus folder, made absolute
+  const fs::path file = fs::temp_directory_path() / "relight_decode_pipeline_office.yaml";
+  std::ofstream(file) << text;
+  return file;
+}
+}  // namespace
+
 TEST_CASE("a pipeline decodes with its overrides and keeps param locations") {
-  const fs::path file = repo() / "tests/manifests/valid/pipeline_office.yaml";
+  const fs::path file = office_with_integrate();
   PipelineManifest p = load_pipeline(file, {"render.rotations=4", "stages.integrate.sigma=12"});
   CHECK(p.kind.value == PipelineKind::office_room);
   REQUIRE(p.render.rotations.value.size() == 4);
@@ -100,7 +119,7 @@ TEST_CASE("a pipeline decodes with its overrides and keeps param locations") {
 }
 
 TEST_CASE("a bad override is reported with the --set text") {
-  const fs::path file = repo() / "tests/manifests/valid/pipeline_office.yaml";
+  const fs::path file = office_with_integrate();
   Problems problems;
   auto p = check_pipeline(file, problems, {"render.rotatoins=360", "stages.integrate.sigma=-3"});
   CHECK(!p.has_value());
