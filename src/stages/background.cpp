@@ -7,17 +7,22 @@
 #include <cmath>
 #include <nlohmann/json.hpp>
 
+#include "artifacts/frames.h"
 #include "base/error.h"
 #include "base/files.h"
 #include "io/image_io.h"
 #include "math/latlong.h"
 #include "math/sphere.h"
-#include "stages/frames.h"
 #include "stages/image_scale.h"
 #include "stages/params.h"
 #include "stages/shared_params.h"
 
 namespace relight::stages {
+
+using artifacts::FrameSet;
+using artifacts::read_frame_scales;
+using artifacts::read_frame_set;
+using artifacts::write_frame_set_index;
 
 math::Vec3 background_direction(double x, double y, int width, int height, double fov_deg) {
   assert(fov_deg > 0 && fov_deg < 180);
@@ -64,33 +69,42 @@ Image object_mask_from_image(const Image& mask, int width, int height, const std
   return m;
 }
 
-std::vector<double> read_frame_scales(const std::filesystem::path& dir, std::size_t count) {
-  const auto index = dir / "frames.json";
-  nlohmann::json j;
-  try {
-    j = nlohmann::json::parse(read_file_text(index));
-  } catch (const nlohmann::json::exception& e) {
-    fail("{}: not JSON: {}", index.string(), e.what());
-  }
-  std::vector<double> scale(count, 1.0);
-  if (!j.is_object() || !j.contains("scale")) return scale;
-  const auto& s = j["scale"];
-  if (!s.is_array() || s.size() != count)
-    fail("{}: 'scale' must be a list of {} numbers (one per frame), found {}", index.string(),
-         count, s.dump().substr(0, 80));
-  for (std::size_t k = 0; k < count; ++k) {
-    if (!s[k].is_number() || !std::isfinite(s[k].get<double>()) || s[k].get<double>() <= 0)
-      fail("{}: scale of frame {} must be a finite positive number, found {}", index.string(), k,
-           s[k].dump());
-    scale[k] = s[k].get<double>();
-  }
-  return scale;
-}
+namespace {
+constexpr SlotDecl kBackgroundInputs[] = {
+    {"relit", Arity::one, ArtifactType::frames},
+    {"envmap", Arity::one, ArtifactType::envmap},
+    {"mask", Arity::one, ArtifactType::image},
+};
+constexpr OutputDecl kBackgroundOutputs[] = {
+    {"frames", "frames/", ArtifactType::frames},
+};
+constexpr ParamDecl kBackgroundParams[] = {
+    {.name = "enabled",
+     .type = ParamType::boolean,
+     .default_json = R"(true)",
+     .user = true,
+     .doc = "Composite the env map behind the object.",
+     .planner = true},
+    {.name = "fov_deg",
+     .type = ParamType::number,
+     .default_json = R"(53.13010235415598)",
+     .lo = 0.0,
+     .hi = 180.0,
+     .lo_open = true,
+     .hi_open = true,
+     .user = true,
+     .doc = "Horizontal field of view of the background's pinhole, degrees."},
+    kImageScaleParam,
+};
+}  // namespace
+
+RELIGHT_STAGE_KIND(background) = {
+    "background", 2, kBackgroundInputs, kBackgroundOutputs, kBackgroundParams, run_background};
 
 void run_background(const StageIO& io) {
-  ParamReader p("background", io.params);
-  const double fov = p.number_in("fov_deg", kThesisBackgroundFovDeg, 1.0, 179.0);
-  const double image_scale = image_scale_param(p, "background");
+  ParamReader p(relight_stage_kind_background, io.params);
+  const double fov = p.number("fov_deg");
+  const double image_scale = image_scale_param(p);
   p.finish();
   const FrameSet in = read_frame_set(io.input("relit"));
   const Image env = io::read_image(io.input("envmap"));
@@ -118,29 +132,5 @@ void run_background(const StageIO& io) {
   }
   write_frame_set_index(dir, in.angles_deg);
 }
-
-namespace {
-constexpr SlotDecl kBackgroundInputs[] = {
-    {"relit", Arity::one, ArtifactType::frames},
-    {"envmap", Arity::one, ArtifactType::envmap},
-    {"mask", Arity::one, ArtifactType::image},
-};
-constexpr OutputDecl kBackgroundOutputs[] = {
-    {"frames", "frames/", ArtifactType::frames},
-};
-constexpr ParamDecl kBackgroundParams[] = {
-    {.name = "fov_deg",
-     .type = ParamType::number,
-     .default_json = R"(53.13010235415598)",
-     .lo = 1.0,
-     .hi = 179.0,
-     .user = true,
-     .doc = "Horizontal field of view of the background's pinhole, degrees."},
-    kImageScaleParam,
-};
-}  // namespace
-
-RELIGHT_STAGE_KIND(background) = {
-    "background", 2, kBackgroundInputs, kBackgroundOutputs, kBackgroundParams, run_background};
 
 }  // namespace relight::stages

@@ -16,35 +16,10 @@
 
 namespace relight::stages {
 
-std::string frame_file_name(int k, const std::string& extension) {
-  return fmt::format("{:04d}{}", k, extension);
-}
-
-FrameSet read_frame_set(const std::filesystem::path& dir) {
-  const auto index = dir / "frames.json";
-  FrameSet fs;
-  try {
-    fs.angles_deg =
-        nlohmann::json::parse(read_file_text(index)).at("angles_deg").get<std::vector<double>>();
-  } catch (const nlohmann::json::exception& e) {
-    fail("{}: expected {{\"angles_deg\": [...]}}: {}", index.string(), e.what());
-  }
-  if (fs.angles_deg.empty()) fail("{}: no frames", index.string());
-  for (std::size_t k = 0; k < fs.angles_deg.size(); ++k) {
-    auto f = dir / frame_file_name(static_cast<int>(k), ".exr");
-    if (!std::filesystem::exists(f))
-      fail("{}: frame {} of {} is missing", f.string(), k, fs.angles_deg.size());
-    fs.files.push_back(f);
-  }
-  return fs;
-}
-
-void write_frame_set_index(const std::filesystem::path& dir,
-                           const std::vector<double>& angles_deg) {
-  nlohmann::json j;
-  j["angles_deg"] = angles_deg;
-  write_file_atomic(dir / "frames.json", j.dump(1));
-}
+using artifacts::frame_file_name;
+using artifacts::FrameSet;
+using artifacts::read_frame_set;
+using artifacts::write_frame_set_index;
 
 namespace {
 
@@ -111,14 +86,66 @@ void encode_video(const std::string& png_pattern, const std::filesystem::path& v
   if (!ok) fail("{}: ffmpeg failed to encode the frames: {}", video.string(), output);
 }
 
+namespace {
+constexpr SlotDecl kFramesInputs[] = {
+    {"frames", Arity::one, ArtifactType::frames},
+};
+constexpr OutputDecl kFramesOutputs[] = {
+    {"frames", "frames/", ArtifactType::frames},
+};
+constexpr ParamDecl kFramesParams[] = {
+    {.name = "exr",
+     .type = ParamType::choice,
+     .default_json = R"("half")",
+     .choices = "half|float",
+     .doc = "EXR storage of the frames (outputs.exr)."},
+    {.name = "png",
+     .type = ParamType::boolean,
+     .default_json = R"(true)",
+     .doc = "Write a tone-mapped PNG per frame (outputs.png)."},
+    {.name = "display_stops",
+     .type = ParamType::number,
+     .default_json = R"(0)",
+     .lo = -30.0,
+     .hi = 30.0,
+     .doc = "Exposure of the PNGs, stops."},
+    {.name = "contact_sheet",
+     .type = ParamType::boolean,
+     .default_json = R"(true)",
+     .doc = "Write the contact sheet (outputs.contact_sheet)."},
+    {.name = "video",
+     .type = ParamType::choice,
+     .default_json = R"("auto")",
+     .choices = "auto|yes|no",
+     .doc = "Encode a video (outputs.video)."},
+    {.name = "fps",
+     .type = ParamType::integer,
+     .default_json = R"(30)",
+     .lo = 1,
+     .hi = 240,
+     .user = true,
+     .doc = "Frames per second of the video."},
+    {.name = "tone_map",
+     .type = ParamType::choice,
+     .default_json = R"("srgb")",
+     .choices = "srgb|reinhard",
+     .user = true,
+     .doc = "srgb (clamp + sRGB curve); the frames are always srgb, whatever this says.",
+     .planner = true},
+};
+}  // namespace
+
+RELIGHT_STAGE_KIND(frames) = {"frames",      1,         kFramesInputs, kFramesOutputs,
+                              kFramesParams, run_frames};
+
 void run_frames(const StageIO& io) {
-  ParamReader p("frames", io.params);
-  const bool half = p.choice("exr", "half", {"half", "float"}) == "half";
-  const bool png = p.boolean("png", true);
-  const double stops = p.number_in("display_stops", 0.0, -30.0, 30.0);
-  const bool sheet = p.boolean("contact_sheet", true);
-  const std::string video = p.choice("video", "auto", {"auto", "yes", "no"});
-  const int fps = p.integer_in("fps", 30, 24, 240);
+  ParamReader p(relight_stage_kind_frames, io.params);
+  const bool half = p.choice("exr") == "half";
+  const bool png = p.boolean("png");
+  const double stops = p.number("display_stops");
+  const bool sheet = p.boolean("contact_sheet");
+  const std::string video = p.choice("video");
+  const int fps = p.integer("fps");
   p.finish();
   const FrameSet in = read_frame_set(io.input("frames"));
   const int n = static_cast<int>(in.files.size());
@@ -155,50 +182,5 @@ void run_frames(const StageIO& io) {
   }
   write_frame_set_index(dir, in.angles_deg);
 }
-
-namespace {
-constexpr SlotDecl kFramesInputs[] = {
-    {"frames", Arity::one, ArtifactType::frames},
-};
-constexpr OutputDecl kFramesOutputs[] = {
-    {"frames", "frames/", ArtifactType::frames},
-};
-constexpr ParamDecl kFramesParams[] = {
-    {.name = "exr",
-     .type = ParamType::choice,
-     .default_json = R"("half")",
-     .choices = "half|float",
-     .doc = "EXR storage of the frames (outputs.exr)."},
-    {.name = "png",
-     .type = ParamType::boolean,
-     .default_json = R"(true)",
-     .doc = "Write a tone-mapped PNG per frame (outputs.png)."},
-    {.name = "display_stops",
-     .type = ParamType::number,
-     .default_json = R"(0)",
-     .lo = -30.0,
-     .hi = 30.0,
-     .doc = "Exposure of the PNGs, stops."},
-    {.name = "contact_sheet",
-     .type = ParamType::boolean,
-     .default_json = R"(true)",
-     .doc = "Write the contact sheet (outputs.contact_sheet)."},
-    {.name = "video",
-     .type = ParamType::choice,
-     .default_json = R"("auto")",
-     .choices = "auto|yes|no",
-     .doc = "Encode a video (outputs.video)."},
-    {.name = "fps",
-     .type = ParamType::integer,
-     .default_json = R"(30)",
-     .lo = 24,
-     .hi = 240,
-     .user = true,
-     .doc = "Frames per second of the video."},
-};
-}  // namespace
-
-RELIGHT_STAGE_KIND(frames) = {"frames",      1,         kFramesInputs, kFramesOutputs,
-                              kFramesParams, run_frames};
 
 }  // namespace relight::stages

@@ -9,9 +9,18 @@
 #include "io/image_io.h"
 #include "math/latlong.h"
 #include "stages/params.h"
+#include "stages/voronoi.h"
 #include "stages/shared_params.h"
 
 namespace relight::stages {
+
+using artifacts::CellMap;
+using artifacts::LightSet;
+using artifacts::read_cell_map;
+using artifacts::read_light_set;
+using artifacts::Weights;
+using artifacts::write_weights;
+
 namespace {
 
 /// Per-pixel factor of the integration kind for pixels sampled at offset u_offset, each
@@ -150,61 +159,47 @@ Weights weights_rotating_map(const Image& envmap, const LightSet& lights,
   return wt;
 }
 
-void write_weights(const std::filesystem::path& dir, const Weights& weights) {
-  std::vector<float> v(weights.w.size());
-  for (std::size_t q = 0; q < v.size(); ++q) {
-    v[q] = static_cast<float>(weights.w[q]);
-    if (!std::isfinite(v[q]))
-      fail("{}: weight {} is not finite ({})", (dir / "weights.rla").string(), q, weights.w[q]);
-  }
-  io::ArrayHeader h{io::DType::f32,
-                    {static_cast<std::uint64_t>(weights.rotations),
-                     static_cast<std::uint64_t>(weights.lights), 3}};
-  io::write_array(dir / "weights.rla", h, v.data());
-  nlohmann::json j;
-  j["angles_deg"] = weights.angles_deg;
-  write_file_atomic(dir / "weights.json", j.dump(1));
-}
-
-Weights read_weights(const std::filesystem::path& rla, const std::filesystem::path& json) {
-  io::MappedArray a(rla);
-  if (a.dtype() != io::DType::f32 || a.shape().size() != 3 || a.shape()[2] != 3)
-    fail("{}: expected an f32 array [rotations, lights, 3]", rla.string());
-  Weights wt;
-  wt.rotations = static_cast<int>(a.shape()[0]);
-  wt.lights = static_cast<int>(a.shape()[1]);
-  wt.w.assign(a.f32(), a.f32() + a.element_count());
-  nlohmann::json j;
-  try {
-    j = nlohmann::json::parse(read_file_text(json));
-    wt.angles_deg = j.at("angles_deg").get<std::vector<double>>();
-  } catch (const nlohmann::json::exception& e) {
-    fail("{}: expected {{\"angles_deg\": [...]}}: {}", json.string(), e.what());
-  }
-  if (static_cast<int>(wt.angles_deg.size()) != wt.rotations)
-    fail("{}: {} angles for {} rotations in {}", json.string(), wt.angles_deg.size(), wt.rotations,
-         rla.string());
-  return wt;
-}
-
 IntegrateOptions read_integrate_options(ParamReader& p) {
   IntegrateOptions o;
-  const std::string kind =
-      p.choice("kind", "point", {"point", "gaussian_pixel", "gaussian_angular"});
+  const std::string kind = p.choice("kind");  // gaussian is gaussian_angular
   o.kind = kind == "point"            ? IntegrationKind::point
            : kind == "gaussian_pixel" ? IntegrationKind::gaussian_pixel
                                       : IntegrationKind::gaussian_angular;
-  o.pixel_variance = p.number_in("variance", 300.0, 1e-6, 1e12);
-  o.angular_sigma = p.number_in("sigma_deg", 5.0, 1e-3, 1e6) * math::kPi / 180.0;
-  const std::string use = p.choice("intensities", "divide", {"divide", "multiply", "ignore"});
+  o.pixel_variance = p.number("variance");
+  o.angular_sigma = p.number("sigma") * math::kPi / 180.0;
+  const std::string use = p.choice("intensities");
   o.intensities = use == "divide"     ? IntensityUse::divide
                   : use == "multiply" ? IntensityUse::multiply
                                       : IntensityUse::ignore;
   return o;
 }
 
+namespace {
+constexpr SlotDecl kIntegrateInputs[] = {
+    {"lights", Arity::one, ArtifactType::directions},
+    {"cells", Arity::one, ArtifactType::cells},
+    {"envmap", Arity::one, ArtifactType::envmap},
+};
+constexpr OutputDecl kIntegrateOutputs[] = {
+    {"weights", "weights.rla", ArtifactType::weights},
+    {"angles", "weights.json", ArtifactType::angles},
+};
+constexpr ParamDecl kIntegrateParams[] = {
+    user_param(kIntegrationKindParam),
+    user_param(kIntegrationVarianceParam),
+    user_param(kIntegrationSigmaParam),
+    user_param(kIntegrationIntensitiesParam),
+    {.name = "rotations_deg",
+     .type = ParamType::array,
+     .doc = "Rotations of the env map about +y, degrees (render.rotations)."},
+};
+}  // namespace
+
+RELIGHT_STAGE_KIND(integrate) = {
+    "integrate", 1, kIntegrateInputs, kIntegrateOutputs, kIntegrateParams, run_integrate};
+
 void run_integrate(const StageIO& io) {
-  ParamReader p("integrate", io.params);
+  ParamReader p(relight_stage_kind_integrate, io.params);
   const IntegrateOptions o = read_integrate_options(p);
   std::vector<double> angles{0.0};
   const auto& r = p.raw("rotations_deg");
@@ -231,29 +226,5 @@ void run_integrate(const StageIO& io) {
   Weights wt = integrate_weights(env, lights, angles, o, &cells);
   write_weights(io.output_dir, wt);
 }
-
-namespace {
-constexpr SlotDecl kIntegrateInputs[] = {
-    {"lights", Arity::one, ArtifactType::directions},
-    {"cells", Arity::one, ArtifactType::cells},
-    {"envmap", Arity::one, ArtifactType::envmap},
-};
-constexpr OutputDecl kIntegrateOutputs[] = {
-    {"weights", "weights.rla", ArtifactType::weights},
-    {"angles", "weights.json", ArtifactType::angles},
-};
-constexpr ParamDecl kIntegrateParams[] = {
-    kIntegrationKindParam,
-    kIntegrationVarianceParam,
-    kIntegrationSigmaParam,
-    kIntegrationIntensitiesParam,
-    {.name = "rotations_deg",
-     .type = ParamType::array,
-     .doc = "Rotations of the env map about +y, degrees (render.rotations)."},
-};
-}  // namespace
-
-RELIGHT_STAGE_KIND(integrate) = {
-    "integrate", 1, kIntegrateInputs, kIntegrateOutputs, kIntegrateParams, run_integrate};
 
 }  // namespace relight::stages
