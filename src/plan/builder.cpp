@@ -80,13 +80,12 @@ const stages::OutputDecl* output_by_file(const stages::StageKind& producer,
 
 /// Whether an output of type `from` may feed a slot of type `to`: the same type; an env map
 /// and an image are both linear images; a folder of frames is a list of images (evaluate's
-/// truth may be another method's frames); optimise's "weights" slot takes the weights with
-/// their angles (weights.rla and weights.json) as one list.
+/// truth may be another method's frames).
 bool type_fits(stages::ArtifactType from, stages::ArtifactType to) {
   using T = stages::ArtifactType;
   const auto image_like = [](T t) { return t == T::image || t == T::envmap; };
   return from == to || (image_like(from) && image_like(to)) ||
-         (from == T::frames && to == T::image) || (from == T::angles && to == T::weights);
+         (from == T::frames && to == T::image);
 }
 
 /// Checks one slot of node `id` against its declaration.

@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <cctype>
+#include <stdexcept>
 
 #include "plan/builder.h"
 
@@ -27,6 +28,16 @@ json user_param(const manifest::PipelineManifest& pipeline, std::string_view kin
   const manifest::StageParams* sp = pipeline.stage(std::string(kind));
   if (sp && sp->params.is_object() && sp->params.contains(key)) return sp->params[std::string(key)];
   return fallback;
+}
+
+json user_param(const manifest::PipelineManifest& pipeline, std::string_view kind,
+                std::string_view key) {
+  const stages::StageKind& k = declared_kind(kind, "stages." + std::string(kind));
+  const stages::ParamDecl* d = k.param(key);
+  if (d == nullptr || d->default_json.empty())
+    throw std::logic_error(
+        fmt::format("planner bug: stage kind {} declares no default for param '{}'", kind, key));
+  return user_param(pipeline, kind, key, json::parse(d->default_json));
 }
 
 std::string where(const manifest::PipelineManifest& pipeline, std::string_view kind) {

@@ -15,14 +15,19 @@ namespace relight::plan {
 
 /// The user's stages.<kind> params that reach the kind's nodes, unchanged: the section's keys
 /// the kind declares as its params (not those read by the planner only, ParamDecl::planner;
-/// the planner reads the other keys itself: stage_use.cpp lists them). An empty object when
-/// the pipeline has no such section.
+/// the planner reads those itself with user_param). An empty object when the pipeline has no
+/// such section.
 nlohmann::json section(const manifest::PipelineManifest& pipeline, std::string_view kind);
 
 /// A stages.<kind> key the planner reads itself (it shapes the graph): the pipeline's value,
 /// else `fallback`, the schema's default.
 nlohmann::json user_param(const manifest::PipelineManifest& pipeline, std::string_view kind,
                           std::string_view key, const nlohmann::json& fallback);
+
+/// A stages.<kind> key the planner reads itself: the pipeline's value, else the default the
+/// kind declares for it (internal error when the kind declares no default for `key`).
+nlohmann::json user_param(const manifest::PipelineManifest& pipeline, std::string_view kind,
+                          std::string_view key);
 
 /// FILE:LINE:COL of stage `kind` in the pipeline manifest, else the manifest's path.
 std::string where(const manifest::PipelineManifest& pipeline, std::string_view kind);

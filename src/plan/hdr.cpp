@@ -12,16 +12,11 @@ json hdr_params(const manifest::PipelineManifest* pipeline,
                 double reference) {
   json p = pipeline != nullptr ? section(*pipeline, "hdr_merge") : json::object();
   if (pipeline != nullptr) {
-    const json w = user_param(*pipeline, "hdr_merge", "weighting", "hat");
+    const json w = user_param(*pipeline, "hdr_merge", "weighting");
     if (w != "hat")
       fail("{}: hdr_merge.weighting '{}' is not supported by the {} pipeline; use hat",
            where(*pipeline, "hdr_merge"), w.get<std::string>(),
            manifest::pipeline_kind_name(pipeline->kind.value));
-    // The schema's names for the stage's (until the stage takes the schema's vocabulary).
-    const json saturation = user_param(*pipeline, "hdr_merge", "saturation", nullptr);
-    const json darkness = user_param(*pipeline, "hdr_merge", "darkness", nullptr);
-    if (!saturation.is_null()) p["high"] = saturation;
-    if (!darkness.is_null()) p["low"] = darkness;
   }
   p["response"] = manifest::response_name(capture.camera.response.value);
   p["gamma"] = capture.camera.gamma.value;

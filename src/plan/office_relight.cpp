@@ -71,7 +71,8 @@ NodeHandle add_find_lights(NodeBuilder& b, Plan& plan, const PipelineManifest& p
   }
   const bool energy = method == "masks" || method == "energy";
   json p = section(pipeline, "find_lights");
-  p["method"] = energy ? direction : method;
+  p["method"] = energy ? "energy" : method;
+  if (energy) p["direction"] = direction;
   p["conditions"] = conditions;
   return b.add("find_lights", "lights", p, {{"probes", in.probes}}, where(pipeline, "find_lights"));
 }
@@ -151,23 +152,21 @@ NodeHandle add_optimise(NodeBuilder& b, const PipelineManifest& pipeline,
                         const OfficeRelightInputs& in, const std::string& e,
                         const NodeHandle& basis) {
   json op = section(pipeline, "optimise");
-  // The schema's names for the stage's (until the stage takes the schema's vocabulary).
-  const json max_iterations = user_param(pipeline, "optimise", "max_iterations", nullptr);
-  if (!max_iterations.is_null()) op["max_evaluations"] = max_iterations;
-  const json lower = user_param(pipeline, "optimise", "lower", 0.0);
+  const json lower = user_param(pipeline, "optimise", "lower");
   if (lower != 0.0)
     fail("{}: optimise.lower must be 0 (weights are non-negative), found {}",
          where(pipeline, "optimise"), lower.dump());
   if (op.value("solver", "") == "nlopt") op["solver"] = "lbfgs";  // the NLopt algorithm
   std::vector<Slot> slots = {{"envmap", {basis.out("envmap")}},
-                             {"weights", {basis.out("weights"), basis.out("angles")}}};
+                             {"weights", {basis.out("weights")}},
+                             {"angles", {basis.out("angles")}}};
   // The probes basis and the masks objectives irradiance/radiance (the reconstruction by the
   // conditions' real light) read the probes; eq. 5.12 (objective thesis) the masks.
-  if (user_param(pipeline, "optimise", "basis", "masks") == "probes") {
+  if (user_param(pipeline, "optimise", "basis") == "probes") {
     slots.push_back({"probes", in.probes});
   } else {
     slots.push_back({"masks", {basis.out("masks")}});
-    if (user_param(pipeline, "optimise", "objective", "irradiance") != "thesis")
+    if (user_param(pipeline, "optimise", "objective") != "thesis")
       slots.push_back({"probes", in.probes});
   }
   const NodeHandle o =
@@ -192,11 +191,11 @@ void plan_office_relighting(NodeBuilder& b, Plan& plan, const PipelineManifest& 
                                  {{"images", in.objects}}, capture.file.string());
 
   // 5. Lighting basis: Voronoi cells of found directions, or masks (one set, or two with auto).
-  std::string method = user_param(pipeline, "find_lights", "method", "masks").get<std::string>();
+  std::string method = user_param(pipeline, "find_lights", "method").get<std::string>();
   if (method == "file")
     fail("{}: find_lights.method 'file' is for light-stage captures",
          where(pipeline, "find_lights"));
-  const std::string direction = user_param(pipeline, "find_lights", "direction", "centroid").get<std::string>();
+  const std::string direction = user_param(pipeline, "find_lights", "direction").get<std::string>();
   std::optional<NodeHandle> lights;
   if (method != "masks" || capture.mask_sets.empty()) {
     if (method == "masks")
@@ -210,7 +209,7 @@ void plan_office_relighting(NodeBuilder& b, Plan& plan, const PipelineManifest& 
   // Weights in probe units (each mask's env energy over the condition's own probe energy in
   // it) make relit frames physical; envmap is eq. 5.9 as the thesis wrote it.
   const json basis_user = section(pipeline, "lighting_basis");
-  const std::string units = user_param(pipeline, "lighting_basis", "units", "probe").get<std::string>();
+  const std::string units = user_param(pipeline, "lighting_basis", "units").get<std::string>();
   const bool optimise = pipeline.stage("optimise") != nullptr;
   std::set<std::string> used;
   for (const auto& env : pipeline.render.envmaps) {

@@ -11,25 +11,6 @@
 
 namespace relight::plan {
 
-namespace {
-
-/// stages.<kind> keys the planners read themselves (they shape the graph, or the planner
-/// turns the schema's name into the stage's), beside the kinds' declared user params.
-struct PlannerKey {
-  std::string_view kind, key;
-};
-constexpr PlannerKey kPlannerKeys[] = {
-    {"hdr_merge", "weighting"},    {"hdr_merge", "saturation"},   {"hdr_merge", "darkness"},
-    {"colour_scale", "patch"},     {"colour_scale", "statistic"}, {"subtract", "indirect"},
-    {"subtract", "overlaps"},      {"find_lights", "method"},     {"find_lights", "mask_set"},
-    {"find_lights", "direction"},  {"find_lights", "seed"},       {"integrate", "kind"},
-    {"integrate", "sigma"},        {"integrate", "variance"},     {"integrate", "intensities"},
-    {"optimise", "lower"},         {"optimise", "max_iterations"}, {"background", "enabled"},
-    {"simulate", "office"},
-};
-
-}  // namespace
-
 void check_stage_use(const manifest::PipelineManifest& pipeline, manifest::Problems& problems) {
   const PipelinePlanner* planner = find_planner(pipeline.kind.value);
   const char* name = manifest::pipeline_kind_name(pipeline.kind.value);
@@ -50,9 +31,6 @@ void check_stage_use(const manifest::PipelineManifest& pipeline, manifest::Probl
     std::vector<std::string> user;
     for (const stages::ParamDecl& p : decl.params)
       if (p.user) user.emplace_back(p.name);
-    for (const PlannerKey& k : kPlannerKeys)
-      if (k.kind == kind && std::find(user.begin(), user.end(), k.key) == user.end())
-        user.emplace_back(k.key);
     for (const auto& [key, value] : sp.params.items()) {
       if (std::find(user.begin(), user.end(), key) != user.end()) continue;
       problems.add(sp.where(key),

@@ -15,8 +15,7 @@ using nlohmann::json;
 json integrate_params(const manifest::PipelineManifest& pipeline,
                       const std::string& pipeline_name) {
   json p = section(pipeline, "integrate");
-  // The schema's names for the stage's (until the stage takes the schema's vocabulary).
-  std::string kind = user_param(pipeline, "integrate", "kind", "point").get<std::string>();
+  std::string kind = user_param(pipeline, "integrate", "kind").get<std::string>();
   if (kind == "gaussian") kind = "gaussian_angular";
   p["kind"] = kind;
   const json sigma = user_param(pipeline, "integrate", "sigma", nullptr);
@@ -26,7 +25,6 @@ json integrate_params(const manifest::PipelineManifest& pipeline,
           "{}: integrate.sigma must be a number of degrees for the {} pipeline (auto is for "
           "office rooms), found {}",
           where(pipeline, "integrate"), pipeline_name, sigma.dump());
-    p["sigma_deg"] = sigma;
   }
   return p;
 }

@@ -82,7 +82,8 @@ TEST_CASE("office_room planner: optimise when listed, and what a param change re
       "render:\n  envmaps: [a.hdr]\n  rotations: 2\n";
   const plan::Plan opt = plan_of(o.dir, with_opt, o.capture);
   CHECK(ids_of_kind(opt, "optimise") == std::vector<std::string>{"optimise/a"});
-  CHECK(feeders(opt, "optimise/a", "weights") == std::vector<std::string>{"basis/a", "basis/a"});
+  CHECK(feeders(opt, "optimise/a", "weights") == std::vector<std::string>{"basis/a"});
+  CHECK(feeders(opt, "optimise/a", "angles") == std::vector<std::string>{"basis/a"});
   CHECK(feeders(opt, "relight/a", "weights") == std::vector<std::string>{"optimise/a"});
 
   // The exposure change: relight and what follows it only.
