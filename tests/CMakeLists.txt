@@ -11,6 +11,7 @@ relight_unit_tests(core     relight_core)
 relight_unit_tests(manifest relight_manifest)
 relight_unit_tests(stages   relight_stages)
 relight_unit_tests(synth    relight_synth)
+relight_unit_tests(report   relight_report)
 relight_unit_tests(cli      relight_cli)
 
 # Test-only driver of the executor with toy stages (tests/exec/; used by e2e/executor_*.sh).

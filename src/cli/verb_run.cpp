@@ -9,8 +9,8 @@
 
 #include "base/error.h"
 #include "cli/app.h"
-#include "cli/report.h"
 #include "cli/runner.h"
+#include "report/page.h"
 
 namespace relight::cli {
 
@@ -53,7 +53,7 @@ void run_pipeline(const Options& o, int& exit_code, std::filesystem::path& out_d
     return;
   }
   const bool ok = executor.run().ok();
-  if (!o.no_report) write_report_or_warn({opt.out_dir, opt.cache_dir, &loaded.plan.graph});
+  if (!o.no_report) report::write_report_or_warn({opt.out_dir, opt.cache_dir, &loaded.plan.graph});
   exit_code = ok ? 0 : 1;
 }
 
@@ -98,7 +98,7 @@ void add_run_verb(CLI::App& app, int& exit_code) {
     } catch (const UserError& e) {
       if (o->no_report || o->dry_run || out_dir.empty()) throw;
       std::fprintf(stderr, "relight-pipeline: error: %s\n", e.what());
-      report_early_failure(out_dir, o->pipeline, o->capture, e.what());
+      report::report_early_failure(out_dir, o->pipeline, o->capture, e.what());
       exit_code = 1;
     }
   });

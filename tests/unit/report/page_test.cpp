@@ -1,10 +1,9 @@
-// report.html pieces: base64 and the stored-deflate PNG writer against independent decoders (RFC
-// 4648 vectors, io::read_image), and render_run_report on a hand-made run (run.json + cache
-// objects): a corrupt or missing image becomes a placeholder, every <img> is a PNG data URI,
-// nothing points outside the page, a failed node is named; the weights of every rotation (heat
-// strip pixels, the viewer's 16-bit log codes against the array) and the early-failure rule (an
-// existing page is kept byte for byte).
-#include "cli/report.h"
+// report.html: render_run_report on a hand-made run (run.json + cache objects): a corrupt or
+// missing image becomes a placeholder, every <img> is a PNG data URI, nothing points outside
+// the page, a failed node is named; the weights of every rotation (heat strip pixels, the
+// viewer's 16-bit log codes against the array) and the early-failure rule (an existing page is
+// kept byte for byte).
+#include "report/page.h"
 
 #include <doctest/doctest.h>
 
@@ -17,89 +16,16 @@
 #include <string>
 
 #include "base/files.h"
-#include "cli/report_encode.h"
 #include "core/graph.h"
 #include "io/image_io.h"
+#include "report/encode.h"
+#include "report_test_util.h"
 
 namespace fs = std::filesystem;
 using namespace relight;
 using nlohmann::json;
-
-namespace {
-
-struct TempDir {
-  fs::path path;
-  TempDir() {
-    std::random_device rd;
-    path = fs::temp_directory_path() / ("relight-report-test-" + std::to_string(rd()));
-    fs::create_directories(path);
-  }
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(path, ec);
-  }
-};
-
-cli::Rgb8 pattern(int w, int h) {
-  cli::Rgb8 im;
-  im.width = w;
-  im.height = h;
-  im.rgb.resize(static_cast<std::size_t>(w) * h * 3);
-  for (int y = 0; y < h; ++y)
-    for (int x = 0; x < w; ++x)
-      for (int c = 0; c < 3; ++c)
-        im.px(x, y)[c] = static_cast<std::uint8_t>((x * 7 + y * 13 + c * 101) % 256);
-  return im;
-}
-
-void check_round_trip(int w, int h, const fs::path& dir) {
-  const cli::Rgb8 im = pattern(w, h);
-  const fs::path p = dir / "t.png";
-  write_file_atomic(p, cli::png_bytes(im));
-  const Image back = io::read_image(p);
-  REQUIRE(back.width == w);
-  REQUIRE(back.height == h);
-  REQUIRE(back.channels == 3);
-  int wrong = 0;
-  for (int y = 0; y < h; ++y)
-    for (int x = 0; x < w; ++x)
-      for (int c = 0; c < 3; ++c)
-        if (static_cast<int>(back.at(x, y, c) * 255.0f + 0.5f) != im.px(x, y)[c]) ++wrong;
-  CHECK(wrong == 0);
-}
-
-}  // namespace
-
-TEST_CASE("report: base64 matches the RFC 4648 test vectors") {
-  CHECK(cli::base64("") == "");
-  CHECK(cli::base64("f") == "Zg==");
-  CHECK(cli::base64("fo") == "Zm8=");
-  CHECK(cli::base64("foo") == "Zm9v");
-  CHECK(cli::base64("foob") == "Zm9vYg==");
-  CHECK(cli::base64("fooba") == "Zm9vYmE=");
-  CHECK(cli::base64("foobar") == "Zm9vYmFy");
-  CHECK(cli::base64(std::string("\xff\x00\xfe", 3)) == "/wD+");
-}
-
-TEST_CASE("report: the PNG writer round-trips through the io decoder (one and many blocks)") {
-  TempDir t;
-  check_round_trip(1, 1, t.path);
-  check_round_trip(5, 3, t.path);
-  check_round_trip(300, 120, t.path);  // 108120 raw bytes: two stored deflate blocks
-}
-
-TEST_CASE("report: down-scaling keeps the box mean and the aspect") {
-  cli::Rgb8 im;
-  im.width = 4;
-  im.height = 2;
-  im.rgb = {0, 0, 0, 100, 100, 100, 10, 20, 30, 10, 20, 30,
-            0, 0, 0, 100, 100, 100, 10, 20, 30, 10, 20, 30};
-  const cli::Rgb8 s = cli::downscale(im, 2, 2);
-  REQUIRE(s.width == 2);
-  REQUIRE(s.height == 1);
-  CHECK(s.px(0, 0)[0] == 50);
-  CHECK(s.px(1, 0)[2] == 30);
-}
+using report::test::pattern;
+using report::test::TempDir;
 
 TEST_CASE("report: corrupt and missing images become placeholders, a failed node is named") {
   TempDir t;
@@ -120,10 +46,10 @@ TEST_CASE("report: corrupt and missing images become placeholders, a failed node
   io::write_array(obj / "weights.rla", wh, w.data());
   write_file_atomic(obj / "dirs.json",
                     R"({"directions": [[0, 0, 1], [0, 1, 0]], "intensities": [[1,1,1],[1,1,1]]})");
-  std::string bad = cli::png_bytes(pattern(8, 8));
+  std::string bad = report::png_bytes(pattern(8, 8));
   bad[bad.size() / 2] ^= 0x55;  // breaks the IDAT CRC
   write_file_atomic(obj / "cells.png", bad);
-  write_file_atomic(obj / "framesobj" / "contact_sheet.png", cli::png_bytes(pattern(20, 10)));
+  write_file_atomic(obj / "framesobj" / "contact_sheet.png", report::png_bytes(pattern(20, 10)));
 
   core::Graph g;
   auto mk = [](std::string id, std::string kind, std::vector<core::InputSlot> in,
@@ -176,7 +102,7 @@ TEST_CASE("report: corrupt and missing images become placeholders, a failed node
               {"decisions", {{"background", {{"value", false}, {"reason", "no mask"}}}}}};
   write_file_atomic(out / "run.json", run.dump());
 
-  const std::string html = cli::render_run_report({out, cache, &g});
+  const std::string html = report::render_run_report({out, cache, &g});
   // Every image is a PNG data URI; the corrupt cells.png and the skipped frames are placeholders.
   int images = 0;
   for (auto at = html.find("<img "); at != std::string::npos; at = html.find("<img ", at + 1)) {
@@ -203,7 +129,7 @@ TEST_CASE("report: corrupt and missing images become placeholders, a failed node
 
   // No run.json: a page that says so, not an exception.
   fs::remove(out / "run.json");
-  const std::string none = cli::render_run_report({out, cache, &g});
+  const std::string none = report::render_run_report({out, cache, &g});
   CHECK(none.find("data-missing=\"run.json\"") != std::string::npos);
 }
 
@@ -245,40 +171,6 @@ std::string attr_after(const std::string& html, const std::string& marker,
 }
 
 }  // namespace
-
-TEST_CASE("report: weight codes keep 3e-4 relative precision over 8 decades, sign and zero") {
-  const double scale = 37.5;
-  std::mt19937 rng(7);
-  std::uniform_real_distribution<double> decade(-7.9, 0.0);
-  double worst = 0;
-  for (int i = 0; i < 2000; ++i) {
-    const double w = scale * std::pow(10.0, decade(rng)) * (i % 3 == 0 ? -1 : 1);
-    const double back = cli::weight_from_code(cli::weight_code(w, scale), scale);
-    worst = std::max(worst, std::fabs(back - w) / std::fabs(w));
-    CHECK((back < 0) == (w < 0));
-  }
-  CHECK(worst < 3e-4);
-  CHECK(worst > 1e-6);  // it is a quantisation, not the identity
-  CHECK(cli::weight_code(0.0, scale) == 0);
-  CHECK(cli::weight_from_code(0, scale) == 0.0);
-  CHECK(cli::weight_from_code(cli::weight_code(scale, scale), scale) == doctest::Approx(scale));
-  // Below the range: the smallest code, not 0 (a tiny weight is not no weight).
-  const std::uint16_t tiny = cli::weight_code(scale * 1e-12, scale);
-  CHECK(tiny == 1);
-  CHECK(cli::weight_from_code(tiny, scale) == doctest::Approx(scale * 1e-8));
-}
-
-TEST_CASE("report: viridis runs from dark purple to yellow, brighter at each stop") {
-  CHECK(cli::viridis(0.0) == std::array<std::uint8_t, 3>{68, 1, 84});
-  CHECK(cli::viridis(1.0) == std::array<std::uint8_t, 3>{253, 231, 37});
-  CHECK(cli::viridis(-5.0) == cli::viridis(0.0));
-  auto luma = [](std::array<std::uint8_t, 3> c) {
-    return 0.2126 * c[0] + 0.7152 * c[1] + 0.0722 * c[2];
-  };
-  for (int i = 1; i <= 16; ++i)
-    CHECK(luma(cli::viridis(i / 16.0)) > luma(cli::viridis((i - 1) / 16.0)));
-  CHECK(cli::viridis_css_gradient().find("rgb(253,231,37))") != std::string::npos);
-}
 
 TEST_CASE("report: weights of every rotation: heat strip, rotation picker and the viewer's data") {
   TempDir t;
@@ -344,7 +236,7 @@ TEST_CASE("report: weights of every rotation: heat strip, rotation picker and th
   write_file_atomic(
       out / "run.json",
       json{{"nodes", nodes}, {"total", 4}, {"ran", 2}, {"failed", 1}, {"skipped", 1}}.dump());
-  const std::string html = cli::render_run_report({out, cache, &g});
+  const std::string html = report::render_run_report({out, cache, &g});
 
   // Heat strip: one PNG pixel per (rotation, light), brightest where the weight is largest.
   const std::string heat_src =
@@ -375,7 +267,7 @@ TEST_CASE("report: weights of every rotation: heat strip, rotation picker and th
     const auto code =
         static_cast<std::uint16_t>(static_cast<unsigned char>(codes[2 * q]) |
                                    (static_cast<unsigned char>(codes[2 * q + 1]) << 8));
-    CHECK(cli::weight_from_code(code, scale) == doctest::Approx(w[q]).epsilon(3e-4));
+    CHECK(report::weight_from_code(code, scale) == doctest::Approx(w[q]).epsilon(3e-4));
   }
   // The cell of every pixel, for the weight map of any rotation: left half 0, right half 1.
   CHECK(attr_after(html, "class=\"wviewer\"", "data-lw") == "16");
@@ -399,16 +291,16 @@ TEST_CASE("report: a run that stops before any node keeps an existing page, else
   const fs::path out = t.path / "out";
   const std::string error = "p.yaml:3:1: stages: expected a mapping <found> a list";
   // No page yet: a failure page naming the error (escaped) is written, and nothing is printed.
-  CHECK(cli::report_early_failure(out, "p.yaml", "c.yaml", error).empty());
+  CHECK(report::report_early_failure(out, "p.yaml", "c.yaml", error).empty());
   const std::string page = read_file_text(out / "report.html");
   CHECK(page.find("data-status=\"failed\"") != std::string::npos);
   CHECK(page.find("stages: expected a mapping &lt;found&gt; a list") != std::string::npos);
   CHECK(page.find("<img") == std::string::npos);
   // A page exists (a previous run's): byte for byte untouched, and a note says so.
   write_file_atomic(out / "report.html", "<html>previous run</html>");
-  const std::string note = cli::report_early_failure(out, "p.yaml", "c.yaml", error);
+  const std::string note = report::report_early_failure(out, "p.yaml", "c.yaml", error);
   CHECK(note.find("was not updated") != std::string::npos);
   CHECK(read_file_text(out / "report.html") == "<html>previous run</html>");
   // No output folder known: nothing written anywhere.
-  CHECK(cli::report_early_failure({}, "p.yaml", "c.yaml", error).empty());
+  CHECK(report::report_early_failure({}, "p.yaml", "c.yaml", error).empty());
 }

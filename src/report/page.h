@@ -23,7 +23,7 @@
 
 #include "core/graph.h"
 
-namespace relight::cli {
+namespace relight::report {
 
 /// What the report reads.
 struct ReportInputs {
@@ -59,4 +59,4 @@ std::string render_failure_report(const std::string& pipeline, const std::string
 std::string report_early_failure(const std::filesystem::path& out_dir, const std::string& pipeline,
                                  const std::string& capture, const std::string& error);
 
-}  // namespace relight::cli
+}  // namespace relight::report

@@ -1,0 +1,34 @@
+#pragma once
+/// The sections of the run report's page (page.cpp puts them together), each HTML text made
+/// from a run's results; none throws for a missing or corrupt artifact.
+#include <cstddef>
+#include <set>
+#include <string>
+
+#include "report/run_results.h"
+
+namespace relight::report {
+
+/// Title, status line (ok, no work, FAILED) and the run summary table (run_sections.cpp).
+std::string header(const RunResults& run);
+/// The failed and skipped nodes with their causes; empty when there are none.
+std::string failures(const RunResults& run);
+/// run.json's planner decisions (choice, value, reason).
+std::string decisions(const RunResults& run);
+/// Per-stage-kind and per-node timings with cache hits, and a bar chart of seconds per kind.
+std::string timings(const RunResults& run);
+/// Every publication with its state, and thumbnails of published images (at most 16).
+std::string outputs_list(const RunResults& run);
+
+/// The section of frames node number `frames_index` (result_section.cpp): how it was made, the
+/// basis and weights figures, the frames (contact sheet, video), the metrics computed
+/// downstream of its relight node (their ids are added to `shown_metrics`) and the "auto"
+/// choices in the published JSON of its upstream nodes.
+std::string result_section(const RunResults& run, std::size_t frames_index,
+                           std::set<std::string>& shown_metrics);
+
+/// Node `node_id`'s metrics.json as tables and plots, under a heading; `sec` prefixes ids.
+std::string metrics_block(const RunResults& run, const std::string& sec,
+                          const std::string& node_id);
+
+}  // namespace relight::report
