@@ -9,7 +9,8 @@ target_compile_definitions(relight_manifest PRIVATE RELIGHT_SCHEMA_DIR="${CMAKE_
 relight_area(stages DEPS relight_math relight_io nlohmann_json::nlohmann_json NLopt::nlopt opencv::photo spdlog::spdlog exiv2lib)
 relight_area(synth  DEPS relight_math relight_io relight_manifest yaml-cpp nlohmann_json::nlohmann_json)
 relight_area(report DEPS relight_core relight_io relight_stages nlohmann_json::nlohmann_json)  # report.html
-relight_area(cli    DEPS relight_core relight_manifest relight_stages relight_synth relight_report CLI11::CLI11 spdlog::spdlog)
+relight_area(bench  DEPS relight_core relight_manifest relight_stages relight_synth CLI11::CLI11 opencv::photo)  # `bench NAME`
+relight_area(cli    DEPS relight_core relight_manifest relight_stages relight_synth relight_report relight_bench CLI11::CLI11 spdlog::spdlog)
 
 add_executable(relight-pipeline ${CMAKE_SOURCE_DIR}/src/main.cpp)
 target_link_libraries(relight-pipeline PRIVATE relight_cli)

@@ -1,55 +1,38 @@
-// `relight-pipeline bench NAME [ARGS...]`: the table of benchmarks and the verb that runs one.
-#include "cli/verb_bench.h"
+// `relight-pipeline bench NAME [ARGS...]`: runs one of the benchmarks of src/bench, handing it
+// the way to plan and run a pipeline (load_and_plan and the StageRunner, runner.h).
+#include <fmt/format.h>
 
 #include <CLI/CLI.hpp>
-#include <algorithm>
 #include <cstdio>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "base/error.h"
 #include "base/strings.h"
+#include "bench/bench.h"
 #include "cli/app.h"
+#include "cli/runner.h"
 
 namespace relight::cli {
 namespace {
 
-struct Benchmark {
-  const char* name;
-  const char* summary;
-  BenchFn run;
-};
-
-// One row per benchmark (bench_<name>.cpp).
-constexpr Benchmark kBenchmarks[] = {
-    {"relight", "light-stage relighting: one BLAS product for all rotations vs the per-frame loop",
-     bench_relight},
-    {"hdr", "HDR merge: ours vs OpenCV MergeDebevec/CalibrateDebevec and pfstools", bench_hdr},
-    {"office", "office room: every method against ground truth in several env maps (table + CSV)",
-     bench_office},
-    {"tradeoff",
-     "quality presets draft/standard/final: time, peak memory and error vs truth (CSV, SVG)",
-     bench_tradeoff},
-};
-
 std::string benchmark_list() {
   std::string s;
-  for (const auto& b : kBenchmarks) s += fmt::format("  {:<10} {}\n", b.name, b.summary);
+  for (const auto& b : bench::benchmarks()) s += fmt::format("  {:<10} {}\n", b.name, b.summary);
   return s;
 }
 
-}  // namespace
-
-int parse_bench_args(CLI::App& app, const BenchArgs& args) {
-  std::vector<std::string> reversed(args.args.rbegin(), args.args.rend());
-  try {
-    app.parse(reversed);
-  } catch (const CLI::ParseError& e) {
-    const int rc = app.exit(e);
-    return rc == 0 ? 0 : 1;
-  }
-  return -1;
+core::RunSummary plan_and_run(const std::filesystem::path& pipeline,
+                              const std::filesystem::path& capture, core::ExecutorOptions opt) {
+  LoadedPipeline loaded = load_and_plan(pipeline, capture, {});
+  opt.run_info["decisions"] = loaded.plan.decisions;
+  StageRunner runner;
+  core::Executor executor(loaded.plan.graph, runner, opt);
+  return executor.run();
 }
+
+}  // namespace
 
 void add_bench_verb(CLI::App& app, int& exit_code) {
   auto name = std::make_shared<std::string>();
@@ -69,12 +52,13 @@ void add_bench_verb(CLI::App& app, int& exit_code) {
       std::fputs(verb->help().c_str(), stdout);
       return;
     }
-    BenchArgs args;
+    bench::BenchArgs args;
     args.name = *name;
     args.args = verb->remaining();
+    args.run_pipeline = plan_and_run;
     std::vector<std::string> names;
-    for (const auto& b : kBenchmarks) names.emplace_back(b.name);
-    for (const auto& b : kBenchmarks)
+    for (const auto& b : bench::benchmarks()) names.emplace_back(b.name);
+    for (const auto& b : bench::benchmarks())
       if (args.name == b.name) {
         exit_code = b.run(args);
         return;

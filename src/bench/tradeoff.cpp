@@ -49,7 +49,7 @@
 
 #include "base/error.h"
 #include "base/files.h"
-#include "cli/verb_bench.h"
+#include "bench/bench.h"
 #include "io/image_io.h"
 #include "manifest/pipeline.h"
 #include "math/latlong.h"
@@ -63,7 +63,7 @@
 
 extern char** environ;
 
-namespace relight::cli {
+namespace relight::bench {
 namespace {
 
 namespace fs = std::filesystem;
@@ -548,7 +548,7 @@ int run_tradeoff(const Options& o) {
 
 }  // namespace
 
-int bench_tradeoff(const BenchArgs& args) {
+int tradeoff_bench(const BenchArgs& args) {
   Options o;
   CLI::App app{
       "Speed/accuracy trade of the quality presets (pipelines/presets/<pipeline>_{draft,"
@@ -606,4 +606,4 @@ int bench_tradeoff(const BenchArgs& args) {
   return run_tradeoff(o);
 }
 
-}  // namespace relight::cli
+}  // namespace relight::bench

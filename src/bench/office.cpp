@@ -16,6 +16,7 @@
 
 #include <CLI/CLI.hpp>
 #include <algorithm>
+#include <cassert>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -28,9 +29,8 @@
 
 #include "base/error.h"
 #include "base/files.h"
+#include "bench/bench.h"
 #include "cli/plan_common.h"
-#include "cli/runner.h"
-#include "cli/verb_bench.h"
 #include "core/executor.h"
 #include "io/image_io.h"
 #include "math/latlong.h"
@@ -40,7 +40,7 @@
 #include "synth/scene.h"
 #include "synth/truth.h"
 
-namespace relight::cli {
+namespace relight::bench {
 namespace {
 
 namespace fs = std::filesystem;
@@ -160,9 +160,9 @@ struct Row {
   std::string error;
 };
 
-int run_office_bench(const OfficeBenchOptions& o) {
-  const auto t_start = std::chrono::steady_clock::now();
-  int width = 0, height = 0;
+/// The methods --methods names (the default ones when it is empty), after checking the other
+/// options. Throws UserError for a bad option.
+std::vector<const Method*> checked_methods(const OfficeBenchOptions& o, int& width, int& height) {
   if (std::sscanf(o.size.c_str(), "%dx%d", &width, &height) != 2 || width < 16 || height < 16 ||
       width > 4096 || height > 4096)
     fail("bench office --size: expected WxH between 16 and 4096 (e.g. 64x48), found '{}'", o.size);
@@ -181,35 +181,50 @@ int run_office_bench(const OfficeBenchOptions& o) {
     for (const Method& m : kMethods) names += std::string(names.empty() ? "" : ", ") + m.name;
     fail("bench office --methods: none of the names is a method (known: {})", names);
   }
-  // The env maps first, so that a wrong folder fails before any work.
+  return methods;
+}
+
+/// The env maps given (--envmaps), else every .hdr/.exr of --envmap-dir (or the bundled
+/// folder), sorted. Throws UserError when a file or the folder is not there.
+std::vector<fs::path> given_envmaps(const OfficeBenchOptions& o) {
   std::vector<fs::path> envs;
   for (const auto& e : o.envmaps) {
     if (!fs::is_regular_file(e))
       fail("bench office --envmaps: {} is not a file (a lat-long .hdr/.exr env map)", e);
     envs.emplace_back(fs::absolute(e));
   }
-  if (envs.empty()) {
-    if (!o.envmap_dir.empty() && !fs::is_directory(o.envmap_dir))
-      fail("bench office --envmap-dir: {} is not a folder (of lat-long .hdr/.exr env maps)",
-           o.envmap_dir);
-    const fs::path dir = o.envmap_dir.empty() ? found_envmap_dir() : fs::path(o.envmap_dir);
-    for (const auto& f : fs::directory_iterator(dir))
-      if (f.path().extension() == ".hdr" || f.path().extension() == ".exr")
-        envs.push_back(fs::absolute(f.path()));
-    if (envs.empty())
-      fail("bench office --envmap-dir: {} holds no .hdr or .exr env map", dir.string());
-    std::sort(envs.begin(), envs.end());
-    std::fprintf(stderr, "bench office: env maps from %s\n", dir.string().c_str());
-  }
-  const bool use_synth_maps = o.envmaps.empty();
-  const bool keep = !o.work.empty();
-  const fs::path work =
-      keep ? fs::path(o.work)
-           : fs::temp_directory_path() /
-                 fs::path(temporary_path_beside("relight-bench-office").filename());
-  fs::create_directories(work);
+  if (!envs.empty()) return envs;
+  if (!o.envmap_dir.empty() && !fs::is_directory(o.envmap_dir))
+    fail("bench office --envmap-dir: {} is not a folder (of lat-long .hdr/.exr env maps)",
+         o.envmap_dir);
+  const fs::path dir = o.envmap_dir.empty() ? found_envmap_dir() : fs::path(o.envmap_dir);
+  for (const auto& f : fs::directory_iterator(dir))
+    if (f.path().extension() == ".hdr" || f.path().extension() == ".exr")
+      envs.push_back(fs::absolute(f.path()));
+  if (envs.empty())
+    fail("bench office --envmap-dir: {} holds no .hdr or .exr env map", dir.string());
+  std::sort(envs.begin(), envs.end());
+  std::fprintf(stderr, "bench office: env maps from %s\n", dir.string().c_str());
+  return envs;
+}
 
-  // 1. The capture.
+/// What every method's run shares: the synthetic capture, the env maps and the truth.
+struct Setup {
+  fs::path work;                    ///< the bench's folder
+  fs::path capture;                 ///< the capture manifest
+  std::vector<fs::path> envs;       ///< the env maps
+  std::vector<std::string> names;   ///< their node-id names (as the planner names them)
+  std::vector<double> true_change;  ///< the true relative change under 2 degrees, per env map
+  Image mask;                       ///< the object mask
+  std::size_t i0 = 0, i2 = 0;       ///< the frames of 0 and 2 degrees
+};
+
+/// Writes the capture and the procedural env maps (when no maps were given) and renders the
+/// true change under 2 degrees at the working resolution.
+Setup make_setup(const OfficeBenchOptions& o, int width, int height, std::vector<fs::path> envs,
+                 const fs::path& work) {
+  Setup st;
+  st.work = work;
   synth::Scene scene = synth::default_scene();
   scene.width = width;
   scene.height = height;
@@ -221,9 +236,9 @@ int run_office_bench(const OfficeBenchOptions& o) {
       synth::write_capture(synth::CaptureKind::office_room, scene, co, work / "capture");
   std::fprintf(stderr, "bench office: %s (%s)\n", summary.description.c_str(),
                summary.manifest.string().c_str());
-
-  // 2. Env maps: the given ones, else the bundled real ones plus two procedural maps.
-  if (use_synth_maps) {
+  st.capture = summary.manifest;
+  // Env maps: the given ones, else the bundled real ones plus two procedural maps.
+  if (o.envmaps.empty()) {
     for (const char* kind : {"sky", "studio"}) {
       const fs::path p = work / fmt::format("synth_{}.exr", kind);
       io::write_image(p, synth::make_envmap(synth::parse_env_kind(kind), 256));
@@ -233,97 +248,95 @@ int run_office_bench(const OfficeBenchOptions& o) {
   if (envs.size() < 3)
     std::fprintf(stderr, "bench office: only %zu env maps (the table wants three or more)\n",
                  envs.size());
-  std::vector<std::string> env_names;
-  {
-    std::set<std::string> used;
-    for (const auto& e : envs) env_names.push_back(env_name(e, used));
-  }
-
+  std::set<std::string> used;
+  for (const auto& e : envs) st.names.push_back(cli::env_name(e, used));
   // The true change under 2 degrees (same working-resolution maps as the pipeline).
   const synth::TruthRenderer truth(scene);
-  const Image mask = truth.mask();
-  const std::size_t i0 =
+  st.mask = truth.mask();
+  st.i0 =
       static_cast<std::size_t>(std::find(o.angles.begin(), o.angles.end(), 0.0) - o.angles.begin());
-  const std::size_t i2 =
+  st.i2 =
       static_cast<std::size_t>(std::find(o.angles.begin(), o.angles.end(), 2.0) - o.angles.begin());
-  std::vector<double> true_change;
   for (const auto& e : envs) {
     const Image map =
         math::resample_latlong(io::read_image(e), o.working_width, o.working_width / 2);
     const double a2 = 2.0 * math::kPi / 180.0;
-    true_change.push_back(relative_change(truth.render(map, 0.0), truth.render(map, a2), mask));
+    st.true_change.push_back(
+        relative_change(truth.render(map, 0.0), truth.render(map, a2), st.mask));
   }
+  st.envs = std::move(envs);
+  return st;
+}
 
-  // 3. One pipeline per method, all env maps at once, through the planner and executor.
+/// Method `m`'s pipeline for every env map at once, run through the planner and executor
+/// (status lines to `log`), and its rows: accuracy, stability and time per env map.
+std::vector<Row> run_method(const BenchArgs& args, const OfficeBenchOptions& o, const Setup& st,
+                            const Method& m, std::FILE* log) {
   std::string env_list, angle_list;
-  for (const auto& e : envs) env_list += (env_list.empty() ? "" : ", ") + yaml_path(e);
+  for (const auto& e : st.envs) env_list += (env_list.empty() ? "" : ", ") + yaml_path(e);
   for (double a : o.angles) angle_list += fmt::format("{}{}", angle_list.empty() ? "" : ", ", a);
-  std::FILE* log = std::fopen((work / "runs.log").c_str(), "w");
-  if (log == nullptr) fail("bench office: cannot write {}", (work / "runs.log").string());
+  const fs::path pipe = st.work / fmt::format("pipeline_{}.yaml", m.name);
+  std::string y = fmt::format(
+      "pipeline: office_room\ndescription: bench office variant {}\nstages:\n"
+      "  hdr_merge: {{weighting: hat, domain: log}}\n  probe_unwrap: {{resolution: [{}, {}]}}\n"
+      "{}  background: {{enabled: false}}\nrender:\n  envmaps: [{}]\n"
+      "  working_resolution: [{}, {}]\n  rotations: [{}]\n  exposure_stops: 0\n"
+      "  normalise: max_channel_sum\noutputs: {{exr: float, png: false, video: no, "
+      "contact_sheet: false}}\n",
+      m.name, o.working_width, o.working_width / 2, m.stages, env_list, o.working_width,
+      o.working_width / 2, angle_list);
+  write_file_atomic(pipe, y);
+  std::fprintf(stderr, "bench office: %s ...\n", m.name);
+  core::ExecutorOptions opt;
+  opt.cache_dir = st.work / "cache";
+  opt.out_dir = st.work / "out" / m.name;
+  opt.jobs = o.jobs;
+  opt.durable = false;
+  opt.status_stream = log;
+  opt.status_is_tty = false;
+  const core::RunSummary run = args.run_pipeline(pipe, st.capture, opt);
+  std::fflush(log);
   std::vector<Row> rows;
-  for (const Method* m : methods) {
-    const fs::path pipe = work / fmt::format("pipeline_{}.yaml", m->name);
-    std::string y = fmt::format(
-        "pipeline: office_room\ndescription: bench office variant {}\nstages:\n"
-        "  hdr_merge: {{weighting: hat, domain: log}}\n  probe_unwrap: {{resolution: [{}, {}]}}\n"
-        "{}  background: {{enabled: false}}\nrender:\n  envmaps: [{}]\n"
-        "  working_resolution: [{}, {}]\n  rotations: [{}]\n  exposure_stops: 0\n"
-        "  normalise: max_channel_sum\noutputs: {{exr: float, png: false, video: no, "
-        "contact_sheet: false}}\n",
-        m->name, o.working_width, o.working_width / 2, m->stages, env_list, o.working_width,
-        o.working_width / 2, angle_list);
-    write_file_atomic(pipe, y);
-    std::fprintf(stderr, "bench office: %s ...\n", m->name);
-    LoadedPipeline loaded = load_and_plan(pipe, summary.manifest, {});
-    core::ExecutorOptions opt;
-    opt.cache_dir = work / "cache";
-    opt.out_dir = work / "out" / m->name;
-    opt.jobs = o.jobs;
-    opt.durable = false;
-    opt.status_stream = log;
-    opt.status_is_tty = false;
-    opt.run_info = {{"decisions", loaded.plan.decisions}};
-    StageRunner runner;
-    core::Executor executor(loaded.plan.graph, runner, opt);
-    const core::RunSummary run = executor.run();
-    std::fflush(log);
-    for (std::size_t k = 0; k < envs.size(); ++k) {
-      Row r;
-      r.method = m->name;
-      r.label = m->label;
-      r.env = env_names[k];
-      r.true_change = true_change[k];
-      const std::string& e = env_names[k];
-      for (const auto& n : run.nodes) {
-        const bool own = n.id == "lights" || n.id == "cells/" + e || n.id == "basis/" + e ||
-                         n.id == "optimise/" + e || n.id == "relight/" + e;
-        if (own) r.method_seconds += n.seconds;
-        if (!n.error.empty() && r.error.empty() &&
-            (own || n.id.rfind("truth/", 0) == 0 || n.id.rfind("evaluate/", 0) == 0))
-          r.error = n.id + ": " + n.error;
-      }
-      const fs::path metrics =
-          opt.out_dir / (envs.size() == 1 ? "metrics.json" : "metrics_" + e + ".json");
-      if (!run.ok() && r.error.empty())
-        r.error = "run failed (see " + (work / "runs.log").string() + ")";
-      if (fs::exists(metrics)) {
-        const json j = json::parse(read_file_text(metrics));
-        r.mean_rrmse = j["summary"].value("mean_relative_rmse", NAN);
-        r.max_rrmse = j["summary"].value("max_relative_rmse", NAN);
-        r.psnr = j["summary"].value("mean_psnr_db", NAN);
-      }
-      const fs::path f0 =
-          opt.out_dir / "frames" / e / stages::frame_file_name(static_cast<int>(i0), ".exr");
-      const fs::path f2 =
-          opt.out_dir / "frames" / e / stages::frame_file_name(static_cast<int>(i2), ".exr");
-      if (fs::exists(f0) && fs::exists(f2))
-        r.change = relative_change(io::read_image(f0), io::read_image(f2), mask);
-      rows.push_back(r);
+  for (std::size_t k = 0; k < st.envs.size(); ++k) {
+    Row r;
+    r.method = m.name;
+    r.label = m.label;
+    r.env = st.names[k];
+    r.true_change = st.true_change[k];
+    const std::string& e = st.names[k];
+    for (const auto& n : run.nodes) {
+      const bool own = n.id == "lights" || n.id == "cells/" + e || n.id == "basis/" + e ||
+                       n.id == "optimise/" + e || n.id == "relight/" + e;
+      if (own) r.method_seconds += n.seconds;
+      if (!n.error.empty() && r.error.empty() &&
+          (own || n.id.rfind("truth/", 0) == 0 || n.id.rfind("evaluate/", 0) == 0))
+        r.error = n.id + ": " + n.error;
     }
+    const fs::path metrics =
+        opt.out_dir / (st.envs.size() == 1 ? "metrics.json" : "metrics_" + e + ".json");
+    if (!run.ok() && r.error.empty())
+      r.error = "run failed (see " + (st.work / "runs.log").string() + ")";
+    if (fs::exists(metrics)) {
+      const json j = json::parse(read_file_text(metrics));
+      r.mean_rrmse = j["summary"].value("mean_relative_rmse", NAN);
+      r.max_rrmse = j["summary"].value("max_relative_rmse", NAN);
+      r.psnr = j["summary"].value("mean_psnr_db", NAN);
+    }
+    const fs::path f0 =
+        opt.out_dir / "frames" / e / stages::frame_file_name(static_cast<int>(st.i0), ".exr");
+    const fs::path f2 =
+        opt.out_dir / "frames" / e / stages::frame_file_name(static_cast<int>(st.i2), ".exr");
+    if (fs::exists(f0) && fs::exists(f2))
+      r.change = relative_change(io::read_image(f0), io::read_image(f2), st.mask);
+    rows.push_back(r);
   }
-  std::fclose(log);
+  return rows;
+}
 
-  // 4. The table (markdown on stdout) and the CSV.
+/// The table (markdown on stdout: every row, then the means over the env maps per method)
+/// and the CSV of the rows, written to `csv_path`.
+void write_tables(const std::vector<Row>& rows, const std::vector<const Method*>& methods,
+                  const std::string& csv_path) {
   std::string csv =
       "method,env,mean_relative_rmse,max_relative_rmse,mean_psnr_db,change_2deg,true_change_2deg,"
       "method_seconds,error\n";
@@ -364,13 +377,43 @@ int run_office_bench(const OfficeBenchOptions& o) {
     else
       std::printf("| %s | – | – | – |\n", m->label);
   }
-  write_file_atomic(o.csv, csv);
+  write_file_atomic(csv_path, csv);
+}
+
+int run_office_bench(const BenchArgs& args, const OfficeBenchOptions& o) {
+  assert(args.run_pipeline);
+  const auto t_start = std::chrono::steady_clock::now();
+  int width = 0, height = 0;
+  const std::vector<const Method*> methods = checked_methods(o, width, height);
+  // The env maps first, so that a wrong folder fails before any work.
+  std::vector<fs::path> envs = given_envmaps(o);
+  const bool keep = !o.work.empty();
+  const fs::path work =
+      keep ? fs::path(o.work)
+           : fs::temp_directory_path() /
+                 fs::path(temporary_path_beside("relight-bench-office").filename());
+  fs::create_directories(work);
+  const Setup st = make_setup(o, width, height, std::move(envs), work);
+
+  // One pipeline per method, all env maps at once, through the planner and executor.
+  std::FILE* log = std::fopen((work / "runs.log").c_str(), "w");
+  if (log == nullptr) fail("bench office: cannot write {}", (work / "runs.log").string());
+  std::vector<Row> rows;
+  for (const Method* m : methods) {
+    const std::vector<Row> mr = run_method(args, o, st, *m, log);
+    rows.insert(rows.end(), mr.begin(), mr.end());
+  }
+  std::fclose(log);
+
+  write_tables(rows, methods, o.csv);
+  std::string angle_list;
+  for (double a : o.angles) angle_list += fmt::format("{}{}", angle_list.empty() ? "" : ", ", a);
   const double secs =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
   std::printf(
       "\nwrote %s; %zu methods x %zu env maps, capture %dx%d, working map %dx%d, angles "
       "[%s] deg; %.1f s in all, peak memory %.0f MB\n",
-      o.csv.c_str(), methods.size(), envs.size(), width, height, o.working_width,
+      o.csv.c_str(), methods.size(), st.envs.size(), width, height, o.working_width,
       o.working_width / 2, angle_list.c_str(), secs, peak_rss_bytes() / 1e6);
   if (!keep) {
     std::error_code ec;
@@ -383,7 +426,7 @@ int run_office_bench(const OfficeBenchOptions& o) {
 
 }  // namespace
 
-int bench_office(const BenchArgs& args) {
+int office_bench(const BenchArgs& args) {
   OfficeBenchOptions o;
   CLI::App app(
       "Office-room accuracy table: every method against ground truth on a synthetic "
@@ -415,7 +458,7 @@ int bench_office(const BenchArgs& args) {
       "--no-noise", [&o](std::int64_t) { o.noise = false; }, "Noise-free brackets");
   const int rc = parse_bench_args(app, args);
   if (rc >= 0) return rc;
-  return run_office_bench(o);
+  return run_office_bench(args, o);
 }
 
-}  // namespace relight::cli
+}  // namespace relight::bench

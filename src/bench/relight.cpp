@@ -15,6 +15,8 @@
 // spheres on black, lit by N directional lights spread over the sphere (Fibonacci lattice) with
 // per-light RGB intensities in [0.8, 1.2]. The weights are the pipeline's own (Voronoi cells,
 // point integration, thesis normalisation) for a procedural sky, or for --envmap.
+#include "stages/relight.h"
+
 #include <fmt/format.h>
 #include <sys/resource.h>
 
@@ -31,16 +33,15 @@
 #include <vector>
 
 #include "base/error.h"
-#include "cli/verb_bench.h"
+#include "bench/bench.h"
 #include "io/image_io.h"
 #include "math/blas.h"
 #include "math/latlong.h"
 #include "math/sphere.h"
 #include "stages/integrate.h"
-#include "stages/relight.h"
 #include "stages/stack.h"
 
-namespace relight::cli {
+namespace relight::bench {
 namespace {
 
 using Clock = std::chrono::steady_clock;
@@ -545,7 +546,7 @@ int run(const RelightBenchOptions& o) {
 
 }  // namespace
 
-int bench_relight(const BenchArgs& args) {
+int relight_bench(const BenchArgs& args) {
   RelightBenchOptions o;
   CLI::App app{
       "Light-stage relighting: all rotations as tiled BLAS products per colour plane (the "
@@ -610,4 +611,4 @@ int bench_relight(const BenchArgs& args) {
   return run(o);
 }
 
-}  // namespace relight::cli
+}  // namespace relight::bench

@@ -29,12 +29,12 @@
 
 #include "base/error.h"
 #include "base/files.h"
-#include "cli/verb_bench.h"
+#include "bench/bench.h"
 #include "io/image_io.h"
 #include "manifest/capture.h"
 #include "stages/hdr_merge.h"
 
-namespace relight::cli {
+namespace relight::bench {
 namespace {
 
 using Clock = std::chrono::steady_clock;
@@ -355,7 +355,7 @@ int memorial_part(const HdrBenchOptions& o) {
 
 }  // namespace
 
-int bench_hdr(const BenchArgs& args) {
+int hdr_bench(const BenchArgs& args) {
   HdrBenchOptions o;
   o.data = std::string(RELIGHT_SOURCE_DIR) + "/../shared/data/brackets/memorial_debevec";
   o.work = (std::filesystem::temp_directory_path() / "relight-bench-hdr").string();
@@ -378,4 +378,4 @@ int bench_hdr(const BenchArgs& args) {
   return 0;
 }
 
-}  // namespace relight::cli
+}  // namespace relight::bench
