@@ -30,10 +30,10 @@
 #include "base/error.h"
 #include "base/files.h"
 #include "bench/bench.h"
-#include "cli/plan_common.h"
 #include "core/executor.h"
 #include "io/image_io.h"
 #include "math/latlong.h"
+#include "plan/common.h"
 #include "stages/frames.h"
 #include "synth/captures.h"
 #include "synth/envmaps.h"
@@ -249,7 +249,7 @@ Setup make_setup(const OfficeBenchOptions& o, int width, int height, std::vector
     std::fprintf(stderr, "bench office: only %zu env maps (the table wants three or more)\n",
                  envs.size());
   std::set<std::string> used;
-  for (const auto& e : envs) st.names.push_back(cli::env_name(e, used));
+  for (const auto& e : envs) st.names.push_back(plan::env_name(e, used));
   // The true change under 2 degrees (same working-resolution maps as the pipeline).
   const synth::TruthRenderer truth(scene);
   st.mask = truth.mask();
