@@ -22,10 +22,7 @@ constexpr std::array<std::array<std::uint8_t, 3>, 9> kViridis = {{{68, 1, 84},
 }  // namespace
 
 Rgb8 to_display(const Image& image, bool linear, double scale) {
-  Rgb8 out;
-  out.width = image.width;
-  out.height = image.height;
-  out.rgb.resize(static_cast<std::size_t>(image.width) * image.height * 3);
+  Rgb8 out(image.width, image.height);
   const int ch = image.channels;
   for (int y = 0; y < image.height; ++y)
     for (int x = 0; x < image.width; ++x) {
@@ -62,10 +59,8 @@ Rgb8 downscale(const Rgb8& image, int max_width, int max_height) {
   if (image.width <= max_width && image.height <= max_height) return image;
   const double f = std::max(static_cast<double>(image.width) / max_width,
                             static_cast<double>(image.height) / max_height);
-  Rgb8 out;
-  out.width = std::max(1, static_cast<int>(image.width / f));
-  out.height = std::max(1, static_cast<int>(image.height / f));
-  out.rgb.resize(static_cast<std::size_t>(out.width) * out.height * 3);
+  Rgb8 out(std::max(1, static_cast<int>(image.width / f)),
+           std::max(1, static_cast<int>(image.height / f)));
   for (int y = 0; y < out.height; ++y) {
     const int y0 = y * image.height / out.height;
     const int y1 = std::max(y0 + 1, (y + 1) * image.height / out.height);

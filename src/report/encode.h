@@ -14,6 +14,10 @@ std::string base64(std::string_view bytes);
 
 /// An 8-bit display image: width x height pixels of RGB, row-major, top row first.
 struct Rgb8 {
+  Rgb8() = default;
+  /// A black image of width x height pixels.
+  Rgb8(int w, int h) : width(w), height(h), rgb(static_cast<std::size_t>(w) * h * 3, 0) {}
+
   int width = 0;
   int height = 0;
   std::vector<std::uint8_t> rgb;  ///< width * height * 3 bytes

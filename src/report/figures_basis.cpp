@@ -116,10 +116,7 @@ void fit_to_env(Basis& b) {
 Rgb8 basis_picture(const Basis& b) {
   const Rgb8 base = to_display(*b.env, true, auto_exposure(*b.env));
   const int OW = b.OW, OH = b.OH;
-  Rgb8 fig;
-  fig.width = OW;
-  fig.height = OH;
-  fig.rgb.resize(static_cast<std::size_t>(OW) * OH * 3);
+  Rgb8 fig(OW, OH);
   for (int oy = 0; oy < OH; ++oy)
     for (int ox = 0; ox < OW; ++ox) {
       const int x = b.src_x(ox), y = b.src_y(oy);

@@ -122,10 +122,7 @@ std::string heat_axes(const WeightTable& t, int left, int top, int dw, int dh, i
 std::string heat_strip(const WeightTable& t, const std::string& sec) {
   const int K = t.K, N = t.N;
   const auto& labels = t.b.labels;
-  Rgb8 heat;
-  heat.width = K;
-  heat.height = N;
-  heat.rgb.resize(static_cast<std::size_t>(K) * N * 3);
+  Rgb8 heat(K, N);
   for (int i = 0; i < N; ++i)
     for (int k = 0; k < K; ++k) {
       const double l = t.lum(k, i);
@@ -218,10 +215,7 @@ std::string weight_map(const WeightTable& t, const std::vector<int>& label_map,
                        const std::string& sec) {
   const Basis& b = t.b;
   const int OW = b.OW, OH = b.OH;
-  Rgb8 fig;
-  fig.width = OW;
-  fig.height = OH;
-  fig.rgb.assign(static_cast<std::size_t>(OW) * OH * 3, 0);
+  Rgb8 fig(OW, OH);
   const double norm = t.lmax > 0 ? 1.0 / t.lmax : 1.0;
   for (int oy = 0; oy < OH; ++oy)
     for (int ox = 0; ox < OW; ++ox) {

@@ -27,10 +27,7 @@ struct TempDir {
 
 /// A w x h picture whose every byte differs from its neighbours'.
 inline Rgb8 pattern(int w, int h) {
-  Rgb8 im;
-  im.width = w;
-  im.height = h;
-  im.rgb.resize(static_cast<std::size_t>(w) * h * 3);
+  Rgb8 im(w, h);
   for (int y = 0; y < h; ++y)
     for (int x = 0; x < w; ++x)
       for (int c = 0; c < 3; ++c)
