@@ -12,6 +12,10 @@ relight_area(plan   DEPS relight_core relight_manifest relight_stages relight_sy
 relight_area(report DEPS relight_core relight_io relight_stages nlohmann_json::nlohmann_json)  # report.html
 relight_area(bench  DEPS relight_core relight_manifest relight_stages relight_synth relight_plan CLI11::CLI11 opencv::photo)  # `bench NAME`
 relight_area(cli    DEPS relight_plan relight_core relight_manifest relight_stages relight_synth relight_report relight_bench CLI11::CLI11 spdlog::spdlog)
+# The table of stage kinds, generated from the RELIGHT_STAGE_KIND markers of the stage files.
+include(stage_table)
+relight_stage_table(relight_cli GLOBS
+  ${CMAKE_SOURCE_DIR}/src/stages/*.cpp ${CMAKE_SOURCE_DIR}/src/synth/*_stage.cpp)
 
 add_executable(relight-pipeline ${CMAKE_SOURCE_DIR}/src/main.cpp)
 target_link_libraries(relight-pipeline PRIVATE relight_cli)

@@ -10,9 +10,12 @@ relight_unit_tests(io       relight_io)
 relight_unit_tests(core     relight_core)
 relight_unit_tests(manifest relight_manifest)
 relight_unit_tests(stages   relight_stages)
+relight_stage_table(test_stages GLOBS ${CMAKE_SOURCE_DIR}/src/stages/*.cpp)  # the area's own kinds
 relight_unit_tests(synth    relight_synth)
 relight_unit_tests(plan     relight_plan)
+relight_stage_table(test_plan GLOBS ${CMAKE_SOURCE_DIR}/src/stages/*.cpp ${CMAKE_SOURCE_DIR}/src/synth/*_stage.cpp)
 relight_unit_tests(report   relight_report)
+relight_stage_table(test_report GLOBS ${CMAKE_SOURCE_DIR}/src/stages/*.cpp)  # kinds whose outputs it finds
 relight_unit_tests(cli      relight_cli)
 
 # Test-only driver of the executor with toy stages (tests/exec/; used by e2e/executor_*.sh).

@@ -1,7 +1,7 @@
 #pragma once
 /// Stage kind `truth`, the ground-truth frames of a synthetic capture: it lives beside synth
 /// because it renders synth's analytic scene (the stages library must not depend on synth).
-/// Its row of the pipeline's kind table is truth_stage_kind(); src/plan lists it.
+/// Its kind is in the generated table all the same (RELIGHT_STAGE_KIND).
 
 #include <filesystem>
 #include <string_view>
@@ -16,9 +16,6 @@ namespace relight::synth {
 /// input).
 std::filesystem::path truth_scale_table(const std::filesystem::path& scene,
                                         std::string_view capture_kind);
-
-/// The kind `truth` (name, version, entry point): bump its version when its output changes.
-const stages::StageKind& truth_stage_kind();
 
 /// Stage `truth`: ground-truth relit frames of a synthetic light-stage capture, in the units
 /// of the relight stage's frames so that evaluate (mode truth) can compare them directly.
