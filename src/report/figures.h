@@ -18,7 +18,9 @@ namespace relight::report {
 /// The lighting basis behind one result as the report found it upstream of its relight node,
 /// with the reason for each part that is missing (empty when present or not expected).
 struct Basis {
-  std::optional<std::string> env_node, cells_node, masks_node, dir_node, weights_node;
+  /// Where each part comes from: the nearest upstream node writing it (weights: the relight
+  /// node's own); nullopt when no node does.
+  std::optional<Artifact> env_out, cells_out, masks_out, dirs_out, weights_out;
   std::optional<Image> env;  ///< the working-resolution env map (linear)
   std::optional<Array> cells, masks, weights;
   std::string env_why, cells_why, masks_why, dir_why, weights_why;

@@ -18,13 +18,13 @@ namespace {
 constexpr double kPi = std::numbers::pi;
 
 void read_env(const RunResults& run, Basis& b) {
-  if (!b.env_node) {
+  if (!b.env_out) {
     b.env_why = "no node of this result writes an envmap.exr";
     return;
   }
-  const auto p = run.output(*b.env_node, "envmap.exr");
+  const auto p = run.path(*b.env_out);
   if (!p) {
-    b.env_why = run.why_missing(*b.env_node, "envmap.exr");
+    b.env_why = run.why_missing(*b.env_out);
     return;
   }
   try {
@@ -38,21 +38,21 @@ void read_env(const RunResults& run, Basis& b) {
   }
 }
 
-/// Array output `name` of node `node` into `a`, else the reason into `why`.
-void read_array_output(const RunResults& run, const std::optional<std::string>& node,
-                       const std::string& name, std::optional<Array>& a, std::string& why) {
-  if (!node) return;
-  if (auto p = run.output(*node, name))
+/// Array artifact `out` into `a`, else the reason into `why`.
+void read_array_output(const RunResults& run, const std::optional<Artifact>& out,
+                       std::optional<Array>& a, std::string& why) {
+  if (!out) return;
+  if (auto p = run.path(*out))
     a = read_array(*p, why);
   else
-    why = run.why_missing(*node, name);
+    why = run.why_missing(*out);
 }
 
 void read_directions(const RunResults& run, Basis& b) {
-  if (!b.dir_node) return;
-  const auto p = run.output(*b.dir_node, "directions.json");
+  if (!b.dirs_out) return;
+  const auto p = run.path(*b.dirs_out);
   if (!p) {
-    b.dir_why = run.why_missing(*b.dir_node, "directions.json");
+    b.dir_why = run.why_missing(*b.dirs_out);
     return;
   }
   if (auto j = read_json(*p, b.dir_why)) {
@@ -60,11 +60,13 @@ void read_directions(const RunResults& run, Basis& b) {
       for (const auto& d : j->at("directions"))
         b.dirs.push_back({d.at(0).get<double>(), d.at(1).get<double>(), d.at(2).get<double>()});
     } catch (const std::exception& e) {
-      b.dir_why = std::string("directions.json: ") + e.what();
+      b.dir_why = b.dirs_out->file + ": " + e.what();
       b.dirs.clear();
     }
   }
-  if (auto lp = run.output(*b.dir_node, "lights.json")) {
+  // The condition of each light, when the directions' node also writes a light table.
+  const auto lights = run.artifact(b.dirs_out->node, "lights");
+  if (auto lp = lights ? run.path(*lights) : std::nullopt) {
     std::string why;
     if (auto lj = read_json(*lp, why); lj && lj->contains("condition"))
       for (const auto& c : (*lj)["condition"])
@@ -77,8 +79,8 @@ void read_directions(const RunResults& run, Basis& b) {
 std::vector<std::string> basis_image_names(const RunResults& run, const Basis& b,
                                            const std::string& relight_id) {
   std::vector<std::string> labels = run.basis_labels(relight_id);
-  if (b.masks_node && b.masks && b.masks->shape.size() == 3)
-    if (const core::Node* mn = run.graph().find(*b.masks_node)) {
+  if (b.masks_out && b.masks && b.masks->shape.size() == 3)
+    if (const core::Node* mn = run.graph().find(b.masks_out->node)) {
       const std::size_t nm = b.masks->shape[0];
       const core::InputSlot* best = nullptr;
       for (const auto& slot : mn->inputs)
@@ -99,11 +101,11 @@ void fit_to_env(Basis& b) {
   b.cells_ok = b.env && b.cells && b.cells->shape.size() == 2 && b.cells->shape[0] == H &&
                b.cells->shape[1] == W;
   if (b.cells && !b.cells_ok && b.cells_why.empty())
-    b.cells_why = "cells.rla does not match the env map's size";
+    b.cells_why = b.cells_out->file + " does not match the env map's size";
   b.masks_ok = b.env && b.masks && b.masks->shape.size() == 3 && b.masks->shape[1] == H &&
                b.masks->shape[2] == W;
   if (b.masks && !b.masks_ok && b.masks_why.empty())
-    b.masks_why = "masks.rla does not match the env map's size";
+    b.masks_why = b.masks_out->file + " does not match the env map's size";
   b.n_masks = b.masks_ok ? static_cast<int>(b.masks->shape[0]) : 0;
   b.scale = b.W > 0 ? std::clamp(kMapDisplayWidth / b.W, 1, 8) : 1;
   b.step = b.W > kMaxImageWidth ? (b.W + kMaxImageWidth - 1) / kMaxImageWidth : 1;
@@ -212,16 +214,16 @@ bool Basis::in_mask(int k, int x, int y) const {
 Basis read_basis(const RunResults& run, const std::vector<std::size_t>& anc,
                  const std::string& relight_id) {
   Basis b;
-  b.env_node = run.nearest_with(anc, "envmap.exr");
-  b.cells_node = run.nearest_with(anc, "cells.rla");
-  b.masks_node = run.nearest_with(anc, "masks.rla");
-  b.dir_node = run.nearest_with(anc, "directions.json");
-  b.weights_node = run.weights_node(anc, relight_id);
+  b.env_out = run.nearest_with(anc, "envmap");
+  b.cells_out = run.nearest_with(anc, "cells");
+  b.masks_out = run.nearest_with(anc, "masks");
+  b.dirs_out = run.nearest_with(anc, "directions");
+  b.weights_out = run.weights_of(anc, relight_id);
   read_env(run, b);
-  read_array_output(run, b.cells_node, "cells.rla", b.cells, b.cells_why);
-  read_array_output(run, b.masks_node, "masks.rla", b.masks, b.masks_why);
-  if (b.weights_node)
-    read_array_output(run, b.weights_node, "weights.rla", b.weights, b.weights_why);
+  read_array_output(run, b.cells_out, b.cells, b.cells_why);
+  read_array_output(run, b.masks_out, b.masks, b.masks_why);
+  if (b.weights_out)
+    read_array_output(run, b.weights_out, b.weights, b.weights_why);
   else
     b.weights_why = "no weights upstream of this result";
   read_directions(run, b);
@@ -264,16 +266,18 @@ std::string basis_figure(const RunResults& run, const Basis& b, const std::strin
   if (!b.cells_why.empty()) s += placeholder("Voronoi cells", b.cells_why);
   if (!b.masks_why.empty()) s += placeholder("light masks", b.masks_why);
   if (!b.dir_why.empty()) s += placeholder("light directions", b.dir_why);
-  if (b.cells_node && run.output(*b.cells_node, "cells.png"))
+  // The cells as the voronoi stage draws them.
+  const auto preview = b.cells_out ? run.artifact(b.cells_out->node, "preview") : std::nullopt;
+  const auto preview_path = preview ? run.path(*preview) : std::nullopt;
+  if (preview_path) {
+    const std::string pub = run.published_path(*preview);
     s += "<figure class=\"cellsfig\" id=\"" + sec + "-cells\">" +
-         image_or_placeholder(*run.output(*b.cells_node, "cells.png"), sec + " cells.png") +
-         "<figcaption>cells.png as the voronoi stage draws it (thesis figs. 4.7, 5.12)" +
-         (run.published_path(*b.cells_node, "cells.png").empty()
-              ? std::string()
-              : ": " + run.link(run.published_path(*b.cells_node, "cells.png"))) +
-         "</figcaption></figure>\n";
-  else if (b.cells_node)
-    s += placeholder("cells.png", run.why_missing(*b.cells_node, "cells.png"));
+         image_or_placeholder(*preview_path, sec + " " + preview->file) + "<figcaption>" +
+         preview->file + " as the voronoi stage draws it (thesis figs. 4.7, 5.12)" +
+         (pub.empty() ? std::string() : ": " + run.link(pub)) + "</figcaption></figure>\n";
+  } else if (preview) {
+    s += placeholder(preview->file, run.why_missing(*preview));
+  }
   return s;
 }
 

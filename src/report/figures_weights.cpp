@@ -46,8 +46,9 @@ WeightTable weight_table(const RunResults& run, const Basis& b) {
   t.K = static_cast<int>(b.weights->shape[0]);
   t.N = static_cast<int>(b.weights->shape[1]);
   const int K = t.K, N = t.N;
-  // The rotation angles: weights.json beside weights.rla (what relight reads), when it fits.
-  if (auto jp = run.output(*b.weights_node, "weights.json")) {
+  // The rotation angles: the weights' "angles" beside them (what relight reads), when it fits.
+  const auto angles = run.artifact(b.weights_out->node, "angles");
+  if (auto jp = angles ? run.path(*angles) : std::nullopt) {
     std::string why;
     if (auto j = read_json(*jp, why);
         j && j->contains("angles_deg") && (*j)["angles_deg"].is_array())
@@ -186,7 +187,7 @@ std::string weight_bars(const WeightTable& t, const std::string& sec) {
       "(thesis fig. 4.9)</figcaption></figure>\n",
       bar_chart(lum0, colours, t.names, sec + "-weights", "weight (luminance)", t.lmax,
                 t.unit_word == "light" ? "light (basis image)" : "condition (basis image)"),
-      N, K, K == 1 ? "" : "s", esc(t.rot_name(0)), esc(*t.b.weights_node));
+      N, K, K == 1 ? "" : "s", esc(t.rot_name(0)), esc(t.b.weights_out->node));
   return s;
 }
 
@@ -291,9 +292,10 @@ std::string viewer_data(const WeightTable& t, const std::vector<int>& label_map,
 std::string weights_figures(const RunResults& run, const Basis& b, const std::string& sec) {
   std::string s = "<h3>Weights</h3>\n";
   if (!b.weights || b.weights->shape.size() != 3 || b.weights->shape[2] != 3)
-    return s + placeholder("weights", b.weights_why.empty()
-                                          ? "weights.rla is not a [rotations, lights, 3] array"
-                                          : b.weights_why);
+    return s + placeholder("weights",
+                           b.weights_why.empty()
+                               ? b.weights_out->file + " is not a [rotations, lights, 3] array"
+                               : b.weights_why);
   const WeightTable t = weight_table(run, b);
   if (t.negative > 0)
     s += fmt::format(

@@ -20,10 +20,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-bool writes_metrics(const core::Node& n) {
-  return std::find(n.outputs.begin(), n.outputs.end(), "metrics.json") != n.outputs.end();
-}
-
 std::string page_body(const RunResults& run) {
   if (!run.loaded())
     return "<h1>relight-pipeline run</h1>\n" + placeholder("run.json", run.load_error());
@@ -42,7 +38,7 @@ std::string page_body(const RunResults& run) {
   // Metrics not tied to one result (e.g. leave-one-light-out of the capture itself).
   std::string other;
   for (const auto& n : nodes)
-    if (writes_metrics(n) && !shown_metrics.count(n.id))
+    if (run.writes(n, "metrics") && !shown_metrics.count(n.id))
       other += metrics_block(run, slug(n.id), n.id);
   if (!other.empty())
     body += "<section id=\"capture-metrics\"><h2>Capture metrics</h2>\n" + other + "</section>\n";

@@ -2,14 +2,16 @@
 /// report.html: one self-contained page per `run`, written to <out>/report.html after the
 /// executor has published the outputs and run.json. Everything is discovered generically from
 /// run.json (every node, its state, reason, timing and output objects), the stage graph (which
-/// node feeds which, what is published where) and the cache's objects, so a new pipeline that
-/// publishes the usual kinds of outputs gets a report without any change here:
+/// node feeds which, what is published where) and the cache's objects. Artifacts are found by
+/// the outputs stage kinds declare (stages::StageKind::output: a name such as "envmap" and the
+/// file it stands for), never by file name, so a new pipeline whose stages write the usual
+/// kinds of outputs gets a report without any change here:
 ///   - one section per `frames` node: the working-resolution env map (the nearest upstream
-///     envmap.exr) with its Voronoi cells (cells.rla) or light masks (masks.rla) drawn over it,
-///     the light directions (directions.json) as dots, the per-light weights of the first
-///     rotation as an inline SVG bar chart and as the cells/masks coloured by weight, the
-///     contact sheet and the video of the frames, and every metrics.json computed downstream of
-///     its relight node (table + per-frame plot);
+///     `envmap` output) with its Voronoi `cells` or light `masks` drawn over it, the light
+///     `directions` as dots, the `weights` of every rotation (heat strip, an inline SVG bar
+///     chart and the cells/masks coloured by weight), the contact sheet and the video of the
+///     `frames`, and every `metrics` output computed downstream of its relight node (table +
+///     per-frame plot);
 ///   - metrics not tied to one result (leave-one-light-out), the planner's decisions (run.json
 ///     "decisions" and the "auto" blocks of published JSON files), per-node and per-stage
 ///     timings with cache hits, the failed and skipped nodes of a failed run, and the list of

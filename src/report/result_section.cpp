@@ -27,9 +27,8 @@ std::string settings(const RunResults& run, const std::string& sec,
   auto row = [&](std::string_view k, const std::string& v_html) {
     rows += "<tr><th>" + esc(k) + "</th><td>" + v_html + "</td></tr>\n";
   };
-  const auto w_id = run.weights_node(anc, relight_id);
-  if (w_id)
-    if (const core::Node* w = run.graph().find(*w_id))
+  if (const auto weights = run.weights_of(anc, relight_id))
+    if (const core::Node* w = run.graph().find(weights->node))
       row("weights", fmt::format("node <code>{}</code> (stage {}): {}", esc(w->id), esc(w->kind),
                                  esc(params_text(w->params))));
   const core::Node* r = run.graph().find(relight_id);
@@ -37,7 +36,8 @@ std::string settings(const RunResults& run, const std::string& sec,
     const std::string norm = r->params.value("normalise", std::string("max_channel_sum"));
     const double stops = r->params.value("exposure_stops", 0.0);
     std::string factors;
-    if (auto p = run.output(relight_id, "relit/")) {
+    const auto relit = run.artifact(relight_id, "relit");
+    if (auto p = relit ? run.path(*relit) : std::nullopt) {
       std::string why;
       if (auto j = read_json(*p / "frames.json", why); j && j->contains("scale")) {
         double lo = INFINITY, hi = -INFINITY;
@@ -76,9 +76,12 @@ std::string settings(const RunResults& run, const std::string& sec,
 std::string frames_block(const RunResults& run, const std::string& sec,
                          const std::string& frames_id) {
   std::string s = "<h3>Frames</h3>\n";
-  const auto dir = run.output(frames_id, "frames/");
-  if (!dir) return s + placeholder("frames", run.why_missing(frames_id, "frames/"));
-  const std::string pub = run.published_path(frames_id, "frames/");
+  const auto frames = run.artifact(frames_id, "frames");
+  if (!frames)
+    return s + placeholder("frames", "stage kind of node '" + frames_id + "' writes no frames");
+  const auto dir = run.path(*frames);
+  if (!dir) return s + placeholder("frames", run.why_missing(*frames));
+  const std::string pub = run.published_path(*frames);
   std::vector<fs::path> pngs, videos;
   std::error_code ec;
   for (const auto& e : fs::directory_iterator(*dir, ec)) {
@@ -157,12 +160,15 @@ std::string frames_block(const RunResults& run, const std::string& sec,
 std::string metrics_block(const RunResults& run, const std::string& sec,
                           const std::string& node_id) {
   std::string s = fmt::format("<h4>{}</h4>\n", esc(node_id));
-  const auto p = run.output(node_id, "metrics.json");
-  if (!p) return s + placeholder("metrics", run.why_missing(node_id, "metrics.json"));
+  const auto metrics = run.artifact(node_id, "metrics");
+  if (!metrics)
+    return s + placeholder("metrics", "stage kind of node '" + node_id + "' writes no metrics");
+  const auto p = run.path(*metrics);
+  if (!p) return s + placeholder("metrics", run.why_missing(*metrics));
   std::string why;
   const auto j = read_json(*p, why);
   if (!j) return s + placeholder("metrics", why);
-  const std::string pub = run.published_path(node_id, "metrics.json");
+  const std::string pub = run.published_path(*metrics);
   if (!pub.empty()) s += "<p>published as " + run.link(pub) + "</p>\n";
   s += "<div class=\"metrics\" id=\"" + sec + "-metrics\">\n" +
        render_metrics_json(*j, sec + "-metrics") + "</div>\n";
@@ -195,7 +201,7 @@ std::string result_section(const RunResults& run, std::size_t fi,
   std::string metrics;
   for (std::size_t i = 0; i < run.graph().nodes().size(); ++i) {
     const core::Node& n = run.graph().nodes()[i];
-    if (std::find(n.outputs.begin(), n.outputs.end(), "metrics.json") == n.outputs.end()) continue;
+    if (!run.writes(n, "metrics")) continue;
     const auto a = run.ancestors(i);
     if (std::find(a.begin(), a.end(), root_index) == a.end()) continue;
     shown_metrics.insert(n.id);
@@ -205,9 +211,10 @@ std::string result_section(const RunResults& run, std::size_t fi,
   // Published JSON of this result's upstream nodes (basis, optimisation): their auto choices.
   for (std::size_t i : anc) {
     const core::Node& n = run.graph().nodes()[i];
+    const auto metrics_out = run.artifact(n.id, "metrics");
     for (const auto& o : n.outputs) {
       if (o.size() < 5 || o.substr(o.size() - 5) != ".json" ||
-          run.published_path(n.id, o).empty() || o == "metrics.json")
+          run.published_path(n.id, o).empty() || (metrics_out && o == metrics_out->file))
         continue;
       const auto p = run.output(n.id, o);
       if (!p) continue;

@@ -13,6 +13,7 @@
 #include "base/files.h"
 #include "io/image_io.h"
 #include "report/html.h"
+#include "stages/stage.h"
 
 namespace relight::report {
 
@@ -110,23 +111,37 @@ std::vector<std::size_t> RunResults::ancestors(std::size_t index) const {
   return order;
 }
 
-std::optional<std::string> RunResults::nearest_with(const std::vector<std::size_t>& anc,
-                                                    const std::string& output) const {
+std::optional<Artifact> RunResults::artifact(const std::string& id, std::string_view output) const {
+  const core::Node* n = graph_.find(id);
+  if (n == nullptr) return std::nullopt;
+  const stages::StageKind* kind = stages::find_stage_kind(n->kind);
+  const stages::OutputDecl* decl = kind == nullptr ? nullptr : kind->output(output);
+  if (decl == nullptr || decl->indexed) return std::nullopt;
+  return Artifact{id, std::string(decl->file)};
+}
+
+bool RunResults::writes(const core::Node& n, std::string_view output) const {
+  const auto a = artifact(n.id, output);
+  return a && std::find(n.outputs.begin(), n.outputs.end(), a->file) != n.outputs.end();
+}
+
+std::optional<Artifact> RunResults::nearest_with(const std::vector<std::size_t>& anc,
+                                                 std::string_view output) const {
   for (std::size_t i : anc) {
     const core::Node& n = graph_.nodes()[i];
-    if (std::find(n.outputs.begin(), n.outputs.end(), output) != n.outputs.end()) return n.id;
+    if (writes(n, output)) return artifact(n.id, output);
   }
   return std::nullopt;
 }
 
-std::optional<std::string> RunResults::weights_node(const std::vector<std::size_t>& anc,
-                                                    const std::string& relight_id) const {
-  // The relight node's "weights" slot, else the nearest node writing weights.rla.
+std::optional<Artifact> RunResults::weights_of(const std::vector<std::size_t>& anc,
+                                               const std::string& relight_id) const {
   if (const core::Node* r = graph_.find(relight_id))
     for (const auto& slot : r->inputs)
       if (slot.name == "weights" && !slot.refs.empty())
-        if (const auto* o = std::get_if<core::NodeOutputRef>(&slot.refs[0])) return o->node;
-  return nearest_with(anc, "weights.rla");
+        if (const auto* o = std::get_if<core::NodeOutputRef>(&slot.refs[0]))
+          return artifact(o->node, "weights");
+  return nearest_with(anc, "weights");
 }
 
 std::string ref_label(const core::InputRef& r) {

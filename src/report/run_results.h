@@ -10,11 +10,19 @@
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "core/graph.h"
 
 namespace relight::report {
+
+/// An output of one node: the node's id and the file its stage kind declares for the output
+/// (stages::StageKind::output), which is how run.json and the graph name it.
+struct Artifact {
+  std::string node;
+  std::string file;
+};
 
 /// One node of run.json.
 struct NodeRun {
@@ -37,23 +45,38 @@ class RunResults {
   const core::Graph& graph() const { return graph_; }
   const std::filesystem::path& out_dir() const { return out_dir_; }
 
-  /// Output `name` of node `id` when the run produced it (ran / cached and the object exists).
-  std::optional<std::filesystem::path> output(const std::string& id, const std::string& name) const;
-  /// Why output `name` of node `id` is not available, in words.
-  std::string why_missing(const std::string& id, const std::string& name) const;
+  /// Output `output` (a declared output name, e.g. "envmap") of node `id`: nullopt when the
+  /// node is not in the graph or its stage kind declares no such output.
+  std::optional<Artifact> artifact(const std::string& id, std::string_view output) const;
+  /// Whether node `n`'s kind declares output `output` and the node lists its file.
+  bool writes(const core::Node& n, std::string_view output) const;
+  /// The first of `anc` (graph indices) that writes output `output` (see writes()).
+  std::optional<Artifact> nearest_with(const std::vector<std::size_t>& anc,
+                                       std::string_view output) const;
+  /// The weights relight node `relight_id` uses: the output feeding its "weights" slot, else
+  /// the "weights" output of the nearest of `anc` writing one.
+  std::optional<Artifact> weights_of(const std::vector<std::size_t>& anc,
+                                     const std::string& relight_id) const;
+
+  /// The object of `a` when the run produced it (ran / cached and the object exists).
+  std::optional<std::filesystem::path> path(const Artifact& a) const {
+    return output(a.node, a.file);
+  }
+  /// Why `a` is not available, in words.
+  std::string why_missing(const Artifact& a) const { return why_missing(a.node, a.file); }
+  /// Where `a` is published, relative to out_dir (empty: it is not).
+  std::string published_path(const Artifact& a) const { return published_path(a.node, a.file); }
+
+  /// Output file `file` of node `id` when the run produced it (ran / cached, object exists).
+  std::optional<std::filesystem::path> output(const std::string& id, const std::string& file) const;
+  /// Why output file `file` of node `id` is not available, in words.
+  std::string why_missing(const std::string& id, const std::string& file) const;
   /// The nodes node `index` depends on, directly or not, in BFS order (nearest first).
   std::vector<std::size_t> ancestors(std::size_t index) const;
-  /// The first of `anc` (graph indices) that declares output `output`.
-  std::optional<std::string> nearest_with(const std::vector<std::size_t>& anc,
-                                          const std::string& output) const;
-  /// The node whose weights relight node `relight_id` uses: its "weights" slot, else the
-  /// nearest of `anc` writing weights.rla.
-  std::optional<std::string> weights_node(const std::vector<std::size_t>& anc,
-                                          const std::string& relight_id) const;
   /// Names of the basis images (the stack's inputs, in order) behind relight node `relight_id`.
   std::vector<std::string> basis_labels(const std::string& relight_id) const;
-  /// Where output `output` of node `id` is published, relative to out_dir (empty: it is not).
-  std::string published_path(const std::string& id, const std::string& output) const;
+  /// Where output file `file` of node `id` is published, relative to out_dir (empty: it is not).
+  std::string published_path(const std::string& id, const std::string& file) const;
   /// A relative link to a published file or folder, or plain text when it does not exist.
   std::string link(const std::string& rel, bool dir = false) const;
 
