@@ -24,6 +24,7 @@
 namespace fs = std::filesystem;
 using namespace relight;
 using nlohmann::json;
+using report::test::make_node;
 using report::test::pattern;
 using report::test::TempDir;
 
@@ -52,28 +53,19 @@ TEST_CASE("report: corrupt and missing images become placeholders, a failed node
   write_file_atomic(obj / "framesobj" / "contact_sheet.png", report::png_bytes(pattern(20, 10)));
 
   core::Graph g;
-  auto mk = [](std::string id, std::string kind, std::vector<core::InputSlot> in,
-               std::vector<std::string> outs) {
-    core::Node n;
-    n.id = std::move(id);
-    n.kind = std::move(kind);
-    n.version = 1;
-    n.inputs = std::move(in);
-    n.outputs = std::move(outs);
-    return n;
-  };
-  g.add(mk("directions", "light_directions", {}, {"directions.json"}));
-  g.add(mk("stack", "stack", {}, {"stack.rla"}));
-  g.add(mk("cells/e", "voronoi", {{"lights", {core::output_of("directions", "directions.json")}}},
-           {"cells.rla", "envmap.exr", "cells.png"}));
-  g.add(mk("weights/e", "integrate", {{"cells", {core::output_of("cells/e", "cells.rla")}}},
-           {"weights.rla", "weights.json"}));
-  g.add(mk("relight/e", "relight",
-           {{"stack", {core::output_of("stack", "stack.rla")}},
-            {"weights", {core::output_of("weights/e", "weights.rla")}}},
-           {"relit/"}));
-  g.add(mk("frames/e", "frames", {{"frames", {core::output_of("relight/e", "relit/")}}},
-           {"frames/"}));
+  g.add(make_node("directions", "light_directions", {}, {"directions.json"}));
+  g.add(make_node("stack", "stack", {}, {"stack.rla"}));
+  g.add(make_node("cells/e", "voronoi",
+                  {{"lights", {core::output_of("directions", "directions.json")}}},
+                  {"cells.rla", "envmap.exr", "cells.png"}));
+  g.add(make_node("weights/e", "integrate", {{"cells", {core::output_of("cells/e", "cells.rla")}}},
+                  {"weights.rla", "weights.json"}));
+  g.add(make_node("relight/e", "relight",
+                  {{"stack", {core::output_of("stack", "stack.rla")}},
+                   {"weights", {core::output_of("weights/e", "weights.rla")}}},
+                  {"relit/"}));
+  g.add(make_node("frames/e", "frames", {{"frames", {core::output_of("relight/e", "relit/")}}},
+                  {"frames/"}));
   g.publish("cells/e", "cells.png", "cells/e.png");
   g.publish("frames/e", "frames/", "frames/e");
 

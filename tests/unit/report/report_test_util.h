@@ -1,12 +1,15 @@
 #pragma once
-// Helpers shared by the report tests: a scratch folder per test and a test picture.
+// Helpers shared by the report tests: a scratch folder per test, a test picture, graph nodes.
 #include <cstddef>
 #include <cstdint>
 #include <filesystem>
 #include <random>
 #include <string>
 #include <system_error>
+#include <utility>
+#include <vector>
 
+#include "core/graph.h"
 #include "report/encode.h"
 
 namespace relight::report::test {
@@ -33,6 +36,18 @@ inline Rgb8 pattern(int w, int h) {
       for (int c = 0; c < 3; ++c)
         im.px(x, y)[c] = static_cast<std::uint8_t>((x * 7 + y * 13 + c * 101) % 256);
   return im;
+}
+
+/// A graph node of version 1 (for graphs made by hand).
+inline core::Node make_node(std::string id, std::string kind, std::vector<core::InputSlot> in,
+                            std::vector<std::string> outs) {
+  core::Node n;
+  n.id = std::move(id);
+  n.kind = std::move(kind);
+  n.version = 1;
+  n.inputs = std::move(in);
+  n.outputs = std::move(outs);
+  return n;
 }
 
 }  // namespace relight::report::test

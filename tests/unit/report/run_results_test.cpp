@@ -14,20 +14,10 @@
 #include "stages/stage.h"
 
 using namespace relight;
+using report::test::make_node;
 using report::test::TempDir;
 
 namespace {
-
-core::Node make_node(std::string id, std::string kind, std::vector<core::InputSlot> in,
-                     std::vector<std::string> outs) {
-  core::Node n;
-  n.id = std::move(id);
-  n.kind = std::move(kind);
-  n.version = 1;
-  n.inputs = std::move(in);
-  n.outputs = std::move(outs);
-  return n;
-}
 
 std::string declared(std::string_view kind, std::string_view output) {
   const stages::StageKind* k = stages::find_stage_kind(kind);
