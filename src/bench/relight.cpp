@@ -15,6 +15,8 @@
 // spheres on black, lit by N directional lights spread over the sphere (Fibonacci lattice) with
 // per-light RGB intensities in [0.8, 1.2]. The weights are the pipeline's own (Voronoi cells,
 // point integration, thesis normalisation) for a procedural sky, or for --envmap.
+#include "stages/relight.h"
+
 #include <fmt/format.h>
 #include <sys/resource.h>
 
@@ -34,7 +36,7 @@
 #include "artifacts/stack.h"
 #include "artifacts/weights.h"
 #include "base/error.h"
-#include "cli/verb_bench.h"
+#include "bench/bench.h"
 #include "io/image_io.h"
 #include "math/blas.h"
 #include "math/latlong.h"
@@ -42,7 +44,7 @@
 #include "stages/integrate.h"
 #include "stages/relight.h"
 
-namespace relight::cli {
+namespace relight::bench {
 namespace {
 
 using Clock = std::chrono::steady_clock;
@@ -547,7 +549,7 @@ int run(const RelightBenchOptions& o) {
 
 }  // namespace
 
-int bench_relight(const BenchArgs& args) {
+int relight_bench(const BenchArgs& args) {
   RelightBenchOptions o;
   CLI::App app{
       "Light-stage relighting: all rotations as tiled BLAS products per colour plane (the "
@@ -612,4 +614,4 @@ int bench_relight(const BenchArgs& args) {
   return run(o);
 }
 
-}  // namespace relight::cli
+}  // namespace relight::bench

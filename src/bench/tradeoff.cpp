@@ -51,7 +51,7 @@
 #include "artifacts/truth_record.h"
 #include "base/error.h"
 #include "base/files.h"
-#include "cli/verb_bench.h"
+#include "bench/bench.h"
 #include "io/image_io.h"
 #include "manifest/pipeline.h"
 #include "math/latlong.h"
@@ -64,7 +64,7 @@
 
 extern char** environ;
 
-namespace relight::cli {
+namespace relight::bench {
 namespace {
 
 namespace fs = std::filesystem;
@@ -533,7 +533,7 @@ int run_tradeoff(const Options& o) {
 
 }  // namespace
 
-int bench_tradeoff(const BenchArgs& args) {
+int tradeoff_bench(const BenchArgs& args) {
   Options o;
   CLI::App app{
       "Speed/accuracy trade of the quality presets (pipelines/presets/<pipeline>_{draft,"
@@ -591,4 +591,4 @@ int bench_tradeoff(const BenchArgs& args) {
   return run_tradeoff(o);
 }
 
-}  // namespace relight::cli
+}  // namespace relight::bench
