@@ -9,8 +9,6 @@ stages:
   hdr_merge: {weighting: hat}
   probe_unwrap: {resolution: [32, 16]}
   find_lights: {method: masks, mask_set: auto}
-  lighting_basis: {kind: masks}
-  integrate: {kind: point}
 render:
   envmaps: [envmaps/tiny_sky.hdr]
   working_resolution: [32, 16]

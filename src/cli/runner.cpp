@@ -125,7 +125,7 @@ LoadedPipeline load_and_plan(const std::filesystem::path& pipeline,
   manifest::CaptureManifest c = manifest::load_capture(capture);
   for (const auto& w : c.warnings) spdlog::warn("{}", w.str());
   check_memory_estimate(p, c);
-  Plan plan = plan_pipeline(p, c);
+  plan::Plan plan = plan::plan_pipeline(p, c);
   return {std::move(p), std::move(c), std::move(plan)};
 }
 
@@ -140,7 +140,7 @@ std::filesystem::path default_out_dir(const manifest::CaptureManifest& capture) 
 }
 
 void add_executor_verbs(CLI::App& app, int& exit_code) {
-  if (!have_pipeline_planners()) return;
+  if (!plan::have_pipeline_planners()) return;
   add_run_verb(app, exit_code);
   add_status_verb(app, exit_code);
   add_dag_verb(app, exit_code);

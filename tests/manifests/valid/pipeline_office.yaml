@@ -7,8 +7,7 @@ stages:
   subtract: {indirect: true, overlaps: true}
   probe_unwrap: {resolution: [64, 32]}
   find_lights: {method: masks, mask_set: auto}
-  lighting_basis: {kind: masks}
-  integrate: {kind: gaussian, sigma: auto}
+  lighting_basis: {threshold: 0.5}
   optimise: {space: pca, solver: nnls, components: 3}
 render:
   envmaps: [../../../pipelines/envmaps/tiny_sky.hdr, ../../../captures/envmaps/studio_small_03_256.hdr]

@@ -1,0 +1,240 @@
+// The free-form planner (thesis 6.1): a hand-held light at a new place for every picture, a
+// mirror ball in frame. Turns a capture with conditions and a free_form pipeline into
+//
+//   light/<c> (highlight_direction, one per condition) ── directions ─┬─ cells/<env> ─┐
+//   [hdr/<c>] ── stack ──────────────────────────────────────────┼──── weights/<env>
+//                                                                   └──── relight/<env> ── ...
+//
+// i.e. the light-stage graph (light_stage.cpp) with the directions found from each
+// condition's mirror-ball highlight instead of read from a file: Voronoi cells, point or
+// Gaussian integration, relight with the exposure change in f-stops, background + frames, and
+// truth + evaluate for synthetic captures. One highlight node per condition, so replacing one
+// picture or adding one manual light reruns that node and what depends on the directions.
+//
+// Manual overrides (the capture's `lights:` on a condition, exactly one): theta/phi gives the
+// direction, ball_pixel the highlight's pixel on the mirror-ball image; the picture is then
+// not read. Object pictures: LDR pictures of one exposure (the thesis's manual mode) go
+// straight into the stack, linearised with the camera's gamma; brackets, differing exposures
+// or an sRGB/calibrated response go through hdr_merge first, in the reference's units.
+// Exposures as the office planner reads them (exposure.h): aperture and ISO from the
+// manifest, else the picture's EXIF block; a shutter the manifest leaves out comes from EXIF,
+// one it gives is checked against EXIF (a warning in the plan's decisions when they differ).
+// The hdr_merge nodes get stages.hdr_merge, as the office planner's do.
+// With an object mask (and the background on) the stack holds only the object's pixels.
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include "base/error.h"
+#include "math/sphere.h"
+#include "plan/builder.h"
+#include "plan/common.h"
+#include "plan/exposure.h"
+#include "plan/hdr.h"
+#include "plan/plan.h"
+#include "plan/stack.h"
+#include "plan/voronoi_relight.h"
+
+namespace relight::plan {
+namespace {
+
+using manifest::CaptureManifest;
+using manifest::Condition;
+using manifest::PipelineManifest;
+using nlohmann::json;
+
+/// The highlight_direction node of condition `c` given by hand (exactly one manual light).
+NodeHandle manual_light_node(NodeBuilder& b, const Condition& c, const json& circle, bool ball) {
+  const std::string id = c.id.value;
+  const std::string node = "light/" + id;
+  using K = manifest::LightSelection::Kind;
+  const manifest::LightSelection& l = c.lights.front();
+  if (l.kind == K::direction) {
+    const math::Vec3 d = math::direction_from_angles(l.theta, l.phi);
+    return b.add("highlight_direction", node,
+                 {{"condition", id}, {"mode", "direction"}, {"direction", {d.x, d.y, d.z}}}, {},
+                 l.loc.str());
+  }
+  if (l.kind == K::ball_pixel) {
+    if (!ball)
+      fail(
+          "{}: condition '{}': ball_pixel is a pixel of the mirror-ball image, but the "
+          "condition has no mirror-ball probe with a circle; give theta/phi instead",
+          l.loc.str(), id);
+    return b.add("highlight_direction", node,
+                 {{"condition", id},
+                  {"mode", "ball_pixel"},
+                  {"circle", circle},
+                  {"ball_pixel", {l.pixel[0], l.pixel[1]}}},
+                 {}, l.loc.str());
+  }
+  fail(
+      "{}: condition '{}': a free-form light is given as theta/phi (degrees) or as the "
+      "highlight's ball_pixel on the mirror-ball image, not as a {} of a lat-long probe",
+      l.loc.str(), id, l.kind == K::pixel ? "pixel" : "rect");
+}
+
+/// The highlight_direction node of condition `c` (and its probe's hdr_probe/<c> when the ball
+/// has several exposures or a curve to calibrate).
+NodeHandle light_node(NodeBuilder& b, const PipelineManifest& pipeline,
+                      const CaptureManifest& capture, const Condition& c,
+                      const math::ExposureSettings& s, const PlanInputs& inputs) {
+  const std::string id = c.id.value;
+  const manifest::Probe* probe = c.probe ? &*c.probe : nullptr;
+  const bool ball = probe && probe->format.value == manifest::ProbeFormat::mirror_ball &&
+                    probe->circle && !probe->brackets.empty();
+  json circle;
+  if (ball) circle = {probe->circle->value.cx, probe->circle->value.cy, probe->circle->value.r};
+  if (c.lights.size() > 1)
+    fail(
+        "{}: condition '{}' has {} manual lights; a free-form condition is lit by one hand-held "
+        "light: give exactly one (theta/phi or ball_pixel)",
+        c.lights[1].loc.str(), id, c.lights.size());
+  if (c.lights.size() == 1) return manual_light_node(b, c, circle, ball);
+  if (!probe)
+    fail(
+        "{}: condition '{}' has neither a probe nor a manual light: the free-form pipeline needs "
+        "the mirror ball (probe: {{image, circle}}) or 'lights: [{{theta: T, phi: P}}]'",
+        c.loc.str(), id);
+  if (!ball)
+    fail(
+        "{}: condition '{}': the free-form pipeline finds the light on a mirror ball (probe: "
+        "{{image, circle}}); for a lat-long probe give the light by hand ('lights: [{{theta: T, "
+        "phi: P}}]')",
+        probe->loc.str(), id);
+  json p = section(pipeline, "highlight_direction");
+  p["condition"] = id;
+  p["mode"] = "detect";
+  p["circle"] = circle;
+  core::InputRef image = core::source(probe->brackets.front().image.value);
+  const bool single = probe->brackets.size() == 1;
+  if (single && capture.camera.response.value != manifest::Response::calibrate) {
+    p["response"] = manifest::response_name(capture.camera.response.value);
+    p["gamma"] = capture.camera.gamma.value;
+  } else {
+    // Several exposures of the ball (or a curve to calibrate): merge them first.
+    const NodeHandle h = add_hdr_merge(
+        b, "hdr_probe/" + id,
+        hdr_params(&pipeline, capture, bracket_exposures(probe->brackets, c, s, inputs), 1.0),
+        probe->brackets, std::nullopt, probe->loc.str());
+    image = h.out("radiance");
+    p["response"] = "linear";
+  }
+  return b.add("highlight_direction", "light/" + id, p, {{"ball", {image}}}, probe->loc.str());
+}
+
+/// Refuses conditions the free-form pipeline cannot use; returns the reference condition.
+const Condition& check_conditions(const PipelineManifest& pipeline,
+                                  const CaptureManifest& capture) {
+  if (capture.conditions.empty())
+    fail(
+        "{}: a free_form pipeline needs a capture with conditions (one picture per position of "
+        "the hand-held light), but {} has none",
+        pipeline.kind.loc.str(), capture.file.string());
+  const Condition* ref = capture.reference();
+  if (ref == nullptr) fail("{}: the capture has no reference condition", capture.file.string());
+  for (const Condition& c : capture.conditions) {
+    if (c.role.value == manifest::Role::dark_room)
+      fail(
+          "{}: condition '{}' is a dark room: the free-form pipeline does not subtract indirect "
+          "light (not supported); remove the condition or use the office_room pipeline",
+          c.role.loc.str(), c.id.value);
+    if (c.overlap_of)
+      fail("{}: condition '{}': overlap_of is not supported by the free-form pipeline",
+           c.overlap_of->loc.str(), c.id.value);
+    if (c.brackets.empty())
+      fail("{}: condition '{}' has no picture of the object", c.loc.str(), c.id.value);
+  }
+  return *ref;
+}
+
+/// The stack of the object pictures, in the reference picture's units: the pictures
+/// themselves (one per condition, all at one exposure: the thesis's manual mode) or each
+/// condition merged first.
+NodeHandle plan_stack(NodeBuilder& b, Plan& plan, const PipelineManifest& pipeline,
+                      const CaptureManifest& capture, const Condition& ref,
+                      const std::vector<math::ExposureSettings>& settings,
+                      const PlanInputs& inputs) {
+  // Relative exposures (shutter t (ISO/100) / N^2, shutters checked against EXIF).
+  std::vector<std::vector<double>> object_exposures;
+  double ref_exposure = 0.0;
+  for (std::size_t k = 0; k < capture.conditions.size(); ++k) {
+    const Condition& c = capture.conditions[k];
+    object_exposures.push_back(
+        bracket_exposures(c.brackets, c, settings[k], inputs, &plan.decisions));
+    if (&c == &ref) ref_exposure = object_exposures.back().front();
+  }
+  bool direct = capture.camera.response.value == manifest::Response::gamma ||
+                capture.camera.response.value == manifest::Response::linear;
+  for (const auto& ex : object_exposures)
+    if (ex.size() != 1 || std::abs(ex.front() / ref_exposure - 1.0) > 1e-9) direct = false;
+  // With an object mask and the background composited the stack holds only the object's
+  // pixels, as in the light stage.
+  const bool compact = decide_compact_stack(plan, pipeline, capture);
+  json params = {{"image_scale", pipeline.render.image_scale.value}};
+  std::vector<core::InputRef> images;
+  if (direct) {
+    const json user = section(pipeline, "stack");
+    params["linearise"] =
+        user.value("linearise",
+                   capture.camera.response.value == manifest::Response::gamma ? "auto" : "none");
+    params["gamma"] = capture.camera.gamma.value;
+    for (const Condition& c : capture.conditions)
+      images.push_back(core::source(c.brackets.front().image.value));
+    plan.decisions["stack.input"] = {
+        {"value", "pictures"},
+        {"reason",
+         "one picture per condition, all at one exposure (manual mode): linearised in the "
+         "stack, no HDR merge"}};
+  } else {
+    params["linearise"] = "none";
+    for (std::size_t k = 0; k < capture.conditions.size(); ++k) {
+      const Condition& c = capture.conditions[k];
+      const NodeHandle h = add_hdr_merge(
+          b, "hdr/" + c.id.value, hdr_params(&pipeline, capture, object_exposures[k], ref_exposure),
+          c.brackets, std::nullopt, c.loc.str());
+      images.push_back(h.out("radiance"));
+    }
+    plan.decisions["stack.input"] = {
+        {"value", "hdr_merge"},
+        {"reason",
+         "brackets, exposures that differ between conditions or a non-gamma "
+         "response: each condition merged into the reference picture's units"}};
+  }
+  return add_stack(b, pipeline, capture, params, std::move(images), compact, ref.loc.str());
+}
+
+}  // namespace
+
+Plan plan_free_form(const PipelineManifest& pipeline, const CaptureManifest& capture,
+                    const PlanInputs& inputs) {
+  const Condition& ref = check_conditions(pipeline, capture);
+  Plan plan;
+  NodeBuilder b(plan.graph);
+
+  // Aperture and ISO per condition (manifest, else EXIF), shared with the office planner.
+  std::vector<math::ExposureSettings> settings;
+  for (const Condition& c : capture.conditions)
+    settings.push_back(condition_settings(c, inputs, plan.decisions));
+
+  // 1. One light direction per condition, then the light set voronoi/integrate take.
+  std::vector<core::InputRef> lights;
+  for (std::size_t k = 0; k < capture.conditions.size(); ++k)
+    lights.push_back(
+        light_node(b, pipeline, capture, capture.conditions[k], settings[k], inputs).out("light"));
+  const NodeHandle directions = b.add("collect_directions", "directions", json::object(),
+                                      {{"lights", std::move(lights)}},
+                                      capture.conditions.front().loc.str());
+  b.publish(directions, "directions", "directions.json");
+  b.publish(directions, "highlights", "highlights.json");
+
+  // 2. The stack of the object pictures, in the reference picture's units.
+  const NodeHandle stack = plan_stack(b, plan, pipeline, capture, ref, settings, inputs);
+
+  // 3. Per env map: cells, weights (all rotations), relight, display, truth (as the light stage).
+  add_voronoi_relighting(b, plan, pipeline, capture, "free-form", directions, stack,
+                         inputs.truth_scale);
+  return plan;
+}
+
+}  // namespace relight::plan
