@@ -280,6 +280,51 @@ RELIGHT_STAGE_KIND(lighting_basis) = {"lighting_basis",     5,
                                       kLightingBasisInputs, kLightingBasisOutputs,
                                       kLightingBasisParams, run_lighting_basis};
 
+namespace {
+
+// units probe: each mask's env-map integral is divided by the same mask's integral of the
+// condition's own (processed) probe, per channel, so that weight x image is the object under
+// the env map's light in that mask, in the capture's radiance units (what ground truth is in).
+// Returns the probe energies (condition x channel) and records them in `info`.
+std::vector<double> probe_mask_energies(const StageIO& io, const std::vector<Image>& probes,
+                                        const MaskBasis& basis, int conditions,
+                                        nlohmann::json& info) {
+  std::vector<double> probe_energy;
+  const auto& pf = io.input_list("probes");
+  nlohmann::json unlit = nlohmann::json::array();
+  for (int k = 0; k < conditions; ++k) {
+    const Image& pr = probes[static_cast<std::size_t>(k)];
+    const auto e = integrate_masks(pr, basis);
+    double peak = 0.0;
+    for (int c = 0; c < 3; ++c) {
+      const double v = e[static_cast<std::size_t>(k) * 3 + c];
+      if (!std::isfinite(v))
+        fail("{}: the probe integrates to a non-finite value over its mask",
+             pf[static_cast<std::size_t>(k)].string());
+      probe_energy.push_back(v);
+      peak = std::max(peak, v);
+    }
+    if (!(peak > 0.0)) unlit.push_back(k);
+  }
+  info["units"] = "probe";
+  info["probe_energy"] = probe_energy;
+  if (static_cast<int>(unlit.size()) == conditions)
+    fail(
+        "lighting_basis: no condition's probe holds any light inside its mask ({} probes, "
+        "first {}): the capture cannot be relit in probe units (check the probes and masks, "
+        "or use lighting_basis.units envmap)",
+        conditions, pf.front().string());
+  if (!unlit.empty()) {
+    info["unlit_conditions"] = unlit;
+    info["unlit_reason"] =
+        "these conditions' probes hold no light inside their masks: weight 0 (their images "
+        "cannot be scaled to the env map)";
+  }
+  return probe_energy;
+}
+
+}  // namespace
+
 void run_lighting_basis(const StageIO& io) {
   ParamReader p(relight_stage_kind_lighting_basis, io.params);
   const int conditions = p.integer("conditions");
@@ -392,44 +437,11 @@ void run_lighting_basis(const StageIO& io) {
     info["source"] = "masks";
     info["mask_set"] = chosen;
   }
-  // units probe: each mask's env-map integral is divided by the same mask's integral of the
-  // condition's own (processed) probe, per channel, so that weight x image is the object under
-  // the env map's light in that mask, in the capture's radiance units (what ground truth is in).
   std::vector<double> probe_energy;
-  if (probe_units) {
-    const auto& pf = io.input_list("probes");
-    nlohmann::json unlit = nlohmann::json::array();
-    for (int k = 0; k < conditions; ++k) {
-      const Image& pr = probes[static_cast<std::size_t>(k)];
-      const auto e = integrate_masks(pr, basis);
-      double peak = 0.0;
-      for (int c = 0; c < 3; ++c) {
-        const double v = e[static_cast<std::size_t>(k) * 3 + c];
-        if (!std::isfinite(v))
-          fail("{}: the probe integrates to a non-finite value over its mask",
-               pf[static_cast<std::size_t>(k)].string());
-        probe_energy.push_back(v);
-        peak = std::max(peak, v);
-      }
-      if (!(peak > 0.0)) unlit.push_back(k);
-    }
-    info["units"] = "probe";
-    info["probe_energy"] = probe_energy;
-    if (static_cast<int>(unlit.size()) == conditions)
-      fail(
-          "lighting_basis: no condition's probe holds any light inside its mask ({} probes, "
-          "first {}): the capture cannot be relit in probe units (check the probes and masks, "
-          "or use lighting_basis.units envmap)",
-          conditions, pf.front().string());
-    if (!unlit.empty()) {
-      info["unlit_conditions"] = unlit;
-      info["unlit_reason"] =
-          "these conditions' probes hold no light inside their masks: weight 0 (their images "
-          "cannot be scaled to the env map)";
-    }
-  } else {
+  if (probe_units)
+    probe_energy = probe_mask_energies(io, probes, basis, conditions, info);
+  else
     info["units"] = "envmap";
-  }
   Weights weights;
   weights.rotations = static_cast<int>(angles.size());
   weights.lights = conditions;
