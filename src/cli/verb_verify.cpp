@@ -6,30 +6,22 @@
 #include <memory>
 #include <string>
 
+#include "cli/cache_options.h"
 #include "cli/runner.h"
 #include "core/verify.h"
 
 namespace relight::cli {
 
 void add_verify_verb(CLI::App& app, int& exit_code) {
-  struct Options {
-    std::string cache;
-    double lock_timeout = 300;
-  };
-  auto o = std::make_shared<Options>();
+  auto o = std::make_shared<CacheOptions>();
   CLI::App* verb = app.add_subcommand(
       "verify",
       "Check the cache: rehash every object, evict those whose bytes no longer match their "
       "hash (the node that made one runs again next time) and print 'verify: N objects "
       "checked (B MB), D damaged, E evicted'. Exit 1 when something was damaged.");
-  verb->add_option("--cache", o->cache,
-                   "Cache folder (default: $RELIGHT_CACHE, else ./.relight-cache)");
-  verb->add_option("--lock-timeout", o->lock_timeout,
-                   "Seconds to wait for a run holding the cache (default 300)")
-      ->check(CLI::NonNegativeNumber);
+  add_cache_options(*verb, *o);
   verb->callback([o, &exit_code] {
-    const std::filesystem::path dir =
-        o->cache.empty() ? default_cache_dir() : std::filesystem::path(o->cache);
+    const std::filesystem::path dir = o->dir();
     const core::VerifyReport r = core::verify_and_evict(dir, o->lock_timeout);
     for (const auto& w : r.warnings) std::printf("warning: %s\n", w.c_str());
     std::printf("%s\n", r.summary_line().c_str());
