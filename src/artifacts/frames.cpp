@@ -16,7 +16,7 @@ std::string frame_file_name(int k, const std::string& extension) {
 }
 
 FrameSet read_frame_set(const std::filesystem::path& dir) {
-  const auto index = dir / "frames.json";
+  const auto index = dir / kFrameIndexFile;
   FrameSet fs;
   try {
     fs.angles_deg =
@@ -40,11 +40,11 @@ void write_frame_set_index(const std::filesystem::path& dir, const std::vector<d
   nlohmann::json j;
   j["angles_deg"] = angles_deg;
   if (!scale.empty()) j["scale"] = scale;
-  write_file_atomic(dir / "frames.json", j.dump(1));
+  write_file_atomic(dir / kFrameIndexFile, j.dump(1));
 }
 
 std::vector<double> read_frame_scales(const std::filesystem::path& dir, std::size_t count) {
-  const auto index = dir / "frames.json";
+  const auto index = dir / kFrameIndexFile;
   nlohmann::json j;
   try {
     j = nlohmann::json::parse(read_file_text(index));

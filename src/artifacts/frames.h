@@ -15,6 +15,11 @@
 
 namespace relight::artifacts {
 
+/// The index file of a frame set (angles and scales, above), inside its folder.
+inline constexpr const char* kFrameIndexFile = "frames.json";
+/// The contact sheet the `frames` stage writes beside the frames (8-bit sRGB PNG).
+inline constexpr const char* kContactSheetFile = "contact_sheet.png";
+
 /// A frame set as found on disk: one EXR per frame, in frame order.
 struct FrameSet {
   std::vector<std::filesystem::path> files;

@@ -7,6 +7,7 @@
 #include <exception>
 #include <system_error>
 
+#include "artifacts/frames.h"
 #include "base/files.h"
 #include "report/figures.h"
 #include "report/html.h"
@@ -39,7 +40,7 @@ std::string settings(const RunResults& run, const std::string& sec,
     const auto relit = run.artifact(relight_id, "relit");
     if (auto p = relit ? run.path(*relit) : std::nullopt) {
       std::string why;
-      if (auto j = read_json(*p / "frames.json", why); j && j->contains("scale")) {
+      if (auto j = read_json(*p / artifacts::kFrameIndexFile, why); j && j->contains("scale")) {
         double lo = INFINITY, hi = -INFINITY;
         for (const auto& v : (*j)["scale"])
           if (v.is_number()) lo = std::min(lo, v.get<double>()), hi = std::max(hi, v.get<double>());
@@ -87,14 +88,14 @@ std::string frames_block(const RunResults& run, const std::string& sec,
   for (const auto& e : fs::directory_iterator(*dir, ec)) {
     const std::string n = e.path().filename().string();
     const std::string ext = e.path().extension().string();
-    if (ext == ".png" && n != "contact_sheet.png") pngs.push_back(e.path());
+    if (ext == ".png" && n != artifacts::kContactSheetFile) pngs.push_back(e.path());
     if (ext == ".mp4" || ext == ".webm") videos.push_back(e.path());
   }
   std::sort(pngs.begin(), pngs.end());
   std::sort(videos.begin(), videos.end());
   std::string why;
   std::vector<double> angles;
-  if (auto j = read_json(*dir / "frames.json", why); j && j->contains("angles_deg"))
+  if (auto j = read_json(*dir / artifacts::kFrameIndexFile, why); j && j->contains("angles_deg"))
     for (const auto& a : (*j)["angles_deg"])
       angles.push_back(a.is_number() ? a.get<double>() : NAN);
   s += fmt::format("<p>{} frame{}", std::max(angles.size(), pngs.size()),
@@ -103,7 +104,7 @@ std::string frames_block(const RunResults& run, const std::string& sec,
     s += fmt::format(", rotations {}° … {}°", num(angles.front()), num(angles.back()));
   if (!pub.empty()) s += ", published in " + run.link(pub, true);
   s += "</p>\n";
-  const fs::path sheet = *dir / "contact_sheet.png";
+  const fs::path sheet = *dir / artifacts::kContactSheetFile;
   s += "<figure class=\"contact\" id=\"" + sec + "-contact-sheet\">";
   if (fs::exists(sheet, ec)) {
     s += image_or_placeholder(sheet, sec + " contact sheet");

@@ -175,7 +175,7 @@ void run_frames(const StageIO& io) {
     io.report(static_cast<double>(k + 1) / (n + 1), fmt::format("frame {}/{}", k + 1, n));
   }
   if (sheet)
-    io::write_display_png(dir / "contact_sheet.png", contact_sheet(sheet_frames, 256), stops);
+    io::write_display_png(dir / artifacts::kContactSheetFile, contact_sheet(sheet_frames, 256), stops);
   if (make_video) {
     encode_video((png_dir / "%04d.png").string(), dir / "rotation.mp4", fps);
     if (!png) std::filesystem::remove_all(png_dir);
