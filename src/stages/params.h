@@ -20,6 +20,8 @@ class ParamReader {
  public:
   /// Messages name the kind ("integrate: 'sigma' must be in (0, 180], found -1").
   ParamReader(const StageKind& kind, const nlohmann::json& params);
+  /// The reader keeps a reference to `params`: a temporary would dangle.
+  ParamReader(const StageKind& kind, nlohmann::json&& params) = delete;
   /// A reader without a declaration, for exposure_scale.cpp only (a kind that is not in the
   /// table and is being removed): number(key, fallback) and finish().
   ParamReader(std::string kind_name, const nlohmann::json& params);

@@ -65,7 +65,8 @@ TEST_CASE("a missing key gets the declared default") {
   CHECK_FALSE(p.has("sigma"));
   CHECK_NOTHROW(p.finish());
   // A null params object (a node without params) reads the same defaults.
-  ParamReader q(kToy, json());
+  const json null_params;
+  ParamReader q(kToy, null_params);
   CHECK(q.integer("count") == 3);
   // Without a default, a typed read of an absent key names it.
   CHECK_THROWS_WITH_AS(q.text("label"), "toy: 'label' is required", UserError);
