@@ -15,22 +15,9 @@
 using namespace relight;
 using namespace relight::stages;
 using namespace relight::artifacts;
+using ls_test::all_frames;
 
 namespace {
-
-/// All frames of relight_frames collected into one planar K x 3P buffer.
-std::vector<float> all_frames(const StackView& s, const FrameWeights& fw, std::size_t block) {
-  std::vector<float> out(static_cast<std::size_t>(fw.frames) * s.row_elements(), -1.0f);
-  int next = 0;
-  relight_frames(s, fw, block, [&](int first, int count, const float* f) {
-    CHECK(first == next);
-    next = first + count;
-    std::copy(f, f + static_cast<std::size_t>(count) * s.row_elements(),
-              out.begin() + static_cast<std::ptrdiff_t>(first * s.row_elements()));
-  });
-  CHECK(next == fw.frames);
-  return out;
-}
 
 Stack random_stack(int n, int w, int h, io::DType dtype, unsigned seed) {
   std::mt19937 rng(seed);

@@ -24,6 +24,7 @@ using namespace relight;
 using namespace relight::stages;
 using namespace relight::artifacts;
 namespace fs = std::filesystem;
+using ls_test::all_frames;
 
 namespace {
 
@@ -64,19 +65,6 @@ Image disc_mask(int w, int h) {
       m.at(x, y, 0) = static_cast<float>(std::clamp(4.0 * (1.0 - r), 0.0, 1.0));
     }
   return m;
-}
-
-std::vector<float> all_frames(const StackView& s, const FrameWeights& fw, std::size_t block) {
-  std::vector<float> out(static_cast<std::size_t>(fw.frames) * s.row_elements(), -1.0f);
-  int next = 0;
-  relight_frames(s, fw, block, [&](int first, int count, const float* f) {
-    CHECK(first == next);
-    next = first + count;
-    std::copy(f, f + static_cast<std::size_t>(count) * s.row_elements(),
-              out.begin() + static_cast<std::ptrdiff_t>(first * s.row_elements()));
-  });
-  CHECK(next == fw.frames);
-  return out;
 }
 
 Weights random_weights(int k, int n, unsigned seed) {

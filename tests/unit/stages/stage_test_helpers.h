@@ -2,6 +2,9 @@
 // Shared fixtures of the light-stage unit tests: light sets, small env maps, closed-form
 // Lambertian stacks (a directional light of intensity I on a Lambertian pixel of albedo rho
 // and normal n gives radiance I rho / pi max(0, n . d)).
+#include <doctest/doctest.h>
+
+#include <algorithm>
 #include <cmath>
 #include <random>
 #include <vector>
@@ -11,6 +14,7 @@
 #include "math/latlong.h"
 #include "math/sphere.h"
 #include "stages/light_directions.h"
+#include "stages/relight.h"
 
 namespace ls_test {
 
@@ -126,6 +130,22 @@ inline double relative_rmse(const float* planar, const std::vector<double>& trut
       den += truth[q * 3 + c] * truth[q * 3 + c];
     }
   return std::sqrt(num / den);
+}
+
+/// All frames of relight_frames collected into one planar K x 3P buffer (checks the blocks
+/// arrive in order and cover every frame).
+inline std::vector<float> all_frames(const relight::artifacts::StackView& s,
+                                     const relight::stages::FrameWeights& fw, std::size_t block) {
+  std::vector<float> out(static_cast<std::size_t>(fw.frames) * s.row_elements(), -1.0f);
+  int next = 0;
+  relight::stages::relight_frames(s, fw, block, [&](int first, int count, const float* f) {
+    CHECK(first == next);
+    next = first + count;
+    std::copy(f, f + static_cast<std::size_t>(count) * s.row_elements(),
+              out.begin() + static_cast<std::ptrdiff_t>(first * s.row_elements()));
+  });
+  CHECK(next == fw.frames);
+  return out;
 }
 
 }  // namespace ls_test
