@@ -69,4 +69,8 @@ int tradeoff_bench(const BenchArgs& args);
 /// return: 0 after --help (printed), 1 for a usage error (its message printed on stderr).
 int parse_bench_args(CLI::App& app, const BenchArgs& args);
 
+/// `bench accuracy`: every mode's methods against scenes rendered by Blender Cycles, with the
+/// basis's own limit (accuracy.cpp; needs args.run_pipeline and Blender).
+int accuracy_bench(const BenchArgs& args);
+
 }  // namespace relight::bench

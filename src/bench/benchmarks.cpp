@@ -18,6 +18,8 @@ constexpr Benchmark kBenchmarks[] = {
     {"tradeoff",
      "quality presets draft/standard/final: time, peak memory and error vs truth (CSV, SVG)",
      tradeoff_bench},
+    {"accuracy", "every mode's methods against Blender Cycles renders, with the basis's limit",
+     accuracy_bench},
 };
 
 }  // namespace

@@ -1,0 +1,179 @@
+// Rendering, reading and scoring the Blender Cycles truth of `bench accuracy` (cycles_truth.h).
+#include "bench/cycles_truth.h"
+
+#include <fmt/format.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <nlohmann/json.hpp>
+
+#include "base/error.h"
+#include "base/files.h"
+#include "core/hash.h"
+#include "io/image_io.h"
+#include "math/nnls.h"
+
+namespace relight::bench::cycles {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string shell_quote(const std::string& s) {
+  std::string q = "'";
+  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return q + "'";
+}
+
+/// Indices of the mask's object pixels.
+std::vector<std::size_t> object_pixels(const Image& mask) {
+  std::vector<std::size_t> px;
+  for (std::size_t p = 0; p < mask.pixel_count(); ++p)
+    if (mask.data[p * static_cast<std::size_t>(mask.channels)] > 0.5f) px.push_back(p);
+  return px;
+}
+
+double value(const Image& im, std::size_t p, int c) {
+  return im.data[p * static_cast<std::size_t>(im.channels) + static_cast<std::size_t>(c)];
+}
+
+void check_size(const Image& im, const Image& mask, const std::string& what) {
+  if (!im.same_size(mask) || im.channels < 3)
+    fail("bench accuracy: {} is {}x{}x{}, the truth's mask {}x{} (RGB expected)", what, im.width,
+         im.height, im.channels, mask.width, mask.height);
+}
+
+}  // namespace
+
+fs::path rendered_scene(const Renderer& r, const fs::path& scene_file) {
+  if (!fs::is_regular_file(scene_file))
+    fail("bench accuracy: scene description {} is not a file", scene_file.string());
+  std::string key_text = read_file_text(scene_file);
+  std::vector<fs::path> scripts;
+  for (const auto& f : fs::directory_iterator(r.scripts))
+    if (f.path().extension() == ".py") scripts.push_back(f.path());
+  if (scripts.empty())
+    fail("bench accuracy: no Cycles scripts in {} (give --scripts DIR)", r.scripts.string());
+  std::sort(scripts.begin(), scripts.end());
+  for (const auto& s : scripts) key_text += s.filename().string() + read_file_text(s);
+  const std::string key = core::hash_text(key_text).substr(0, 16);
+  const fs::path dir = r.cache / (scene_file.stem().string() + "-" + key);
+  if (fs::is_regular_file(dir / "truth" / "cycles_truth.json")) return dir;
+  fs::create_directories(r.cache);
+  const fs::path tmp = r.cache / fmt::format(".{}-{}.tmp{}", scene_file.stem().string(), key,
+                                             static_cast<long>(::getpid()));
+  std::error_code ec;
+  fs::remove_all(tmp, ec);
+  fs::create_directories(tmp);
+  const std::string cmd = fmt::format(
+      "{} -b --factory-startup --python {} -- --scene {} --out {} > {} 2>&1",
+      shell_quote(r.blender), shell_quote((r.scripts / "render.py").string()),
+      shell_quote(fs::absolute(scene_file).string()), shell_quote(tmp.string()),
+      shell_quote((tmp / "blender.log").string()));
+  std::fprintf(stderr, "bench accuracy: rendering %s with Cycles (log %s)\n",
+               scene_file.string().c_str(), (dir / "blender.log").string().c_str());
+  const int rc = std::system(cmd.c_str());
+  if (rc != 0 || !fs::is_regular_file(tmp / "truth" / "cycles_truth.json"))
+    fail("bench accuracy: Blender failed on {} (exit {}); see {}", scene_file.string(), rc,
+         (tmp / "blender.log").string());
+  fs::remove_all(dir, ec);
+  fs::rename(tmp, dir);
+  return dir;
+}
+
+Truth read_truth(const fs::path& dir) {
+  const auto j = nlohmann::json::parse(read_file_text(dir / "truth" / "cycles_truth.json"));
+  Truth t;
+  t.rotations_deg = j.at("rotations_deg").get<std::vector<double>>();
+  t.linear_scale = j.at("linear_scale").get<double>();
+  t.noise = j.value("noise_relative_rms", NAN);
+  t.samples = j.at("samples").get<int>();
+  t.mask = io::read_image(dir / j.at("mask").get<std::string>());
+  for (const auto& e : j.at("envmaps")) {
+    EnvTruth et;
+    et.name = e.at("name").get<std::string>();
+    et.file = e.at("file").get<std::string>();
+    for (const auto& f : e.at("frames")) {
+      et.frames.push_back(io::read_image(dir / f.get<std::string>()));
+      check_size(et.frames.back(), t.mask, (dir / f.get<std::string>()).string());
+    }
+    t.envs.push_back(std::move(et));
+  }
+  return t;
+}
+
+Score score(const std::vector<Image>& frames, const Truth& truth, std::size_t env) {
+  const EnvTruth& et = truth.envs.at(env);
+  if (frames.size() != et.frames.size())
+    fail("bench accuracy: {} frames for {} rotations of {}", frames.size(), et.frames.size(),
+         et.name);
+  const std::vector<std::size_t> px = object_pixels(truth.mask);
+  double ft = 0.0, ff = 0.0, tt = 0.0;
+  for (std::size_t k = 0; k < frames.size(); ++k) {
+    check_size(frames[k], truth.mask, "a relit frame of " + et.name);
+    for (std::size_t p : px)
+      for (int c = 0; c < 3; ++c) {
+        const double f = value(frames[k], p, c);
+        const double t = truth.linear_scale * value(et.frames[k], p, c);
+        ft += f * t;
+        ff += f * f;
+        tt += t * t;
+      }
+  }
+  const double s = ff > 0.0 ? ft / ff : 0.0;
+  Score sc;
+  sc.brightness = tt > 0.0 ? ft / tt : NAN;
+  for (std::size_t k = 0; k < frames.size(); ++k) {
+    double e_abs = 0.0, e_scaled = 0.0, den = 0.0;
+    for (std::size_t p : px)
+      for (int c = 0; c < 3; ++c) {
+        const double f = value(frames[k], p, c);
+        const double t = truth.linear_scale * value(et.frames[k], p, c);
+        e_abs += (f - t) * (f - t);
+        e_scaled += (s * f - t) * (s * f - t);
+        den += t * t;
+      }
+    sc.absolute += std::sqrt(e_abs / den) / static_cast<double>(frames.size());
+    sc.scaled += std::sqrt(e_scaled / den) / static_cast<double>(frames.size());
+  }
+  return sc;
+}
+
+double basis_limit(const std::vector<Image>& basis, const Truth& truth, std::size_t env) {
+  const EnvTruth& et = truth.envs.at(env);
+  const std::vector<std::size_t> px = object_pixels(truth.mask);
+  const int n = static_cast<int>(basis.size());
+  if (n == 0) fail("bench accuracy: an empty basis");
+  for (const Image& b : basis) check_size(b, truth.mask, "a basis image");
+  // G = A^T A over the object's pixels and channels (one row per pixel and channel).
+  std::vector<double> g(static_cast<std::size_t>(n) * n, 0.0);
+  for (int a = 0; a < n; ++a)
+    for (int b = a; b < n; ++b) {
+      double s = 0.0;
+      for (std::size_t p : px)
+        for (int c = 0; c < 3; ++c) s += value(basis[a], p, c) * value(basis[b], p, c);
+      g[static_cast<std::size_t>(a) * n + b] = g[static_cast<std::size_t>(b) * n + a] = s;
+    }
+  double mean = 0.0;
+  for (const Image& t : et.frames) {
+    std::vector<double> h(static_cast<std::size_t>(n), 0.0);
+    double tt = 0.0;
+    for (int a = 0; a < n; ++a)
+      for (std::size_t p : px)
+        for (int c = 0; c < 3; ++c) h[a] += value(basis[a], p, c) * value(t, p, c);
+    for (std::size_t p : px)
+      for (int c = 0; c < 3; ++c) tt += value(t, p, c) * value(t, p, c);
+    const math::NnlsResult r = math::nnls_normal(g, h, n, 1e-12 * (g[0] + 1e-30));
+    // ||A x - t||^2 = x^T G x - 2 h^T x + t^T t.
+    double e = tt;
+    for (int a = 0; a < n; ++a) {
+      e -= 2.0 * h[a] * r.x[a];
+      for (int b = 0; b < n; ++b) e += r.x[a] * g[static_cast<std::size_t>(a) * n + b] * r.x[b];
+    }
+    mean += std::sqrt(std::max(0.0, e) / tt) / static_cast<double>(et.frames.size());
+  }
+  return mean;
+}
+
+}  // namespace relight::bench::cycles
