@@ -124,19 +124,9 @@ Score score(const std::vector<Image>& frames, const Truth& truth, std::size_t en
   const double s = ff > 0.0 ? ft / ff : 0.0;
   Score sc;
   sc.brightness = tt > 0.0 ? ft / tt : NAN;
-  for (std::size_t k = 0; k < frames.size(); ++k) {
-    double e_abs = 0.0, e_scaled = 0.0, den = 0.0;
-    for (std::size_t p : px)
-      for (int c = 0; c < 3; ++c) {
-        const double f = value(frames[k], p, c);
-        const double t = truth.linear_scale * value(et.frames[k], p, c);
-        e_abs += (f - t) * (f - t);
-        e_scaled += (s * f - t) * (s * f - t);
-        den += t * t;
-      }
-    sc.absolute += std::sqrt(e_abs / den) / static_cast<double>(frames.size());
-    sc.scaled += std::sqrt(e_scaled / den) / static_cast<double>(frames.size());
-  }
+  // Pooled over the frames: ||f - t||^2 = ff - 2 ft + tt, and with f scaled by s.
+  sc.absolute = std::sqrt(std::max(0.0, ff - 2.0 * ft + tt) / tt);
+  sc.scaled = std::sqrt(std::max(0.0, s * s * ff - 2.0 * s * ft + tt) / tt);
   return sc;
 }
 
@@ -144,36 +134,42 @@ double basis_limit(const std::vector<Image>& basis, const Truth& truth, std::siz
   const EnvTruth& et = truth.envs.at(env);
   const std::vector<std::size_t> px = object_pixels(truth.mask);
   const int n = static_cast<int>(basis.size());
+  const auto un = static_cast<std::size_t>(n);
   if (n == 0) fail("bench accuracy: an empty basis");
   for (const Image& b : basis) check_size(b, truth.mask, "a basis image");
-  // G = A^T A over the object's pixels and channels (one row per pixel and channel).
-  std::vector<double> g(static_cast<std::size_t>(n) * n, 0.0);
-  for (int a = 0; a < n; ++a)
-    for (int b = a; b < n; ++b) {
-      double s = 0.0;
-      for (std::size_t p : px)
-        for (int c = 0; c < 3; ++c) s += value(basis[a], p, c) * value(basis[b], p, c);
-      g[static_cast<std::size_t>(a) * n + b] = g[static_cast<std::size_t>(b) * n + a] = s;
-    }
-  double mean = 0.0;
-  for (const Image& t : et.frames) {
-    std::vector<double> h(static_cast<std::size_t>(n), 0.0);
-    double tt = 0.0;
+  // Per channel (the pipeline's weights are per light and channel): G_c = A_c^T A_c over the
+  // object's pixels.
+  std::vector<std::vector<double>> g(3, std::vector<double>(un * un, 0.0));
+  for (int c = 0; c < 3; ++c)
     for (int a = 0; a < n; ++a)
-      for (std::size_t p : px)
-        for (int c = 0; c < 3; ++c) h[a] += value(basis[a], p, c) * value(t, p, c);
-    for (std::size_t p : px)
-      for (int c = 0; c < 3; ++c) tt += value(t, p, c) * value(t, p, c);
-    const math::NnlsResult r = math::nnls_normal(g, h, n, 1e-12 * (g[0] + 1e-30));
-    // ||A x - t||^2 = x^T G x - 2 h^T x + t^T t.
-    double e = tt;
-    for (int a = 0; a < n; ++a) {
-      e -= 2.0 * h[a] * r.x[a];
-      for (int b = 0; b < n; ++b) e += r.x[a] * g[static_cast<std::size_t>(a) * n + b] * r.x[b];
+      for (int b = a; b < n; ++b) {
+        double s = 0.0;
+        for (std::size_t p : px) s += value(basis[a], p, c) * value(basis[b], p, c);
+        g[c][a * un + b] = g[c][b * un + a] = s;
+      }
+  double err_sum = 0.0, tt_sum = 0.0;
+  for (const Image& t : et.frames) {
+    double err = 0.0, tt = 0.0;
+    for (int c = 0; c < 3; ++c) {
+      std::vector<double> h(un, 0.0);
+      double ttc = 0.0;
+      for (int a = 0; a < n; ++a)
+        for (std::size_t p : px) h[a] += value(basis[a], p, c) * value(t, p, c);
+      for (std::size_t p : px) ttc += value(t, p, c) * value(t, p, c);
+      const math::NnlsResult r = math::nnls_normal(g[c], h, n, 0.0, 50 * n);
+      // ||A x - t||^2 = x^T G x - 2 h^T x + t^T t.
+      double e = ttc;
+      for (std::size_t a = 0; a < un; ++a) {
+        e -= 2.0 * h[a] * r.x[a];
+        for (std::size_t b = 0; b < un; ++b) e += r.x[a] * g[c][a * un + b] * r.x[b];
+      }
+      err += std::max(0.0, e);
+      tt += ttc;
     }
-    mean += std::sqrt(std::max(0.0, e) / tt) / static_cast<double>(et.frames.size());
+    err_sum += err;
+    tt_sum += tt;
   }
-  return mean;
+  return std::sqrt(err_sum / tt_sum);
 }
 
 }  // namespace relight::bench::cycles

@@ -43,17 +43,19 @@ struct Truth {
 };
 Truth read_truth(const std::filesystem::path& dir);
 
-/// A method's error on one env map, over its rotations.
+/// A method's error on one env map, pooled over its rotations' frames (f relit, t =
+/// linear_scale x truth, inside the object mask, RGB).
 struct Score {
-  double absolute = 0.0;    ///< mean over frames of ||f - t|| / ||t|| (t = linear_scale truth)
+  double absolute = 0.0;    ///< relative RMSE ||f - t|| / ||t||
   double scaled = 0.0;      ///< the same after the best global scale of f (one per env map)
   double brightness = 0.0;  ///< <f, t> / <t, t> over every frame: 1 is the right brightness
 };
 Score score(const std::vector<Image>& frames, const Truth& truth, std::size_t env);
 
 /// The basis's limit: per frame, the relative RMSE of the best non-negative combination of
-/// `basis` (same size as the truth) fitted to the truth frame inside the mask (NNLS, every
-/// channel with one weight per image); the mean over the env map's frames.
+/// `basis` (same size as the truth) fitted to the truth frame inside the mask (NNLS per colour
+/// channel, as the pipeline's weights are per image and channel), pooled over the env map's
+/// frames as Score is.
 double basis_limit(const std::vector<Image>& basis, const Truth& truth, std::size_t env);
 
 }  // namespace relight::bench::cycles

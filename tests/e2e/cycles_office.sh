@@ -1,0 +1,56 @@
+#!/usr/bin/env bash
+# The office-room pipeline against an independent truth: Blender Cycles renders a tiny office
+# room (scripts/cycles, kind office: two windows with their half-open variants, an orange
+# ceiling lamp, a torch, a door gap lit in every condition, bouncing walls; per condition 3
+# sRGB 8-bit brackets of the object at 24x24 and 5 sRGB 16-bit brackets of a real chrome ball
+# at 32 px, 8 samples, noise; masks drawn on the unwrapped probe) and the object alone in a
+# world lit by each of the three bundled env maps (one rotation, 256 samples). `bench accuracy`
+# runs the default pipeline (masks + original-space optimisation) and the masks without
+# optimisation, both radiometric (`normalise: none`).
+# Asserts: the optimisation beats no optimisation in relative RMSE (absolute, brightness
+# included) on at least 2 of the 3 maps, by at least 20% on each of them. Measured before the
+# office-room fixes of issue 14: here 48.3 -> 4.96, 219 -> 4.81, 12.2 -> 3.09 (75-98% lower;
+# the 32 px ball makes the unoptimised probe-unit weights blow up); on the 96x96 bench scene
+# 4.00 -> 2.28, 8.43 -> 3.70, 5.05 -> 2.87 (43-56% lower). Every number must be finite; the
+# truth's noise is printed (0.012 here).
+set -euo pipefail
+src="${RELIGHT_SOURCE_DIR:?}"
+bin="${RELIGHT_BIN:?}"
+tmp="$(mktemp -d)"
+trap 'rm -rf "$tmp"' EXIT
+fail() { echo "FAIL: $*" >&2; exit 1; }
+command -v blender > /dev/null || fail "blender is not installed (scripts/setup installs it)"
+e="$src/captures/envmaps"
+cat > "$tmp/office.yaml" <<YAML
+kind: office
+size: [24, 24]
+samples: 8
+probe_size: 32
+mask_width: 64
+truth:
+  envmaps: [$e/rooitou_park_256.hdr, $e/st_fagans_interior_256.hdr, $e/studio_small_03_256.hdr]
+  rotations_deg: [0]
+  samples: 256
+YAML
+"$bin" bench accuracy --modes office --office-scene "$tmp/office.yaml" \
+  --methods masks masks_original --cache "$tmp/cache" --work "$tmp/work" --csv "$tmp/a.csv" \
+  --json "$tmp/a.json" > "$tmp/log.txt" 2>&1 || { cat "$tmp/log.txt"; fail "bench accuracy"; }
+/usr/bin/python3 - "$tmp/a.json" <<'PY'
+import json, math, sys
+m = json.load(open(sys.argv[1]))["modes"]["office"]
+rows = {(r["method"], r["env"]): r for r in m["rows"]}
+envs = sorted({r["env"] for r in m["rows"]})
+assert len(envs) == 3, envs
+better = 0
+for e in envs:
+    a, b = rows[("masks", e)], rows[("masks_original", e)]
+    for r in (a, b):
+        assert not r["error"], r
+        assert all(math.isfinite(r[k]) for k in ("absolute", "scaled", "brightness", "limit")), r
+    gain = 1.0 - b["absolute"] / a["absolute"]
+    print("office vs Cycles, %s: masks %.3f -> optimised %.3f (%.0f%% lower), brightness %.2f -> %.2f, limit %.3f"
+          % (e, a["absolute"], b["absolute"], 100 * gain, a["brightness"], b["brightness"], b["limit"]))
+    better += gain >= 0.20
+print("truth noise %.4f" % m["truth_noise"])
+assert better >= 2, "the optimisation is not 20% better than none on 2 of 3 env maps"
+PY
