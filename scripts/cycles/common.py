@@ -83,8 +83,10 @@ def material(name, albedo, roughness=0.5, specular=0.5, metallic=0.0, emission=N
     return m
 
 
-def mirror_material(name="chrome"):
-    """A perfect mirror (Glossy BSDF, roughness 0, white): a real chrome ball."""
+def mirror_material(name="chrome", roughness=0.0):
+    """A chrome ball: a white Glossy BSDF, a perfect mirror at roughness 0 (only camera rays
+    find a light in it), GGX with a little roughness otherwise (lights are then sampled
+    directly, so a sub-pixel highlight of a small lamp is not missed at few samples)."""
     m = bpy.data.materials.new(name)
     m.use_nodes = True
     nt = m.node_tree
@@ -92,9 +94,9 @@ def mirror_material(name="chrome"):
         nt.nodes.remove(n)
     out = nt.nodes.new("ShaderNodeOutputMaterial")
     g = nt.nodes.new("ShaderNodeBsdfGlossy")
-    g.distribution = "SHARP"
+    g.distribution = "SHARP" if roughness <= 0.0 else "GGX"
     g.inputs["Color"].default_value = (1.0, 1.0, 1.0, 1.0)
-    g.inputs["Roughness"].default_value = 0.0
+    g.inputs["Roughness"].default_value = roughness
     nt.links.new(g.outputs[0], out.inputs["Surface"])
     return m
 
