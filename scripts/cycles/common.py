@@ -60,14 +60,20 @@ def camera(ortho_width, centre=(0.0, 0.0), distance=10.0, name="camera"):
     return obj
 
 
-def material(name, albedo, roughness=0.5, specular=0.5, metallic=0.0, emission=None,
-             strength=0.0):
+def _empty_material(name):
+    """A new node material holding only its output node: (material, tree, output)."""
     m = bpy.data.materials.new(name)
     m.use_nodes = True
     nt = m.node_tree
     for n in list(nt.nodes):
         nt.nodes.remove(n)
-    out = nt.nodes.new("ShaderNodeOutputMaterial")
+    return m, nt, nt.nodes.new("ShaderNodeOutputMaterial")
+
+
+def material(name, albedo, roughness=0.5, specular=0.5, metallic=0.0, emission=None,
+             strength=0.0):
+    """Principled BSDF of `albedo`, or an emitter of colour `emission` and `strength`."""
+    m, nt, out = _empty_material(name)
     if emission is not None:
         e = nt.nodes.new("ShaderNodeEmission")
         e.inputs["Color"].default_value = (*emission, 1.0)
@@ -84,15 +90,9 @@ def material(name, albedo, roughness=0.5, specular=0.5, metallic=0.0, emission=N
 
 
 def mirror_material(name="chrome", roughness=0.0):
-    """A chrome ball: a white Glossy BSDF, a perfect mirror at roughness 0 (only camera rays
-    find a light in it), GGX with a little roughness otherwise (lights are then sampled
-    directly, so a sub-pixel highlight of a small lamp is not missed at few samples)."""
-    m = bpy.data.materials.new(name)
-    m.use_nodes = True
-    nt = m.node_tree
-    for n in list(nt.nodes):
-        nt.nodes.remove(n)
-    out = nt.nodes.new("ShaderNodeOutputMaterial")
+    """A chrome ball: a white Glossy BSDF, a perfect mirror at roughness 0 (a lamp shows in it
+    only where camera rays hit the lamp, so lamps must be a few degrees wide), GGX above."""
+    m, nt, out = _empty_material(name)
     g = nt.nodes.new("ShaderNodeBsdfGlossy")
     g.distribution = "SHARP" if roughness <= 0.0 else "GGX"
     g.inputs["Color"].default_value = (1.0, 1.0, 1.0, 1.0)
@@ -138,7 +138,9 @@ def the_object():
     return [big, small]
 
 
-def set_world_colour(rgb, strength=1.0):
+def _world_background(strength):
+    """The world's node tree emptied down to a Background node of `strength` feeding the
+    output; returns (tree, background node)."""
     w = bpy.context.scene.world
     w.use_nodes = True
     nt = w.node_tree
@@ -146,21 +148,20 @@ def set_world_colour(rgb, strength=1.0):
         nt.nodes.remove(n)
     out = nt.nodes.new("ShaderNodeOutputWorld")
     bg = nt.nodes.new("ShaderNodeBackground")
-    bg.inputs["Color"].default_value = (*rgb, 1.0)
     bg.inputs["Strength"].default_value = strength
     nt.links.new(bg.outputs[0], out.inputs["Surface"])
+    return nt, bg
+
+
+def set_world_colour(rgb, strength=1.0):
+    _, bg = _world_background(strength)
+    bg.inputs["Color"].default_value = (*rgb, 1.0)
 
 
 def set_world_envmap(path, rotation_rad):
     """The world lit by lat-long map `path` rotated by `rotation_rad` in the project's sense
     (axes.env_mapping), importance-sampled."""
-    w = bpy.context.scene.world
-    w.use_nodes = True
-    nt = w.node_tree
-    for n in list(nt.nodes):
-        nt.nodes.remove(n)
-    out = nt.nodes.new("ShaderNodeOutputWorld")
-    bg = nt.nodes.new("ShaderNodeBackground")
+    nt, bg = _world_background(1.0)
     env = nt.nodes.new("ShaderNodeTexEnvironment")
     img = bpy.data.images.load(os.path.abspath(path), check_existing=True)
     img.colorspace_settings.name = "Non-Color"
@@ -176,11 +177,9 @@ def set_world_envmap(path, rotation_rad):
     nt.links.new(coords.outputs["Generated"], mapping.inputs["Vector"])
     nt.links.new(mapping.outputs[0], env.inputs["Vector"])
     nt.links.new(env.outputs[0], bg.inputs["Color"])
-    bg.inputs["Strength"].default_value = 1.0
-    nt.links.new(bg.outputs[0], out.inputs["Surface"])
     # AUTOMATIC importance map: MANUAL with the map's width left the truth 19% noisy at 256
     # samples on a small sun (1.2% with this).
-    w.cycles.sampling_method = "AUTOMATIC"
+    bpy.context.scene.world.cycles.sampling_method = "AUTOMATIC"
 
 
 def sun(name, toward_light, strength=1.0, angle_deg=0.0, colour=(1.0, 1.0, 1.0)):

@@ -9,13 +9,7 @@
 # within MAX_DEG (12) for every light (measured: see the printed line; a mirrored ball axis or
 # a y/z swap gives tens of degrees); the relit object is within 0.30 relative RMSE of the
 # truth with the right brightness (within 15%).
-set -euo pipefail
-src="${RELIGHT_SOURCE_DIR:?}"
-bin="${RELIGHT_BIN:?}"
-tmp="$(mktemp -d)"
-trap 'rm -rf "$tmp"' EXIT
-fail() { echo "FAIL: $*" >&2; exit 1; }
-command -v blender > /dev/null || fail "blender is not installed (scripts/setup installs it)"
+source "$(dirname "${BASH_SOURCE[0]}")/cycles_lib.inc"
 cat > "$tmp/free_form.yaml" <<YAML
 kind: free_form
 size: [96, 96]
@@ -27,9 +21,7 @@ truth:
   rotations_deg: [0]
   samples: 256
 YAML
-"$bin" bench accuracy --modes free_form --free-form-scene "$tmp/free_form.yaml" \
-  --methods point --cache "$tmp/cache" --work "$tmp/work" --csv "$tmp/a.csv" \
-  --json "$tmp/a.json" > "$tmp/log.txt" 2>&1 || { cat "$tmp/log.txt"; fail "bench accuracy"; }
+bench_accuracy free_form "$tmp/free_form.yaml" point
 /usr/bin/python3 - "$tmp/a.json" <<'PY'
 import json, math, sys
 MEDIAN_DEG, MAX_DEG = 3.0, 12.0

@@ -4,19 +4,13 @@
 # red sphere that shadows and bounces light onto it, 32x32, 8 samples) and the same object in a
 # world lit by st_fagans_interior_256 at 0, 120 and 240 deg (1024 samples). `bench accuracy`
 # runs pipelines/light_stage's point integration (`normalise: none`, intensities divided) and
-# scores the relit frames inside the object mask. Asserts: the truth's noise (measured 0.014
+# scores the relit frames inside the object mask. Asserts: the truth's noise (measured 0.012
 # relative RMS; 0.028 at 256 samples) is under a tenth of the tolerance; point integration is
-# within TOL_ABS = 0.20 relative RMSE of the truth, mean over the 3 rotations (measured 0.134,
-# the 48-light basis's own NNLS limit being 0.075) with the right brightness (within 10%,
+# within TOL_ABS = 0.20 relative RMSE of the truth, pooled over the 3 rotations (measured 0.133,
+# the 48-light basis's own NNLS limit being 0.071) with the right brightness (within 10%,
 # measured 1.04: a lost 1/pi or a wrong unit is a factor of 3 or more; the rotation sense is
 # pinned by cycles_mapping.sh); the limit is below the method's error.
-set -euo pipefail
-src="${RELIGHT_SOURCE_DIR:?}"
-bin="${RELIGHT_BIN:?}"
-tmp="$(mktemp -d)"
-trap 'rm -rf "$tmp"' EXIT
-fail() { echo "FAIL: $*" >&2; exit 1; }
-command -v blender > /dev/null || fail "blender is not installed (scripts/setup installs it)"
+source "$(dirname "${BASH_SOURCE[0]}")/cycles_lib.inc"
 cat > "$tmp/light_stage.yaml" <<YAML
 kind: light_stage
 size: [32, 32]
@@ -27,9 +21,7 @@ truth:
   rotations_deg: [0, 120, 240]
   samples: 1024
 YAML
-"$bin" bench accuracy --modes light_stage --light-stage-scene "$tmp/light_stage.yaml" \
-  --methods point --cache "$tmp/cache" --work "$tmp/work" --csv "$tmp/a.csv" \
-  --json "$tmp/a.json" > "$tmp/log.txt" 2>&1 || { cat "$tmp/log.txt"; fail "bench accuracy"; }
+bench_accuracy light_stage "$tmp/light_stage.yaml" point
 /usr/bin/python3 - "$tmp/a.json" <<'PY'
 import json, sys
 TOL_ABS = 0.20

@@ -8,13 +8,7 @@
 # lookup at phi = -100, a y/z swap at theta 30 or so: all tens of degrees away). The map itself,
 # read back through `probe --from latlong`, must show the spot at (60, 30) (EXR rows and our
 # lat-long orientation agree). Renders a 96 px ball at 4 samples (a few seconds).
-set -euo pipefail
-src="${RELIGHT_SOURCE_DIR:?}"
-bin="${RELIGHT_BIN:?}"
-tmp="$(mktemp -d)"
-trap 'rm -rf "$tmp"' EXIT
-fail() { echo "FAIL: $*" >&2; exit 1; }
-command -v blender > /dev/null || fail "blender is not installed (scripts/setup installs it)"
+source "$(dirname "${BASH_SOURCE[0]}")/cycles_lib.inc"
 cat > "$tmp/scene.yaml" <<'YAML'
 kind: mapping
 size: [96, 96]

@@ -13,13 +13,7 @@
 # the 32 px ball makes the unoptimised probe-unit weights blow up); on the 96x96 bench scene
 # 4.00 -> 2.28, 8.43 -> 3.70, 5.05 -> 2.87 (43-56% lower). Every number must be finite; the
 # truth's noise is printed (0.012 here).
-set -euo pipefail
-src="${RELIGHT_SOURCE_DIR:?}"
-bin="${RELIGHT_BIN:?}"
-tmp="$(mktemp -d)"
-trap 'rm -rf "$tmp"' EXIT
-fail() { echo "FAIL: $*" >&2; exit 1; }
-command -v blender > /dev/null || fail "blender is not installed (scripts/setup installs it)"
+source "$(dirname "${BASH_SOURCE[0]}")/cycles_lib.inc"
 e="$src/captures/envmaps"
 cat > "$tmp/office.yaml" <<YAML
 kind: office
@@ -32,9 +26,7 @@ truth:
   rotations_deg: [0]
   samples: 256
 YAML
-"$bin" bench accuracy --modes office --office-scene "$tmp/office.yaml" \
-  --methods masks masks_original --cache "$tmp/cache" --work "$tmp/work" --csv "$tmp/a.csv" \
-  --json "$tmp/a.json" > "$tmp/log.txt" 2>&1 || { cat "$tmp/log.txt"; fail "bench accuracy"; }
+bench_accuracy office "$tmp/office.yaml" masks masks_original
 /usr/bin/python3 - "$tmp/a.json" <<'PY'
 import json, math, sys
 m = json.load(open(sys.argv[1]))["modes"]["office"]
