@@ -16,6 +16,7 @@ relight_unit_tests(synth    relight_synth)
 relight_unit_tests(plan     relight_plan)
 relight_unit_tests(report   relight_report)
 relight_stage_table(test_report GLOBS ${CMAKE_SOURCE_DIR}/src/stages/*.cpp)  # kinds whose outputs it finds
+relight_unit_tests(bench    relight_bench)
 relight_unit_tests(cli      relight_cli)
 
 # Test-only driver of the executor with toy stages (tests/exec/; used by e2e/executor_*.sh).
