@@ -17,6 +17,7 @@
 #include "io/image_io.h"
 #include "math/latlong.h"
 #include "math/probe.h"
+#include "stages/ball_circle.h"
 
 namespace relight::cli {
 
@@ -66,6 +67,16 @@ math::Circle parse_circle(const std::string& text, const std::string& image) {
     start = comma + 1;
   }
   return c;
+}
+
+// The best mirror-ball candidate of `input`, printed with its confidence; a UserError
+// listing the candidates when none is convincing.
+math::Circle found_circle(const Image& input, const std::string& image) {
+  const stages::BallCircleChoice choice =
+      stages::choose_ball_circle(nlohmann::json(), input, "probe --circle find", image);
+  std::printf("probe: found ball at (%.2f, %.2f) r %.2f, confidence %.2f\n", choice.circle.cx,
+              choice.circle.cy, choice.circle.r, choice.confidence);
+  return choice.circle;
 }
 
 // Exposure (stops) that maps the log-average luminance (Reinhard's key) to 0.18, so a preview
@@ -130,8 +141,11 @@ int run_probe(const ProbeOptions& o) {
   Image result;
   std::string what;
   if (unwrap && o.from != "latlong") {
-    const math::Circle circle = o.circle.empty() ? math::centred_circle(input.width, input.height)
-                                                 : parse_circle(o.circle, o.image);
+    if (o.circle == "find" && o.from != "ball")
+      fail("{}: --circle find looks for a mirror ball and only goes with --from ball", o.image);
+    const math::Circle circle = o.circle.empty()    ? math::centred_circle(input.width, input.height)
+                                : o.circle == "find" ? found_circle(input, o.image)
+                                                     : parse_circle(o.circle, o.image);
     if (!math::circle_inside_image(circle, input.width, input.height))
       fail(
           "{}: --circle {},{},{} does not fit inside the {}x{} image (it spans x {} to {}, y {} "
@@ -193,7 +207,8 @@ void add_probe_verb(CLI::App& app, int& exit_code) {
                    "Instead render the lat-long IMAGE as a probe image: ball or angular");
   verb->add_option("--circle", options->circle,
                    "CX,CY,R: the probe's circle in IMAGE pixels (x right, y down, pixel (x,y) "
-                   "covers [x,x+1)); default: the largest centred circle");
+                   "covers [x,x+1)), or 'find' (--from ball: detect the mirror ball); default: the "
+                   "largest centred circle");
   verb->add_option("--out", options->out, "Output path (.exr float, .hdr or .pfm)")->required();
   verb->add_option("--width", options->width,
                    "Lat-long width W (height W/2); default 2x the probe diameter (--from "

@@ -428,9 +428,7 @@ class CaptureDecoder {
       if (has(n, "circle"))
         r_.problem(at(n, "circle"), field_key(field, "circle"),
                    "a lat-long probe has no ball circle (remove 'circle' or use 'image')");
-    } else if (forms > 0 && !has(n, "circle")) {
-      r_.problem(n, field, "a mirror-ball probe needs 'circle: [cx, cy, r]', found none");
-    }
+    }  // a mirror ball without 'circle' is found in its picture by the probe stages
     if (has(n, "circle") && !has(n, "latlong")) {
       const YAML::Node c = at(n, "circle");
       std::string f = field_key(field, "circle");

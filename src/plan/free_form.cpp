@@ -56,10 +56,11 @@ NodeHandle manual_light_node(NodeBuilder& b, const Condition& c, const json& cir
                  l.loc.str());
   }
   if (l.kind == K::ball_pixel) {
-    if (!ball)
+    if (!ball || circle.is_null())
       fail(
           "{}: condition '{}': ball_pixel is a pixel of the mirror-ball image, but the "
-          "condition has no mirror-ball probe with a circle; give theta/phi instead",
+          "condition has no mirror-ball probe with a circle; give the probe's circle or "
+          "theta/phi instead",
           l.loc.str(), id);
     return b.add("highlight_direction", node,
                  {{"condition", id},
@@ -82,9 +83,9 @@ NodeHandle light_node(NodeBuilder& b, const PipelineManifest& pipeline,
   const std::string id = c.id.value;
   const manifest::Probe* probe = c.probe ? &*c.probe : nullptr;
   const bool ball = probe && probe->format.value == manifest::ProbeFormat::mirror_ball &&
-                    probe->circle && !probe->brackets.empty();
-  json circle;
-  if (ball) circle = {probe->circle->value.cx, probe->circle->value.cy, probe->circle->value.r};
+                    !probe->brackets.empty();
+  json circle;  // null: highlight_direction finds the ball
+  if (ball && probe->circle) circle = {probe->circle->value.cx, probe->circle->value.cy, probe->circle->value.r};
   if (c.lights.size() > 1)
     fail(
         "{}: condition '{}' has {} manual lights; a free-form condition is lit by one hand-held "

@@ -35,7 +35,8 @@ core::InputRef add_probe(NodeBuilder& b, const std::string& prefix,
   }
   if (pr.format.value == manifest::ProbeFormat::mirror_ball) {
     nlohmann::json up = section(pipeline, "probe_unwrap");
-    up["circle"] = {pr.circle->value.cx, pr.circle->value.cy, pr.circle->value.r};
+    if (pr.circle)  // else probe_unwrap finds the ball
+      up["circle"] = {pr.circle->value.cx, pr.circle->value.cy, pr.circle->value.r};
     const NodeHandle u =
         b.add("probe_unwrap", prefix + "probe/" + id, up, {{"ball", {merged}}}, pr.loc.str());
     merged = u.out("latlong");

@@ -14,6 +14,7 @@
 #include "io/image_io.h"
 #include "math/response.h"
 #include "math/sphere.h"
+#include "stages/ball_circle.h"
 #include "stages/params.h"
 
 namespace relight::stages {
@@ -44,12 +45,7 @@ double quantile_of(std::vector<double> values, double q) {
 nlohmann::json vec_json(const math::Vec3& d) { return {d.x, d.y, d.z}; }
 
 math::Circle circle_param(ParamReader& p, const std::string& condition) {
-  const nlohmann::json& c = p.raw("circle");
-  if (!c.is_array() || c.size() != 3 || !c[0].is_number() || !c[1].is_number() ||
-      !c[2].is_number() || !(c[2].get<double>() > 0))
-    fail("highlight_direction (condition {}): circle must be [cx, cy, r] with r > 0, found {}",
-         condition, c.dump());
-  return {c[0].get<double>(), c[1].get<double>(), c[2].get<double>()};
+  return parse_ball_circle(p.raw("circle"), fmt::format("highlight_direction (condition {})", condition));
 }
 
 std::string override_hint(const std::string& condition) {
@@ -242,7 +238,9 @@ constexpr ParamDecl kHighlightDirectionParams[] = {
     {.name = "direction",
      .type = ParamType::array,
      .doc = "mode direction: the light direction [x, y, z]."},
-    {.name = "circle", .type = ParamType::array, .doc = "[cx, cy, r] of the mirror ball, pixels."},
+    {.name = "circle",
+     .type = ParamType::array,
+     .doc = "[cx, cy, r] of the mirror ball, pixels; null in detect mode: find the ball."},
     {.name = "ball_pixel",
      .type = ParamType::array,
      .doc = "mode ball_pixel: [x, y] of the highlight on the ball image."},
@@ -350,7 +348,7 @@ void run_highlight_direction(const StageIO& io) {
     out["source"] = "manual ball pixel";
     p.finish();
   } else {
-    circle = circle_param(p, condition);
+    const nlohmann::json circle_json = p.raw("circle");
     const std::string response = p.choice("response");
     const double gamma = p.number("gamma");
     HighlightOptions o;
@@ -365,6 +363,11 @@ void run_highlight_direction(const StageIO& io) {
     const auto& path = io.input("ball");
     const io::ImageInfo info = io::read_image_info(path);
     Image img = io::read_image(path);
+    const BallCircleChoice choice =
+        choose_ball_circle(circle_json, img, fmt::format("highlight_direction (condition {})", condition),
+                           path.filename().string());
+    circle = choice.circle;
+    if (choice.found) out["probe"] = choice.record;
     if (!math::circle_inside_image(*circle, img.width, img.height))
       fail("condition '{}': the probe circle [{}, {}, {}] does not lie inside {} ({}x{})",
            condition, circle->cx, circle->cy, circle->r, path.string(), img.width, img.height);

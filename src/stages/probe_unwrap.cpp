@@ -1,8 +1,10 @@
 #include "stages/probe_unwrap.h"
 
 #include "base/error.h"
+#include "base/files.h"
 #include "io/image_io.h"
 #include "math/probe.h"
+#include "stages/ball_circle.h"
 #include "stages/params.h"
 
 namespace relight::stages {
@@ -13,11 +15,12 @@ constexpr SlotDecl kProbeUnwrapInputs[] = {
 };
 constexpr OutputDecl kProbeUnwrapOutputs[] = {
     {"latlong", "latlong.exr", ArtifactType::envmap},
+    {"ball", "ball.json", ArtifactType::table},
 };
 constexpr ParamDecl kProbeUnwrapParams[] = {
     {.name = "circle",
      .type = ParamType::array,
-     .doc = "[cx, cy, r] of the ball in the image, pixels (planner)."},
+     .doc = "[cx, cy, r] of the ball in the image, pixels (planner); null: find the ball."},
     {.name = "resolution",
      .type = ParamType::array,
      .default_json = R"([256, 128])",
@@ -34,7 +37,7 @@ constexpr ParamDecl kProbeUnwrapParams[] = {
 };
 }  // namespace
 
-RELIGHT_STAGE_KIND(probe_unwrap) = {"probe_unwrap",     1,
+RELIGHT_STAGE_KIND(probe_unwrap) = {"probe_unwrap",     2,
                                     kProbeUnwrapInputs, kProbeUnwrapOutputs,
                                     kProbeUnwrapParams, run_probe_unwrap};
 
@@ -43,10 +46,6 @@ void run_probe_unwrap(const StageIO& io) {
   const nlohmann::json& circle = p.raw("circle");
   const nlohmann::json& res = p.raw("resolution");
   p.finish();
-  if (!circle.is_array() || circle.size() != 3 || !circle[0].is_number() ||
-      !circle[1].is_number() || !circle[2].is_number())
-    fail("probe_unwrap: 'circle' must be [cx, cy, r] in pixels, found {}", circle.dump());
-  const math::Circle c{circle[0].get<double>(), circle[1].get<double>(), circle[2].get<double>()};
   int width = 256;
   if (!res.is_null()) {
     if (!res.is_array() || res.size() != 2 || !res[0].is_number_integer() ||
@@ -56,10 +55,14 @@ void run_probe_unwrap(const StageIO& io) {
     width = res[0].get<int>();
   }
   const Image ball = io::read_image(io.input("ball"));
+  const BallCircleChoice choice =
+      choose_ball_circle(circle, ball, "probe_unwrap", io.input("ball").filename().string());
+  const math::Circle c = choice.circle;
   if (!(c.r > 0.0) || !math::circle_inside_image(c, ball.width, ball.height))
     fail("probe_unwrap: circle [{}, {}, {}] is not inside the {}x{} probe image {}", c.cx, c.cy,
          c.r, ball.width, ball.height, io.input("ball").string());
   io::write_image(io.output("latlong.exr"), math::latlong_from_ball(ball, c, width));
+  write_file_atomic(io.output("ball.json"), choice.record.dump(1) + "\n");
 }
 
 }  // namespace relight::stages

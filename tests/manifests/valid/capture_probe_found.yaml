@@ -1,4 +1,5 @@
 # yaml-language-server: $schema=../../../schemas/capture.schema.json
+# A mirror-ball probe without a circle: the probe stages find the ball (math/ball_detect).
 capture: x
 conditions:
   - id: full
