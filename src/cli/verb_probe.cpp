@@ -15,6 +15,7 @@
 #include "base/strings.h"
 #include "cli/app.h"
 #include "io/image_io.h"
+#include "math/ball_view.h"
 #include "math/latlong.h"
 #include "math/probe.h"
 #include "stages/ball_circle.h"
@@ -31,6 +32,7 @@ struct ProbeOptions {
   std::string to;
   std::string circle;
   std::string out;
+  double fov_deg = 0;  // 0: orthographic
   int width = 0;  // 0: default
   int size = 0;   // 0: default
   bool no_png = false;
@@ -157,8 +159,20 @@ int run_probe(const ProbeOptions& o) {
     // ball has around its 90-degree ring and the centre of the ball is not under-sampled.
     const int width =
         o.width != 0 ? o.width : 2 * std::max(2, static_cast<int>(std::lround(2.0 * circle.r)));
-    result = o.from == "ball" ? math::latlong_from_ball(input, circle, width)
-                              : math::latlong_from_angular(input, circle, width);
+    if (o.fov_deg != 0 && o.from != "ball")
+      fail("{}: --fov-deg is the camera's field of view of a mirror-ball photo and only goes with "
+           "--from ball", o.image);
+    if (o.fov_deg != 0 && !(o.fov_deg > 0 && o.fov_deg < 180))
+      fail("{}: --fov-deg expects degrees in (0, 180), got {}", o.image, o.fov_deg);
+    if (o.from == "ball" && o.fov_deg != 0) {
+      const math::BallView view = math::BallView::perspective(
+          circle, input.width, input.height, math::focal_px_from_fov(o.fov_deg, input.width));
+      result = math::latlong_from_ball_view(input, view, width);
+      result.attributes["relight:fov_deg"] = fmt::format("{}", o.fov_deg);
+    } else {
+      result = o.from == "ball" ? math::latlong_from_ball(input, circle, width)
+                                : math::latlong_from_angular(input, circle, width);
+    }
     result.attributes["relight:projection"] = "latlong";
     result.attributes["relight:source"] = o.image;
     result.attributes["relight:source_projection"] = o.from;
@@ -209,6 +223,9 @@ void add_probe_verb(CLI::App& app, int& exit_code) {
                    "CX,CY,R: the probe's circle in IMAGE pixels (x right, y down, pixel (x,y) "
                    "covers [x,x+1)), or 'find' (--from ball: detect the mirror ball); default: the "
                    "largest centred circle");
+  verb->add_option("--fov-deg", options->fov_deg,
+                   "With --from ball: horizontal field of view of IMAGE (the full, uncropped "
+                   "picture), to see the ball in perspective; default: orthographic");
   verb->add_option("--out", options->out, "Output path (.exr float, .hdr or .pfm)")->required();
   verb->add_option("--width", options->width,
                    "Lat-long width W (height W/2); default 2x the probe diameter (--from "

@@ -30,6 +30,14 @@ using detail::YType;
 using detail::ytype;
 namespace fs = std::filesystem;
 
+std::optional<double> camera_fov_deg(const Camera& camera) {
+  if (camera.fov_deg) return camera.fov_deg->value;
+  if (camera.focal_mm && camera.sensor_mm)
+    return 2.0 * std::atan(camera.sensor_mm->value / (2.0 * camera.focal_mm->value)) * 180.0 /
+           3.14159265358979323846;
+  return std::nullopt;
+}
+
 const char* response_name(Response response) {
   switch (response) {
     case Response::linear:
@@ -117,7 +125,9 @@ class CaptureDecoder {
   void camera(const YAML::Node& n) {
     m_.camera.loc = r_.loc(n);
     if (!r_.mapping(n, "camera", "response and its parameters")) return;
-    r_.keys(n, "camera", {"response", "gamma", "smoothness"}, {"response"});
+    r_.keys(n, "camera", {"response", "gamma", "smoothness", "fov_deg", "focal_mm", "sensor_mm"},
+            {"response"});
+    lens(n);
     if (has(n, "response")) {
       if (auto c = r_.choice(at(n, "response"), "camera.response",
                              {"linear", "gamma", "srgb", "calibrate"}))
@@ -142,6 +152,22 @@ class CaptureDecoder {
       r_.problem(at(n, "smoothness"), "camera.smoothness",
                  fmt::format("only allowed with response calibrate, found response {}",
                              response_name(resp)));
+  }
+
+  void lens(const YAML::Node& n) {
+    if (has(n, "fov_deg")) m_.camera.fov_deg = r_.number(at(n, "fov_deg"), "camera.fov_deg", 0.1, 179);
+    if (has(n, "focal_mm"))
+      m_.camera.focal_mm = r_.number(at(n, "focal_mm"), "camera.focal_mm", 0.1, 10000);
+    if (has(n, "sensor_mm"))
+      m_.camera.sensor_mm = r_.number(at(n, "sensor_mm"), "camera.sensor_mm", 0.1, 1000);
+    if (has(n, "fov_deg") && (has(n, "focal_mm") || has(n, "sensor_mm")))
+      r_.problem(at(n, "fov_deg"), "camera.fov_deg",
+                 "give the lens either as fov_deg or as focal_mm and sensor_mm, found both");
+    else if (has(n, "focal_mm") != has(n, "sensor_mm"))
+      r_.problem(n, "camera",
+                 fmt::format("focal_mm needs sensor_mm (the sensor width) and the other way round, "
+                             "found only {}",
+                             has(n, "focal_mm") ? "focal_mm" : "sensor_mm"));
   }
 
   void invalid_pixels(const YAML::Node& n) {

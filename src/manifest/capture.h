@@ -36,8 +36,18 @@ struct Camera {
   Located<Response> response{Response::srgb, {}};
   Located<double> gamma{2.2, {}};        ///< exponent for Response::gamma (> 0)
   Located<double> smoothness{50.0, {}};  ///< Debevec-Malik lambda for Response::calibrate (>= 0)
-  Loc loc;                               ///< the `camera:` mapping
+  /// The lens, for seeing a mirror ball in perspective (math/ball_view.h): the horizontal field
+  /// of view of the full picture, or the focal length and the sensor width (both mm). None:
+  /// the orthographic model (a long lens).
+  std::optional<Located<double>> fov_deg;
+  std::optional<Located<double>> focal_mm;
+  std::optional<Located<double>> sensor_mm;
+  Loc loc;  ///< the `camera:` mapping
 };
+
+/// The camera's horizontal field of view in degrees (fov_deg, or 2 atan(sensor / 2 focal)),
+/// none when the manifest gives no lens.
+std::optional<double> camera_fov_deg(const Camera& camera);
 
 /// One exposure of a bracket. Exactly one of `shutter` and `stops` is set (a bracket that
 /// gives neither takes its shutter from the picture's EXIF exposure time, or the manifest is

@@ -107,6 +107,7 @@ NodeHandle light_node(NodeBuilder& b, const PipelineManifest& pipeline,
   p["condition"] = id;
   p["mode"] = "detect";
   p["circle"] = circle;
+  if (const auto fov = manifest::camera_fov_deg(capture.camera)) p["fov_deg"] = *fov;
   core::InputRef image = core::source(probe->brackets.front().image.value);
   const bool single = probe->brackets.size() == 1;
   if (single && capture.camera.response.value != manifest::Response::calibrate) {

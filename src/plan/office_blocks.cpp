@@ -37,6 +37,7 @@ core::InputRef add_probe(NodeBuilder& b, const std::string& prefix,
     nlohmann::json up = section(pipeline, "probe_unwrap");
     if (pr.circle)  // else probe_unwrap finds the ball
       up["circle"] = {pr.circle->value.cx, pr.circle->value.cy, pr.circle->value.r};
+    if (const auto fov = manifest::camera_fov_deg(capture.camera)) up["fov_deg"] = *fov;
     const NodeHandle u =
         b.add("probe_unwrap", prefix + "probe/" + id, up, {{"ball", {merged}}}, pr.loc.str());
     merged = u.out("latlong");

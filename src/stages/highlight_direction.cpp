@@ -64,6 +64,12 @@ math::Vec3 direction_from_ball_pixel(const math::Circle& circle, double px, doub
 
 Highlight find_highlight(const Image& image, const math::Circle& circle,
                          const HighlightOptions& o) {
+  return find_highlight(image, math::BallView::orthographic(circle), o);
+}
+
+Highlight find_highlight(const Image& image, const math::BallView& view,
+                         const HighlightOptions& o) {
+  const math::Circle& circle = view.circle();
   Highlight h;
   const int x0 = std::max(0, static_cast<int>(std::floor(circle.cx - circle.r)));
   const int x1 = std::min(image.width, static_cast<int>(std::ceil(circle.cx + circle.r)));
@@ -75,8 +81,7 @@ Highlight find_highlight(const Image& image, const math::Circle& circle,
   std::vector<double> inside;
   for (int y = y0; y < y1; ++y) {
     for (int x = x0; x < x1; ++x) {
-      const math::DiskPoint p = math::disk_from_image_coord(circle, x + 0.5, y + 0.5);
-      if (p.a * p.a + p.b * p.b > 1.0) continue;
+      if (!view.sees_ball(x + 0.5, y + 0.5)) continue;
       const double v = luminance(image, x, y);
       lum[static_cast<std::size_t>(y - y0) * bw + (x - x0)] = v;
       inside.push_back(v);
@@ -110,11 +115,8 @@ Highlight find_highlight(const Image& image, const math::Circle& circle,
     auto cover_of = [&](int x, int y) {
       int n = 0;
       for (int b = 0; b < kc; ++b)
-        for (int a = 0; a < kc; ++a) {
-          const math::DiskPoint p =
-              math::disk_from_image_coord(circle, x + (a + 0.5) / kc, y + (b + 0.5) / kc);
-          if (p.a * p.a + p.b * p.b <= 1.0) ++n;
-        }
+        for (int a = 0; a < kc; ++a)
+          if (view.sees_ball(x + (a + 0.5) / kc, y + (b + 0.5) / kc)) ++n;
       return static_cast<double>(n) / (kc * kc);
     };
     std::vector<double> outside;
@@ -183,10 +185,9 @@ Highlight find_highlight(const Image& image, const math::Circle& circle,
     const int x = x0 + static_cast<int>(i) % bw, y = y0 + static_cast<int>(i) / bw;
     for (int b = 0; b < s; ++b) {
       for (int a = 0; a < s; ++a) {
-        const math::DiskPoint p =
-            math::disk_from_image_coord(circle, x + (a + 0.5) / s, y + (b + 0.5) / s);
-        if (p.a * p.a + p.b * p.b > 1.0) continue;
-        sum = sum + lum[i] * math::ball_direction(p);
+        const double px = x + (a + 0.5) / s, py = y + (b + 0.5) / s;
+        if (!view.sees_ball(px, py)) continue;
+        sum = sum + lum[i] * view.direction_at(px, py);
         wsum += lum[i];
       }
     }
@@ -200,17 +201,27 @@ Highlight find_highlight(const Image& image, const math::Circle& circle,
   for (std::size_t i = 0; i < lum.size(); ++i) {
     if (label[i] != best) continue;
     const int x = x0 + static_cast<int>(i) % bw, y = y0 + static_cast<int>(i) / bw;
-    const math::Vec3 r =
-        math::ball_direction(math::disk_from_image_coord(circle, x + 0.5, y + 0.5));
+    const math::Vec3 r = view.direction_at(x + 0.5, y + 0.5);
     const double ang = std::acos(std::clamp(math::dot(r, h.direction), -1.0, 1.0));
     spread += lum[i] * ang * ang;
   }
   h.spread_deg = std::sqrt(spread * s * s / wsum) * kRadToDeg;
-  const math::DiskPoint at = math::ball_point_from_direction(h.direction);
-  math::image_coord_from_disk(circle, at, h.x, h.y);
-  const double rho2 = std::min(1.0, at.a * at.a + at.b * at.b);
-  const double cos_alpha = std::sqrt(1.0 - rho2);
-  h.pixel_deg = cos_alpha > 0.0 ? 2.0 / (circle.r * cos_alpha) * kRadToDeg : 180.0;
+  view.image_of(h.direction, h.x, h.y);
+  if (!view.is_perspective()) {
+    const math::DiskPoint at = math::ball_point_from_direction(h.direction);
+    const double rho2 = std::min(1.0, at.a * at.a + at.b * at.b);
+    const double cos_alpha = std::sqrt(1.0 - rho2);
+    h.pixel_deg = cos_alpha > 0.0 ? 2.0 / (circle.r * cos_alpha) * kRadToDeg : 180.0;
+  } else {
+    // The angle one pixel toward the outline moves the direction, measured on the view.
+    double ux = h.x - circle.cx, uy = h.y - circle.cy;
+    const double len = std::hypot(ux, uy);
+    ux = len > 1e-9 ? ux / len : 1.0, uy = len > 1e-9 ? uy / len : 0.0;
+    const math::Vec3 a = view.direction_at(h.x - 0.5 * ux, h.y - 0.5 * uy);
+    const math::Vec3 b = view.direction_at(h.x + 0.5 * ux, h.y + 0.5 * uy);
+    h.pixel_deg = std::acos(std::clamp(math::dot(a, b), -1.0, 1.0)) * kRadToDeg;
+    if (!view.sees_ball(h.x + 0.5 * ux, h.y + 0.5 * uy)) h.pixel_deg = std::max(h.pixel_deg, 90.0);
+  }
   h.rim = 1.0 / (1.0 + (h.pixel_deg / 20.0) * (h.pixel_deg / 20.0));
   h.contrast = std::clamp(1.0 - o.min_contrast * h.median / h.peak, 0.0, 1.0);
   h.confidence = h.contrast * h.dominance * h.rim;
@@ -241,6 +252,12 @@ constexpr ParamDecl kHighlightDirectionParams[] = {
     {.name = "circle",
      .type = ParamType::array,
      .doc = "[cx, cy, r] of the mirror ball, pixels; null in detect mode: find the ball."},
+    {.name = "fov_deg",
+     .type = ParamType::number,
+     .lo = 0.01,
+     .hi = 179.99,
+     .doc = "Horizontal field of view of the ball's picture (planner, camera.fov_deg); none: "
+            "orthographic."},
     {.name = "ball_pixel",
      .type = ParamType::array,
      .doc = "mode ball_pixel: [x, y] of the highlight on the ball image."},
@@ -318,6 +335,7 @@ void run_highlight_direction(const StageIO& io) {
   math::Vec3 d{0, 0, 1};
   double confidence = 1.0;
   std::optional<math::Circle> circle;
+  std::optional<math::BallView> view;  // detect mode: how the camera sees the ball
   if (mode == "direction") {
     const nlohmann::json& v = p.raw("direction");
     if (!v.is_array() || v.size() != 3 || !v[0].is_number() || !v[1].is_number() ||
@@ -359,6 +377,7 @@ void run_highlight_direction(const StageIO& io) {
     o.rim_pixels = p.boolean("rim_pixels");
     o.min_cover = p.number("min_cover");
     const double min_confidence = p.number("min_confidence");
+    const nlohmann::json fov = p.raw("fov_deg");
     p.finish();
     const auto& path = io.input("ball");
     const io::ImageInfo info = io::read_image_info(path);
@@ -382,7 +401,18 @@ void run_highlight_direction(const StageIO& io) {
         img.data[i] =
             static_cast<float>(cr.linear(img.data[i], std::min(2, static_cast<int>(i % ch))));
     }
-    const Highlight h = find_highlight(img, *circle, o);
+    if (!fov.is_null() && !(fov.is_number() && fov.get<double>() > 0 && fov.get<double>() < 180))
+      fail("highlight_direction (condition {}): fov_deg must be a number in (0, 180), found {}",
+           condition, fov.dump());
+    view = fov.is_null() ? math::BallView::orthographic(*circle)
+                         : math::BallView::perspective(
+                               *circle, img.width, img.height,
+                               math::focal_px_from_fov(fov.get<double>(), img.width));
+    if (view->is_perspective()) {
+      const math::Vec3 t = view->toward_camera();
+      out["camera"] = {{"fov_deg", fov}, {"ball_toward_camera", vec_json(t)}};
+    }
+    const Highlight h = find_highlight(img, *view, o);
     if (!h.found)
       fail("condition '{}': no highlight found on the mirror ball in {}: {}; {}", condition,
            path.string(), h.reason, override_hint(condition));
@@ -410,7 +440,7 @@ void run_highlight_direction(const StageIO& io) {
   out["confidence"] = confidence;
   if (circle) {
     double x = 0, y = 0;
-    math::image_coord_from_disk(*circle, math::ball_point_from_direction(d), x, y);
+    (view ? *view : math::BallView::orthographic(*circle)).image_of(d, x, y);
     out["ball_pixel"] = {x - 0.5, y - 0.5};
   }
   write_light_record(io.output("light.json"), out);

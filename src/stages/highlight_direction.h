@@ -29,6 +29,7 @@
 /// object toward the light.
 #include <string>
 
+#include "math/ball_view.h"
 #include "math/image.h"
 #include "math/probe.h"
 #include "math/vec.h"
@@ -85,6 +86,12 @@ struct Highlight {
 /// ball without a highlight: returns found = false with the reason. Non-finite pixels inside
 /// the ball count as 0.
 Highlight find_highlight(const Image& image, const math::Circle& circle,
+                         const HighlightOptions& options = {});
+
+/// The same through a camera model (math/ball_view.h): a perspective view maps each pixel to
+/// the direction a pinhole camera's ray reflects off the ball; an orthographic view is the
+/// overload above, bit for bit.
+Highlight find_highlight(const Image& image, const math::BallView& view,
                          const HighlightOptions& options = {});
 
 /// Direction shown by the ball at pixel position (px, py) of the image, where integer values

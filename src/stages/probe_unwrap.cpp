@@ -3,6 +3,7 @@
 #include "base/error.h"
 #include "base/files.h"
 #include "io/image_io.h"
+#include "math/ball_view.h"
 #include "math/probe.h"
 #include "stages/ball_circle.h"
 #include "stages/params.h"
@@ -21,6 +22,12 @@ constexpr ParamDecl kProbeUnwrapParams[] = {
     {.name = "circle",
      .type = ParamType::array,
      .doc = "[cx, cy, r] of the ball in the image, pixels (planner); null: find the ball."},
+    {.name = "fov_deg",
+     .type = ParamType::number,
+     .lo = 0.01,
+     .hi = 179.99,
+     .doc = "Horizontal field of view of the probe picture (planner, camera.fov_deg); none: "
+            "orthographic."},
     {.name = "resolution",
      .type = ParamType::array,
      .default_json = R"([256, 128])",
@@ -45,6 +52,7 @@ void run_probe_unwrap(const StageIO& io) {
   ParamReader p(relight_stage_kind_probe_unwrap, io.params);
   const nlohmann::json& circle = p.raw("circle");
   const nlohmann::json& res = p.raw("resolution");
+  const nlohmann::json fov = p.raw("fov_deg");
   p.finish();
   int width = 256;
   if (!res.is_null()) {
@@ -61,8 +69,19 @@ void run_probe_unwrap(const StageIO& io) {
   if (!(c.r > 0.0) || !math::circle_inside_image(c, ball.width, ball.height))
     fail("probe_unwrap: circle [{}, {}, {}] is not inside the {}x{} probe image {}", c.cx, c.cy,
          c.r, ball.width, ball.height, io.input("ball").string());
-  io::write_image(io.output("latlong.exr"), math::latlong_from_ball(ball, c, width));
-  write_file_atomic(io.output("ball.json"), choice.record.dump(1) + "\n");
+  if (!fov.is_null() && !(fov.is_number() && fov.get<double>() > 0 && fov.get<double>() < 180))
+    fail("probe_unwrap: fov_deg must be a number in (0, 180), found {}", fov.dump());
+  nlohmann::json record = choice.record;
+  if (fov.is_null()) {
+    io::write_image(io.output("latlong.exr"), math::latlong_from_ball(ball, c, width));
+  } else {
+    const math::BallView view = math::BallView::perspective(
+        c, ball.width, ball.height, math::focal_px_from_fov(fov.get<double>(), ball.width));
+    const math::Vec3 t = view.toward_camera();
+    record["camera"] = {{"fov_deg", fov}, {"ball_toward_camera", {t.x, t.y, t.z}}};
+    io::write_image(io.output("latlong.exr"), math::latlong_from_ball_view(ball, view, width));
+  }
+  write_file_atomic(io.output("ball.json"), record.dump(1) + "\n");
 }
 
 }  // namespace relight::stages

@@ -62,6 +62,9 @@ FIELDS = {
     "capture:/$defs/rect/prefixItems/3": ("office", ["colour_patches", 0, "rect", 3]),
     "capture:/$defs/camera/properties/gamma": ("office", ["camera", "gamma"]),
     "capture:/$defs/camera/properties/smoothness": ("calibrate", ["camera", "smoothness"]),
+    "capture:/$defs/camera/properties/fov_deg": ("office", ["camera", "fov_deg"]),
+    "capture:/$defs/camera/properties/focal_mm": ("lens", ["camera", "focal_mm"]),
+    "capture:/$defs/camera/properties/sensor_mm": ("lens", ["camera", "sensor_mm"]),
     "capture:/$defs/invalid_pixels/properties/color/items": ("office", ["invalid_pixels", "color", 0]),
     "capture:/$defs/probe/properties/circle/prefixItems/0": ("office", ["conditions", 0, "probe", "circle", 0]),
     "capture:/$defs/probe/properties/circle/prefixItems/1": ("office", ["conditions", 0, "probe", "circle", 1]),
@@ -111,8 +114,10 @@ pixel = copy.deepcopy(office)
 pixel["conditions"][2]["lights"] = [{"pixel": [4, 2]}]
 ball_pixel = copy.deepcopy(office)
 ball_pixel["conditions"][2]["lights"] = [{"ball_pixel": [4, 2]}]
+lens = copy.deepcopy(office)
+lens["camera"] = dict(lens.get("camera", {"response": "srgb"}), focal_mm=50, sensor_mm=36)
 bases.update({"calibrate": (office_dir, calibrate), "pixel": (office_dir, pixel),
-              "ball_pixel": (office_dir, ball_pixel)})
+              "ball_pixel": (office_dir, ball_pixel), "lens": (office_dir, lens)})
 office["invalid_pixels"] = {"color": [0, 0, 255]}
 
 pipelines = {"office": "pipelines/sample.yaml", "stage": "pipelines/light_stage.yaml"}
