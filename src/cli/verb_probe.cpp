@@ -15,8 +15,10 @@
 #include "base/strings.h"
 #include "cli/app.h"
 #include "io/image_io.h"
+#include "math/ball_view.h"
 #include "math/latlong.h"
 #include "math/probe.h"
+#include "stages/ball_circle.h"
 
 namespace relight::cli {
 
@@ -30,6 +32,7 @@ struct ProbeOptions {
   std::string to;
   std::string circle;
   std::string out;
+  double fov_deg = 0;  // 0: orthographic
   int width = 0;  // 0: default
   int size = 0;   // 0: default
   bool no_png = false;
@@ -66,6 +69,16 @@ math::Circle parse_circle(const std::string& text, const std::string& image) {
     start = comma + 1;
   }
   return c;
+}
+
+// The best mirror-ball candidate of `input`, printed with its confidence; a UserError
+// listing the candidates when none is convincing.
+math::Circle found_circle(const Image& input, const std::string& image) {
+  const stages::BallCircleChoice choice =
+      stages::choose_ball_circle(nlohmann::json(), input, "probe --circle find", image);
+  std::printf("probe: found ball at (%.2f, %.2f) r %.2f, confidence %.2f\n", choice.circle.cx,
+              choice.circle.cy, choice.circle.r, choice.confidence);
+  return choice.circle;
 }
 
 // Exposure (stops) that maps the log-average luminance (Reinhard's key) to 0.18, so a preview
@@ -130,8 +143,11 @@ int run_probe(const ProbeOptions& o) {
   Image result;
   std::string what;
   if (unwrap && o.from != "latlong") {
-    const math::Circle circle = o.circle.empty() ? math::centred_circle(input.width, input.height)
-                                                 : parse_circle(o.circle, o.image);
+    if (o.circle == "find" && o.from != "ball")
+      fail("{}: --circle find looks for a mirror ball and only goes with --from ball", o.image);
+    const math::Circle circle = o.circle.empty()    ? math::centred_circle(input.width, input.height)
+                                : o.circle == "find" ? found_circle(input, o.image)
+                                                     : parse_circle(o.circle, o.image);
     if (!math::circle_inside_image(circle, input.width, input.height))
       fail(
           "{}: --circle {},{},{} does not fit inside the {}x{} image (it spans x {} to {}, y {} "
@@ -143,8 +159,20 @@ int run_probe(const ProbeOptions& o) {
     // ball has around its 90-degree ring and the centre of the ball is not under-sampled.
     const int width =
         o.width != 0 ? o.width : 2 * std::max(2, static_cast<int>(std::lround(2.0 * circle.r)));
-    result = o.from == "ball" ? math::latlong_from_ball(input, circle, width)
-                              : math::latlong_from_angular(input, circle, width);
+    if (o.fov_deg != 0 && o.from != "ball")
+      fail("{}: --fov-deg is the camera's field of view of a mirror-ball photo and only goes with "
+           "--from ball", o.image);
+    if (o.fov_deg != 0 && !(o.fov_deg > 0 && o.fov_deg < 180))
+      fail("{}: --fov-deg expects degrees in (0, 180), got {}", o.image, o.fov_deg);
+    if (o.from == "ball" && o.fov_deg != 0) {
+      const math::BallView view = math::BallView::perspective(
+          circle, input.width, input.height, math::focal_px_from_fov(o.fov_deg, input.width));
+      result = math::latlong_from_ball_view(input, view, width);
+      result.attributes["relight:fov_deg"] = fmt::format("{}", o.fov_deg);
+    } else {
+      result = o.from == "ball" ? math::latlong_from_ball(input, circle, width)
+                                : math::latlong_from_angular(input, circle, width);
+    }
     result.attributes["relight:projection"] = "latlong";
     result.attributes["relight:source"] = o.image;
     result.attributes["relight:source_projection"] = o.from;
@@ -193,7 +221,11 @@ void add_probe_verb(CLI::App& app, int& exit_code) {
                    "Instead render the lat-long IMAGE as a probe image: ball or angular");
   verb->add_option("--circle", options->circle,
                    "CX,CY,R: the probe's circle in IMAGE pixels (x right, y down, pixel (x,y) "
-                   "covers [x,x+1)); default: the largest centred circle");
+                   "covers [x,x+1)), or 'find' (--from ball: detect the mirror ball); default: the "
+                   "largest centred circle");
+  verb->add_option("--fov-deg", options->fov_deg,
+                   "With --from ball: horizontal field of view of IMAGE (the full, uncropped "
+                   "picture), to see the ball in perspective; default: orthographic");
   verb->add_option("--out", options->out, "Output path (.exr float, .hdr or .pfm)")->required();
   verb->add_option("--width", options->width,
                    "Lat-long width W (height W/2); default 2x the probe diameter (--from "
