@@ -11,6 +11,7 @@ find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 pkg_check_modules(XXHASH REQUIRED IMPORTED_TARGET libxxhash)
 pkg_check_modules(OPENBLAS REQUIRED IMPORTED_TARGET openblas)
+pkg_check_modules(LIBRAW REQUIRED IMPORTED_TARGET libraw_r)  # camera RAW files (src/io/raw.cpp)
 
 # Debian's per-module OpenCV -dev packages ship no CMake config (only the heavy libopencv-dev
 # meta package does), so the few modules we use are found directly.

@@ -10,6 +10,7 @@
 #include "base/files.h"
 #include "io/codecs.h"
 #include "io/input_file.h"
+#include "io/raw.h"
 
 namespace relight::io {
 namespace detail {
@@ -68,6 +69,8 @@ bool starts_with(detail::Bytes bytes, std::string_view magic) {
 ImageFormat detect_format(const std::string& name, const std::filesystem::path& path,
                           detail::Bytes head) {
   if (head.empty()) fail("{}: empty file, expected an image", name);
+  // DNG, CR2, NEF and ARW start like TIFF: a RAW extension decides first.
+  if (is_raw_file(path)) return ImageFormat::raw;
   if (starts_with(head, "\x76\x2f\x31\x01")) return ImageFormat::exr;
   if (starts_with(head, "\x89PNG\r\n\x1a\n")) return ImageFormat::png;
   if (starts_with(head, "\xff\xd8\xff")) return ImageFormat::jpeg;
@@ -126,6 +129,8 @@ std::string_view format_name(ImageFormat format) {
       return "jpeg";
     case ImageFormat::tga:
       return "tga";
+    case ImageFormat::raw:
+      return "raw";
   }
   return "unknown";
 }
@@ -153,6 +158,8 @@ Image read_image(const std::filesystem::path& path) {
   Image image;
   if (format == ImageFormat::exr) {
     image = detail::read_exr(path);
+  } else if (format == ImageFormat::raw) {
+    image = read_raw(path);
   } else {
     const std::vector<std::uint8_t> bytes = read_file_bytes(path);
     switch (format) {
@@ -197,6 +204,10 @@ ImageInfo read_image_info(const std::filesystem::path& path) {
       return detail::jpeg_info(name, read_file_bytes(path));
     case ImageFormat::tiff:
       return detail::tiff_info(name, read_file_bytes(path));
+    case ImageFormat::raw: {
+      const RawMetadata m = read_raw_metadata(path);
+      return {m.width, m.height, 3, "raw"};
+    }
   }
   fail("{}: unsupported image format", name);
 }

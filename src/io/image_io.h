@@ -8,6 +8,9 @@
 /// formats (PNG, TIFF, JPEG, TGA) return the stored code values normalised to [0, 1]
 /// (v / 255 or v / 65535) and are NOT linearised: inverting the camera response or display
 /// gamma is a stage's job (hdr_merge), not io's. Greyscale files give 1 channel, RGB 3, RGBA 4.
+/// Camera RAW files (DNG, CR2, NEF, ARW, ... recognised by extension, io/raw.h) are decoded by
+/// LibRaw into linear RGB: black and white levels and the as-shot white balance applied,
+/// demosaiced, never gamma-encoded.
 ///
 /// Every failure a user can cause (missing file, unknown format, truncated or corrupt data,
 /// unsupported variant, NaN/Inf on write) throws relight::UserError whose message starts with
@@ -26,9 +29,9 @@
 namespace relight::io {
 
 /// The file formats io knows.
-enum class ImageFormat { exr, pfm, hdr, png, tiff, jpeg, tga };
+enum class ImageFormat { exr, pfm, hdr, png, tiff, jpeg, tga, raw };
 
-/// Short lower-case name of a format: "exr", "pfm", "hdr", "png", "tiff", "jpeg", "tga".
+/// Short lower-case name of a format: "exr", "pfm", "hdr", "png", "tiff", "jpeg", "tga", "raw".
 std::string_view format_name(ImageFormat format);
 
 /// What a file holds, read from its header only.

@@ -2,6 +2,10 @@
 #include <doctest/doctest.h>
 
 #include <filesystem>
+#include <iostream>
+#include <opencv2/core.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <sstream>
 
 #pragma GCC diagnostic push
 #pragma GCC diagnostic ignored "-Wdeprecated-declarations"
@@ -62,4 +66,60 @@ TEST_CASE("a picture without EXIF gives nothing; a missing file is a user error"
   std::filesystem::remove(p);
   CHECK_THROWS_WITH_AS(read_exif_exposure("/nonexistent/x.jpg"),
                        doctest::Contains("/nonexistent/x.jpg"), UserError);
+}
+
+TEST_CASE("exiv2's log of a broken Canon maker note becomes one warning line naming the file") {
+  // An ordinary Canon JPEG whose maker note exiv2 cannot parse: exiv2 logs
+  // "Directory Canon with 5632 entries considered invalid; not read." (on stderr, by default).
+  const auto dir = std::filesystem::temp_directory_path() / "relight_office_exif";
+  std::filesystem::create_directories(dir);
+  const auto p = dir / "canon_makernote.jpg";
+  REQUIRE(cv::imwrite(p.string(), cv::Mat(12, 16, CV_8UC3, cv::Scalar(90, 90, 90))));
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wdeprecated-declarations"
+  {
+    Exiv2::Image::AutoPtr im = Exiv2::ImageFactory::open(p.string());
+    im->readMetadata();
+    Exiv2::ExifData data;
+    data["Exif.Image.Make"] = "Canon";
+    data["Exif.Image.Model"] = "Canon EOS 5D";
+    data["Exif.Photo.ExposureTime"] = Exiv2::URational(1, 60);
+    data["Exif.Photo.DateTimeOriginal"] = "2026:12:17 06:30:05";
+    Exiv2::byte note[64];
+    for (auto& b : note) b = 0x16;
+    note[0] = 0x00;  // an IFD count of 0x1600 = 5632 entries
+    data["Exif.Photo.MakerNote"] =
+        Exiv2::DataValue(note, sizeof note, Exiv2::invalidByteOrder, Exiv2::undefined);
+    im->setExifData(data);
+    im->writeMetadata();
+  }
+#pragma GCC diagnostic pop
+  std::ostringstream captured;
+  std::streambuf* old = std::cerr.rdbuf(captured.rdbuf());
+  ExifExposure e;
+  ExifExposure again;
+  try {
+    e = read_exif(p);
+    again = read_exif(p);
+  } catch (...) {
+    std::cerr.rdbuf(old);
+    throw;
+  }
+  std::cerr.rdbuf(old);
+  CHECK(captured.str().empty());  // nothing printed by the library itself
+  REQUIRE(e.exposure_time);
+  CHECK(*e.exposure_time == doctest::Approx(1.0 / 60));
+  CHECK(e.camera == "Canon EOS 5D");
+  REQUIRE(e.capture_time);
+  CHECK(*e.capture_time == doctest::Approx(1797489005.0));  // 2026-12-17 06:30:05 UTC
+  REQUIRE_FALSE(e.library_messages.empty());
+  CHECK(e.library_messages.front().find("Directory Canon with 5632 entries") != std::string::npos);
+  const auto line = exif_library_warning(p, e);
+  REQUIRE(line);
+  CHECK(line->find(p.string()) == 0);
+  CHECK(line->find("Directory Canon") != std::string::npos);
+  CHECK(line->find("exposure time") != std::string::npos);
+  CHECK(line->find('\n') == std::string::npos);
+  CHECK_FALSE(exif_library_warning(p, again));  // once per file
+  std::filesystem::remove(p);
 }
