@@ -15,6 +15,7 @@
 #include "base/files.h"
 #include "base/strings.h"
 #include "io/exif.h"
+#include "manifest/todo.h"
 #include "io/image_io.h"
 #include "io/input_file.h"
 #include "io/number_table.h"
@@ -649,6 +650,8 @@ std::optional<CaptureManifest> check_capture_node(const YAML::Node& root, const 
   m.folder = path.parent_path().empty() ? fs::path(".") : path.parent_path();
   Reader reader(path.string(), m.folder, problems);
   std::size_t before = problems.items.size();
+  // Values init left undecided: reported alone (the checks below would only repeat them).
+  if (report_todos(root, path, reader) > 0) return std::nullopt;
   CaptureDecoder(reader, m).decode(root);
   // Meaning is checked even after structural problems, so one run reports everything; the
   // checks skip values that failed to decode.

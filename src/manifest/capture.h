@@ -36,6 +36,9 @@ struct Camera {
   Located<Response> response{Response::srgb, {}};
   Located<double> gamma{2.2, {}};        ///< exponent for Response::gamma (> 0)
   Located<double> smoothness{50.0, {}};  ///< Debevec-Malik lambda for Response::calibrate (>= 0)
+  /// The brackets are camera RAW files (io/raw.h: read linear), so `response` is linear: set
+  /// when the manifest leaves `camera.response` out (another response is refused).
+  bool response_from_raw = false;
   Loc loc;                               ///< the `camera:` mapping
 };
 

@@ -17,6 +17,7 @@
 #include "base/files.h"
 #include "base/strings.h"
 #include "io/exif.h"
+#include "io/raw.h"
 #include "io/image_io.h"
 #include "io/input_file.h"
 #include "io/number_table.h"
@@ -398,7 +399,9 @@ void exif_shutters(Reader& r, CaptureManifest& m) {
     std::optional<double> t;
     std::string why = "has no EXIF exposure time (Exif.Photo.ExposureTime)";
     try {
-      t = io::read_exif(b.image.value).exposure_time;
+      const io::ExifExposure e = io::read_exif(b.image.value);
+      t = e.exposure_time;
+      if (auto w = io::exif_library_warning(b.image.value, e)) r.problems().warn(b.loc, *w);
     } catch (const UserError& e) {
       why = fmt::format("has no readable EXIF block ({})", e.what());
     }
@@ -438,9 +441,59 @@ void exif_shutters(Reader& r, CaptureManifest& m) {
   }
 }
 
+/// An HDR picture by its extension (EXR, Radiance, PFM): linear whatever the response says.
+bool is_float_image_name(const fs::path& p) {
+  std::string ext = p.extension().string();
+  for (char& ch : ext) ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
+  return ext == ".exr" || ext == ".hdr" || ext == ".pfm" || ext == ".pic";
+}
+
+/// Camera RAW brackets are read linear (io/raw.h): `camera.response: linear` is implied, any
+/// other response is refused, and RAW brackets mixed with 8/16-bit ones (whose response is
+/// not linear) are refused too.
+void raw_response(Reader& r, CaptureManifest& m) {
+  const Bracket* raw = nullptr;
+  const Bracket* coded = nullptr;
+  auto look = [&](const std::vector<Bracket>& brackets) {
+    for (const Bracket& b : brackets) {
+      if (io::is_raw_file(b.image.value)) {
+        if (raw == nullptr) raw = &b;
+      } else if (coded == nullptr && !is_float_image_name(b.image.value)) {
+        coded = &b;
+      }
+    }
+  };
+  for (const Condition& c : m.conditions) {
+    look(c.brackets);
+    if (c.probe && c.probe->brackets.size() > 1) look(c.probe->brackets);
+  }
+  if (raw == nullptr) return;
+  if (coded != nullptr) {
+    r.problem(coded->image.loc, "image",
+              fmt::format("mixes camera RAW pictures ({}) with 8/16-bit ones ({}): RAW files are "
+                          "read linear and one camera response applies to all; convert them to "
+                          "one kind",
+                          raw->image.value.filename().string(),
+                          coded->image.value.filename().string()));
+    return;
+  }
+  if (!m.camera.response.loc.known()) {
+    m.camera.response.value = Response::linear;
+    m.camera.response_from_raw = true;
+    return;
+  }
+  if (m.camera.response.value != Response::linear)
+    r.problem(m.camera.response.loc, "camera.response",
+              fmt::format("the brackets are camera RAW files ({}), read linear: expected "
+                          "'linear' or no camera.response, found '{}'",
+                          raw->image.value.filename().string(),
+                          response_name(m.camera.response.value)));
+}
+
 }  // namespace
 
 void check_capture_meaning(Reader& r, CaptureManifest& m) {
+  raw_response(r, m);
   exif_shutters(r, m);
   CaptureChecker(r, m).check();
 }

@@ -41,8 +41,8 @@ ExposureSettings reconcile_exposure(const ExposureSettings& manifest, const Expo
     if (e && std::abs(*m - *e) > 0.01 * std::max(std::abs(*m), std::abs(*e)))
       warnings.push_back(
           fmt::format("{}: {} is {} in the manifest but {} in the EXIF data; "
-                      "using the manifest's value",
-                      where, what, *m, *e));
+                      "using the manifest's value, {}",
+                      where, what, *m, *e, *m));
     return m;
   };
   return {pick(manifest.shutter, exif.shutter, "shutter"),

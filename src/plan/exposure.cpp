@@ -55,8 +55,32 @@ math::ExposureSettings condition_settings(const Condition& c, const PlanInputs& 
   if (!m.iso && exif.iso)
     decisions["exposure." + c.id.value + ".iso"] = {{"value", *exif.iso},
                                                     {"reason", "read from EXIF"}};
-  if (!s.aperture) s.aperture = 1.0;
-  if (!s.iso) s.iso = 100.0;
+  // Neither the manifest nor EXIF: a default, said once per capture with the conditions it
+  // applies to (relative exposures between conditions then assume one aperture and ISO).
+  auto defaulted = [&](const char* what, double value, const std::string& shown) {
+    json& d = decisions[std::string("exposure.default_") + what];
+    if (d.is_null()) {
+      const std::string picture =
+          c.brackets.empty() ? std::string("its pictures") : c.brackets[0].image.value.string();
+      const std::string w = fmt::format(
+          "{}: condition '{}' gives no {} and {} has none in EXIF; using {} (the default) for "
+          "it and every other such condition",
+          c.loc.str(), c.id.value, what, picture, shown);
+      spdlog::warn("{}", w);
+      d = {{"value", value}, {"reason", "default: not in the manifest nor in EXIF"},
+           {"warning", w}, {"conditions", json::array()}};
+    }
+    json& ids = d["conditions"];
+    if (std::find(ids.begin(), ids.end(), c.id.value) == ids.end()) ids.push_back(c.id.value);
+  };
+  if (!s.aperture) {
+    s.aperture = 1.0;
+    defaulted("aperture", 1.0, "f/1");
+  }
+  if (!s.iso) {
+    s.iso = 100.0;
+    defaulted("ISO", 100.0, "ISO 100");
+  }
   return s;
 }
 

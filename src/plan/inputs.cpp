@@ -1,5 +1,7 @@
 #include "plan/inputs.h"
 
+#include <spdlog/spdlog.h>
+
 #include <string>
 
 #include "base/error.h"
@@ -19,7 +21,9 @@ void read_exif_into(const std::filesystem::path& picture,
                     std::map<std::filesystem::path, math::ExposureSettings>& exif) {
   if (exif.count(picture)) return;
   try {
-    exif[picture] = io::read_exif_exposure(picture);
+    const io::ExifExposure e = io::read_exif(picture);
+    if (auto w = io::exif_library_warning(picture, e)) spdlog::warn("{}", *w);
+    exif[picture] = {e.exposure_time, e.f_number, e.iso};
   } catch (const UserError&) {
     // No readable EXIF block: the manifest (or the defaults) decide.
   }

@@ -70,6 +70,9 @@ Plan plan_pipeline(const manifest::PipelineManifest& pipeline,
     if (p.kind != pipeline.kind.value) continue;
     require_stage_use(pipeline);
     Plan plan = p.plan(pipeline, capture, inputs);
+    if (capture.camera.response_from_raw)  // recorded in run.json's planner notes
+      plan.decisions["camera.response"] = {
+          {"value", "linear"}, {"reason", "the brackets are camera RAW files, read linear"}};
     plan.graph.validate();
     return plan;
   }
