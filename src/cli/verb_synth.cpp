@@ -81,6 +81,9 @@ void add_synth_verb(CLI::App& app, int& exit_code) {
   verb->add_option("--ball-size", o->capture.ball_size, "office_room: mirror-ball image size")
       ->capture_default_str();
   verb->add_flag("--no-noise", o->no_noise, "No shot/read noise in LDR pictures");
+  verb->add_flag("--raw", o->capture.raw,
+                 "office_room: brackets as camera RAW files (12-bit Bayer DNGs, exposure in "
+                 "their metadata)");
   verb->callback([o, verb, &exit_code] {
     if (!verb->get_subcommands().empty()) return;
     if (o->kind.empty() || o->out.empty()) {

@@ -61,9 +61,12 @@ double linear_from_code(double code, Encoding encoding) {
   return code <= 0.04045 ? code / 12.92 : std::pow((code + 0.055) / 1.055, 2.4);
 }
 
-Image expose_ldr(const Image& radiance, const ExposureSettings& settings, std::uint64_t seed,
-                 std::uint64_t stream) {
-  Image out(radiance.width, radiance.height, radiance.channels);
+namespace {
+
+/// Sensor values of `radiance` with noise, clipped to [0, 1], passed to `store(q, s)`.
+template <typename Store>
+void expose(const Image& radiance, const ExposureSettings& settings, std::uint64_t seed,
+            std::uint64_t stream, Store store) {
   const double gain = exposure_gain(settings);
   const std::size_t n = radiance.data.size();
   parallel_for(n, 1 << 15, [&](std::size_t begin, std::size_t end) {
@@ -79,14 +82,31 @@ Image expose_ldr(const Image& radiance, const ExposureSettings& settings, std::u
                                        settings.read_noise * settings.read_noise);
         s += sigma * z;
       }
-      s = std::clamp(s, 0.0, 1.0);
-      const double code =
-          settings.encoding == Encoding::srgb
-              ? (s <= 0.0031308 ? 12.92 * s : 1.055 * std::pow(s, 1.0 / 2.4) - 0.055)
-              : std::pow(s, 1.0 / 2.2);
-      out.data[q] = static_cast<float>(std::round(code * 255.0) / 255.0);
+      store(q, std::clamp(s, 0.0, 1.0));
     }
   });
+}
+
+}  // namespace
+
+Image expose_ldr(const Image& radiance, const ExposureSettings& settings, std::uint64_t seed,
+                 std::uint64_t stream) {
+  Image out(radiance.width, radiance.height, radiance.channels);
+  expose(radiance, settings, seed, stream, [&](std::size_t q, double s) {
+    const double code =
+        settings.encoding == Encoding::srgb
+            ? (s <= 0.0031308 ? 12.92 * s : 1.055 * std::pow(s, 1.0 / 2.4) - 0.055)
+            : std::pow(s, 1.0 / 2.2);
+    out.data[q] = static_cast<float>(std::round(code * 255.0) / 255.0);
+  });
+  return out;
+}
+
+Image expose_raw(const Image& radiance, const ExposureSettings& settings, std::uint64_t seed,
+                 std::uint64_t stream) {
+  Image out(radiance.width, radiance.height, radiance.channels);
+  expose(radiance, settings, seed, stream,
+         [&](std::size_t q, double s) { out.data[q] = static_cast<float>(s); });
   return out;
 }
 

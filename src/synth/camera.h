@@ -62,6 +62,11 @@ int program_shutter_index(const Image& radiance, const ExposureSettings& setting
 Image expose_ldr(const Image& radiance, const ExposureSettings& settings, std::uint64_t seed,
                  std::uint64_t stream);
 
+/// One RAW picture of `radiance`: the linear sensor values of expose_ldr (same noise), clipped
+/// to [0, 1], neither encoded nor quantised (io::write_dng quantises to the DNG's levels).
+Image expose_raw(const Image& radiance, const ExposureSettings& settings, std::uint64_t seed,
+                 std::uint64_t stream);
+
 /// The inverse of the encoding for a code value in [0, 1] (no noise, no clipping undone).
 double linear_from_code(double code, Encoding encoding);
 

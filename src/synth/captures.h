@@ -30,6 +30,9 @@ struct CaptureOptions {
   int probe_width = 256;  ///< office_room: width of the lat-long probes (even, >= 8)
   int ball_size = 256;    ///< office_room: mirror-ball image size in pixels (>= 8)
   bool noise = true;      ///< shot and read noise in LDR pictures
+  /// office_room: brackets as camera RAW files (12-bit Bayer DNGs, io/dng.h) instead of sRGB
+  /// PNGs, their exposure in the DNG's metadata only (the manifest gives no shutter).
+  bool raw = false;
 };
 
 /// What a writer produced.

@@ -7,6 +7,7 @@
 
 #include "artifacts/truth_record.h"
 #include "base/error.h"
+#include "io/dng.h"
 #include "math/latlong.h"
 #include "math/probe.h"
 #include "math/sphere.h"
@@ -71,6 +72,22 @@ void light_centre(const AreaLight& l, double& theta, double& phi) {
   }
   theta = 0.5 * (l.theta0 + l.theta1) / kDeg;
   phi = std::remainder(0.5 * (l.phi0 + l.phi1), 2.0 * math::kPi) / kDeg;
+}
+
+/// The DNG of bracket `index` (3 per condition): 12 bits above a black level of 256, a
+/// camera-like as-shot neutral, the exposure settings and a capture time 2 s per bracket and a
+/// minute per condition apart (as a tripod session would have them).
+io::DngOptions raw_options(const ExposureSettings& s, int index) {
+  io::DngOptions o;
+  o.black = 256;
+  o.white = 4095;
+  o.as_shot_neutral = {0.55, 1.0, 0.7};
+  o.shutter = s.shutter;
+  o.aperture = s.aperture;
+  o.iso = s.iso;
+  const int t = 60 * (index / 3) + 2 * (index % 3);
+  o.date_time = fmt::format("2026:01:01 10:{:02}:{:02}", t / 60, t % 60);
+  return o;
 }
 
 }  // namespace
@@ -169,6 +186,9 @@ CaptureSummary write_office_room(const Scene& scene, const CaptureOptions& o,
   if (o.ball_size < 8 || o.ball_size > 8192) {
     fail("synth --ball-size: expected a size between 8 and 8192 pixels, found {}", o.ball_size);
   }
+  if (o.raw && (scene.width % 2 || scene.height % 2))
+    fail("synth --raw: Bayer RAW brackets need an even image size, found {}x{} (use --size)",
+         scene.width, scene.height);
   const SurfaceBuffer surface = cast_scene(scene);
   const int side = std::max(2, std::min(scene.width, scene.height) / 10);
   const int margin = std::max(1, std::min(scene.width, scene.height) / 40);
@@ -191,7 +211,10 @@ CaptureSummary write_office_room(const Scene& scene, const CaptureOptions& o,
   nlohmann::ordered_json truth;
   truth["kind"] = "office_room";
   truth["card_albedo"] = kCardAlbedo;
-  truth["sensor"] = "s = L t (ISO/100) (8/N)^2, noise: shot (s/full_well) + read; sRGB, 8-bit";
+  truth["sensor"] = o.raw ? "s = L t (ISO/100) (8/N)^2, noise: shot (s/full_well) + read; "
+                           "RAW: RGGB Bayer, 12-bit DNG (black 256, white 4095)"
+                         : "s = L t (ISO/100) (8/N)^2, noise: shot (s/full_well) + read; sRGB, "
+                           "8-bit";
   truth["full_well"] = settings.full_well;
   truth["read_noise"] = settings.read_noise;
   std::vector<Image> high_set, low_set;
@@ -228,12 +251,19 @@ CaptureSummary write_office_room(const Scene& scene, const CaptureOptions& o,
       const int idx = middle + 6 * (b - 1);
       ExposureSettings s = settings;
       s.shutter = ladder[static_cast<std::size_t>(idx)].seconds;
-      const Image ldr = expose_ldr(radiance, s, scene.seed, 1000 * (c + 1) + b);
-      const std::string name = fmt::format("images/{}_{}.png", cond.id, b);
-      detail::write_png8(out / name, ldr);
+      const std::uint64_t stream = 1000 * (c + 1) + b;
+      if (o.raw) {  // the exposure lives in the DNG's metadata only
+        const std::string name = fmt::format("images/{}_{}.dng", cond.id, b);
+        io::write_dng(out / name, expose_raw(radiance, s, scene.seed, stream),
+                      raw_options(s, static_cast<int>(3 * c + b)));
+        brackets += fmt::format("      - {{image: {}}}\n", name);
+      } else {
+        const std::string name = fmt::format("images/{}_{}.png", cond.id, b);
+        detail::write_png8(out / name, expose_ldr(radiance, s, scene.seed, stream));
+        brackets += fmt::format("      - {{image: {}, shutter: '{}'}}\n", name,
+                                ladder[static_cast<std::size_t>(idx)].label);
+      }
       ++images;
-      brackets += fmt::format("      - {{image: {}, shutter: '{}'}}\n", name,
-                              ladder[static_cast<std::size_t>(idx)].label);
       shutters.push_back(ladder[static_cast<std::size_t>(idx)].label);
     }
     if (cond.role == "reference") {
@@ -311,9 +341,12 @@ CaptureSummary write_office_room(const Scene& scene, const CaptureOptions& o,
   y += fmt::format("capture: {}_office_room\n", scene.name);
   y += fmt::format(
       "description: \"Scene '{}' under the nine office conditions of thesis 5.3.1, {}x{} "
-      "pixels, sRGB 8-bit brackets with noise.\"\n",
-      scene.name, scene.width, scene.height);
-  y += "camera:\n  response: srgb\n";
+      "pixels, {} brackets with noise.\"\n",
+      scene.name, scene.width, scene.height, o.raw ? "12-bit RAW (DNG)" : "sRGB 8-bit");
+  if (o.raw)
+    y += "# RAW brackets (12-bit DNGs): read linear, so camera.response is implied (linear).\n";
+  else
+    y += "camera:\n  response: srgb\n";
   y += "object_mask: masks/object.png\n";
   y += "colour_patches:\n";
   y += fmt::format("  - {{name: white_wall, rect: [{}, {}, {}, {}]}}\n", card->x, card->y, card->w,
