@@ -10,9 +10,10 @@ target_compile_definitions(relight_manifest PRIVATE RELIGHT_SCHEMA_DIR="${CMAKE_
 relight_area(stages DEPS relight_artifacts relight_math relight_io nlohmann_json::nlohmann_json NLopt::nlopt opencv::photo spdlog::spdlog)
 relight_area(synth  DEPS relight_artifacts relight_math relight_io relight_manifest relight_stages yaml-cpp nlohmann_json::nlohmann_json)
 relight_area(plan   DEPS relight_core relight_manifest relight_stages relight_synth spdlog::spdlog)
+relight_area(author DEPS relight_io relight_math relight_manifest)  # `init`: a capture manifest from a folder of photographs
 relight_area(report DEPS relight_core relight_io relight_artifacts relight_stages nlohmann_json::nlohmann_json)  # report.html
 relight_area(bench  DEPS relight_core relight_manifest relight_artifacts relight_stages relight_synth relight_plan CLI11::CLI11 opencv::photo)  # `bench NAME`
-relight_area(cli    DEPS relight_plan relight_core relight_manifest relight_stages relight_synth relight_report relight_bench CLI11::CLI11 spdlog::spdlog)
+relight_area(cli    DEPS relight_author relight_plan relight_core relight_manifest relight_stages relight_synth relight_report relight_bench CLI11::CLI11 spdlog::spdlog)
 # The table of stage kinds (the stages' and synth's truth), generated from the
 # RELIGHT_STAGE_KIND markers of the stage files; the plan library owns it.
 include(stage_table)

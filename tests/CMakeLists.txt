@@ -14,6 +14,7 @@ relight_unit_tests(stages   relight_stages)
 relight_stage_table(test_stages GLOBS ${CMAKE_SOURCE_DIR}/src/stages/*.cpp)  # the area's own kinds
 relight_unit_tests(synth    relight_synth)
 relight_unit_tests(plan     relight_plan)
+relight_unit_tests(author   relight_author)
 relight_unit_tests(report   relight_report)
 relight_stage_table(test_report GLOBS ${CMAKE_SOURCE_DIR}/src/stages/*.cpp)  # kinds whose outputs it finds
 relight_unit_tests(cli      relight_cli)

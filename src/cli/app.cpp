@@ -35,6 +35,7 @@ int main(int argc, char** argv) {
   add_export_verb(app, exit_code);     // export (once a planner exists)
   add_verify_verb(app, exit_code);
   add_probe_verb(app, exit_code);
+  add_init_verb(app, exit_code);
   add_validate_verb(app, exit_code);
   add_synth_verb(app, exit_code);
   add_bench_verb(app, exit_code);
