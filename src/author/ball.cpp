@@ -7,10 +7,16 @@
 
 #include "base/error.h"
 #include "io/image_io.h"
+#include "math/ball_detect.h"
 
 namespace relight::author {
 
 namespace {
+
+/// Confidence from which init writes a detected circle as found. Higher than the stages'
+/// threshold (math::kConvincingBall): the Memorial church's round arch, with no ball in the
+/// picture, scores 0.38; below this the circle stays a TODO naming the candidate.
+constexpr double kInitConfidence = 0.6;
 
 /// The circle inscribed in a square picture when everything outside it is black and the
 /// inside is not.
@@ -47,8 +53,23 @@ std::optional<BallGuess> find_ball(const Picture& picture, std::string& why) {
     return std::nullopt;
   }
   if (auto b = ball_filling(im)) return b;
-  why = "no ball found automatically";
-  return std::nullopt;
+  const math::BallSearch s = math::find_mirror_ball(im);
+  if (s.candidates.empty()) {
+    why = "no circular edge found";
+    return std::nullopt;
+  }
+  const math::BallCircle& c = s.candidates.front();
+  const double need = std::max(kInitConfidence, math::kConvincingBall);
+  if (c.confidence < need) {
+    why = fmt::format(
+        "the best candidate [{:.1f}, {:.1f}, {:.1f}] has confidence {:.2f}, below {:.2f}: copy it "
+        "here if it is the ball",
+        c.cx, c.cy, c.r, c.confidence, need);
+    return std::nullopt;
+  }
+  return BallGuess{std::round(c.cx * 10) / 10, std::round(c.cy * 10) / 10,
+                   std::round(c.r * 10) / 10, c.confidence,
+                   "edges and rim (math::find_mirror_ball)"};
 }
 
 }  // namespace relight::author

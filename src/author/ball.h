@@ -17,8 +17,8 @@ struct BallGuess {
 
 /// Finds the mirror ball in `picture`: a picture that is the ball alone (square, black outside
 /// the inscribed circle, as cropped or rendered probes are) gives that circle; otherwise the
-/// best convincing candidate of math::find_mirror_ball. nullopt when neither is convincing
-/// (`why` then says what was seen).
+/// best candidate of math::find_mirror_ball when its confidence reaches 0.6 (and the stages'
+/// math::kConvincingBall), rounded to 0.1 pixel. nullopt when neither is convincing (`why` then says what was seen).
 std::optional<BallGuess> find_ball(const Picture& picture, std::string& why);
 
 }  // namespace relight::author

@@ -6,6 +6,7 @@
 #include <fmt/format.h>
 
 #include <cmath>
+#include <cstdio>
 #include <cstdint>
 #include <filesystem>
 #include <fstream>
@@ -25,6 +26,7 @@
 #include "base/files.h"
 #include "io/image_io.h"
 #include "manifest/capture.h"
+#include "math/probe.h"
 
 namespace fs = std::filesystem;
 using namespace relight;
@@ -230,6 +232,44 @@ TEST_CASE("a light stage: pictures by index, its directions file found") {
   CHECK_FALSE(manifest::check_capture(dir / "capture.yaml", p2));
   REQUIRE(p2.items.size() == 1);
   CHECK(p2.items[0].loc.line == line_of(r2.yaml, "directions: TODO"));
+  fs::remove_all(dir);
+}
+
+TEST_CASE("a mirror ball in the object's picture: math::find_mirror_ball's candidate is named") {
+  // A real env map (studio) as a chrome ball of radius 30 at (100, 58) on a textured wall.
+  const fs::path dir = work_dir("relight_init_inframe");
+  const Image env = io::read_image(fs::path(RELIGHT_SOURCE_DIR) / "captures" / "envmaps" /
+                                   "studio_small_03_256.hdr");
+  const Image ball = math::ball_from_latlong(env, 60);
+  Image pic(160, 120, 3);
+  for (int y = 0; y < pic.height; ++y)
+    for (int x = 0; x < pic.width; ++x)
+      for (int c = 0; c < 3; ++c)
+        pic.at(x, y, c) = 0.05f + 0.01f * static_cast<float>((x / 8 + y / 8) % 3);
+  for (int y = 0; y < 60; ++y)
+    for (int x = 0; x < 60; ++x)
+      if (std::hypot(x + 0.5 - 30, y + 0.5 - 30) < 30)
+        for (int c = 0; c < 3; ++c) pic.at(70 + x, 28 + y, c) = ball.at(x, y, c);
+  io::write_image(dir / "lamp_0.exr", pic);
+  io::write_image(dir / "window_0.exr", pic);
+  Grouping g;
+  std::vector<Picture> pictures;
+  const InitResult r = init(dir, CaptureKind::office_room, g, pictures);
+  // The detector finds this ball but scores it 0.34, below the 0.6 init writes as found (the
+  // Memorial church's arch, with no ball, scores 0.38): the circle is a TODO whose comment
+  // names the candidate, for the user to copy.
+  const std::size_t at = r.yaml.find("the best candidate [");
+  REQUIRE(at != std::string::npos);
+  double cx = 0, cy = 0, rr = 0;
+  REQUIRE(std::sscanf(r.yaml.c_str() + at, "the best candidate [%lf, %lf, %lf]", &cx, &cy, &rr) == 3);
+  MESSAGE("candidate (" << cx << ", " << cy << ") r " << rr << "; true (100, 58) r 30");
+  // The detector's own accuracy is tested with it (tests/unit/math/ball_detect_test.cpp); here:
+  // init reports its circle, and it is the ball (within 3 px and 10% of the radius).
+  CHECK(std::hypot(cx - 100, cy - 58) < 3.0);
+  CHECK(std::abs(rr - 30) < 3.0);
+  manifest::Problems problems;
+  CHECK_FALSE(manifest::check_capture(dir / "capture.yaml", problems));
+  CHECK(problems.str().find("copy it here if it is the ball") != std::string::npos);
   fs::remove_all(dir);
 }
 
