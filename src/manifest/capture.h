@@ -42,7 +42,10 @@ struct Camera {
   std::optional<Located<double>> fov_deg;
   std::optional<Located<double>> focal_mm;
   std::optional<Located<double>> sensor_mm;
-  Loc loc;  ///< the `camera:` mapping
+  /// The brackets are camera RAW files (io/raw.h: read linear), so `response` is linear: set
+  /// when the manifest leaves `camera.response` out (another response is refused).
+  bool response_from_raw = false;
+  Loc loc;                               ///< the `camera:` mapping
 };
 
 /// The camera's horizontal field of view in degrees (fov_deg, or 2 atan(sensor / 2 focal)),
