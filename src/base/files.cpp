@@ -41,6 +41,23 @@ std::filesystem::path temporary_path_beside(const std::filesystem::path& path) {
 
 bool is_temporary_name(const std::string& name) { return name.find(".tmp.") != std::string::npos; }
 
+void write_file_plain(const std::filesystem::path& path, std::string_view bytes) {
+  int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  if (fd < 0) fail("{}: cannot create file: {}", path.string(), std::strerror(errno));
+  std::size_t done = 0;
+  while (done < bytes.size()) {
+    ssize_t n = ::write(fd, bytes.data() + done, bytes.size() - done);
+    if (n < 0) {
+      if (errno == EINTR) continue;
+      int e = errno;
+      ::close(fd);
+      fail("{}: write failed: {}", path.string(), std::strerror(e));
+    }
+    done += static_cast<std::size_t>(n);
+  }
+  if (::close(fd) != 0) fail("{}: close failed: {}", path.string(), std::strerror(errno));
+}
+
 void write_file_atomic(const std::filesystem::path& path, std::string_view bytes) {
   std::error_code ec;
   if (path.has_parent_path()) std::filesystem::create_directories(path.parent_path(), ec);

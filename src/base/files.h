@@ -20,6 +20,11 @@ std::string read_file_text(const std::filesystem::path& path);
 void write_file_atomic(const std::filesystem::path& path, std::string_view bytes);
 
 /// A unique temporary path beside `path` (same folder, so a rename is atomic).
+/// Writes `bytes` to `path` (created or truncated) without a temporary file or fsync: for files
+/// in a stage's own output folder, which the executor flushes and renames into the cache as a
+/// whole when the stage has finished. Throws UserError naming the file on failure.
+void write_file_plain(const std::filesystem::path& path, std::string_view bytes);
+
 std::filesystem::path temporary_path_beside(const std::filesystem::path& path);
 
 /// True when a file name is one that temporary_path_beside() makes ("NAME.tmp.PID.BITS"):

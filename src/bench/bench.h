@@ -64,6 +64,26 @@ int office_bench(const BenchArgs& args);
 /// synthetic captures: time, peak memory and error against truth, CSV + SVG (tradeoff.cpp).
 int tradeoff_bench(const BenchArgs& args);
 
+/// `bench run`: whole `run`s (cold then warm cache) of a thesis-size light-stage capture, an
+/// office-room capture and a synthetic capture with truth, beside the bare relight product
+/// (run.cpp).
+int run_bench(const BenchArgs& args);
+
+/// What a child process cost (wait4): wall time from spawn to exit, CPU time (user + system,
+/// of the child and the children it waited for, e.g. ffmpeg), peak resident memory.
+struct ChildResult {
+  int status = 0;  ///< exit code, or 128 + signal
+  double wall_s = 0;
+  double cpu_s = 0;
+  double peak_mb = 0;
+};
+
+/// Runs `args` (args[0] is the executable) with stdout and stderr into `log`.
+ChildResult run_child(const std::vector<std::string>& args, const std::filesystem::path& log);
+
+/// This executable's path (/proc/self/exe), for benchmarks that rerun it as a child.
+std::string self_exe();
+
 /// Parses `args.args` (in order) with `app`, which the benchmark has set up with its options.
 /// Returns -1 when parsing succeeded and the benchmark should run, else the exit code to
 /// return: 0 after --help (printed), 1 for a usage error (its message printed on stderr).

@@ -15,6 +15,10 @@ constexpr Benchmark kBenchmarks[] = {
     {"hdr", "HDR merge: ours vs OpenCV MergeDebevec/CalibrateDebevec and pfstools", hdr_bench},
     {"office", "office room: every method against ground truth in several env maps (table + CSV)",
      office_bench},
+    {"run",
+     "whole runs at thesis size (cold and warm cache): time, CPU, memory, bytes, per node, vs "
+     "the bare product",
+     run_bench},
     {"tradeoff",
      "quality presets draft/standard/final: time, peak memory and error vs truth (CSV, SVG)",
      tradeoff_bench},

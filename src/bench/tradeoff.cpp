@@ -24,11 +24,7 @@
 // * Truth stays at the capture's resolution whatever the preset's render.image_scale: frames
 //   of a reduced preset are upsampled bilinearly to it (math::resize_bilinear, as evaluate
 //   does), so the error includes what the resolution loses.
-#include <fcntl.h>
 #include <fmt/format.h>
-#include <spawn.h>
-#include <sys/resource.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
@@ -61,8 +57,6 @@
 #include "synth/envmaps.h"
 #include "synth/scene.h"
 #include "synth/truth.h"
-
-extern char** environ;
 
 namespace relight::bench {
 namespace {
@@ -154,32 +148,6 @@ Capture make_capture(const std::string& kind, const Options& o, const fs::path& 
   c.scene = synth::load_scene(dir / "truth" / "scene.yaml");
   c.linear_scale = artifacts::read_linear_scale(dir / "truth" / (kind + ".json"));
   return c;
-}
-
-/// Runs `args` (args[0] is the executable) with stdout and stderr into `log`; returns the exit
-/// status, the wall time and the child's peak resident memory (wait4, kilobytes on Linux).
-int run_child(const std::vector<std::string>& args, const fs::path& log, double& wall_s,
-              double& peak_mb) {
-  posix_spawn_file_actions_t fa;
-  posix_spawn_file_actions_init(&fa);
-  posix_spawn_file_actions_addopen(&fa, 1, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  posix_spawn_file_actions_adddup2(&fa, 1, 2);
-  std::vector<char*> argv;
-  for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-  argv.push_back(nullptr);
-  const auto t0 = Clock::now();
-  pid_t pid = 0;
-  const int err = posix_spawn(&pid, args[0].c_str(), &fa, nullptr, argv.data(), environ);
-  posix_spawn_file_actions_destroy(&fa);
-  if (err != 0) fail("bench tradeoff: cannot start {}: {}", args[0], std::strerror(err));
-  int status = 0;
-  rusage ru{};
-  while (wait4(pid, &status, 0, &ru) < 0) {
-    if (errno != EINTR) fail("bench tradeoff: wait4 failed: {}", std::strerror(errno));
-  }
-  wall_s = std::chrono::duration<double>(Clock::now() - t0).count();
-  peak_mb = static_cast<double>(ru.ru_maxrss) / 1024.0;
-  return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
 }
 
 Image rgb(const Image& im) {
@@ -417,13 +385,6 @@ std::string svg(const std::vector<Result>& results, const std::string& title) {
   return s;
 }
 
-std::string self_exe() {
-  std::error_code ec;
-  const fs::path p = fs::read_symlink("/proc/self/exe", ec);
-  if (ec) fail("bench tradeoff: cannot find this executable (/proc/self/exe): {}", ec.message());
-  return p.string();
-}
-
 int run_tradeoff(const Options& o) {
   const fs::path work = fs::absolute(o.out);
   fs::create_directories(work);
@@ -488,7 +449,10 @@ int run_tradeoff(const Options& o) {
                                              "render.exposure_stops=0"};
       std::fprintf(stderr, "tradeoff: %s %s ...", kind.c_str(), preset);
       std::fflush(stderr);
-      const int rc = run_child(args, run_dir / "run.log", r.wall_s, r.peak_rss_mb);
+      const ChildResult child = run_child(args, run_dir / "run.log");
+      const int rc = child.status;
+      r.wall_s = child.wall_s;
+      r.peak_rss_mb = child.peak_mb;
       std::fprintf(stderr, " %.2f s, %.0f MB\n", r.wall_s, r.peak_rss_mb);
       if (rc != 0)
         fail("bench tradeoff: `run {}` on the {} capture failed (exit {}); its output is in {}",
@@ -501,8 +465,9 @@ int run_tradeoff(const Options& o) {
       for (const char* a : {"--node", "relight/env", "--materialise"}) mat.emplace_back(a);
       mat.push_back((run_dir / "relit").string());
       mat.emplace_back("--no-report");
-      double mat_s = 0, mat_mb = 0;
-      if (run_child(mat, run_dir / "materialise.log", mat_s, mat_mb) != 0)
+      // The object-only frames are made only on request (relight.object_frames).
+      mat.insert(mat.end(), {"--set", "stages.relight={object_frames: true}"});
+      if (run_child(mat, run_dir / "materialise.log").status != 0)
         fail("bench tradeoff: copying relight/env's frames of `run {}` failed; see {}",
              r.pipeline.string(), (run_dir / "materialise.log").string());
       measure_errors(r, run_dir / "out" / "frames" / "env",

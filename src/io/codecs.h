@@ -30,7 +30,8 @@ void flip_rows(Image& image);
 // OpenEXR (exr.cpp). Reads go through the file (OpenEXR streams it), writes through memory.
 Image read_exr(const std::filesystem::path& path);
 ImageInfo exr_info(const std::filesystem::path& path);
-std::string encode_exr(const std::string& name, const Image& image, ExrPixelType pixel);
+std::string encode_exr(const std::string& name, const Image& image, ExrPixelType pixel,
+                       ExrCodec codec = ExrCodec::zip);
 
 // PFM (pfm.cpp).
 Image decode_pfm(const std::string& name, Bytes bytes);
@@ -54,7 +55,11 @@ ImageInfo tiff_info(const std::string& name, Bytes bytes);
 /// True when a TIFF's samples are IEEE floats (SampleFormat 3), false for integers.
 bool tiff_float_samples(const std::string& name, Bytes bytes);
 /// 16-bit (or 8-bit for PNG) integer encodings; values clamped to [0, 1] and rounded.
-std::string encode_png(const std::string& name, const Image& image, int bit_depth);
+std::string encode_png(const std::string& name, const Image& image, int bit_depth,
+                       int compression = 3);
+/// An 8-bit RGB PNG of `rgb` (width * height * 3 bytes) at zlib level `compression`.
+std::string encode_rgb8_png(const std::string& name, const std::uint8_t* rgb, int width,
+                            int height, int compression);
 std::string encode_tiff16(const std::string& name, const Image& image);
 
 }  // namespace relight::io::detail

@@ -278,10 +278,11 @@ Image read_exr(const std::filesystem::path& path) {
   });
 }
 
-std::string encode_exr(const std::string& name, const Image& image, ExrPixelType pixel) {
+std::string encode_exr(const std::string& name, const Image& image, ExrPixelType pixel,
+                       ExrCodec codec) {
   return guarded(name, "write", [&] {
     Imf::Header header(image.width, image.height);
-    header.compression() = Imf::ZIP_COMPRESSION;
+    header.compression() = codec == ExrCodec::piz ? Imf::PIZ_COMPRESSION : Imf::ZIP_COMPRESSION;
     for (const auto& [key, value] : image.attributes) {
       if (header.find(key) != header.end())
         fail("{}: attribute '{}' clashes with a standard OpenEXR attribute", name, key);

@@ -214,7 +214,7 @@ void write_image(const std::filesystem::path& path, const Image& image,
   check_writable(name, image);
   std::string bytes;
   if (ext == ".exr") {
-    bytes = detail::encode_exr(name, image, options.exr_pixel);
+    bytes = detail::encode_exr(name, image, options.exr_pixel, options.exr_codec);
   } else if (ext == ".pfm") {
     bytes = detail::encode_pfm(name, image);
   } else if (ext == ".hdr") {
@@ -222,11 +222,26 @@ void write_image(const std::filesystem::path& path, const Image& image,
   } else if (ext == ".png") {
     if (options.png_bit_depth != 8 && options.png_bit_depth != 16)
       fail("{}: PNG bit depth must be 8 or 16, got {}", name, options.png_bit_depth);
-    bytes = detail::encode_png(name, image, options.png_bit_depth);
+    if (options.png_compression < 0 || options.png_compression > 9)
+      fail("{}: PNG compression level must be 0-9, got {}", name, options.png_compression);
+    bytes = detail::encode_png(name, image, options.png_bit_depth, options.png_compression);
   } else {
     bytes = detail::encode_tiff16(name, image);
   }
-  write_file_atomic(path, bytes);
+  if (options.atomic)
+    write_file_atomic(path, bytes);
+  else
+    write_file_plain(path, bytes);
+}
+
+void write_rgb8_png(const std::filesystem::path& path, const std::uint8_t* rgb, int width,
+                    int height, int compression, bool atomic) {
+  const std::string bytes =
+      detail::encode_rgb8_png(path.string(), rgb, width, height, std::clamp(compression, 0, 9));
+  if (atomic)
+    write_file_atomic(path, bytes);
+  else
+    write_file_plain(path, bytes);
 }
 
 float srgb_from_linear(float linear) {

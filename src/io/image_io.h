@@ -70,10 +70,21 @@ enum class ExrPixelType {
   float32,  ///< 32-bit float: values are kept exactly
 };
 
+/// Lossless EXR compression on write.
+enum class ExrCodec {
+  zip,  ///< zlib over 16 scanlines: the smallest for float data, the slowest to write
+  piz,  ///< wavelet + Huffman: about 3x faster than zip and smaller on half-float frames
+};
+
 /// How write_image() encodes. Defaults keep the most precision each format has.
 struct WriteOptions {
   ExrPixelType exr_pixel = ExrPixelType::float32;  ///< .exr sample type
   int png_bit_depth = 16;                          ///< .png: 8 or 16
+  ExrCodec exr_codec = ExrCodec::zip;              ///< .exr compression
+  int png_compression = 3;                         ///< .png: zlib level 0-9 (1 is fast)
+  /// false: write the file in place without fsync (write_file_plain), for files in a stage's own
+  /// output folder, which the executor flushes and commits as a whole.
+  bool atomic = true;
 };
 
 /// Writes `image` in the format given by the extension of `path` (case-insensitive):
@@ -98,6 +109,12 @@ void write_image(const std::filesystem::path& path, const Image& image,
 /// unsupported channel count (1, 3 or 4 are accepted) or an I/O failure.
 void write_display_png(const std::filesystem::path& path, const Image& linear,
                        double exposure_stops = 0.0);
+
+/// Writes an 8-bit RGB PNG of `rgb` (width * height * 3 bytes, top row first, already display
+/// encoded) at zlib level `compression` (0-9), atomically like write_image. Throws UserError
+/// naming the file on an I/O failure.
+void write_rgb8_png(const std::filesystem::path& path, const std::uint8_t* rgb, int width,
+                    int height, int compression, bool atomic = true);
 
 /// The sRGB transfer function (IEC 61966-2-1) from linear [0, 1] to encoded [0, 1]; inputs
 /// outside [0, 1] are clamped first.

@@ -244,12 +244,12 @@ void plan_office_relighting(NodeBuilder& b, Plan& plan, const PipelineManifest& 
                                    where(pipeline, "lighting_basis"));
     b.publish(basis, "report", "basis/" + e + ".json");
     const NodeHandle weights = optimise ? add_optimise(b, pipeline, in, e, basis) : basis;
-    const NodeHandle r = b.add("relight", "relight/" + e, relight_params(pipeline),
-                               {{"stack", {stack.out("stack")}},
-                                {"weights", {weights.out("weights")}},
-                                {"angles", {weights.out("angles")}}},
-                               loc);
-    add_display_nodes(b, plan, pipeline, capture, e, loc, r.out("relit"), basis.out("envmap"));
+    const std::vector<Slot> relight = {{"stack", {stack.out("stack")}},
+                                       {"weights", {weights.out("weights")}},
+                                       {"angles", {weights.out("angles")}}};
+    add_display_nodes(b, plan, pipeline, capture, e, loc, relight, basis.out("envmap"));
+    if (!object_frames_wanted(pipeline, capture)) continue;
+    const NodeHandle r = b.add("relight", "relight/" + e, relight_params(pipeline), relight, loc);
 
     // Synthetic captures: the analytic scene under the same working-resolution map and
     // rotations, times synth's recorded radiance -> merged-image scale (the reference

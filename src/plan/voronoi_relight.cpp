@@ -52,15 +52,17 @@ void add_voronoi_relighting(NodeBuilder& b, Plan& plan, const manifest::Pipeline
                                 {"cells", {cells.out("cells")}},
                                 {"envmap", {cells.out("envmap")}}},
                                where(pipeline, "integrate"));
-    const NodeHandle r = b.add("relight", "relight/" + e, relight_params(pipeline),
-                               {{"stack", {stack.out("stack")}},
-                                {"weights", {w.out("weights")}},
-                                {"angles", {w.out("angles")}},
-                                {"pixels", pixels_of(stack)}},
-                               loc);
-    add_display_nodes(b, plan, pipeline, capture, e, loc, r.out("relit"), cells.out("envmap"));
+    const std::vector<Slot> relight = {{"stack", {stack.out("stack")}},
+                                       {"weights", {w.out("weights")}},
+                                       {"angles", {w.out("angles")}},
+                                       {"pixels", pixels_of(stack)}};
+    add_display_nodes(b, plan, pipeline, capture, e, loc, relight, cells.out("envmap"));
     b.publish(cells, "preview", "cells/" + e + ".png");
-    add_truth_nodes(b, pipeline, capture, e, cells.out("envmap"), w, r.out("relit"), truth_scale);
+    if (object_frames_wanted(pipeline, capture)) {
+      const NodeHandle r = b.add("relight", "relight/" + e, relight_params(pipeline), relight, loc);
+      add_truth_nodes(b, pipeline, capture, e, cells.out("envmap"), w, r.out("relit"),
+                      truth_scale);
+    }
   }
 }
 

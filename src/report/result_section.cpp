@@ -37,7 +37,8 @@ std::string settings(const RunResults& run, const std::string& sec,
     const std::string norm = r->params.value("normalise", std::string("max_channel_sum"));
     const double stops = r->params.value("exposure_stops", 0.0);
     std::string factors;
-    const auto relit = run.artifact(relight_id, "relit");
+    auto relit = run.artifact(relight_id, "relit");
+    if (!relit) relit = run.artifact(relight_id, "frames");  // the frames stage relights too
     if (auto p = relit ? run.path(*relit) : std::nullopt) {
       std::string why;
       if (auto j = read_json(*p / artifacts::kFrameIndexFile, why); j && j->contains("scale")) {
@@ -189,6 +190,7 @@ std::string result_section(const RunResults& run, std::size_t fi,
       relight_id = run.graph().nodes()[i].id;
       break;
     }
+  if (relight_id.empty() && f.kind == "frames") relight_id = f.id;  // relights in one pass
   std::string s =
       fmt::format("<section class=\"result\" id=\"{}\"><h2>Result: {}</h2>\n", sec, esc(name));
   s += settings(run, sec, anc, relight_id, f.id);
@@ -196,15 +198,20 @@ std::string result_section(const RunResults& run, std::size_t fi,
   s += basis_figure(run, basis, sec);
   s += weights_figures(run, basis, sec);
   s += frames_block(run, sec, f.id);
-  // Metrics computed downstream of this result's relight node (or of its frames).
-  const std::string root = relight_id.empty() ? f.id : relight_id;
-  const std::size_t root_index = run.graph().index_of(root);
+  // Metrics computed downstream of this result's relight node or of its frames (the frames
+  // node relights itself; the object-only relight/<name> beside it feeds the truth metrics).
+  std::vector<std::size_t> roots = {fi};
+  for (const std::string& id : {relight_id, "relight/" + name})
+    if (!id.empty() && run.graph().find(id) != nullptr) roots.push_back(run.graph().index_of(id));
   std::string metrics;
   for (std::size_t i = 0; i < run.graph().nodes().size(); ++i) {
     const core::Node& n = run.graph().nodes()[i];
     if (!run.writes(n, "metrics")) continue;
     const auto a = run.ancestors(i);
-    if (std::find(a.begin(), a.end(), root_index) == a.end()) continue;
+    if (std::none_of(roots.begin(), roots.end(), [&](std::size_t r) {
+          return std::find(a.begin(), a.end(), r) != a.end();
+        }))
+      continue;
     shown_metrics.insert(n.id);
     metrics += metrics_block(run, sec + "-" + slug(n.id), n.id);
   }

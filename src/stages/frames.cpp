@@ -12,88 +12,45 @@
 #include "base/error.h"
 #include "base/files.h"
 #include "io/image_io.h"
+#include "stages/background.h"
+#include "stages/frames_encode.h"
+#include "stages/image_scale.h"
 #include "stages/params.h"
+#include "stages/relight.h"
+#include "stages/shared_params.h"
+#include "stages/stack.h"
 
 namespace relight::stages {
 
 using artifacts::frame_file_name;
-using artifacts::FrameSet;
-using artifacts::read_frame_set;
 using artifacts::write_frame_set_index;
-
-namespace {
-
-/// Box-filtered reduction of `img` (RGB) by an integer factor.
-Image shrink(const Image& img, int factor) {
-  if (factor <= 1) return img;
-  const int w = std::max(1, img.width / factor), h = std::max(1, img.height / factor);
-  Image out(w, h, 3);
-  for (int y = 0; y < h; ++y)
-    for (int x = 0; x < w; ++x)
-      for (int c = 0; c < 3; ++c) {
-        double s = 0;
-        int n = 0;
-        for (int dy = 0; dy < factor && y * factor + dy < img.height; ++dy)
-          for (int dx = 0; dx < factor && x * factor + dx < img.width; ++dx, ++n)
-            s += img.at(x * factor + dx, y * factor + dy, c);
-        out.at(x, y, c) = static_cast<float>(s / std::max(n, 1));
-      }
-  return out;
-}
-
-}  // namespace
 
 Image contact_sheet(const std::vector<Image>& frames, int tile_width) {
   assert(!frames.empty());
-  const int factor = std::max(1, (frames[0].width + tile_width - 1) / tile_width);
   std::vector<Image> tiles;
-  for (const auto& f : frames) tiles.push_back(shrink(f, factor));
-  const int n = static_cast<int>(tiles.size());
-  const int cols = static_cast<int>(std::ceil(std::sqrt(static_cast<double>(n))));
-  const int rows = (n + cols - 1) / cols;
-  const int tw = tiles[0].width, th = tiles[0].height, gutter = 2;
-  Image sheet(cols * tw + (cols + 1) * gutter, rows * th + (rows + 1) * gutter, 3, 0.0f);
-  for (int t = 0; t < n; ++t) {
-    const int ox = gutter + (t % cols) * (tw + gutter), oy = gutter + (t / cols) * (th + gutter);
-    for (int y = 0; y < th; ++y)
-      for (int x = 0; x < tw; ++x)
-        for (int c = 0; c < 3; ++c) sheet.at(ox + x, oy + y, c) = tiles[t].at(x, y, c);
-  }
-  return sheet;
+  for (const auto& f : frames) tiles.push_back(contact_sheet_tile(f, tile_width));
+  return contact_sheet_from_tiles(tiles);
 }
 
 bool ffmpeg_available() { return std::system("command -v ffmpeg >/dev/null 2>&1") == 0; }
 
-void encode_video(const std::string& png_pattern, const std::filesystem::path& video, int fps) {
-  const auto log = temporary_path_beside(video).string() + ".log";
-  auto run = [&](const char* codec) {
-    const std::string cmd = fmt::format(
-        "ffmpeg -nostdin -y -loglevel error -framerate {} -i '{}' -vf "
-        "'scale=trunc(iw/2)*2:trunc(ih/2)*2' -c:v {} -pix_fmt yuv420p -r {} '{}' >'{}' 2>&1",
-        fps, png_pattern, codec, fps, video.string(), log);
-    return std::system(cmd.c_str()) == 0;
-  };
-  const bool ok = run("libx264") || run("mpeg4");
-  std::string output;
-  if (!ok) {
-    try {
-      output = read_file_text(log);
-    } catch (const UserError&) {
-    }
-  }
-  std::error_code ec;
-  std::filesystem::remove(log, ec);
-  if (!ok) fail("{}: ffmpeg failed to encode the frames: {}", video.string(), output);
-}
-
 namespace {
 constexpr SlotDecl kFramesInputs[] = {
-    {"frames", Arity::one, ArtifactType::frames},
+    {"stack", Arity::one, ArtifactType::stack},
+    {"pixels", Arity::optional, ArtifactType::pixel_list},
+    {"weights", Arity::one, ArtifactType::weights},
+    {"angles", Arity::one, ArtifactType::angles},
+    {"envmap", Arity::optional, ArtifactType::envmap},
+    {"background", Arity::optional, ArtifactType::background_table},
+    {"mask", Arity::optional, ArtifactType::image},
 };
 constexpr OutputDecl kFramesOutputs[] = {
     {"frames", "frames/", ArtifactType::frames},
 };
 constexpr ParamDecl kFramesParams[] = {
+    kNormaliseParam,
+    kExposureStopsParam,
+    kImageScaleParam,
     {.name = "exr",
      .type = ParamType::choice,
      .default_json = R"("half")",
@@ -138,49 +95,100 @@ constexpr ParamDecl kFramesParams[] = {
 RELIGHT_STAGE_KIND(frames) = {"frames",      1,         kFramesInputs, kFramesOutputs,
                               kFramesParams, run_frames};
 
+namespace {
+
+/// What the composer of one frame needs: the env map, the table and the mask at frame size.
+struct Backdrop {
+  Image env;
+  BackgroundTable table;
+  Image mask;
+  bool enabled() const { return !mask.empty(); }
+};
+
+Backdrop read_backdrop(const StageIO& io, int width, int height, double image_scale) {
+  Backdrop b;
+  const bool env = !io.input_list("envmap").empty(), table = !io.input_list("background").empty(),
+             mask = !io.input_list("mask").empty();
+  if (!env && !table && !mask) return b;
+  if (!(env && table && mask))
+    fail("frames: the background needs inputs envmap, background and mask together");
+  b.env = io::read_image(io.input("envmap"));
+  if (b.env.channels != 3)
+    fail("{}: expected an RGB env map, found {} channels", io.input("envmap").string(),
+         b.env.channels);
+  b.table = read_background_table(io.input("background"));
+  if (b.table.width != width || b.table.height != height || b.table.env_width != b.env.width ||
+      b.table.env_height != b.env.height)
+    fail("{}: the background table is for {}x{} frames and a {}x{} map, but the frames are {}x{} "
+         "and the map {}x{}",
+         io.input("background").string(), b.table.width, b.table.height, b.table.env_width,
+         b.table.env_height, width, height, b.env.width, b.env.height);
+  b.mask = working_object_mask(io.input("mask"), width, height, image_scale, "relit frames");
+  return b;
+}
+
+}  // namespace
+
 void run_frames(const StageIO& io) {
   ParamReader p(relight_stage_kind_frames, io.params);
-  const bool half = p.choice("exr") == "half";
-  const bool png = p.boolean("png");
-  const double stops = p.number("display_stops");
-  const bool sheet = p.boolean("contact_sheet");
+  RelightOptions ro;
+  ro.normalise =
+      p.choice("normalise") == "none" ? Normalisation::none : Normalisation::max_channel_sum;
+  ro.exposure_stops = p.number("exposure_stops");
+  const double image_scale = image_scale_param(p);
+  FrameEncodeOptions eo;
+  eo.exr_half = p.choice("exr") == "half";
+  eo.png = p.boolean("png");
+  eo.display_stops = p.number("display_stops");
+  eo.contact_sheet = p.boolean("contact_sheet");
   const std::string video = p.choice("video");
-  const int fps = p.integer("fps");
+  eo.fps = p.integer("fps");
   p.finish();
-  const FrameSet in = read_frame_set(io.input("frames"));
-  const int n = static_cast<int>(in.files.size());
+  release_free_heap();
+  const artifacts::Stack stack = map_stack_input(io);
+  const artifacts::StackView v = stack.view();
+  const artifacts::Weights w = artifacts::read_weights(io.input("weights"), io.input("angles"));
+  if (w.lights != v.images)
+    fail("{}: weights are for {} lights but the stack {} holds {} images",
+         io.input("weights").string(), w.lights, io.input("stack").string(), v.images);
+  const FrameWeights fw = frame_weights(w, ro);
+  const int n = fw.frames;
   const bool have_ffmpeg = video != "no" && ffmpeg_available();
   if (video == "yes" && !have_ffmpeg)
     fail("frames: video: yes, but no ffmpeg was found on PATH (scripts/setup installs it)");
-  const bool make_video = have_ffmpeg && (video == "yes" || n >= 2);
+  eo.video = have_ffmpeg && (video == "yes" || n >= 2);
+  const Backdrop bd = read_backdrop(io, v.width, v.height, image_scale);
   const auto dir = io.output("frames");
   std::filesystem::create_directories(dir);
-  // The video needs PNGs; when they are not wanted as outputs they go to a temporary folder.
-  const auto png_dir = png ? dir : temporary_path_beside(dir / "png");
-  if (make_video) std::filesystem::create_directories(png_dir);
-  std::vector<Image> sheet_frames;
-  const int sheet_tiles = std::min(n, 36);
-  io::WriteOptions wo;
-  wo.exr_pixel = half ? io::ExrPixelType::half : io::ExrPixelType::float32;
-  for (int k = 0; k < n; ++k) {
-    const Image img = io::read_image(in.files[k]);
-    io::write_image(dir / frame_file_name(k, ".exr"), img, wo);
-    if (png || make_video) io::write_display_png(png_dir / frame_file_name(k, ".png"), img, stops);
-    // Evenly spaced frames for the sheet: frame k is tile t when k = floor(t n / tiles).
-    if (sheet) {
-      const int t = static_cast<int>(sheet_frames.size());
-      if (t < sheet_tiles && k == static_cast<int>(static_cast<long long>(t) * n / sheet_tiles))
-        sheet_frames.push_back(img);
+  const std::size_t pixels = static_cast<std::size_t>(v.width) * v.height;
+  // Frame k: planar relit values interleaved, and where the mask is below 1 blended with the
+  // env map rotated by the frame's angle, times the frame's weight scale (the same units as
+  // the object whatever the normalisation and exposure).
+  FrameComposer compose = [&](int k, const float* planar, float* rgb) {
+    for (std::size_t q = 0; q < pixels; ++q)
+      for (int c = 0; c < 3; ++c) rgb[q * 3 + c] = planar[c * pixels + q];
+    if (!bd.enabled()) return;
+    std::vector<float> bg(pixels * 3, 0.0f);
+    background_at_rotation(bd.table, bd.env, w.angles_deg[static_cast<std::size_t>(k)],
+                           static_cast<float>(fw.scale[static_cast<std::size_t>(k)]),
+                           bd.mask.data.data(), bg.data());
+    for (std::size_t q = 0; q < pixels; ++q) {
+      const float m = bd.mask.data[q];
+      if (m >= 1.0f) continue;
+      for (int c = 0; c < 3; ++c)
+        rgb[q * 3 + c] = m * rgb[q * 3 + c] + (1.0f - m) * bg[q * 3 + c];
     }
-    io.report(static_cast<double>(k + 1) / (n + 1), fmt::format("frame {}/{}", k + 1, n));
-  }
-  if (sheet)
-    io::write_display_png(dir / artifacts::kContactSheetFile, contact_sheet(sheet_frames, 256), stops);
-  if (make_video) {
-    encode_video((png_dir / "%04d.png").string(), dir / "rotation.mp4", fps);
-    if (!png) std::filesystem::remove_all(png_dir);
-  }
-  write_frame_set_index(dir, in.angles_deg);
+  };
+  FrameEncoder enc(dir, v.width, v.height, n, eo, compose);
+  relight_frames(v, fw, default_block_bytes(v), [&](int first, int count, const float* frames) {
+    for (int b = 0; b < count; ++b) {
+      enc.add(first + b, frames + static_cast<std::size_t>(b) * v.row_elements());
+      io.report(static_cast<double>(first + b + 1) / (n + 1),
+                fmt::format("frame {}/{}", first + b + 1, n));
+    }
+  });
+  enc.finish();
+  write_frame_set_index(dir, w.angles_deg, fw.scale);
 }
 
 }  // namespace relight::stages

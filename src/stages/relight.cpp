@@ -6,10 +6,7 @@
 #include <atomic>
 #include <cassert>
 #include <cmath>
-#include <exception>
 #include <nlohmann/json.hpp>
-#include <system_error>
-#include <thread>
 
 #if defined(__x86_64__)
 #include <immintrin.h>
@@ -23,6 +20,7 @@
 #include "base/files.h"
 #include "io/image_io.h"
 #include "math/blas.h"
+#include "stages/parallel.h"
 #include "stages/params.h"
 #include "stages/stack.h"
 #include "stages/shared_params.h"
@@ -118,39 +116,6 @@ int frames_per_block(const StackView& stack, int frames, std::size_t block_bytes
   return per;
 }
 
-namespace {
-
-/// Runs body(worker) for worker = 0 .. threads - 1, worker 0 on the calling thread, and
-/// rethrows the first exception. The work must be shared out dynamically (the bodies pull
-/// items from a counter): when a thread cannot be started, the others do its share.
-template <typename Body>
-void on_threads(int threads, const Body& body) {
-  if (threads <= 1) {
-    body(0);
-    return;
-  }
-  std::vector<std::exception_ptr> errors(static_cast<std::size_t>(threads));
-  auto run = [&](int w) {
-    try {
-      body(w);
-    } catch (...) {
-      errors[static_cast<std::size_t>(w)] = std::current_exception();
-    }
-  };
-  std::vector<std::thread> pool;
-  pool.reserve(static_cast<std::size_t>(threads) - 1);
-  try {
-    for (int w = 1; w < threads; ++w) pool.emplace_back(run, w);
-  } catch (const std::system_error&) {
-    // Fewer threads: the ones running share the work.
-  }
-  run(0);
-  for (auto& t : pool) t.join();
-  for (auto& e : errors)
-    if (e) std::rethrow_exception(e);
-}
-
-}  // namespace
 
 void relight_frames(const StackView& stack, const FrameWeights& weights,
                     const RelightTiling& tiling, const FrameSink& sink) {
@@ -294,6 +259,13 @@ constexpr ParamDecl kRelightParams[] = {
      .choices = "float|half",
      .user = true,
      .doc = "Arithmetic of the stack product (the stack's precision decides: see stack.precision).",
+     .planner = true},
+    {.name = "object_frames",
+     .type = ParamType::boolean,
+     .default_json = R"(false)",
+     .user = true,
+     .doc = "Also keep the object-only relit frames (float EXR) as node relight/<env>; always "
+            "made for captures with ground truth (evaluate/truth reads them).",
      .planner = true},
 };
 }  // namespace

@@ -53,6 +53,7 @@ enum class ArtifactType {
   weights,       ///< weights.rla: per frame, per light RGB weights
   angles,        ///< weights.json: the rotations and normalisation of a weights.rla
   frames,        ///< a folder of frames (frames.json + NNNN.exr, ...)
+  background_table,  ///< background/: each frame pixel's env-map tap (stages/background.h)
   scene,         ///< a synth scene file (ground truth)
   capture_file,  ///< a file of the capture in its own format (light-stage directions, ...)
 };

@@ -4,9 +4,10 @@
 # 64x48 analytic truth after upsampling (metrics.json "resolution"), within a bound and no closer
 # than the full-resolution run (what the resolution loses is counted); at the frames' own
 # resolution (truth reduced by the area filter) the error is the full run's within 25%. Changing
-# the scale reruns exactly the image-dependent nodes: the dry run names stack, background and
-# both evaluate nodes as "params changed" and relight/frames as maybe, and the run reruns those
-# 6 of 10 (directions, cells, weights and truth stay cached). A scale outside (0, 1] is a
+# the scale reruns exactly the image-dependent nodes: the dry run names stack, frames and both
+# evaluate nodes as "params changed (image_scale)", the background table (its frame size) as
+# params changed and relight as maybe, and the run reruns those 6 of 10 (directions, cells,
+# weights and truth stay cached). A scale outside (0, 1] is a
 # manifest error naming render.image_scale.
 set -euo pipefail
 src="${RELIGHT_SOURCE_DIR:?}"
@@ -34,14 +35,16 @@ last=$(run "$tmp/full")
   --cache "$tmp/cache" --set render.rotations=2 --set render.normalise=none \
   --set outputs.video=false --set render.image_scale=0.5 --dry-run > "$tmp/dry.txt" 2>&1 ||
   { cat "$tmp/dry.txt"; fail "dry run"; }
-for id in "stack stack" "background background/tiny_sky" "evaluate evaluate/truth/tiny_sky" \
+for id in "stack stack" "frames frames/tiny_sky" "evaluate evaluate/truth/tiny_sky" \
   "evaluate evaluate/leave_one_light_out"; do
   grep -q "^would run $id: params changed (image_scale: 1.0 -> 0.5)" "$tmp/dry.txt" ||
     fail "dry run: '$id' not listed as params changed: $(cat "$tmp/dry.txt")"
 done
-for id in relight/tiny_sky frames/tiny_sky; do
-  grep -q "^may run [a-z_]* $id: " "$tmp/dry.txt" || fail "dry run: $id not listed: $(cat "$tmp/dry.txt")"
-done
+grep -q "^would run background background/tiny_sky: params changed" "$tmp/dry.txt" ||
+  fail "dry run: the background table not listed as params changed: $(cat "$tmp/dry.txt")"
+grep -q "^may run [a-z_]* relight/tiny_sky: " "$tmp/dry.txt" ||
+  fail "dry run: relight/tiny_sky not listed: $(cat "$tmp/dry.txt")"
+
 for id in directions cells/tiny_sky weights/tiny_sky truth/tiny_sky; do
   ! grep -q "run [a-z_]* $id:" "$tmp/dry.txt" || fail "dry run: $id would rerun: $(cat "$tmp/dry.txt")"
 done

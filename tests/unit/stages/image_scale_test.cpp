@@ -15,6 +15,8 @@
 #include "base/files.h"
 #include "io/image_io.h"
 #include "math/resize.h"
+#include "artifacts/stack.h"
+#include "artifacts/weights.h"
 #include "stages/background.h"
 #include "stages/evaluate.h"
 #include "stages/frames.h"
@@ -108,55 +110,69 @@ TEST_CASE("stack at image scale 0.5: linearised, then area-reduced; pixel list o
   fs::remove_all(dir);
 }
 
-TEST_CASE("stack, background and evaluate reject an image scale outside 0 < scale <= 1") {
+TEST_CASE("stack, frames and evaluate reject an image scale outside 0 < scale <= 1") {
   for (double bad : {0.0, -0.5, 1.5}) {
     StageIO io;
     io.params = {{"image_scale", bad}};
     io.inputs["images"] = {"/nonexistent.png"};
     CHECK_THROWS_AS(run_stack(io), UserError);
     io.params = {{"image_scale", bad}};
-    CHECK_THROWS_AS(run_background(io), UserError);
+    CHECK_THROWS_AS(run_frames(io), UserError);
     io.params = {{"mode", "truth"}, {"image_scale", bad}};
     CHECK_THROWS_AS(run_evaluate(io), UserError);
   }
 }
 
-TEST_CASE("background at image scale 0.5 composites through the area-reduced mask") {
+TEST_CASE("frames at image scale 0.5 composite through the area-reduced mask") {
   const fs::path dir = fresh_dir("background");
   const int W = 16, H = 12;
   const Image mask = disc(W, H);
   io::write_image(dir / "mask.png", mask);
   const Image small_mask = math::scale_area(mask, 0.5);
-  Image relit(8, 6, 3, 0.0f);
-  for (int y = 0; y < 6; ++y)
-    for (int x = 0; x < 8; ++x)
-      for (int c = 0; c < 3; ++c) relit.at(x, y, c) = 5.0f;
-  fs::create_directories(dir / "relit");
-  io::write_image(dir / "relit" / "0000.exr", relit);
-  write_frame_set_index(dir / "relit", {0.0});
+  // A one-image 8x6 stack of radiance 5 under one weight of 1 (normalise none): the relit
+  // object is 5 everywhere.
+  artifacts::Stack stack = artifacts::Stack::in_memory(1, 8, 6, io::DType::f32);
+  std::fill(stack.f32_row(0), stack.f32_row(0) + 3 * 8 * 6, 5.0f);
+  artifacts::write_stack(dir / "stack.rla", stack);
+  artifacts::Weights wt;
+  wt.rotations = 1;
+  wt.lights = 1;
+  wt.angles_deg = {0.0};
+  wt.w = {1.0, 1.0, 1.0};
+  artifacts::write_weights(dir, wt);
   Image env(16, 8, 3, 1.0f);  // uniform: background radiance 1 everywhere
   io::write_image(dir / "env.exr", env);
+  StageIO t;
+  t.params = {{"width", 8}, {"height", 6}};
+  t.inputs["envmap"] = {dir / "env.exr"};
+  t.output_dir = dir / "table";
+  fs::create_directories(t.output_dir);
+  run_background(t);
   StageIO io;
-  io.params = {{"image_scale", 0.5}};
-  io.inputs["relit"] = {dir / "relit"};
-  io.inputs["envmap"] = {dir / "env.exr"};
-  io.inputs["mask"] = {dir / "mask.png"};
+  io.params = {{"image_scale", 0.5}, {"normalise", "none"}, {"video", "no"}};
+  io.inputs = {{"stack", {dir / "stack.rla"}},
+               {"weights", {dir / "weights.rla"}},
+               {"angles", {dir / "weights.json"}},
+               {"envmap", {dir / "env.exr"}},
+               {"background", {t.output("table")}},
+               {"mask", {dir / "mask.png"}}};
   io.output_dir = dir / "out";
   fs::create_directories(io.output_dir);
-  run_background(io);
+  run_frames(io);
   const Image out = io::read_image(io.output("frames") / "0000.exr");
   REQUIRE(out.width == 8);
   REQUIRE(out.height == 6);
   for (int y = 0; y < 6; ++y)
     for (int x = 0; x < 8; ++x) {
       const double m = small_mask.at(x, y);
-      CHECK(out.at(x, y, 0) == doctest::Approx(m * 5.0 + (1.0 - m) * 1.0).epsilon(1e-5));
+      // EXR half: 11 bits of mantissa.
+      CHECK(out.at(x, y, 0) == doctest::Approx(m * 5.0 + (1.0 - m) * 1.0).epsilon(1e-3));
     }
   // At scale 1 the same 8x6 frames do not match the 16x12 mask: a clear error.
-  io.params = {{"image_scale", 1.0}};
+  io.params = {{"image_scale", 1.0}, {"normalise", "none"}, {"video", "no"}};
   fs::remove_all(io.output_dir);
   fs::create_directories(io.output_dir);
-  CHECK_THROWS_WITH_AS(run_background(io), doctest::Contains("16x12"), UserError);
+  CHECK_THROWS_WITH_AS(run_frames(io), doctest::Contains("16x12"), UserError);
   fs::remove_all(dir);
 }
 

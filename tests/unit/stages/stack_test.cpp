@@ -269,27 +269,27 @@ TEST_CASE("background: the env map is in the relit object's units in every frame
     for (int x = 0; x < w / 2; ++x) mask.at(x, y, 0) = 1.0f;
   io::write_image(dir / "mask.png", mask);
   write_weights(dir, integrate_weights(env, lights, {0.0, 120.0}, {}));
+  StageIO t;
+  t.params = {{"width", w}, {"height", h}};
+  t.inputs = {{"envmap", {dir / "env.exr"}}};
+  t.output_dir = dir / "table";
+  fs::create_directories(t.output_dir);
+  run_background(t);
   for (double stops : {0.0, 2.5}) {
     CAPTURE(stops);
     StageIO r;
-    r.params = {{"normalise", "max_channel_sum"}, {"exposure_stops", stops}};
+    r.params = {{"normalise", "max_channel_sum"}, {"exposure_stops", stops}, {"video", "no"}};
     r.inputs = {{"stack", {dir / "stack.rla"}},
                 {"weights", {dir / "weights.rla"}},
-                {"angles", {dir / "weights.json"}}};
-    r.output_dir = dir / "relight";
+                {"angles", {dir / "weights.json"}},
+                {"envmap", {dir / "env.exr"}},
+                {"background", {t.output("table")}},
+                {"mask", {dir / "mask.png"}}};
+    r.output_dir = dir / "frames";
     fs::remove_all(r.output_dir);
     fs::create_directories(r.output_dir);
-    run_relight(r);
-    StageIO b;
-    b.params = nlohmann::json::object();
-    b.inputs = {{"relit", {r.output("relit")}},
-                {"envmap", {dir / "env.exr"}},
-                {"mask", {dir / "mask.png"}}};
-    b.output_dir = dir / "background";
-    fs::remove_all(b.output_dir);
-    fs::create_directories(b.output_dir);
-    run_background(b);
-    const FrameSet out = read_frame_set(b.output("frames"));
+    run_frames(r);
+    const FrameSet out = read_frame_set(r.output("frames"));
     REQUIRE(out.files.size() == 2);
     for (const auto& f : out.files) {
       const Image img = io::read_image(f);
@@ -301,6 +301,15 @@ TEST_CASE("background: the env map is in the relit object's units in every frame
         CHECK(object / background == doctest::Approx(1.0).epsilon(0.02));
       }
     }
+    StageIO o = r;
+    o.params = {{"normalise", "max_channel_sum"}, {"exposure_stops", stops}};
+    o.inputs = {{"stack", {dir / "stack.rla"}},
+                {"weights", {dir / "weights.rla"}},
+                {"angles", {dir / "weights.json"}}};
+    o.output_dir = dir / "relight";
+    fs::remove_all(o.output_dir);
+    fs::create_directories(o.output_dir);
+    run_relight(o);
   }
   // The scale relight records: 2^stops / alpha_k.
   const auto scale = read_frame_scales(dir / "relight" / "relit", 2);
