@@ -191,18 +191,18 @@ const json* node_with(const json& run, std::initializer_list<const char*> output
 
 /// Seconds of the bare product relight_frames on the run's stack and weights (best of 2).
 double product_seconds(const json& run, const fs::path& cache) {
-  const json* st = node_with(run, {"stack"});
-  const json* wt = node_with(run, {"weights", "angles"});
+  const json* st = node_with(run, {"stack.rla"});
+  const json* wt = node_with(run, {"weights.rla", "weights.json"});
   if (st == nullptr || wt == nullptr) return NAN;
   auto obj = [&](const json& n, const char* o) {
     return cache / "objects" / n["outputs"][o].get<std::string>();
   };
   std::optional<fs::path> pixels;
-  if ((*st)["outputs"].contains("pixels")) pixels = obj(*st, "pixels");
-  const artifacts::Stack stack = artifacts::Stack::map_file(obj(*st, "stack"), pixels);
+  if ((*st)["outputs"].contains("pixels.rla")) pixels = obj(*st, "pixels.rla");
+  const artifacts::Stack stack = artifacts::Stack::map_file(obj(*st, "stack.rla"), pixels);
   const artifacts::StackView v = stack.view();
   const stages::FrameWeights fw = stages::frame_weights(
-      artifacts::read_weights(obj(*wt, "weights"), obj(*wt, "angles")), {});
+      artifacts::read_weights(obj(*wt, "weights.rla"), obj(*wt, "weights.json")), {});
   double best = INFINITY;
   for (int rep = 0; rep < 2; ++rep) {
     float sink = 0;
@@ -318,9 +318,9 @@ Case run_case(const Options& o, const std::string& kind, const std::string& exe)
   c.warm = run_once(args, dir, "warm.log");
   if (kind != "office") {
     c.product_s = product_seconds(c.cold.run, dir / "cache");
-    if (const json* st = node_with(c.cold.run, {"stack"}))
+    if (const json* st = node_with(c.cold.run, {"stack.rla"}))
       c.stack_mb = static_cast<double>(fs::file_size(
-                       dir / "cache" / "objects" / (*st)["outputs"]["stack"].get<std::string>())) /
+                       dir / "cache" / "objects" / (*st)["outputs"]["stack.rla"].get<std::string>())) /
                    1e6;
   }
   return c;
