@@ -6,10 +6,12 @@
 /// its options).
 #include <filesystem>
 #include <functional>
+#include <memory>
 #include <span>
 #include <string>
 #include <vector>
 
+#include "base/progress_bar.h"
 #include "core/executor.h"
 
 namespace CLI {
@@ -33,7 +35,14 @@ struct BenchArgs {
   std::string name;               ///< e.g. "relight"
   std::vector<std::string> args;  ///< e.g. {"--lights", "64", "--precision", "f16"}
   RunPipelineFn run_pipeline;     ///< set by the caller; benchmarks that plan need it
+  /// `bench --quiet NAME`: no progress output (a benchmark reports its long phases through a
+  /// ProgressBar made with progress_bar() below, never through global state).
+  bool quiet = false;
 };
+
+/// The progress reporter of a benchmark run: on stderr, a bar when it is a terminal, plain
+/// lines otherwise, nothing with --quiet.
+std::unique_ptr<ProgressBar> progress_bar(const BenchArgs& args, const std::string& label);
 
 /// A benchmark's entry point: prints its table on stdout and returns the exit code
 /// (0 ok, 1 user error such as a bad option; --help prints the options and returns 0).
@@ -63,6 +72,10 @@ int office_bench(const BenchArgs& args);
 /// `bench tradeoff`: the quality presets (pipelines/presets/) run as child processes on
 /// synthetic captures: time, peak memory and error against truth, CSV + SVG (tradeoff.cpp).
 int tradeoff_bench(const BenchArgs& args);
+
+/// `bench stack`: the stack stage on 8-bit PNGs vs OpenCV's imread of the same files and vs the
+/// former one-image-at-a-time path (stack.cpp).
+int stack_bench(const BenchArgs& args);
 
 /// Parses `args.args` (in order) with `app`, which the benchmark has set up with its options.
 /// Returns -1 when parsing succeeded and the benchmark should run, else the exit code to

@@ -45,9 +45,11 @@ void add_bench_verb(CLI::App& app, int& exit_code) {
   // `bench NAME --help` must reach the benchmark, so the verb has no help flag of its own:
   // `bench --help` (or no NAME) prints the list instead.
   verb->set_help_flag();
+  auto quiet = std::make_shared<bool>(false);
+  verb->add_flag("-q,--quiet", *quiet, "No progress output (before NAME)");
   verb->add_option("NAME", *name, "Benchmark to run (--help: list them)");
   verb->prefix_command();  // everything after NAME belongs to the benchmark
-  verb->callback([name, verb, &exit_code] {
+  verb->callback([name, quiet, verb, &exit_code] {
     if (name->empty() || *name == "--help" || *name == "-h") {
       std::fputs(verb->help().c_str(), stdout);
       return;
@@ -56,6 +58,7 @@ void add_bench_verb(CLI::App& app, int& exit_code) {
     args.name = *name;
     args.args = verb->remaining();
     args.run_pipeline = plan_and_run;
+    args.quiet = *quiet;
     std::vector<std::string> names;
     for (const auto& b : bench::benchmarks()) names.emplace_back(b.name);
     for (const auto& b : bench::benchmarks())

@@ -19,7 +19,7 @@ namespace {
 struct Options {
   std::string pipeline, capture, out, cache, node, materialise;
   int jobs = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  bool dry_run = false, no_report = false;
+  bool dry_run = false, no_report = false, quiet = false;
   std::vector<std::string> force, overrides;
   double lock_timeout = 300;
 };
@@ -40,6 +40,7 @@ void run_pipeline(const Options& o, int& exit_code, std::filesystem::path& out_d
   }
   out_dir = opt.out_dir;
   opt.lock_timeout_seconds = o.lock_timeout;
+  opt.quiet = o.quiet;
   opt.run_info = {{"pipeline", o.pipeline},
                   {"capture", o.capture},
                   {"cache", opt.cache_dir.string()},
@@ -74,6 +75,9 @@ void add_run_verb(CLI::App& app, int& exit_code) {
   verb->add_option("-j,--jobs", o->jobs, "Nodes run at once (default: the number of CPUs)")
       ->check(CLI::PositiveNumber);
   verb->add_flag("-n,--dry-run", o->dry_run, "Print what would run and why; run nothing");
+  verb->add_flag("-q,--quiet", o->quiet,
+                 "For scripts: no progress bars or lines and no per-node status lines (failures "
+                 "and the last line stay)");
   verb->add_flag("--no-report", o->no_report,
                  "Do not write OUT/report.html (the self-contained page of what the run made)");
   verb->add_option("--force", o->force, "Rerun this stage kind or node id even if cached")

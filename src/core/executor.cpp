@@ -127,7 +127,7 @@ RunSummary Executor::run() {
   if (!node_run) cache.wipe_debris();
   cache.load_stat_cache();
   const int total = options_.only_node ? 1 : static_cast<int>(graph_.nodes().size());
-  StatusPrinter printer(out, stream_is_tty(out, options_.status_is_tty), total);
+  StatusPrinter printer(out, stream_is_tty(out, options_.status_is_tty), total, options_.quiet);
   RunSummary s = run_graph(graph_, runner_, options_, cache, printer);
   cache.save_stat_cache(node_run);
   if (materialising) {

@@ -154,6 +154,9 @@ struct ExecutorOptions {
   double lock_timeout_seconds = 300;
   /// Where the status printer writes (status lines, FAILED blocks, summary); nullptr = stdout.
   std::FILE* status_stream = nullptr;
+  /// `run --quiet`: no progress and no per-node status lines (FAILED blocks and the summary
+  /// stay).
+  bool quiet = false;
   /// Whether status_stream is an interactive terminal (progress bars, redrawn line). When
   /// unset the executor asks isatty().
   std::optional<bool> status_is_tty;

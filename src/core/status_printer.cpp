@@ -4,14 +4,16 @@
 
 #include <algorithm>
 
+#include "base/progress_bar.h"
+
 namespace relight::core {
 
 namespace {
 std::string format_seconds(double s) { return fmt::format("{:.1f}s", s); }
 }  // namespace
 
-StatusPrinter::StatusPrinter(std::FILE* out, bool tty, int total)
-    : out_(out), tty_(tty), total_(total) {}
+StatusPrinter::StatusPrinter(std::FILE* out, bool tty, int total, bool quiet)
+    : out_(out), tty_(tty && !quiet), total_(total), quiet_(quiet) {}
 
 std::string StatusPrinter::counter() const {
   return fmt::format("[{}/{}]", finished_, std::max(finished_, total_ - not_run_));
@@ -37,13 +39,10 @@ void StatusPrinter::draw_live() {
     }
   clear_live();
   if (best == nullptr) return;
-  constexpr int kWidth = 24;
-  const int filled = static_cast<int>(std::clamp(best->fraction, 0.0, 1.0) * kWidth);
   const double secs = std::chrono::duration<double>(now - best->start).count();
-  std::string bar(static_cast<std::size_t>(filled), '#');
-  bar.append(static_cast<std::size_t>(kWidth - filled), '.');
-  std::fputs(fmt::format("{} {} {} [{}] {:3.0f}% {} {}", counter(), best->kind, best_id, bar,
-                         100 * best->fraction, best->what, format_seconds(secs))
+  std::fputs(fmt::format("{} {} {} {} {:3.0f}% {} {}", counter(), best->kind, best_id,
+                         progress_bar_text(best->fraction), 100 * best->fraction, best->what,
+                         format_seconds(secs))
                  .c_str(),
              out_);
   std::fflush(out_);
@@ -70,6 +69,7 @@ void StatusPrinter::node_progress(const std::string& id, double fraction, const 
   auto it = running_.find(id);
   if (it == running_.end()) return;
   Running& r = it->second;
+  if (quiet_) return;
   r.fraction = fraction;
   r.what = what;
   const auto now = std::chrono::steady_clock::now();
@@ -94,6 +94,7 @@ void StatusPrinter::node_finished(const std::string& id, const std::string& kind
   std::lock_guard<std::mutex> g(mutex_);
   running_.erase(id);
   ++finished_;
+  if (quiet_) return;
   clear_live();
   std::fputs(fmt::format("{} {} {} {}\n", counter(), kind, id, format_seconds(seconds)).c_str(),
              out_);

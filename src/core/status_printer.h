@@ -15,7 +15,9 @@ namespace relight::core {
 class StatusPrinter {
  public:
   /// `out` is not owned. `tty` enables the redrawn progress line. `total` = nodes in the run.
-  StatusPrinter(std::FILE* out, bool tty, int total);
+  /// `quiet` (`run --quiet`, for scripts) drops progress and the per-node status lines; FAILED
+  /// blocks and line() messages (the summary, warnings) are still printed.
+  StatusPrinter(std::FILE* out, bool tty, int total, bool quiet = false);
 
   /// A node was found up to date (lowers the count of nodes left to run).
   void node_cached();
@@ -50,6 +52,7 @@ class StatusPrinter {
   std::FILE* out_;
   bool tty_;
   int total_;
+  bool quiet_ = false;
   int finished_ = 0;
   int not_run_ = 0;  // cached or skipped
   bool live_ = false;
