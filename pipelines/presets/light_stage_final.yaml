@@ -6,7 +6,8 @@
 # cells' borders are drawn on this grid (measured: a 64x32 map integrated at 128x64 beats it
 # integrated at 64x32; cheap, as weights cost pixels x rotations), float stack, point integration,
 # float EXR + PNG frames, contact sheet, video when ffmpeg is installed, leave-one-light-out
-# evaluation. Measured against draft and standard by
+# evaluation (exhaustive: every light, every object pixel; the other presets sample 64 lights
+# and 4096 pixels and state the sampling error). Measured against draft and standard by
 # `relight-pipeline bench tradeoff` (README, "Quality presets").
 pipeline: light_stage
 description: Light-stage relighting, final quality (512x256 env map, float stack and frames).
@@ -15,7 +16,7 @@ stages:
   integrate: {kind: point, intensities: divide}
   background: {enabled: true, fov_deg: 53.13}
   frames: {fps: 30}
-  evaluate: {interpolation: [nearest, gaussian], sigma_deg: 10}
+  evaluate: {interpolation: [nearest, gaussian], sigma_deg: 10, sample_lights: 0, sample_pixels: 0}
 render:
   envmaps: [../envmaps/tiny_sky.hdr]
   working_resolution: [512, 256]

@@ -14,6 +14,7 @@
 #include "math/sphere.h"
 #include "stages/image_scale.h"
 #include "stages/params.h"
+#include "stages/progress.h"
 #include "stages/stack.h"
 #include "stages/shared_params.h"
 
@@ -53,34 +54,7 @@ ImageError compare_images(const Image& image, const Image& reference, const Imag
 Image predict_left_out(const StackView& stack, const LightSet& lights, int k,
                        LooInterpolation interpolation, double sigma_rad) {
   assert(stack.images >= 2 && k >= 0 && k < stack.images);
-  const math::Vec3 dk = lights.directions[k];
-  std::vector<double> w(stack.images, 0.0);
-  if (interpolation == LooInterpolation::nearest) {
-    int best = -1;
-    double best_dot = -2;
-    for (int j = 0; j < stack.images; ++j)
-      if (j != k && math::dot(lights.directions[j], dk) > best_dot) {
-        best_dot = math::dot(lights.directions[j], dk);
-        best = j;
-      }
-    w[best] = 1.0;
-  } else {
-    double sum = 0;
-    for (int j = 0; j < stack.images; ++j) {
-      if (j == k) continue;
-      // Relative to the best dot product so at least one weight is 1 (no underflow to 0/0).
-      w[j] = math::dot(lights.directions[j], dk);
-    }
-    double top = -2;
-    for (int j = 0; j < stack.images; ++j)
-      if (j != k) top = std::max(top, w[j]);
-    for (int j = 0; j < stack.images; ++j) {
-      if (j == k) continue;
-      w[j] = std::exp((w[j] - top) / (sigma_rad * sigma_rad));
-      sum += w[j];
-    }
-    for (double& v : w) v /= sum;
-  }
+  const std::vector<double> w = left_out_weights(lights, k, interpolation, sigma_rad);
   Image out(stack.width, stack.height, 3, 0.0f);
   for (int j = 0; j < stack.images; ++j) {
     if (w[j] < 1e-12) continue;
@@ -147,6 +121,20 @@ constexpr ParamDecl kEvaluateParams[] = {
      .lo_open = true,
      .user = true,
      .doc = "Leave-one-light-out gaussian width, degrees."},
+    {.name = "sample_lights",
+     .type = ParamType::integer,
+     .default_json = R"(64)",
+     .lo = 0,
+     .hi = 2147483647,
+     .user = true,
+     .doc = "Leave-one-light-out: lights sampled (0 = every light)."},
+    {.name = "sample_pixels",
+     .type = ParamType::integer,
+     .default_json = R"(4096)",
+     .lo = 0,
+     .hi = 2147483647,
+     .user = true,
+     .doc = "Leave-one-light-out: object pixels sampled (0 = every pixel)."},
     {.name = "metrics",
      .type = ParamType::array,
      .default_json = R"(["rmse", "psnr"])",
@@ -156,7 +144,7 @@ constexpr ParamDecl kEvaluateParams[] = {
 };
 }  // namespace
 
-RELIGHT_STAGE_KIND(evaluate) = {"evaluate",      2,           kEvaluateInputs, kEvaluateOutputs,
+RELIGHT_STAGE_KIND(evaluate) = {"evaluate",      3,           kEvaluateInputs, kEvaluateOutputs,
                                 kEvaluateParams, run_evaluate};
 
 void run_evaluate(const StageIO& io) {
@@ -247,6 +235,9 @@ void run_evaluate(const StageIO& io) {
       }
     }
     const double sigma = p.number("sigma_deg") * math::kPi / 180.0;
+    LooSampling sampling;
+    sampling.lights = p.integer("sample_lights");
+    sampling.pixels = p.integer("sample_pixels");
     p.finish();
     const Stack stack = map_stack_input(io);
     const StackView v = stack.view();
@@ -257,20 +248,46 @@ void run_evaluate(const StageIO& io) {
     if (v.images < 2) fail("evaluate: leave-one-light-out needs at least 2 lights");
     const Image mask = load_mask(v.width, v.height, scale, "stack's images");
     out["sigma_deg"] = sigma * 180.0 / math::kPi;
-    for (const auto& method : methods) {
-      std::vector<ImageError> errors;
+    const LooDraw draw = draw_sample(v, mask.empty() ? nullptr : &mask, sampling);
+    const bool exhaustive = draw.lights.size() == static_cast<std::size_t>(v.images) &&
+                            draw.stored.size() == draw.candidates;
+    out["sampling"] = {{"lights", draw.lights.size()},
+                       {"lights_total", v.images},
+                       {"pixels", draw.stored.size()},
+                       {"pixels_total", draw.candidates},
+                       {"seed", sampling.seed},
+                       {"exhaustive", exhaustive}};
+    for (std::size_t mi = 0; mi < methods.size(); ++mi) {
+      const std::string& method = methods[mi];
+      const double nm = static_cast<double>(methods.size());
+      StepProgress progress(io, draw.lights.size(), method + " light", mi / nm, (mi + 1) / nm);
+      const LooEstimate est = estimate_left_out(
+          v, lights, draw,
+          method == "nearest" ? LooInterpolation::nearest : LooInterpolation::gaussian, sigma,
+          [&](int, int) { progress.step(); });
       nlohmann::json per = nlohmann::json::array();
-      for (int k = 0; k < v.images; ++k) {
-        const Image pred = predict_left_out(
-            v, lights, k,
-            method == "nearest" ? LooInterpolation::nearest : LooInterpolation::gaussian, sigma);
-        errors.push_back(compare_images(pred, stack_image(v, k), mask.empty() ? nullptr : &mask));
-        auto j = error_json(errors.back());
-        j["light"] = k;
-        per.push_back(j);
-        io.report(static_cast<double>(k + 1) / v.images, fmt::format("{} light {}", method, k));
-      }
-      out["leave_one_light_out"][method] = {{"lights", per}, {"summary", summary(errors)}};
+      for (const LooLight& l : est.lights)
+        per.push_back({{"light", l.light},
+                       {"relative_rmse", l.relative_rmse},
+                       {"psnr_db", l.psnr_db},
+                       {"rmse", l.rmse},
+                       {"standard_error", std::sqrt(l.variance)}});
+      nlohmann::json sum = {{"mean_relative_rmse", est.mean_relative_rmse},
+                            {"mean_psnr_db", est.mean_psnr_db},
+                            {"max_relative_rmse", est.max_relative_rmse},
+                            {"count", est.lights.size()},
+                            {"standard_error", est.standard_error},
+                            {"ci95_low", est.mean_relative_rmse - 1.96 * est.standard_error},
+                            {"ci95_high", est.mean_relative_rmse + 1.96 * est.standard_error}};
+      sum["sample"] =
+          exhaustive ? fmt::format("exhaustive: all {} lights, all {} object pixels", v.images,
+                                   draw.candidates)
+                     : fmt::format("{} of {} lights, {} of {} object pixels (seed {}); mean "
+                                   "relative RMSE {:.4f} +- {:.4f} (95%)",
+                                   draw.lights.size(), v.images, draw.stored.size(),
+                                   draw.candidates, sampling.seed, est.mean_relative_rmse,
+                                   1.96 * est.standard_error);
+      out["leave_one_light_out"][method] = {{"lights", per}, {"summary", sum}};
     }
   }
   write_file_atomic(io.output("metrics.json"), out.dump(1));

@@ -10,6 +10,7 @@
 #include "artifacts/directions.h"
 #include "artifacts/stack.h"
 #include "math/image.h"
+#include "stages/loo_sampling.h"
 #include "stages/stage.h"
 
 namespace relight::stages {
@@ -27,14 +28,6 @@ struct ImageError {
 /// gives relative_rmse = rmse (never a division by zero).
 ImageError compare_images(const Image& image, const Image& reference, const Image* mask);
 
-/// How leave-one-light-out predicts the missing image from the other lights.
-enum class LooInterpolation {
-  nearest,   ///< point integration: the directional env falls in the Voronoi cell of the
-             ///< nearest remaining light, whose image is used (scaled by the intensities)
-  gaussian,  ///< an angular-Gaussian blend of the remaining lights,
-             ///< w_j ~ exp((d_j . d_k - 1) / sigma^2), weights summing to 1
-};
-
 /// The leave-one-light-out prediction of image k of `stack` (linear RGB, intensities divided
 /// out and the missing light's multiplied back in). `sigma_rad` is used by gaussian. Needs at
 /// least 2 lights (asserted).
@@ -45,12 +38,15 @@ Image predict_left_out(const artifacts::StackView& stack, const artifacts::Light
 /// frame set) and "truth" (one image per frame, in order, or one frame-set folder such as
 /// another relight node's relit/), optional "mask"; leave_one_light_out: inputs "stack",
 /// "lights", optional "mask", params interpolation (list of nearest, gaussian; default both),
-/// sigma_deg (default 10). Both: image_scale (default 1; the frames' / stack's image scale, the
+/// sigma_deg (default 10), sample_lights (default 64) and sample_pixels (default 4096; 0 = all,
+/// both 0 = exhaustive: the `final` preset) drawn with a fixed seed (loo_sampling.h says how,
+/// and how the standard error of each mean is found). Both: image_scale (default 1; the frames' / stack's image scale, the
 /// mask is reduced to it as the stack's was). Frames at a reduced image scale against a
 /// capture-resolution reference are upsampled bilinearly to it ("summary"; the comparison at
 /// the frames' resolution, reference reduced by the area filter, in
 /// "summary_at_frame_resolution"). Output: metrics.json with per-frame (or per-light)
-/// relative RMSE and PSNR and their means.
+/// relative RMSE and PSNR and their means; leave-one-light-out also states its sample
+/// ("sampling") and each mean's standard error.
 void run_evaluate(const StageIO& io);
 
 }  // namespace relight::stages

@@ -53,3 +53,42 @@ TEST_CASE("evaluate: leave-one-light-out predicts a Lambertian image from its ne
   CHECK(nearest / counted < 0.5);
   CHECK(gaussian < nearest);
 }
+
+TEST_CASE("evaluate: sampled leave-one-light-out, its standard error and the exhaustive case") {
+  auto surfels = ls_test::random_surfels(600, 11);
+  std::vector<std::array<double, 3>> inten;
+  for (int i = 0; i < 120; ++i) inten.push_back({1.0 + 0.01 * (i % 5), 1.0, 0.95});
+  auto lights = ls_test::light_set(ls_test::fibonacci_directions(120), inten);
+  Stack stack = ls_test::lambert_stack(surfels, lights);
+  const StackView v = stack.view();
+  // Exhaustive: every light, every pixel; the same numbers as compare_images on whole images.
+  const LooDraw all = draw_sample(v, nullptr, {0, 0, 1});
+  REQUIRE(all.lights.size() == 120);
+  REQUIRE(all.stored.size() == v.stored_pixels());
+  const LooEstimate ex = estimate_left_out(v, lights, all, LooInterpolation::gaussian, 0.2);
+  CHECK(ex.standard_error == 0.0);
+  double direct = 0;
+  for (int k = 0; k < 120; ++k)
+    direct += compare_images(predict_left_out(v, lights, k, LooInterpolation::gaussian, 0.2),
+                             stack_image(v, k), nullptr)
+                  .relative_rmse;
+  CHECK(ex.mean_relative_rmse == doctest::Approx(direct / 120).epsilon(1e-5));
+  // Samples: deterministic for a seed, and the stated error covers the exhaustive value:
+  // |estimate - exhaustive| < 2.5 SE for at least 8 of 10 seeds (about 99% of draws do for a
+  // normal estimate), and the SE is neither zero nor absurdly wide.
+  int covered = 0;
+  for (std::uint64_t seed = 1; seed <= 10; ++seed) {
+    const LooDraw d = draw_sample(v, nullptr, {16, 150, seed});
+    CHECK(d.lights.size() == 16);
+    CHECK(d.stored.size() == 150);
+    const LooEstimate e = estimate_left_out(v, lights, d, LooInterpolation::gaussian, 0.2);
+    CHECK(e.standard_error > 0.0);
+    CHECK(e.standard_error < 0.5 * ex.mean_relative_rmse);
+    if (std::abs(e.mean_relative_rmse - ex.mean_relative_rmse) < 2.5 * e.standard_error)
+      ++covered;
+    const LooEstimate again = estimate_left_out(v, lights, draw_sample(v, nullptr, {16, 150, seed}),
+                                                LooInterpolation::gaussian, 0.2);
+    CHECK(again.mean_relative_rmse == e.mean_relative_rmse);
+  }
+  CHECK(covered >= 8);
+}
