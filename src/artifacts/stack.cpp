@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cassert>
 
+#include "artifacts/stack_writer.h"
 #include "base/error.h"
 
 namespace relight::artifacts {
@@ -101,6 +102,25 @@ std::uint16_t* Stack::f16_row(int i) {
   return f16_.data() + static_cast<std::size_t>(i) * 3 * stored_;
 }
 
+void pack_image_row(const Image& linear, const std::vector<std::uint32_t>& index, io::DType dtype,
+                    void* row) {
+  const std::size_t p = linear.pixel_count();
+  const std::size_t s = index.empty() ? p : index.size();
+  const int ch = linear.channels;
+  std::vector<float> plane(s);
+  for (int c = 0; c < 3; ++c) {
+    const std::size_t at = static_cast<std::size_t>(std::min(c, ch == 1 ? 0 : 2));
+    if (index.empty())
+      for (std::size_t q = 0; q < p; ++q) plane[q] = linear.data[q * ch + at];
+    else
+      for (std::size_t j = 0; j < s; ++j) plane[j] = linear.data[index[j] * ch + at];
+    if (dtype == io::DType::f32)
+      std::copy(plane.begin(), plane.end(), static_cast<float*>(row) + c * s);
+    else
+      io::halves_from_floats(plane.data(), static_cast<std::uint16_t*>(row) + c * s, s);
+  }
+}
+
 void Stack::set_planar(int i, const float* planar) {
   assert(!mapped_);
   const std::size_t p = static_cast<std::size_t>(width_) * height_;
@@ -121,13 +141,9 @@ void Stack::set_planar(int i, const float* planar) {
 
 void Stack::set_image(int i, const Image& linear) {
   assert(!mapped_ && linear.width == width_ && linear.height == height_);
-  const std::size_t p = static_cast<std::size_t>(width_) * height_;
-  std::vector<float> planar(3 * p);
-  for (std::size_t q = 0; q < p; ++q)
-    for (int c = 0; c < 3; ++c)
-      planar[c * p + q] =
-          linear.data[q * linear.channels + std::min(c, linear.channels == 1 ? 0 : 2)];
-  set_planar(i, planar.data());
+  pack_image_row(linear, index_, dtype_,
+                 dtype_ == io::DType::f32 ? static_cast<void*>(f32_row(i))
+                                          : static_cast<void*>(f16_row(i)));
 }
 
 std::vector<std::uint32_t> object_pixels(const Image& object_mask, const std::string& source) {
@@ -191,12 +207,7 @@ void write_stack(const std::filesystem::path& path, const Stack& stack) {
 void write_pixel_list(const std::filesystem::path& path, const Stack& stack) {
   const StackView v = stack.view();
   assert(v.compacted());
-  std::vector<float> mask(v.pixels(), 0.0f);
-  for (std::size_t j = 0; j < v.stored; ++j) mask[v.pixel_index[j]] = 1.0f;
-  io::write_array(
-      path,
-      {io::DType::f32, {static_cast<std::uint64_t>(v.height), static_cast<std::uint64_t>(v.width)}},
-      mask.data());
+  write_pixel_list(path, v.width, v.height, stack.pixel_index());
 }
 
 }  // namespace relight::artifacts

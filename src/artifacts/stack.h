@@ -104,6 +104,11 @@ class Stack {
   std::optional<io::MappedArray> mapped_;
 };
 
+/// Packs `linear` (RGB, or grey filling all three planes; alpha dropped) into one stack row
+/// (3 S values in `dtype`, S = index.size(), or every pixel when `index` is empty).
+void pack_image_row(const Image& linear, const std::vector<std::uint32_t>& index, io::DType dtype,
+                    void* row);
+
 /// Image i of a stack back as an interleaved linear RGB Image (0 outside a compacted
 /// stack's pixels).
 Image stack_image(const StackView& stack, int i);

@@ -1,5 +1,8 @@
 // The table of benchmarks and the argument parsing they share.
+#include <unistd.h>
+
 #include <CLI/CLI.hpp>
+#include <cstdio>
 #include <string>
 #include <vector>
 
@@ -18,11 +21,17 @@ constexpr Benchmark kBenchmarks[] = {
     {"tradeoff",
      "quality presets draft/standard/final: time, peak memory and error vs truth (CSV, SVG)",
      tradeoff_bench},
+    {"stack", "stack from 8-bit PNGs: the stack stage vs OpenCV's imread of the same files",
+     stack_bench},
 };
 
 }  // namespace
 
 std::span<const Benchmark> benchmarks() { return kBenchmarks; }
+
+std::unique_ptr<ProgressBar> progress_bar(const BenchArgs& args, const std::string& label) {
+  return std::make_unique<ProgressBar>(stderr, label, isatty(fileno(stderr)) != 0, args.quiet);
+}
 
 int parse_bench_args(CLI::App& app, const BenchArgs& args) {
   std::vector<std::string> reversed(args.args.rbegin(), args.args.rend());

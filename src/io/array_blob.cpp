@@ -15,6 +15,7 @@
 
 #include "base/error.h"
 #include "base/files.h"
+#include "io/codecs.h"
 #include "io/image_io.h"
 
 namespace relight::io {
@@ -68,6 +69,21 @@ std::uint64_t ArrayHeader::element_count() const {
 
 std::uint64_t ArrayHeader::payload_bytes() const { return element_count() * dtype_size(dtype); }
 
+std::string detail::array_header_bytes(const ArrayHeader& header) {
+  std::string bytes(kArrayPayloadOffset, '\0');
+  std::memcpy(bytes.data(), kMagic, sizeof(kMagic));
+  put<std::uint32_t>(bytes, 8, static_cast<std::uint32_t>(header.dtype));
+  put<std::uint32_t>(bytes, 12, static_cast<std::uint32_t>(header.shape.size()));
+  for (std::size_t i = 0; i < kMaxDims; ++i)
+    put<std::uint64_t>(bytes, 16 + 8 * i, i < header.shape.size() ? header.shape[i] : 1);
+  put<std::uint64_t>(bytes, 48, header.payload_bytes());
+  return bytes;
+}
+
+void detail::check_array_shape(const std::string& name, const ArrayHeader& header) {
+  check_shape(name, header);
+}
+
 void write_array(const std::filesystem::path& path, const ArrayHeader& header, const void* data) {
   const std::string name = path.string();
   check_shape(name, header);
@@ -80,13 +96,8 @@ void write_array(const std::filesystem::path& path, const ArrayHeader& header, c
         fail("{}: refusing to write {} at array element {}", name,
              std::isnan(values[i]) ? "NaN" : "Inf", i);
   }
-  std::string bytes(kArrayPayloadOffset + payload, '\0');
-  std::memcpy(bytes.data(), kMagic, sizeof(kMagic));
-  put<std::uint32_t>(bytes, 8, static_cast<std::uint32_t>(header.dtype));
-  put<std::uint32_t>(bytes, 12, static_cast<std::uint32_t>(header.shape.size()));
-  for (std::size_t i = 0; i < kMaxDims; ++i)
-    put<std::uint64_t>(bytes, 16 + 8 * i, i < header.shape.size() ? header.shape[i] : 1);
-  put<std::uint64_t>(bytes, 48, payload);
+  std::string bytes = detail::array_header_bytes(header);
+  bytes.resize(kArrayPayloadOffset + payload, '\0');
   if (payload) std::memcpy(bytes.data() + kArrayPayloadOffset, data, payload);
   write_file_atomic(path, bytes);
 }

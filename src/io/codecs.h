@@ -3,6 +3,7 @@
 /// relight::UserError whose message starts with `name` (the file's path as given by the user).
 #include <cstdint>
 #include <filesystem>
+#include <optional>
 #include <span>
 #include <string>
 #include <vector>
@@ -32,6 +33,11 @@ Image read_exr(const std::filesystem::path& path);
 ImageInfo exr_info(const std::filesystem::path& path);
 std::string encode_exr(const std::string& name, const Image& image, ExrPixelType pixel);
 
+// Array blobs (array_blob.cpp): the 64-byte header of `header` (the layout in image_io.h),
+// and the shape check write_array applies (UserError naming `name`).
+std::string array_header_bytes(const ArrayHeader& header);
+void check_array_shape(const std::string& name, const ArrayHeader& header);
+
 // PFM (pfm.cpp).
 Image decode_pfm(const std::string& name, Bytes bytes);
 ImageInfo pfm_info(const std::string& name, Bytes bytes);
@@ -48,6 +54,11 @@ ImageInfo tga_info(const std::string& name, Bytes bytes);
 
 // PNG, TIFF, JPEG through OpenCV, with integrity checks of our own (opencv_codecs.cpp).
 Image decode_with_opencv(const std::string& name, Bytes bytes, ImageFormat format);
+/// The same decoding (and checks) without the conversion to float; nullopt for float samples.
+std::optional<CodedImage> decode_coded_with_opencv(const std::string& name, Bytes bytes,
+                                                   ImageFormat format);
+/// The float decode_with_opencv gives each code of a `bits`-bit image (see io::code_values).
+std::vector<float> code_values(int bits);
 ImageInfo png_info(const std::string& name, Bytes bytes);
 ImageInfo jpeg_info(const std::string& name, Bytes bytes);
 ImageInfo tiff_info(const std::string& name, Bytes bytes);

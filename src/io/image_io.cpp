@@ -144,6 +144,19 @@ std::optional<std::string> image_size_problem(const ImageInfo& info) {
   return std::nullopt;
 }
 
+std::vector<float> code_values(int bits) { return detail::code_values(bits); }
+
+std::optional<CodedImage> read_coded_image(const std::filesystem::path& path) {
+  const std::string name = path.string();
+  const ImageInfo info = read_image_info(path);
+  if (auto why = image_size_problem(info)) fail("{}: {}", name, *why);
+  const ImageFormat format = detect_format(name, path, read_prefix(path, 16));
+  if (format != ImageFormat::png && format != ImageFormat::jpeg && format != ImageFormat::tiff)
+    return std::nullopt;
+  const std::vector<std::uint8_t> bytes = read_file_bytes(path);
+  return detail::decode_coded_with_opencv(name, bytes, format);
+}
+
 Image read_image(const std::filesystem::path& path) {
   const std::string name = path.string();
   // The header first: an image too large to hold is refused before any pixel is decoded.

@@ -13,6 +13,7 @@
 /// unsupported variant, NaN/Inf on write) throws relight::UserError whose message starts with
 /// the file's path and says what is wrong, e.g. "x.hdr: truncated RLE scanline 17 of 128".
 /// A read either returns a complete image or throws: never a partial image.
+#include <array>
 #include <cstddef>
 #include <cstdint>
 #include <filesystem>
@@ -38,6 +39,33 @@ struct ImageInfo {
   int channels = 0;    ///< channels read_image() would return: 1, 3 or 4
   std::string format;  ///< format_name() of the detected format
 };
+
+/// An integer-coded image exactly as decoded (8 or 16 bits per sample, interleaved), before
+/// read_image's conversion to float: for stages that convert codes through a lookup table
+/// (the stack stage's linearisation) at decode speed.
+struct CodedImage {
+  int width = 0;
+  int height = 0;
+  int channels = 0;  ///< 1, 3 or 4
+  int bits = 8;      ///< 8 (u8 holds the samples) or 16 (u16 does)
+  /// Where R, G and B are within a pixel's samples ({0, 0, 0} for grey; alpha is ignored).
+  std::array<int, 3> rgb_index{0, 1, 2};
+  std::vector<std::uint8_t> u8;
+  std::vector<std::uint16_t> u16;
+  /// Sample c (0..channels-1) of pixel p (y * width + x) as its code.
+  unsigned code(std::size_t p, int c) const {
+    const std::size_t at = p * static_cast<std::size_t>(channels) + static_cast<std::size_t>(c);
+    return bits == 8 ? u8[at] : u16[at];
+  }
+};
+
+/// Reads a PNG, JPEG or integer TIFF as codes, with read_image's checks (its errors name the
+/// file); nullopt for any other format (EXR, HDR, PFM, TGA, float TIFF: use read_image).
+std::optional<CodedImage> read_coded_image(const std::filesystem::path& path);
+
+/// read_image's float value of every code of a `bits`-bit (8 or 16) integer image: the table
+/// that turns a CodedImage into read_image's floats exactly (2^bits entries).
+std::vector<float> code_values(int bits);
 
 /// Why an image of this size cannot be decoded (more than kMaxImagePixels, or more bytes than
 /// the memory available), or nullopt. read_image() checks it before decoding.
@@ -143,6 +171,30 @@ inline constexpr std::size_t kArrayPayloadOffset = 64;
 /// values are refused. Throws UserError naming the file for a bad shape (0 or > 4 dims, a zero
 /// dim), a NaN/Inf (f32), or an I/O failure.
 void write_array(const std::filesystem::path& path, const ArrayHeader& header, const void* data);
+
+/// An array blob written in place (a stack decoded straight into its file): the file is made
+/// at its full size under a temporary name beside `path`, its payload mapped writable (zeros
+/// at first), and commit() unmaps it and renames the file onto `path`. Destroyed
+/// without commit(), it removes the temporary file. Move-only. The writer must not put NaN/Inf
+/// in an f32 payload (write_array refuses them; callers check what they store).
+class WritableArray {
+ public:
+  /// Throws UserError naming `path` for a bad shape or when the file cannot be made or mapped.
+  WritableArray(const std::filesystem::path& path, const ArrayHeader& header);
+  ~WritableArray();
+  WritableArray(const WritableArray&) = delete;
+  WritableArray& operator=(const WritableArray&) = delete;
+  /// The payload (header.payload_bytes() bytes, 64-byte aligned).
+  void* data();
+  /// Publishes the file at `path` (atomic rename). Throws UserError on failure.
+  void commit();
+
+ private:
+  std::filesystem::path path_, temp_;
+  void* map_ = nullptr;
+  std::size_t map_size_ = 0;
+  int fd_ = -1;
+};
 
 /// A read-only memory mapping of an array blob, unmapped on destruction (move-only).
 class MappedArray {

@@ -290,7 +290,11 @@ bool tiff_float_samples(const std::string& name, Bytes bytes) {
   return f;
 }
 
-Image decode_with_opencv(const std::string& name, Bytes bytes, ImageFormat format) {
+namespace {
+
+/// The checked OpenCV decoding of PNG, JPEG or TIFF data (channel order B,G,R(,A) or grey)
+/// and the factor read_image applies to its samples.
+cv::Mat decode_checked(const std::string& name, Bytes bytes, ImageFormat format, double& scale) {
   ImageInfo info;
   if (format == ImageFormat::png)
     info = check_png(name, bytes, true);
@@ -320,7 +324,6 @@ Image decode_with_opencv(const std::string& name, Bytes bytes, ImageFormat forma
   if (channels != info.channels)
     fail("{}: corrupt {} header: it says {} channels, the data decodes to {}", name,
          format_name(format), info.channels, channels);
-  double scale = 1.0;
   switch (decoded.depth()) {
     case CV_8U:
       scale = 1.0 / 255.0;
@@ -337,11 +340,54 @@ Image decode_with_opencv(const std::string& name, Bytes bytes, ImageFormat forma
           "32-bit float",
           name, format_name(format), decoded.depth());
   }
-  const cv::Mat rgb = rgb_order(decoded);
-  Image image(rgb.cols, rgb.rows, channels);
-  cv::Mat target(rgb.rows, rgb.cols, CV_MAKETYPE(CV_32F, channels), image.data.data());
-  rgb.convertTo(target, CV_MAKETYPE(CV_32F, channels), scale);
+  return decoded;
+}
+
+}  // namespace
+
+Image decode_with_opencv(const std::string& name, Bytes bytes, ImageFormat format) {
+  double scale = 1.0;
+  const cv::Mat rgb = rgb_order(decode_checked(name, bytes, format, scale));
+  Image image(rgb.cols, rgb.rows, rgb.channels());
+  cv::Mat target(rgb.rows, rgb.cols, CV_MAKETYPE(CV_32F, rgb.channels()), image.data.data());
+  rgb.convertTo(target, CV_MAKETYPE(CV_32F, rgb.channels()), scale);
   return image;
+}
+
+std::optional<CodedImage> decode_coded_with_opencv(const std::string& name, Bytes bytes,
+                                                   ImageFormat format) {
+  double scale = 1.0;
+  const cv::Mat m = decode_checked(name, bytes, format, scale);
+  if (m.depth() != CV_8U && m.depth() != CV_16U) return std::nullopt;
+  CodedImage c;
+  c.width = m.cols;
+  c.height = m.rows;
+  c.channels = m.channels();
+  c.bits = m.depth() == CV_8U ? 8 : 16;
+  if (c.channels >= 3) c.rgb_index = {2, 1, 0};  // OpenCV decodes B, G, R(, A)
+  const std::size_t n = static_cast<std::size_t>(m.cols) * m.rows * c.channels;
+  const cv::Mat dense = m.isContinuous() ? m : m.clone();
+  if (c.bits == 8)
+    c.u8.assign(dense.ptr<std::uint8_t>(), dense.ptr<std::uint8_t>() + n);
+  else
+    c.u16.assign(dense.ptr<std::uint16_t>(), dense.ptr<std::uint16_t>() + n);
+  return c;
+}
+
+std::vector<float> code_values(int bits) {
+  const int n = bits == 8 ? 256 : 65536;
+  cv::Mat codes(1, n, bits == 8 ? CV_8U : CV_16U);
+  for (int v = 0; v < n; ++v) {
+    if (bits == 8)
+      codes.at<std::uint8_t>(0, v) = static_cast<std::uint8_t>(v);
+    else
+      codes.at<std::uint16_t>(0, v) = static_cast<std::uint16_t>(v);
+  }
+  std::vector<float> out(static_cast<std::size_t>(n));
+  cv::Mat target(1, n, CV_32F, out.data());
+  // The very conversion decode_with_opencv applies, so a table lookup gives read_image's value.
+  codes.convertTo(target, CV_32F, bits == 8 ? 1.0 / 255.0 : 1.0 / 65535.0);
+  return out;
 }
 
 namespace {

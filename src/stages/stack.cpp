@@ -1,22 +1,28 @@
 #include "stages/stack.h"
 
 #include <algorithm>
+#include <optional>
 #include <cassert>
 #include <cmath>
 
+#include "artifacts/stack_writer.h"
 #include "base/error.h"
+#include "base/parallel.h"
+#include "io/image_io.h"
 #include "math/resize.h"
 #include "stages/background.h"
 #include "stages/image_scale.h"
 #include "stages/params.h"
+#include "stages/progress.h"
 #include "stages/shared_params.h"
 
 namespace relight::stages {
 
 using artifacts::object_pixels;
 using artifacts::Stack;
+using artifacts::pack_image_row;
+using artifacts::StackWriter;
 using artifacts::write_pixel_list;
-using artifacts::write_stack;
 
 void linearise_gamma(Image& image, double gamma) {
   assert(gamma > 0);
@@ -67,6 +73,72 @@ constexpr ParamDecl kStackParams[] = {
 
 RELIGHT_STAGE_KIND(stack) = {"stack", 1, kStackInputs, kStackOutputs, kStackParams, run_stack};
 
+namespace {
+
+/// Tables of the codes of 8- and 16-bit images: read_image's float for each code
+/// (io::code_values), as it is and through the gamma, with their half bits for f16 stacks.
+/// Built once, read by every decoding thread.
+struct CodeTables {
+  std::vector<float> f32[2][2];          // [gamma applied][0: 8-bit, 1: 16-bit]
+  std::vector<std::uint16_t> f16[2][2];  // the same as half bits
+  CodeTables(double gamma, bool half) {
+    for (int b = 0; b < 2; ++b)
+      for (int g = 0; g < 2; ++g) {
+        Image codes(b == 0 ? 256 : 65536, 1, 1);
+        codes.data = io::code_values(b == 0 ? 8 : 16);
+        if (g == 1) linearise_gamma(codes, gamma);
+        f32[g][b] = std::move(codes.data);
+        if (half) {
+          f16[g][b].resize(f32[g][b].size());
+          io::halves_from_floats(f32[g][b].data(), f16[g][b].data(), f32[g][b].size());
+        }
+      }
+  }
+};
+
+/// Writes the codes of `img` through the table straight into stack row `row` (3 S values).
+template <typename T>
+void codes_into_row(const io::CodedImage& img, const std::vector<T>& table,
+                    const std::vector<std::uint32_t>& index, T* row) {
+  const std::size_t p = static_cast<std::size_t>(img.width) * img.height;
+  const std::size_t s = index.empty() ? p : index.size();
+  const std::size_t ch = static_cast<std::size_t>(img.channels);
+  for (int c = 0; c < 3; ++c) {
+    const std::size_t at = static_cast<std::size_t>(img.rgb_index[static_cast<std::size_t>(c)]);
+    T* out = row + c * s;
+    if (img.bits == 8) {
+      const std::uint8_t* in = img.u8.data() + at;
+      if (index.empty())
+        for (std::size_t q = 0; q < p; ++q) out[q] = table[in[q * ch]];
+      else
+        for (std::size_t j = 0; j < s; ++j) out[j] = table[in[index[j] * ch]];
+    } else {
+      const std::uint16_t* in = img.u16.data() + at;
+      if (index.empty())
+        for (std::size_t q = 0; q < p; ++q) out[q] = table[in[q * ch]];
+      else
+        for (std::size_t j = 0; j < s; ++j) out[j] = table[in[index[j] * ch]];
+    }
+  }
+}
+
+/// read_image's floats of a coded image, through the table (channels as read_image gives).
+Image linear_from_codes(const io::CodedImage& img, const std::vector<float>& table) {
+  Image out(img.width, img.height, img.channels);
+  const std::size_t p = out.pixel_count();
+  const std::size_t ch = static_cast<std::size_t>(img.channels);
+  // Codes are stored as decoded (B, G, R order for colour); read_image's are R, G, B(, A).
+  const std::size_t order[4] = {static_cast<std::size_t>(img.rgb_index[0]),
+                                static_cast<std::size_t>(img.rgb_index[1]),
+                                static_cast<std::size_t>(img.rgb_index[2]), 3};
+  for (std::size_t q = 0; q < p; ++q)
+    for (std::size_t c = 0; c < ch; ++c)
+      out.data[q * ch + c] = table[img.code(q, static_cast<int>(ch == 1 ? 0 : order[c]))];
+  return out;
+}
+
+}  // namespace
+
 void run_stack(const StageIO& io) {
   ParamReader p(relight_stage_kind_stack, io.params);
   const std::string precision = p.choice("precision");
@@ -87,11 +159,17 @@ void run_stack(const StageIO& io) {
                                               mask_path.string());
     index = object_pixels(math::scale_area(mask, scale), mask_path.string());
   }
-  const bool compacted = !index.empty();
-  Stack stack =
-      Stack::in_memory(static_cast<int>(paths.size()), width, height,
-                       precision == "f16" ? io::DType::f16 : io::DType::f32, std::move(index));
-  for (std::size_t i = 0; i < paths.size(); ++i) {
+  const io::DType dtype = precision == "f16" ? io::DType::f16 : io::DType::f32;
+  // The stack file is made at its size and mapped: each image is decoded by one of the
+  // threads and its codes go through the linearisation table straight into its rows.
+  StackWriter stack(io.output("stack.rla"), static_cast<int>(paths.size()), width, height, dtype,
+                    index);
+  auto integer_format = [](const std::string& f) {
+    return f == "png" || f == "tga" || f == "jpeg" || f == "tiff";
+  };
+  const CodeTables tables(gamma, dtype == io::DType::f16);
+  StepProgress progress(io, paths.size(), "image");
+  for_each_index(paths.size(), 0, [&](std::size_t i, int) {
     const io::ImageInfo info = io::read_image_info(paths[i]);
     if (info.width != first.width || info.height != first.height)
       fail(
@@ -99,16 +177,33 @@ void run_stack(const StageIO& io) {
           "stage must have one size",
           paths[i].string(), info.width, info.height, paths.front().string(), first.width,
           first.height);
-    Image img = io::read_image(paths[i]);
-    const bool integer = info.format == "png" || info.format == "tga" || info.format == "jpeg" ||
-                         info.format == "tiff";
-    if (linearise == "gamma" || (linearise == "auto" && integer)) linearise_gamma(img, gamma);
-    stack.set_image(static_cast<int>(i), math::scale_area(img, scale));
-    io.report(static_cast<double>(i + 1) / static_cast<double>(paths.size()),
-              "image " + std::to_string(i + 1) + "/" + std::to_string(paths.size()));
-  }
-  write_stack(io.output("stack.rla"), stack);
-  if (compacted) write_pixel_list(io.output("pixels.rla"), stack);
+    const int g =
+        linearise == "gamma" || (linearise == "auto" && integer_format(info.format)) ? 1 : 0;
+    void* row = dtype == io::DType::f32 ? static_cast<void*>(stack.f32_row(static_cast<int>(i)))
+                                        : static_cast<void*>(stack.f16_row(static_cast<int>(i)));
+    // 8/16-bit PNG, JPEG, TIFF: codes through the table (the same floats as read_image and
+    // linearise_gamma give); other formats through read_image.
+    const std::optional<io::CodedImage> coded = io::read_coded_image(paths[i]);
+    const int b = coded && coded->bits == 16 ? 1 : 0;
+    if (coded && scale == 1.0) {
+      if (dtype == io::DType::f32)
+        codes_into_row(*coded, tables.f32[g][b], stack.pixel_index(), static_cast<float*>(row));
+      else
+        codes_into_row(*coded, tables.f16[g][b], stack.pixel_index(),
+                       static_cast<std::uint16_t*>(row));
+    } else {
+      Image img = coded ? linear_from_codes(*coded, tables.f32[g][b]) : io::read_image(paths[i]);
+      if (!coded && g == 1) linearise_gamma(img, gamma);
+      img = math::scale_area(img, scale);
+      for (float v : img.data)
+        if (!std::isfinite(v))
+          fail("{}: a linearised value is not finite ({})", paths[i].string(), v);
+      pack_image_row(img, stack.pixel_index(), dtype, row);
+    }
+    progress.step();
+  });
+  stack.commit();
+  if (!index.empty()) write_pixel_list(io.output("pixels.rla"), width, height, index);
 }
 
 }  // namespace relight::stages
