@@ -60,7 +60,8 @@
 #include "synth/captures.h"
 #include "synth/envmaps.h"
 #include "synth/scene.h"
-#include "synth/truth.h"
+#include "synth/raster.h"
+#include "synth/truth_rotations.h"
 
 extern char** environ;
 
@@ -87,7 +88,6 @@ struct Options {
   int rotations = 4;
   int probe_width = 256;
   int ball_size = 128;
-  int truth_grid = 128;
   int jobs = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   std::vector<std::string> captures = {"light_stage", "office_room"};
 };
@@ -193,18 +193,16 @@ Image rgb(const Image& im) {
 
 /// The truth frames of a capture (scene radiance x linear_scale, 0 outside the object).
 std::vector<Image> render_truth(const Capture& cap, const Image& env,
-                                const std::vector<double>& angles_deg, const Options& o,
-                                Image& mask) {
-  synth::TruthOptions to;
-  to.grid_size = o.truth_grid;
-  to.max_env_width = std::max(env.width, 8);
-  const synth::TruthRenderer renderer(cap.scene, to);
-  mask = renderer.mask();
-  std::vector<Image> out;
-  for (double a : angles_deg) {
-    Image t = renderer.render(env, a * kPi / 180.0, "bench envmap");
+                                const std::vector<double>& angles_deg, Image& mask) {
+  // Every rotation from one per-pixel transform of the full-resolution map (truth_rotations.h).
+  const synth::SurfaceBuffer surface = synth::cast_scene(cap.scene);
+  mask = synth::object_mask(surface);
+  std::vector<double> angles;
+  for (double a : angles_deg) angles.push_back(a * kPi / 180.0);
+  std::vector<Image> out = synth::render_rotations(surface, env, angles, "bench envmap");
+  for (Image& t : out) {
     for (float& v : t.data) v = static_cast<float>(v * cap.linear_scale);
-    out.push_back(rgb(t));
+    t = rgb(t);
   }
   return out;
 }
@@ -457,7 +455,7 @@ int run_tradeoff(const Options& o) {
                  kind.c_str(), o.size.c_str());
     const Capture cap = make_capture(kind, o, work / "captures" / kind);
     Image mask;
-    const std::vector<Image> truth = render_truth(cap, env, angles, o, mask);
+    const std::vector<Image> truth = render_truth(cap, env, angles, mask);
     for (const char* preset : kPresets) {
       Result r;
       r.capture = kind;
@@ -567,9 +565,6 @@ int tradeoff_bench(const BenchArgs& args) {
   app.add_option("--ball-size", o.ball_size, "Office room: mirror-ball image size")
       ->check(CLI::Range(8, 8192))
       ->capture_default_str();
-  app.add_option("--truth-grid", o.truth_grid, "Normal-grid size of the truth renderer")
-      ->check(CLI::Range(8, 1024))
-      ->capture_default_str();
   app.add_option("-j,--jobs", o.jobs, "Jobs of each run (default: the number of CPUs)")
       ->check(CLI::PositiveNumber);
   app.add_option("--captures", o.captures, "Capture kinds: light_stage, office_room")
@@ -584,7 +579,6 @@ int tradeoff_bench(const BenchArgs& args) {
     if (app.count("--rotations") == 0) o.rotations = 2;
     if (app.count("--probe-width") == 0) o.probe_width = 64;
     if (app.count("--ball-size") == 0) o.ball_size = 32;
-    if (app.count("--truth-grid") == 0) o.truth_grid = 64;
   }
   if (o.env_width % 2 != 0)
     fail("bench tradeoff --env-width: expected an even width, found {}", o.env_width);

@@ -51,7 +51,7 @@ void add_synth_verb(CLI::App& app, int& exit_code) {
     // truth
     std::string envmap, truth_out, truth_method = "grid";
     double rotation_deg = 0.0;
-    int max_env_width = 256, grid = 128;
+    int max_env_width = 0, grid = 128;
     // envmap
     std::string env_kind, env_out;
     int env_width = 256;

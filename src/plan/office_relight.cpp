@@ -260,8 +260,7 @@ void plan_office_relighting(NodeBuilder& b, Plan& plan, const PipelineManifest& 
           {"reason",
            "lighting_basis.units is envmap (eq. 5.9 as written): relit frames are in radiance x "
            "sr x image units, so metrics against truth measure the scale, not the method"}};
-    add_truth_nodes(b, pipeline, capture, e, basis.out("envmap"), weights, r.out("relit"),
-                    in.truth_scale);
+    add_truth_nodes(b, pipeline, capture, e, env.value, r.out("relit"), in.truth_scale);
   }
 }
 

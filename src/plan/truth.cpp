@@ -29,20 +29,25 @@ NodeHandle add_truth_evaluation(NodeBuilder& b, const manifest::PipelineManifest
 
 std::optional<NodeHandle> add_truth_nodes(NodeBuilder& b, const manifest::PipelineManifest& pipeline,
                                           const manifest::CaptureManifest& capture,
-                                          const std::string& e, const core::InputRef& envmap,
-                                          const NodeHandle& weights, const core::InputRef& relit,
+                                          const std::string& e, const std::filesystem::path& envmap,
+                                          const core::InputRef& relit,
                                           const std::optional<std::filesystem::path>& truth_scale) {
   if (!capture.ground_truth) return std::nullopt;
   const std::string gt_loc = capture.ground_truth->loc.str();
   std::vector<Slot> slots = {{"scene", {core::source(capture.ground_truth->scene.value)}},
-                             {"envmap", {envmap}},
-                             {"weights", {weights.out("weights")}},
-                             {"angles", {weights.out("angles")}}};
+                             {"envmap", {core::source(envmap)}}};
   if (truth_scale) slots.push_back({"light_stage", {core::source(*truth_scale)}});
+  json params = render_params(pipeline);
+  params["rotations_deg"] = rotations_deg(pipeline);
+  if (capture.light_stage && capture.light_stage->intensities) {
+    slots.push_back({"intensities", {core::source(capture.light_stage->intensities->value)}});
+    params["lights"] = static_cast<int>(capture.light_stage->images.size());
+    const json integ = section(pipeline, "integrate");
+    if (integ.contains("intensities")) params["intensities"] = integ["intensities"];
+  }
   OutputChoice out;
   out.counts["frames"] = static_cast<int>(pipeline.render.rotations.value.size());
-  const NodeHandle t =
-      b.add("truth", "truth/" + e, render_params(pipeline), std::move(slots), gt_loc, out);
+  const NodeHandle t = b.add("truth", "truth/" + e, params, std::move(slots), gt_loc, out);
   add_truth_evaluation(b, pipeline, capture, "evaluate/truth/" + e, relit, t.outs("frames"),
                        gt_loc, metrics_name(pipeline, "metrics", e));
   return t;

@@ -1,6 +1,7 @@
 #pragma once
 /// The ground-truth block of synthetic captures: truth/<e> (synth's `truth` stage, the analytic
-/// scene under the env map, rotated by the weights' angles, in the relit frames' units) and
+/// scene under the user's env map file at its own resolution, at render.rotations, in the relit
+/// frames' units, sharing no node with the pipeline it checks) and
 /// evaluate/truth/<e> (the relit frames against it within the object mask), published as
 /// metrics.json (metrics_<e>.json with several env maps).
 #include <filesystem>
@@ -16,13 +17,15 @@
 namespace relight::plan {
 
 /// Adds truth/<e> and evaluate/truth/<e> for env map `e` when the capture has ground_truth
-/// (nothing otherwise): the truth renders under `envmap` (the working-resolution map) at the
-/// rotations of `weights`'s angles, with the radiance -> image scale table `truth_scale` when
-/// given, and is compared with `relit`. Returns the truth node, or nullopt.
+/// (nothing otherwise): the truth renders under `envmap` (the env map file of render.envmaps,
+/// not the pipeline's resampled working map) at render.rotations, with the radiance -> image
+/// scale table `truth_scale` when given and, for a light stage, the capture's intensities file
+/// (the unit of max_channel_sum), and is compared with `relit`. Returns the truth node, or
+/// nullopt.
 std::optional<NodeHandle> add_truth_nodes(NodeBuilder& b, const manifest::PipelineManifest& pipeline,
                                           const manifest::CaptureManifest& capture,
-                                          const std::string& e, const core::InputRef& envmap,
-                                          const NodeHandle& weights, const core::InputRef& relit,
+                                          const std::string& e, const std::filesystem::path& envmap,
+                                          const core::InputRef& relit,
                                           const std::optional<std::filesystem::path>& truth_scale);
 
 /// evaluate/<id> in mode truth: `frames` against `truth` within the capture's object mask, at

@@ -60,7 +60,7 @@ void add_voronoi_relighting(NodeBuilder& b, Plan& plan, const manifest::Pipeline
                                loc);
     add_display_nodes(b, plan, pipeline, capture, e, loc, r.out("relit"), cells.out("envmap"));
     b.publish(cells, "preview", "cells/" + e + ".png");
-    add_truth_nodes(b, pipeline, capture, e, cells.out("envmap"), w, r.out("relit"), truth_scale);
+    add_truth_nodes(b, pipeline, capture, e, env.value, r.out("relit"), truth_scale);
   }
 }
 

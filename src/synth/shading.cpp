@@ -18,10 +18,6 @@ constexpr double kInvPi = 1.0 / math::kPi;
 // float rounding of the sums they would join).
 constexpr double kLobeCutoff = 1e-7;
 
-double lobe_threshold(double exponent) {
-  return exponent > 0.0 ? std::exp(std::log(kLobeCutoff) / exponent) : 0.0;
-}
-
 // The equal-angle hemisphere grid: node coordinate t in [-1, 1] -> normal.
 math::Vec3 grid_normal(double u, double v) {
   const double rho = std::sqrt(u * u + v * v);
@@ -44,6 +40,10 @@ void grid_coord(const float* n, double& u, double& v) {
 }
 
 }  // namespace
+
+double lobe_threshold(double exponent) {
+  return exponent > 0.0 ? std::exp(std::log(kLobeCutoff) / exponent) : 0.0;
+}
 
 double phong_lobe(double exponent, double cos_r) {
   if (cos_r <= 0.0) return 0.0;

@@ -23,6 +23,10 @@ namespace relight::synth {
 /// The normalised Phong lobe P_e(c) = (e + 1) / (2 pi) max(0, c)^e, per steradian.
 double phong_lobe(double exponent, double cos_r);
 
+/// The cosine to the mirror direction below which the env integrals skip the lobe of
+/// `exponent` (its value is below 1e-7 of the peak there); 0 for exponent 0.
+double lobe_threshold(double exponent);
+
 /// Radiance image of `surface` lit by one directional light from unit direction `wi` (toward
 /// the light) with irradiance `irradiance` (RGB). Pixels that miss get `background`.
 Image shade_directional(const SurfaceBuffer& surface, const math::Vec3& wi, const Rgb& irradiance,

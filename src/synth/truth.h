@@ -1,7 +1,8 @@
 #pragma once
 /// Ground truth for synthetic captures: the relit image of a scene's objects under any
 /// lat-long env map and rotation, computed from the analytic scene (not from the captured
-/// images). The pipeline's evaluate stage calls this; `relight-pipeline synth truth` writes it.
+/// images), one rotation at a time: `relight-pipeline synth truth` writes it. For many
+/// rotations of one map, synth/truth_rotations.h (the pipeline's truth stage) is far cheaper.
 #include <filesystem>
 #include <string>
 
@@ -15,8 +16,8 @@ namespace relight::synth {
 /// Options of the truth renderer.
 struct TruthOptions {
   /// Env maps wider than this are resampled (energy-preserving, math::resample_latlong) to
-  /// this width before integration; 0 keeps the map's own size (slow for big maps).
-  int max_env_width = 256;
+  /// this width before integration; 0 (the default) keeps the map's own full resolution.
+  int max_env_width = 0;
   EnvMethod method = EnvMethod::grid;  ///< grid (fast) or exact (per-pixel integration)
   int grid_size = 128;                 ///< normal-grid size for EnvMethod::grid
 };
