@@ -364,7 +364,8 @@ std::optional<CodedImage> decode_coded_with_opencv(const std::string& name, Byte
   c.height = m.rows;
   c.channels = m.channels();
   c.bits = m.depth() == CV_8U ? 8 : 16;
-  if (c.channels >= 3) c.rgb_index = {2, 1, 0};  // OpenCV decodes B, G, R(, A)
+  // OpenCV decodes B, G, R(, A); a grey image's one sample is R, G and B.
+  c.rgb_index = c.channels >= 3 ? std::array<int, 3>{2, 1, 0} : std::array<int, 3>{0, 0, 0};
   const std::size_t n = static_cast<std::size_t>(m.cols) * m.rows * c.channels;
   const cv::Mat dense = m.isContinuous() ? m : m.clone();
   if (c.bits == 8)

@@ -4,6 +4,7 @@
 // RGB, grey and RGBA PNGs, a 16-bit PNG, a 16-bit TIFF and a float EXR in one capture; f32 and
 // f16; with and without an object mask; at image scale 1 and 0.5; linearise auto, gamma, none.
 #include <doctest/doctest.h>
+#include <fmt/format.h>
 
 #include <cstring>
 #include <filesystem>
@@ -68,7 +69,7 @@ TEST_CASE("stack stage: the table-and-mapped-file path equals the former path bi
   for (int i = 0; i < 7; ++i) {
     const Image img = random_image(w, h, channels[i], 100 + i);
     const char* ext = i == 4 ? ".tif" : i == 5 ? ".exr" : ".png";
-    paths.push_back(dir / ("light_" + std::to_string(i) + ext));
+    paths.push_back(dir / fmt::format("light_{}{}", i, ext));
     io::write_image(paths.back(), img, i == 3 ? io::WriteOptions{} : png8);  // 3: 16-bit PNG
   }
   Image mask(w, h, 1, 0.0f);
@@ -88,7 +89,7 @@ TEST_CASE("stack stage: the table-and-mapped-file path equals the former path bi
                        {"image_scale", scale}};
           io.inputs["images"] = paths;
           if (masked) io.inputs["mask"] = {mask_path};
-          io.output_dir = dir / ("out_" + std::to_string(cases));
+          io.output_dir = dir / fmt::format("out_{}", cases);
           fs::create_directories(io.output_dir);
           run_stack(io);
           const io::DType dtype = precision == "f16" ? io::DType::f16 : io::DType::f32;
@@ -122,7 +123,7 @@ TEST_CASE("stack stage: an image of another size fails naming it, leaving no par
   fs::create_directories(dir / "out");
   std::vector<fs::path> paths;
   for (int i = 0; i < 5; ++i) {
-    paths.push_back(dir / ("l" + std::to_string(i) + ".png"));
+    paths.push_back(dir / fmt::format("l{}.png", i));
     io::write_image(paths.back(), random_image(i == 3 ? 9 : 8, 6, 3, i));
   }
   StageIO io;
