@@ -60,8 +60,7 @@ void add_voronoi_relighting(NodeBuilder& b, Plan& plan, const manifest::Pipeline
     b.publish(cells, "preview", "cells/" + e + ".png");
     if (object_frames_wanted(pipeline, capture)) {
       const NodeHandle r = b.add("relight", "relight/" + e, relight_params(pipeline), relight, loc);
-      add_truth_nodes(b, pipeline, capture, e, cells.out("envmap"), w, r.out("relit"),
-                      truth_scale);
+      add_truth_nodes(b, pipeline, capture, e, env.value, r.out("relit"), truth_scale);
     }
   }
 }
