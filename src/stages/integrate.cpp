@@ -1,7 +1,9 @@
 #include "stages/integrate.h"
 
 #include <cassert>
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <map>
 
 #include "base/error.h"
@@ -24,7 +26,14 @@ using artifacts::write_weights;
 namespace {
 
 /// Per-pixel factor of the integration kind for pixels sampled at offset u_offset, each
-/// relative to the light of its cell.
+/// relative to the light of its cell. The Gaussians keep the env map's energy (issue 14): in
+/// each cell the kernel is a weighting of the cell's radiance, so it is scaled to
+///   f(p) = G(p) * Omega_cell / sum_{q in cell} G(q) dOmega(q),
+/// and a constant map integrates to exactly the cell's solid angle, as with point integration,
+/// whatever sigma or variance (the thesis's 1 / (2 pi var) and a peak below 1 cancel). G is
+/// taken relative to its largest value in the cell (a log-space shift), so a kernel far
+/// narrower than a pixel never underflows to an all-zero cell: it tends to the radiance of the
+/// pixel nearest the light times the cell's solid angle.
 std::vector<float> pixel_factors(const CellMap& cells, const LightSet& lights, double u_offset,
                                  const IntegrateOptions& o) {
   const int w = cells.width, h = cells.height;
@@ -34,8 +43,10 @@ std::vector<float> pixel_factors(const CellMap& cells, const LightSet& lights, d
   for (const auto& d : lights.directions)
     centre.push_back(math::latlong_coord_from_direction(d, w, h));
   const double inv_two_var = 1.0 / (2.0 * o.pixel_variance);
-  const double norm = 1.0 / (2.0 * math::kPi * o.pixel_variance);
   const double inv_sigma2 = 1.0 / (o.angular_sigma * o.angular_sigma);
+  // log G per pixel (the exponent), and its maximum per cell.
+  std::vector<double> log_g(cells.cell.size());
+  std::vector<double> peak(lights.directions.size(), -std::numeric_limits<double>::infinity());
   for (int j = 0; j < h; ++j) {
     for (int i = 0; i < w; ++i) {
       const std::size_t q = static_cast<std::size_t>(j) * w + i;
@@ -44,13 +55,29 @@ std::vector<float> pixel_factors(const CellMap& cells, const LightSet& lights, d
       if (o.kind == IntegrationKind::gaussian_pixel) {
         double dx = std::remainder(u - centre[cell].u, static_cast<double>(w));
         double dy = v - centre[cell].v;
-        f[q] = static_cast<float>(norm * std::exp(-(dx * dx + dy * dy) * inv_two_var));
+        log_g[q] = -(dx * dx + dy * dy) * inv_two_var;
       } else {
         math::Vec3 d = math::direction_from_latlong_coord({u, v}, w, h);
         double c = math::dot(d, lights.directions[cell]);
-        f[q] = static_cast<float>(std::exp((c - 1.0) * inv_sigma2));
+        log_g[q] = (c - 1.0) * inv_sigma2;
       }
+      peak[static_cast<std::size_t>(cell)] = std::max(peak[static_cast<std::size_t>(cell)], log_g[q]);
     }
+  }
+  const auto row_sr = math::latlong_row_solid_angles(w, h);
+  std::vector<double> cell_sr(lights.directions.size(), 0.0), kernel_sr(cell_sr.size(), 0.0);
+  std::vector<double> g(cells.cell.size());
+  for (int j = 0; j < h; ++j)
+    for (int i = 0; i < w; ++i) {
+      const std::size_t q = static_cast<std::size_t>(j) * w + i;
+      const auto cell = static_cast<std::size_t>(cells.cell[q]);
+      g[q] = std::exp(log_g[q] - peak[cell]);
+      cell_sr[cell] += row_sr[static_cast<std::size_t>(j)];
+      kernel_sr[cell] += g[q] * row_sr[static_cast<std::size_t>(j)];
+    }
+  for (std::size_t q = 0; q < f.size(); ++q) {
+    const auto cell = static_cast<std::size_t>(cells.cell[q]);
+    f[q] = static_cast<float>(kernel_sr[cell] > 0.0 ? g[q] * cell_sr[cell] / kernel_sr[cell] : 1.0);
   }
   return f;
 }

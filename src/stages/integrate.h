@@ -28,12 +28,15 @@ namespace relight::stages {
 /// How a cell's pixels are weighted.
 enum class IntegrationKind {
   point,             ///< eq. 4.3-4.5: every pixel of the cell counts fully (Masselus et al.)
-  gaussian_pixel,    ///< eq. 4.6-4.8: times the thesis's 2-d Gaussian in map pixels around the
-                     ///< light's pixel, G = exp(-(dx^2 + dy^2) / 2 var) / (2 pi var), dx wrapped
-                     ///< around the seam; `pixel_variance` in (working-resolution pixels)^2
-  gaussian_angular,  ///< times exp((cos(angle to the light) - 1) / sigma^2): a Gaussian of
-                     ///< width ~sigma radians on the sphere, peak 1, right at seam and poles
+  gaussian_pixel,    ///< eq. 4.6-4.8: the thesis's 2-d Gaussian in map pixels around the
+                     ///< light's pixel, exp(-(dx^2 + dy^2) / 2 var), dx wrapped around the seam;
+                     ///< `pixel_variance` in (working-resolution pixels)^2
+  gaussian_angular,  ///< exp((cos(angle to the light) - 1) / sigma^2): a Gaussian of width
+                     ///< ~sigma radians on the sphere, right at seam and poles
 };
+// Both Gaussians weight the radiance inside each cell and keep its energy: per cell the kernel
+// is scaled so that its solid-angle integral is the cell's solid angle (a constant map gives
+// the point weights, at any width; relit frames keep the right brightness with normalise none).
 
 /// How the lights' intensities enter the weights.
 enum class IntensityUse {

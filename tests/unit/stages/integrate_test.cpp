@@ -113,8 +113,6 @@ TEST_CASE("integrate: a Gaussian of huge variance approaches point integration")
   for (double variance : {30.0, 3000.0, 3e7}) {
     o.pixel_variance = variance;
     Weights g = integrate_weights(env, lights, {0.0, 30.0}, o);
-    // The pixel Gaussian carries 1 / (2 pi var): compare after the thesis normalisation.
-    for (auto& v : g.w) v *= 2.0 * math::kPi * variance;
     double diff = max_relative_difference(g, point);
     CHECK(diff < previous);
     previous = diff;
@@ -123,23 +121,57 @@ TEST_CASE("integrate: a Gaussian of huge variance approaches point integration")
   o.kind = IntegrationKind::gaussian_angular;
   o.angular_sigma = 1e3;
   CHECK(max_relative_difference(integrate_weights(env, lights, {0.0, 30.0}, o), point) < 1e-5);
-  o.angular_sigma = 0.1;  // a narrow one really differs
-  CHECK(max_relative_difference(integrate_weights(env, lights, {0.0, 30.0}, o), point) > 0.3);
+  o.angular_sigma = 0.1;  // a narrow one really weights the cells' radiance differently
+  CHECK(max_relative_difference(integrate_weights(env, lights, {0.0, 30.0}, o), point) > 0.05);
 }
 
-TEST_CASE("integrate: the angular Gaussian is exact at the poles") {
-  // Lights at the poles: the cells are the two hemispheres, and the weight of a constant map
-  // is 2 pi sigma^2 (1 - exp(-1 / sigma^2)) in closed form.
+TEST_CASE("integrate: the Gaussians keep a constant map's energy, cell by cell, at any width") {
+  // Issue 14: gaussian_angular at 6 deg made frames 1.3-1.44x too dark and gaussian_pixel kept
+  // a 1 / (2 pi var) factor (1900x at variance 300). A constant map must integrate to the
+  // point weights (each cell's solid angle) whatever the kernel: tiny and huge widths, lights
+  // at the poles, on the seam and between pixels.
+  std::vector<math::Vec3> dirs = ls_test::fibonacci_directions(12, 0.3);
+  dirs[0] = {0, 1, 0};                                    // north pole
+  dirs[1] = {0, -1, 0};                                   // south pole
+  dirs[2] = {0, 0, -1};                                   // the seam (phi = +-pi)
+  dirs[3] = math::normalize(math::Vec3{0.01, 0.2, -1.0});  // next to the seam
+  auto lights = ls_test::light_set(dirs);
+  Image env(96, 48, 3, 3.0f);
+  const Weights point = integrate_weights(env, lights, {0.0, 7.5}, {});
+  for (double sigma_deg : {0.01, 1.0, 6.0, 12.0, 40.0, 180.0}) {
+    IntegrateOptions o;
+    o.kind = IntegrationKind::gaussian_angular;
+    o.angular_sigma = sigma_deg * math::kPi / 180.0;
+    const Weights g = integrate_weights(env, lights, {0.0, 7.5}, o);
+    CAPTURE(sigma_deg);
+    CHECK(max_relative_difference(g, point) < 1e-5);
+    CHECK(weight_sum(g, 1, 0) == doctest::Approx(3.0 * 4.0 * math::kPi).epsilon(1e-5));
+  }
+  for (double variance : {1e-4, 1.0, 300.0, 1e9}) {
+    IntegrateOptions o;
+    o.kind = IntegrationKind::gaussian_pixel;
+    o.pixel_variance = variance;
+    const Weights g = integrate_weights(env, lights, {0.0, 7.5}, o);
+    CAPTURE(variance);
+    CHECK(max_relative_difference(g, point) < 1e-5);
+    CHECK(weight_sum(g, 0, 2) == doctest::Approx(3.0 * 4.0 * math::kPi).epsilon(1e-5));
+  }
+}
+
+TEST_CASE("integrate: a tiny Gaussian takes the radiance at the light, times the cell") {
+  // Two lights at the poles: each cell is a hemisphere. A map bright only in the pixels next
+  // to the north pole: a kernel far below a pixel gives the north cell that pixel's radiance
+  // times its whole solid angle (2 pi), never 0 or NaN.
   auto lights = ls_test::light_set({{0, 1, 0}, {0, -1, 0}});
-  Image env(256, 128, 3, 1.0f);
+  Image env(64, 32, 3, 1.0f);
+  for (int i = 0; i < 64; ++i)
+    for (int c = 0; c < 3; ++c) env.at(i, 0, c) = 5.0f;
   IntegrateOptions o;
   o.kind = IntegrationKind::gaussian_angular;
-  o.angular_sigma = 0.4;
-  Weights w = integrate_weights(env, lights, {0.0, 13.0}, o);
-  const double s2 = 0.16;
-  const double expected = 2 * math::kPi * s2 * (1 - std::exp(-1 / s2));
-  for (int k = 0; k < 2; ++k)
-    for (int i = 0; i < 2; ++i) CHECK(w.at(k, i, 0) == doctest::Approx(expected).epsilon(2e-3));
+  o.angular_sigma = 1e-6;
+  const Weights w = integrate_weights(env, lights, {0.0}, o);
+  CHECK(w.at(0, 0, 0) == doctest::Approx(5.0 * 2.0 * math::kPi).epsilon(1e-5));
+  CHECK(w.at(0, 1, 0) == doctest::Approx(2.0 * math::kPi).epsilon(1e-5));
 }
 
 TEST_CASE("integrate: both Gaussians treat a light on the seam like one facing the camera") {
