@@ -1,8 +1,8 @@
 // The office-room planner (thesis chapter 5): turns an office-room capture and an office_room
 // pipeline into the stage graph
 //
-//   hdr/<c> ──┬─ colour/<c> (tinted) ─┬─ sub/<c>/object ───────────── stack ── relight/<env> ─
-//   frames probe/<c> ┘ (merge, unwrap)      └─ sub/<c>/probe ─┬─ lights ── cells/<env> ─┐       │
+//   hdr/<c> ──┬─ sub/<c>/object ─┬─ colour/<c> (tinted) ─┬─ stack ── relight/<env> ─
+//   probe/<c> ┘ (merge, unwrap)  └─ sub/<c>/probe ───────┴─ lights ── cells/<env> ─┐       │
 //                                                      └──────────── basis/<env> ── optimise/<env>
 //
 // plus, for synthetic captures with ground_truth, truth/<env> (the analytic scene times synth's
@@ -61,7 +61,9 @@ const manifest::ColourPatch& colour_patch(const PipelineManifest& pipeline,
        capture.file.string());
 }
 
-/// Colour scaling of tinted conditions from the wall patch (5.4.2).
+/// Colour scaling of tinted conditions from the wall patch (5.4.2): `reference` and each
+/// condition's object are the subtracted images (direct light only), so the factors compare the
+/// tinted light with the reference's, not with the dark room's indirect light in both.
 void add_colour_scaling(NodeBuilder& b, const PipelineManifest& pipeline,
                         const CaptureManifest& capture, const core::InputRef& reference,
                         std::vector<ConditionImages>& conds) {
@@ -130,9 +132,13 @@ Plan plan_office_room(const PipelineManifest& pipeline, const CaptureManifest& c
     conds.push_back(pc);
   }
 
-  // 2. Colour scaling of tinted conditions; 3. overlap and indirect-light removal after it.
-  add_colour_scaling(b, pipeline, capture, *ref_radiance, conds);
+  // 2. Overlap and indirect-light removal; 3. colour scaling of tinted conditions after it,
+  // measured on the subtracted images: alpha (T - D) scales only the tinted light, where
+  // alpha (T) - D would leak (alpha - 1) D of indirect light into the condition (issue 14).
   add_subtraction(b, "", pipeline, dark, conds);
+  for (const ConditionImages& pc : conds)
+    if (pc.c == ref) ref_radiance = pc.object;
+  add_colour_scaling(b, pipeline, capture, *ref_radiance, conds);
 
   if (!any_probe || pipeline.render.envmaps.empty()) {
     plan.decisions["relight"] = {

@@ -135,7 +135,7 @@ constexpr ParamDecl kFramesParams[] = {
 };
 }  // namespace
 
-RELIGHT_STAGE_KIND(frames) = {"frames",      1,         kFramesInputs, kFramesOutputs,
+RELIGHT_STAGE_KIND(frames) = {"frames",      2,         kFramesInputs, kFramesOutputs,
                               kFramesParams, run_frames};
 
 void run_frames(const StageIO& io) {
@@ -162,8 +162,29 @@ void run_frames(const StageIO& io) {
   const int sheet_tiles = std::min(n, 36);
   io::WriteOptions wo;
   wo.exr_pixel = half ? io::ExrPixelType::half : io::ExrPixelType::float32;
+  // The relit frames may hold negative values (signed subtraction, issue 14): the outputs, and
+  // only they, are clamped at 0, and how much is said in clamped.json.
+  std::size_t negative = 0, values = 0;
+  double negative_sum = 0.0, total_sum = 0.0;
+  nlohmann::json per_frame = nlohmann::json::array();
   for (int k = 0; k < n; ++k) {
-    const Image img = io::read_image(in.files[k]);
+    Image img = io::read_image(in.files[k]);
+    std::size_t frame_negative = 0;
+    const std::size_t ch = static_cast<std::size_t>(img.channels);
+    const std::size_t colour = ch == 4 ? 3 : ch;
+    for (std::size_t q = 0; q < img.pixel_count(); ++q)
+      for (std::size_t c = 0; c < colour; ++c) {
+        float& v = img.data[q * ch + c];
+        total_sum += std::abs(v);
+        ++values;
+        if (v < 0.0f) {
+          ++frame_negative;
+          negative_sum -= v;
+          v = 0.0f;
+        }
+      }
+    negative += frame_negative;
+    per_frame.push_back(frame_negative);
     io::write_image(dir / frame_file_name(k, ".exr"), img, wo);
     if (png || make_video) io::write_display_png(png_dir / frame_file_name(k, ".png"), img, stops);
     // Evenly spaced frames for the sheet: frame k is tile t when k = floor(t n / tiles).
@@ -181,6 +202,13 @@ void run_frames(const StageIO& io) {
     if (!png) std::filesystem::remove_all(png_dir);
   }
   write_frame_set_index(dir, in.angles_deg);
+  const nlohmann::json clamped = {
+      {"clamped_values", negative},
+      {"clamped_fraction", values > 0 ? static_cast<double>(negative) / values : 0.0},
+      {"clamped_energy_fraction", total_sum > 0.0 ? negative_sum / total_sum : 0.0},
+      {"clamped_values_per_frame", per_frame},
+      {"what", "negative colour values of the relit frames set to 0 in these outputs"}};
+  write_file_atomic(dir / "clamped.json", clamped.dump(1) + "\n");
 }
 
 }  // namespace relight::stages

@@ -16,7 +16,8 @@ double SubtractResult::clamped_fraction() const {
   return total > 0.0 ? clamped_sum / total : 0.0;
 }
 
-SubtractResult subtract_images(const Image& minuend, std::span<const Image* const> subtrahends) {
+SubtractResult subtract_images(const Image& minuend, std::span<const Image* const> subtrahends,
+                               bool clamp_negative) {
   for (std::size_t k = 0; k < subtrahends.size(); ++k) {
     const Image& s = *subtrahends[k];
     if (!s.same_size(minuend) || s.channels != minuend.channels)
@@ -36,9 +37,10 @@ SubtractResult subtract_images(const Image& minuend, std::span<const Image* cons
       if (v < 0.0) {
         ++r.clamped_values;
         r.clamped_sum -= v;
-        v = 0.0;
+        if (clamp_negative) v = 0.0;
+      } else {
+        r.kept_sum += v;
       }
-      r.kept_sum += v;
       r.difference.data[i] = static_cast<float>(v);
     }
   return r;
@@ -68,18 +70,20 @@ constexpr ParamDecl kSubtractParams[] = {
      .planner = true},
     {.name = "clamp_negative",
      .type = ParamType::boolean,
-     .default_json = R"(true)",
+     .default_json = R"(false)",
      .user = true,
-     .doc = "Clamp negative results to 0; the subtraction always clamps.",
+     .doc = "Clamp negative differences to 0 here (false, the default: they stay signed through "
+            "the lighting basis and relighting, and only the output frames are clamped).",
      .planner = true},
 };
 }  // namespace
 
-RELIGHT_STAGE_KIND(subtract) = {"subtract",      1,           kSubtractInputs, kSubtractOutputs,
+RELIGHT_STAGE_KIND(subtract) = {"subtract",      2,           kSubtractInputs, kSubtractOutputs,
                                 kSubtractParams, run_subtract};
 
 void run_subtract(const StageIO& io) {
   ParamReader p(relight_stage_kind_subtract, io.params);
+  const bool clamp_negative = p.boolean("clamp_negative");
   p.finish();
   const Image minuend = io::read_image(io.input("minuend"));
   std::vector<Image> subs;
@@ -87,10 +91,11 @@ void run_subtract(const StageIO& io) {
   if (subs.empty()) fail("subtract: the 'subtrahends' input is empty; expected one or more images");
   std::vector<const Image*> ptrs;
   for (const auto& s : subs) ptrs.push_back(&s);
-  const SubtractResult r = subtract_images(minuend, ptrs);
+  const SubtractResult r = subtract_images(minuend, ptrs, clamp_negative);
   io::write_image(io.output("difference.exr"), r.difference);
-  const nlohmann::json table = {{"clamped_values", r.clamped_values},
-                                {"clamped_fraction", r.clamped_fraction()}};
+  const nlohmann::json table = {{"negative_values", r.clamped_values},
+                                {"negative_fraction", r.clamped_fraction()},
+                                {"clamped", clamp_negative}};
   write_file_atomic(io.output("subtract.json"), table.dump(2) + "\n");
 }
 

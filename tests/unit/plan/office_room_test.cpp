@@ -59,9 +59,15 @@ TEST_CASE("office_room planner: per-condition processing and the basis per env m
     const auto& c = capture.conditions[k];
     const std::string id = c.id.value;
     const bool sub = c.overlap_of || c.role.value != manifest::Role::dark_room;
-    const std::string expect =
-        sub ? "sub/" + id + "/object" : (c.tinted.value ? "colour/" + id : "hdr/" + id);
-    CHECK(stack_in[k] == expect);
+    const std::string processed = sub ? "sub/" + id + "/object" : "hdr/" + id;
+    CHECK(stack_in[k] == (c.tinted.value ? "colour/" + id : processed));
+    // Colour scaling comes after subtraction (issue 14): it scales the tinted direct light,
+    // measured on the processed image, not the dark room's indirect light in it.
+    if (c.tinted.value) {
+      CHECK(feeders(p, "colour/" + id, "tinted") == std::vector<std::string>{processed});
+      CHECK(feeders(p, "colour/" + id, "targets") ==
+            std::vector<std::string>{processed, "sub/" + id + "/probe"});
+    }
   }
   CHECK(feeders(p, "basis/a", "probes").size() == n);
   CHECK(feeders(p, "relight/a", "weights") == std::vector<std::string>{"basis/a"});
@@ -69,7 +75,7 @@ TEST_CASE("office_room planner: per-condition processing and the basis per env m
   CHECK(feeders(p, "background/a", "envmap") == std::vector<std::string>{"basis/a"});
   const std::string ref = capture.reference()->id.value;
   for (const auto& id : ids_of_kind(p, "colour_scale"))
-    CHECK(feeders(p, id, "reference") == std::vector<std::string>{"hdr/" + ref});
+    CHECK(feeders(p, id, "reference") == std::vector<std::string>{"sub/" + ref + "/object"});
 }
 
 TEST_CASE("office_room planner: optimise when listed, and what a param change reruns") {
