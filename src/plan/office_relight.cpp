@@ -217,6 +217,8 @@ void plan_office_relighting(NodeBuilder& b, Plan& plan, const PipelineManifest& 
     const std::string loc = env.loc.str();
     json bp = working_resolution(pipeline);
     bp["conditions"] = static_cast<int>(in.conditions.size());
+    bp["condition_ids"] = json::array();
+    for (const Condition* c : in.conditions) bp["condition_ids"].push_back(c->id.value);
     bp["dark_index"] = in.dark_index;
     bp["rotations_deg"] = rotations_deg(pipeline);
     for (const auto& [k, v] : basis_user.items()) bp[k] = v;

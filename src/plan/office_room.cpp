@@ -66,12 +66,14 @@ const manifest::ColourPatch& colour_patch(const PipelineManifest& pipeline,
 /// tinted light with the reference's, not with the dark room's indirect light in both.
 void add_colour_scaling(NodeBuilder& b, const PipelineManifest& pipeline,
                         const CaptureManifest& capture, const core::InputRef& reference,
+                        const std::vector<ConditionImages>& before,
                         std::vector<ConditionImages>& conds) {
   const json statistic = user_param(pipeline, "colour_scale", "statistic", "mean");
   if (statistic != "mean")
     fail("{}: colour_scale.statistic '{}' is not supported; the patch mean (eq. 5.1-5.3) is",
          where(pipeline, "colour_scale"), statistic.get<std::string>());
-  for (ConditionImages& pc : conds) {
+  for (std::size_t k = 0; k < conds.size(); ++k) {
+    ConditionImages& pc = conds[k];
     if (!pc.c->tinted.value) continue;
     const auto& r = colour_patch(pipeline, capture, pc).rect.value;
     json p = section(pipeline, "colour_scale");
@@ -82,7 +84,10 @@ void add_colour_scaling(NodeBuilder& b, const PipelineManifest& pipeline,
     out.counts["scaled"] = static_cast<int>(targets.size());
     const NodeHandle n = b.add(
         "colour_scale", "colour/" + pc.c->id.value, p,
-        {{"tinted", {pc.object}}, {"reference", {reference}}, {"targets", targets}},
+        {{"tinted", {pc.object}},
+         {"reference", {reference}},
+         {"targets", targets},
+         {"tinted_before", {before[k].object}}},
         pc.c->tinted.loc.str(), out);
     pc.object = n.out("scaled", 0);
     if (pc.probe) pc.probe = n.out("scaled", 1);
@@ -135,10 +140,11 @@ Plan plan_office_room(const PipelineManifest& pipeline, const CaptureManifest& c
   // 2. Overlap and indirect-light removal; 3. colour scaling of tinted conditions after it,
   // measured on the subtracted images: alpha (T - D) scales only the tinted light, where
   // alpha (T) - D would leak (alpha - 1) D of indirect light into the condition (issue 14).
+  const std::vector<ConditionImages> merged = conds;
   add_subtraction(b, "", pipeline, dark, conds);
   for (const ConditionImages& pc : conds)
     if (pc.c == ref) ref_radiance = pc.object;
-  add_colour_scaling(b, pipeline, capture, *ref_radiance, conds);
+  add_colour_scaling(b, pipeline, capture, *ref_radiance, merged, conds);
 
   if (!any_probe || pipeline.render.envmaps.empty()) {
     plan.decisions["relight"] = {

@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <cmath>
+#include <cstdio>
 #include <nlohmann/json.hpp>
 
 #include "base/error.h"
@@ -66,6 +67,7 @@ constexpr SlotDecl kColourScaleInputs[] = {
     {"tinted", Arity::one, ArtifactType::image},
     {"reference", Arity::one, ArtifactType::image},
     {"targets", Arity::many, ArtifactType::image},
+    {"tinted_before", Arity::optional, ArtifactType::image},
 };
 constexpr OutputDecl kColourScaleOutputs[] = {
     {"scaled", "scaled_{}.exr", ArtifactType::image, false, true},
@@ -88,16 +90,26 @@ constexpr ParamDecl kColourScaleParams[] = {
      .doc = "How a patch's pixels are summarised: mean (what the stage computes: eq. 5.1-5.3; the "
             "planner refuses median).",
      .planner = true},
+    {.name = "min_direct",
+     .type = ParamType::number,
+     .default_json = "0.02",
+     .lo = 0.0,
+     .hi = 1.0,
+     .user = true,
+     .doc = "With tinted_before: the least share of the patch's light (per channel) that must be "
+            "the condition's own direct light for the colour to be measured; below it the "
+            "factors are 1 and colour_scale.json says why."},
 };
 }  // namespace
 
-RELIGHT_STAGE_KIND(colour_scale) = {"colour_scale",     1,
+RELIGHT_STAGE_KIND(colour_scale) = {"colour_scale",     2,
                                     kColourScaleInputs, kColourScaleOutputs,
                                     kColourScaleParams, run_colour_scale};
 
 void run_colour_scale(const StageIO& io) {
   ParamReader p(relight_stage_kind_colour_scale, io.params);
   const nlohmann::json& rect = p.raw("rect");
+  const double min_direct = p.number("min_direct");
   p.finish();
   if (!rect.is_array() || rect.size() != 4)
     fail("colour_scale: 'rect' must be [x, y, w, h] in pixels, found {}", rect.dump());
@@ -110,14 +122,40 @@ void run_colour_scale(const StageIO& io) {
   const Image tinted = io::read_image(io.input("tinted"));
   const Image reference = io::read_image(io.input("reference"));
   const auto tm = patch_mean(tinted, r), rm = patch_mean(reference, r);
-  const auto alpha = colour_scale_factors(rm, tm);
+  nlohmann::json table = {{"reference_mean", rm}, {"tinted_mean", tm}};
+  // The images are the subtracted ones (direct light only). When the condition's own light
+  // does not reach the patch (what is left is noise around 0), its colour cannot be measured
+  // there: the factors stay 1 (in probe units, the default, the weights cancel a per-channel
+  // scale of image and probe alike), and the report says so.
+  bool measurable = true;
+  if (!io.input_list("tinted_before").empty()) {
+    const auto before = patch_mean(io::read_image(io.input("tinted_before")), r);
+    table["tinted_before_mean"] = before;
+    for (int c = 0; c < 3; ++c) {
+      const auto cc = static_cast<std::size_t>(c);
+      if (!(tm[cc] > min_direct * std::abs(before[cc]))) measurable = false;
+    }
+  }
+  std::array<double, 3> alpha{1.0, 1.0, 1.0};
+  if (measurable) {
+    alpha = colour_scale_factors(rm, tm);
+  } else {
+    table["unmeasured"] = fmt::format(
+        "the condition's direct light holds less than {} of the wall patch's light in some "
+        "channel (patch mean after subtraction {:.3g} {:.3g} {:.3g}, before {:.3g} {:.3g} "
+        "{:.3g}): its colour cannot be measured there, factors 1",
+        min_direct, tm[0], tm[1], tm[2], table["tinted_before_mean"][0].get<double>(),
+        table["tinted_before_mean"][1].get<double>(), table["tinted_before_mean"][2].get<double>());
+    std::fprintf(stderr, "warning: colour_scale: %s\n",
+                 table["unmeasured"].get<std::string>().c_str());
+  }
+  table["factors"] = alpha;
   const auto& targets = io.input_list("targets");
   for (std::size_t k = 0; k < targets.size(); ++k) {
     Image im = io::read_image(targets[k]);
     scale_channels(im, alpha);
     io::write_image(io.output(fmt::format("scaled_{}.exr", k)), im);
   }
-  const nlohmann::json table = {{"factors", alpha}, {"reference_mean", rm}, {"tinted_mean", tm}};
   write_file_atomic(io.output("colour_scale.json"), table.dump(2) + "\n");
 }
 

@@ -2,10 +2,14 @@
 
 #include <fmt/format.h>
 
+#include <cstdio>
+
 #include <algorithm>
 #include <cmath>
 #include <nlohmann/json.hpp>
+#include <map>
 #include <numeric>
+#include <utility>
 
 #include "artifacts/cells.h"
 #include "artifacts/light_owners.h"
@@ -73,6 +77,40 @@ void remove_overlap(std::vector<std::uint8_t>& mask_k, std::vector<std::uint8_t>
     else
       mask_k[q] = 0;
   }
+}
+
+std::vector<MaskOverlap> make_disjoint(std::vector<std::vector<std::uint8_t>>& masks,
+                                       const std::vector<Image>& probes, int skip) {
+  const std::size_t n = masks.size();
+  std::map<std::pair<int, int>, std::size_t> shared;
+  const bool by_probe = probes.size() == n;
+  auto intensity = [&](std::size_t k, std::size_t q) {
+    const Image& im = probes[k];
+    const float* v = im.pixel(static_cast<int>(q % static_cast<std::size_t>(im.width)),
+                              static_cast<int>(q / static_cast<std::size_t>(im.width)));
+    return im.channels >= 3 ? (static_cast<double>(v[0]) + v[1] + v[2]) / 3.0
+                            : static_cast<double>(v[0]);
+  };
+  const std::size_t size = masks.empty() ? 0 : masks.front().size();
+  std::vector<std::size_t> members;
+  for (std::size_t q = 0; q < size; ++q) {
+    members.clear();
+    for (std::size_t k = 0; k < n; ++k)
+      if (static_cast<int>(k) != skip && masks[k].size() == size && masks[k][q]) members.push_back(k);
+    if (members.size() < 2) continue;
+    std::size_t keep = members.front();
+    if (by_probe)
+      for (std::size_t k : members)
+        if (intensity(k, q) > intensity(keep, q)) keep = k;
+    for (std::size_t a = 0; a < members.size(); ++a)
+      for (std::size_t b = a + 1; b < members.size(); ++b)
+        ++shared[{static_cast<int>(members[a]), static_cast<int>(members[b])}];
+    for (std::size_t k : members)
+      if (k != keep) masks[k][q] = 0;
+  }
+  std::vector<MaskOverlap> out;
+  for (const auto& [pair, pixels] : shared) out.push_back({pair.first, pair.second, pixels});
+  return out;
 }
 
 MaskBasis make_mask_basis(std::vector<std::vector<std::uint8_t>> masks, int width, int height,
@@ -259,6 +297,9 @@ constexpr ParamDecl kLightingBasisParams[] = {
     {.name = "overlaps",
      .type = ParamType::array,
      .doc = "[k, j] pairs: condition k is the overlap of condition j (planner)."},
+    {.name = "condition_ids",
+     .type = ParamType::array,
+     .doc = "Condition ids in condition order, for the messages (planner)."},
     {.name = "units",
      .type = ParamType::choice,
      .default_json = R"("probe")",
@@ -276,7 +317,7 @@ constexpr ParamDecl kLightingBasisParams[] = {
 };
 }  // namespace
 
-RELIGHT_STAGE_KIND(lighting_basis) = {"lighting_basis",     5,
+RELIGHT_STAGE_KIND(lighting_basis) = {"lighting_basis",     6,
                                       kLightingBasisInputs, kLightingBasisOutputs,
                                       kLightingBasisParams, run_lighting_basis};
 
@@ -341,7 +382,12 @@ void run_lighting_basis(const StageIO& io) {
   const nlohmann::json& mask_of = p.raw("mask_of");
   const nlohmann::json& overlaps = p.raw("overlaps");
   const bool probe_units = p.choice("units") == "probe";
+  const nlohmann::json& names_json = p.raw("condition_ids");
   p.finish();
+  std::vector<std::string> names;
+  if (names_json.is_array())
+    for (const auto& v : names_json)
+      names.push_back(v.is_string() ? v.get<std::string>() : v.dump());
   std::vector<double> angles = {0.0};
   if (!rot.is_null()) {
     if (!rot.is_array() || rot.empty())
@@ -432,6 +478,24 @@ void run_lighting_basis(const StageIO& io) {
                        probe_units ? probes[static_cast<std::size_t>(j)] : Image{});
       }
       info["overlaps"] = overlaps;
+    }
+    // Any other masks that share pixels (drawn by hand, or declared without overlap_of): each
+    // shared pixel goes to one condition, the brighter processed probe there (the lowest
+    // condition index without probes), so no light is counted twice; each pair is named.
+    const std::vector<MaskOverlap> shared =
+        make_disjoint(masks, probe_units ? probes : std::vector<Image>{}, residual ? dark_index : -1);
+    for (const MaskOverlap& o : shared) {
+      auto name = [&](int k) {
+        return k < static_cast<int>(names.size()) ? names[static_cast<std::size_t>(k)]
+                                                   : fmt::format("condition {}", k);
+      };
+      const std::string text = fmt::format(
+          "the masks of conditions '{}' and '{}' overlap in {} pixels of the {}x{} map: each "
+          "shared pixel went to one of them ({}), so no light is counted twice",
+          name(o.a), name(o.b), o.pixels, w, h,
+          probe_units ? "the brighter processed probe" : "the lower condition index");
+      info["warnings"].push_back(text);
+      std::fprintf(stderr, "warning: lighting_basis: %s\n", text.c_str());
     }
     basis = make_mask_basis(std::move(masks), w, h, residual ? dark_index : -1);
     info["source"] = "masks";

@@ -37,6 +37,19 @@ std::vector<std::uint8_t> residual_mask(const std::vector<std::vector<std::uint8
 void remove_overlap(std::vector<std::uint8_t>& mask_k, std::vector<std::uint8_t>& mask_j,
                     const Image& probe_k, const Image& probe_j);
 
+/// Two conditions whose masks shared pixels before make_disjoint.
+struct MaskOverlap {
+  int a = 0, b = 0;        ///< condition indices, a < b
+  std::size_t pixels = 0;  ///< pixels in both masks
+};
+
+/// Makes every mask but `skip` (the dark room that gets the residual, or -1) disjoint: a pixel
+/// in several masks goes to the condition whose processed probe (`probes`, one per mask, the
+/// masks' size, mean of RGB) is brightest there, or without probes (empty) to the lowest
+/// index. Returns each pair that shared pixels and how many, in index order.
+std::vector<MaskOverlap> make_disjoint(std::vector<std::vector<std::uint8_t>>& masks,
+                                       const std::vector<Image>& probes, int skip);
+
 /// Assembles a basis from per-condition memberships (each W x H). When `dark_index` is in
 /// range, that condition's mask is replaced by the residual of the others. Throws UserError
 /// when a membership has the wrong size.

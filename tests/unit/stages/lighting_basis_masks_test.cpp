@@ -257,6 +257,59 @@ StageIO stage_io(const fs::path& dir, const std::string& name, nlohmann::json pa
 
 }  // namespace
 
+TEST_CASE("masks of any two conditions that overlap are made disjoint, with a warning") {
+  // Issue 14: not only declared overlap_of pairs. Condition 0 (a lamp, columns 2-5) and
+  // condition 1 (a window, columns 6-9) were drawn with masks that share columns 4-7; the
+  // shared pixels go to the brighter processed probe, so each mask keeps its own light and a
+  // constant env map is never counted twice (the weights in envmap units sum to the sphere).
+  const fs::path dir = fresh_dir("any_overlap");
+  const Image p0 = filled(0.01f, 2, 0, 4, kH, {1.0f, 1.0f, 1.0f});
+  const Image p1 = filled(0.01f, 6, 0, 4, kH, {2.0f, 2.0f, 2.0f});
+  const Image p2(kW, kH, 3, 0.05f);
+  io::write_image(dir / "p0.exr", p0);
+  io::write_image(dir / "p1.exr", p1);
+  io::write_image(dir / "p2.exr", p2);
+  io::write_image(dir / "env.exr", Image(kW, kH, 3, 1.0f));
+  io::write_image(dir / "m0.png", mask_image(0, 0, 8, kH), {io::ExrPixelType::float32, 8});
+  io::write_image(dir / "m1.png", mask_image(4, 0, 8, kH), {io::ExrPixelType::float32, 8});
+  for (const std::string units : {"probe", "envmap"}) {
+    CAPTURE(units);
+    StageIO io = stage_io(dir, "basis_" + units,
+                          {{"conditions", 3},
+                           {"dark_index", 2},
+                           {"mask_of", {0, 1}},
+                           {"units", units},
+                           {"condition_ids", {"lamp", "window", "dark"}},
+                           {"rotations_deg", {0.0}}});
+    io.inputs["envmap"] = {dir / "env.exr"};
+    io.inputs["masks"] = {dir / "m0.png", dir / "m1.png"};
+    io.inputs["probes"] = {dir / "p0.exr", dir / "p1.exr", dir / "p2.exr"};
+    run_lighting_basis(io);
+    const auto info = nlohmann::json::parse(read_file_text(io.output_dir / "basis.json"));
+    const std::size_t total = static_cast<std::size_t>(kW) * kH;
+    CHECK(info["pixels"][0].get<std::size_t>() + info["pixels"][1].get<std::size_t>() +
+              info["pixels"][2].get<std::size_t>() ==
+          total);
+    REQUIRE(info["warnings"].size() == 1);
+    const std::string warning = info["warnings"][0];
+    CHECK(warning.find("'lamp' and 'window'") != std::string::npos);
+    CHECK(warning.find(std::to_string(4 * kH) + " pixels") != std::string::npos);
+    const MaskBasis b = read_masks(io.output_dir / "masks.rla");
+    if (units == "probe") {
+      // Columns 4-5 hold the lamp's light, 6-7 the window's: each keeps its own.
+      CHECK(b.in(0, 5, 3));
+      CHECK(!b.in(1, 5, 3));
+      CHECK(b.in(1, 6, 3));
+      CHECK(!b.in(0, 6, 3));
+    } else {
+      const Weights w = read_weights(io.output_dir / "weights.rla", io.output_dir / "weights.json");
+      double sum = 0.0;
+      for (int k = 0; k < 3; ++k) sum += w.at(0, k, 0);
+      CHECK(sum == doctest::Approx(4.0 * std::numbers::pi).epsilon(1e-6));
+    }
+  }
+}
+
 TEST_CASE("units probe: a weight is the env map's energy over the condition's probe energy") {
   const fs::path dir = fresh_dir("probe");
   // Condition 0 lit a block, condition 1 another, condition 2 is the dark room (uniform 0.1).
