@@ -7,7 +7,9 @@
 //  - accuracy: metrics_<env>.json of the truth evaluation (relative RMSE against the analytic
 //    scene, inside the object mask, over every rotation),
 //  - stability: the relative change of the relit object between the rotations 0 and 2 degrees
-//    (thesis figure 5.29), next to the true change,
+//    (thesis figure 5.29), next to the true change with the same per-frame factors the
+//    method's frames carry (frames.json "scale": its normalisation), so like is compared with
+//    like whatever --normalise,
 //  - time: the wall time of the method's own nodes (lights, cells, basis, optimise, relight)
 //    per env map.
 // Prints a markdown table and writes it as CSV.
@@ -58,6 +60,7 @@ struct OfficeBenchOptions {
   std::string csv = "office_accuracy.csv";
   std::vector<double> angles = {0.0, 2.0, 90.0, 180.0, 270.0};
   std::vector<std::string> methods;  // empty: all
+  std::string normalise = "max_channel_sum";
   bool noise = true;
   int jobs = 2;
 };
@@ -81,7 +84,12 @@ constexpr Method kMethods[] = {
     {"masks_original", "masks + original-space optimisation (irradiance of the probes' light)",
      "  find_lights: {method: masks, mask_set: auto}\n"
      "  optimise: {space: original, solver: nnls}\n"},
-    {"masks_original_thesis", "masks + original-space optimisation, eq. 5.12 as written",
+    {"masks_original_thesis_as_written",
+     "masks + eq. 5.12 as the thesis wrote it (eq. 5.9 weights, literal x_k)",
+     "  find_lights: {method: masks, mask_set: auto}\n"
+     "  lighting_basis: {units: envmap}\n"
+     "  optimise: {space: original, solver: nnls, objective: thesis, rescale: none}\n"},
+    {"masks_original_thesis", "masks + eq. 5.12 rescaled (x_k |M_k|, probe units)",
      "  find_lights: {method: masks, mask_set: auto}\n"
      "  optimise: {space: original, solver: nnls, objective: thesis}\n"},
     {"masks_original_radiance",
@@ -126,6 +134,12 @@ double relative_change(const Image& a, const Image& b, const Image& mask) {
       }
     }
   return den > 0.0 ? std::sqrt(num / den) : 0.0;
+}
+
+/// `im` times `f`.
+Image scaled(Image im, double f) {
+  for (float& v : im.data) v = static_cast<float>(v * f);
+  return im;
 }
 
 std::string yaml_path(const fs::path& p) { return json(fs::absolute(p).string()).dump(); }
@@ -216,6 +230,7 @@ struct Setup {
   std::vector<fs::path> envs;       ///< the env maps
   std::vector<std::string> names;   ///< their node-id names (as the planner names them)
   std::vector<double> true_change;  ///< the true relative change under 2 degrees, per env map
+  std::vector<Image> truth0, truth2;  ///< the unnormalised truth at 0 and 2 degrees, per env map
   Image mask;                       ///< the object mask
   std::size_t i0 = 0, i2 = 0;       ///< the frames of 0 and 2 degrees
 };
@@ -262,8 +277,9 @@ Setup make_setup(const OfficeBenchOptions& o, int width, int height, std::vector
     const Image map =
         math::resample_latlong(io::read_image(e), o.working_width, o.working_width / 2);
     const double a2 = 2.0 * math::kPi / 180.0;
-    st.true_change.push_back(
-        relative_change(truth.render(map, 0.0), truth.render(map, a2), st.mask));
+    st.truth0.push_back(truth.render(map, 0.0));
+    st.truth2.push_back(truth.render(map, a2));
+    st.true_change.push_back(relative_change(st.truth0.back(), st.truth2.back(), st.mask));
   }
   st.envs = std::move(envs);
   return st;
@@ -282,10 +298,10 @@ std::vector<Row> run_method(const BenchArgs& args, const OfficeBenchOptions& o, 
       "  hdr_merge: {{weighting: hat, domain: log}}\n  probe_unwrap: {{resolution: [{}, {}]}}\n"
       "{}  background: {{enabled: false}}\nrender:\n  envmaps: [{}]\n"
       "  working_resolution: [{}, {}]\n  rotations: [{}]\n  exposure_stops: 0\n"
-      "  normalise: max_channel_sum\noutputs: {{exr: float, png: false, video: no, "
+      "  normalise: {}\noutputs: {{exr: float, png: false, video: no, "
       "contact_sheet: false}}\n",
       m.name, o.working_width, o.working_width / 2, m.stages, env_list, o.working_width,
-      o.working_width / 2, angle_list);
+      o.working_width / 2, angle_list, o.normalise);
   write_file_atomic(pipe, y);
   std::fprintf(stderr, "bench office: %s ...\n", m.name);
   core::ExecutorOptions opt;
@@ -327,8 +343,15 @@ std::vector<Row> run_method(const BenchArgs& args, const OfficeBenchOptions& o, 
         opt.out_dir / "frames" / e / artifacts::frame_file_name(static_cast<int>(st.i0), ".exr");
     const fs::path f2 =
         opt.out_dir / "frames" / e / artifacts::frame_file_name(static_cast<int>(st.i2), ".exr");
-    if (fs::exists(f0) && fs::exists(f2))
+    if (fs::exists(f0) && fs::exists(f2)) {
       r.change = relative_change(io::read_image(f0), io::read_image(f2), st.mask);
+      // Like with like: the truth's change with the same per-frame factors the method's frames
+      // carry (normalise max_channel_sum divides each frame by its own weights' sum; none: 1).
+      const auto scale =
+          artifacts::read_frame_scales(opt.out_dir / "frames" / e, o.angles.size());
+      r.true_change = relative_change(scaled(st.truth0[k], scale[st.i0]),
+                                      scaled(st.truth2[k], scale[st.i2]), st.mask);
+    }
     rows.push_back(r);
   }
   return rows;
@@ -449,10 +472,15 @@ int office_bench(const BenchArgs& args) {
       ->capture_default_str();
   app.add_option("--methods", o.methods,
                  "Only these methods: voronoi_manual voronoi_importance voronoi_centroid masks "
-                 "masks_original masks_original_thesis masks_pca masks_pca_thesis "
+                 "masks_original masks_original_thesis_as_written masks_original_thesis masks_pca "
+                 "masks_pca_thesis "
                  "probes_original masks_thesis_units (default: all of them), "
                  "masks_original_radiance masks_original_sphere (only when named)");
   app.add_option("--csv", o.csv, "CSV file written")->capture_default_str();
+  app.add_option("--normalise", o.normalise,
+                 "render.normalise of every method: max_channel_sum or none (radiometric)")
+      ->check(CLI::IsMember({"max_channel_sum", "none"}))
+      ->capture_default_str();
   app.add_option("--work", o.work, "Keep the capture, pipelines, cache and outputs here");
   app.add_option("-j,--jobs", o.jobs, "Nodes run at once")->capture_default_str();
   app.add_flag(

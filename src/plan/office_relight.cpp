@@ -185,10 +185,18 @@ void plan_office_relighting(NodeBuilder& b, Plan& plan, const PipelineManifest& 
         "{}: office relighting needs one object image and one probe per condition ({} "
         "conditions, {} images, {} probes)",
         capture.file.string(), in.conditions.size(), in.objects.size(), in.probes.size());
-  // 4. The reflectance field: the processed object images, in condition order.
-  const NodeHandle stack = b.add("stack", "stack",
-                                 {{"linearise", "none"}, {"image_scale", in.image_scale}},
-                                 {{"images", in.objects}}, capture.file.string());
+  // 4. The reflectance field: the processed object images, in condition order (stages.stack:
+  // precision; the images are merged linear radiance, so linearise is none).
+  json sp = section(pipeline, "stack");
+  const json linearise = user_param(pipeline, "stack", "linearise", "none");
+  if (linearise != "none" && linearise != "auto")
+    fail("{}: stack.linearise '{}' does not apply to office rooms: the stack holds merged, linear "
+         "HDR images (give none or auto)",
+         where(pipeline, "stack"), linearise.get<std::string>());
+  sp["linearise"] = "none";
+  sp["image_scale"] = in.image_scale;
+  const NodeHandle stack =
+      b.add("stack", "stack", sp, {{"images", in.objects}}, capture.file.string());
 
   // 5. Lighting basis: Voronoi cells of found directions, or masks (one set, or two with auto).
   std::string method = user_param(pipeline, "find_lights", "method").get<std::string>();
@@ -211,6 +219,24 @@ void plan_office_relighting(NodeBuilder& b, Plan& plan, const PipelineManifest& 
   const json basis_user = section(pipeline, "lighting_basis");
   const std::string units = user_param(pipeline, "lighting_basis", "units").get<std::string>();
   const bool optimise = pipeline.stage("optimise") != nullptr;
+  // stages.integrate: point (eq. 5.7) or Gaussian (eq. 5.8) integration of the Voronoi cells.
+  std::string integration = user_param(pipeline, "integrate", "kind").get<std::string>();
+  if (integration == "gaussian") integration = "gaussian_angular";
+  const json sigma = user_param(pipeline, "integrate", "sigma");
+  if (!sigma.is_number())
+    fail("{}: integrate.sigma must be a number of degrees, found {}", where(pipeline, "integrate"),
+         sigma.dump());
+  const manifest::StageParams* integ = pipeline.stage("integrate");
+  if (integ != nullptr && integ->params.contains("intensities"))
+    fail("{}: integrate.intensities does not apply to office rooms (eq. 5.7 and 5.8 weigh the "
+         "conditions' cells without light intensities)",
+         integ->where("intensities").str());
+  if (integration != "point" && !lights)
+    fail(
+        "{}: integrate.kind '{}' weights Voronoi cells around their light (eq. 5.8), but this "
+        "basis is the capture's masks (eq. 5.9); use find_lights.method manual, importance or "
+        "energy, or integrate.kind point",
+        where(pipeline, "integrate"), integration);
   std::set<std::string> used;
   for (const auto& env : pipeline.render.envmaps) {
     const std::string e = env_name(env.value, used);
@@ -233,6 +259,11 @@ void plan_office_relighting(NodeBuilder& b, Plan& plan, const PipelineManifest& 
       slots = {{"envmap", {cells.out("envmap")}},
                {"cells", {cells.out("cells")}},
                {"lights", {lights->out("lights")}}};
+      bp["integration"] = integration;
+      if (integration == "gaussian_angular") bp["sigma"] = sigma;
+      if (integration == "gaussian_pixel")
+        bp["variance"] = user_param(pipeline, "integrate", "variance");
+      if (integration != "point") slots.push_back({"directions", {lights->out("directions")}});
     } else {
       if (user_param(pipeline, "subtract", "overlaps", true).get<bool>()) {
         const json pairs = overlap_pairs(in);

@@ -27,8 +27,8 @@ using namespace std::string_view_literals;
 constexpr std::string_view kLightStageUses[] = {"stack",      "integrate", "relight",
                                                 "background", "frames",    "evaluate"};
 constexpr std::string_view kOfficeRoomUses[] = {
-    "hdr_merge",      "colour_scale", "subtract", "probe_unwrap", "find_lights",
-    "lighting_basis", "optimise",     "relight",  "background",   "frames"};
+    "hdr_merge", "colour_scale", "subtract", "probe_unwrap", "find_lights", "lighting_basis",
+    "integrate", "stack",        "optimise", "relight",      "background",  "frames"};
 constexpr std::string_view kFreeFormUses[] = {"highlight_direction", "hdr_merge", "stack",
                                               "integrate",           "relight",   "background",
                                               "frames"};

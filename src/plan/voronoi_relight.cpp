@@ -22,8 +22,7 @@ json integrate_params(const manifest::PipelineManifest& pipeline,
   if (!sigma.is_null()) {
     if (!sigma.is_number())
       fail(
-          "{}: integrate.sigma must be a number of degrees for the {} pipeline (auto is for "
-          "office rooms), found {}",
+          "{}: integrate.sigma must be a number of degrees for the {} pipeline, found {}",
           where(pipeline, "integrate"), pipeline_name, sigma.dump());
   }
   return p;

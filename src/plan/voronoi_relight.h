@@ -17,8 +17,8 @@ namespace relight::plan {
 
 /// stages.integrate as the integrate and simulate stages take it (the schema's `gaussian` +
 /// `sigma` in degrees is the angular Gaussian; gaussian_pixel takes the thesis's pixel
-/// variance). Throws UserError naming the manifest line when sigma is not a number of degrees
-/// (`auto` is for office rooms); `pipeline_name` goes in that message.
+/// variance). Throws UserError naming the manifest line when sigma is not a number of degrees;
+/// `pipeline_name` goes in that message.
 nlohmann::json integrate_params(const manifest::PipelineManifest& pipeline,
                                 const std::string& pipeline_name);
 

@@ -99,7 +99,7 @@ constexpr ParamDecl kBackgroundParams[] = {
 }  // namespace
 
 RELIGHT_STAGE_KIND(background) = {
-    "background", 2, kBackgroundInputs, kBackgroundOutputs, kBackgroundParams, run_background};
+    "background", 3, kBackgroundInputs, kBackgroundOutputs, kBackgroundParams, run_background};
 
 void run_background(const StageIO& io) {
   ParamReader p(relight_stage_kind_background, io.params);
@@ -130,7 +130,7 @@ void run_background(const StageIO& io) {
     io.report(static_cast<double>(k + 1) / in.files.size(),
               fmt::format("frame {}/{}", k + 1, in.files.size()));
   }
-  write_frame_set_index(dir, in.angles_deg);
+  write_frame_set_index(dir, in.angles_deg, scale);  // the scales pass through
 }
 
 }  // namespace relight::stages

@@ -201,7 +201,10 @@ void run_frames(const StageIO& io) {
     encode_video((png_dir / "%04d.png").string(), dir / "rotation.mp4", fps);
     if (!png) std::filesystem::remove_all(png_dir);
   }
-  write_frame_set_index(dir, in.angles_deg);
+  // Each frame's scale (the relit set's normalisation x exposure) passes through, so a reader
+  // of the frames can compare them with unnormalised truth (bench office's change at 2 deg).
+  write_frame_set_index(dir, in.angles_deg,
+                        artifacts::read_frame_scales(io.input("frames"), in.files.size()));
   const nlohmann::json clamped = {
       {"clamped_values", negative},
       {"clamped_fraction", values > 0 ? static_cast<double>(negative) / values : 0.0},

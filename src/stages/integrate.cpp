@@ -25,6 +25,48 @@ using artifacts::write_weights;
 
 namespace {
 
+void apply_intensities(Weights& wt, const LightSet& lights, IntensityUse use) {
+  if (use == IntensityUse::ignore) return;
+  for (int k = 0; k < wt.rotations; ++k)
+    for (int i = 0; i < wt.lights; ++i)
+      for (int c = 0; c < 3; ++c) {
+        double& v = wt.w[(static_cast<std::size_t>(k) * wt.lights + i) * 3 + c];
+        v = use == IntensityUse::divide ? v / lights.intensities[i][c]
+                                        : v * lights.intensities[i][c];
+      }
+}
+
+/// Adds the map over cells shifted by `shift` columns into rotation k's weights.
+void accumulate(const Image& env, const CellMap& cells, const std::vector<float>& factor,
+                const std::vector<double>& row_sr, int shift, double* wk) {
+  const int w = env.width;
+  for (int j = 0; j < env.height; ++j) {
+    const float* row = env.pixel(0, j);
+    const std::size_t base = static_cast<std::size_t>(j) * w;
+    for (int i = 0; i < w; ++i) {
+      int q = i + shift;
+      if (q >= w) q -= w;
+      const std::size_t qq = base + static_cast<std::size_t>(q);
+      const double s = row_sr[j] * factor[qq];
+      double* dst = wk + static_cast<std::size_t>(cells.cell[qq]) * 3;
+      dst[0] += s * row[i * 3 + 0];
+      dst[1] += s * row[i * 3 + 1];
+      dst[2] += s * row[i * 3 + 2];
+    }
+  }
+}
+
+Weights empty_weights(const LightSet& lights, const std::vector<double>& angles_deg) {
+  Weights wt;
+  wt.rotations = static_cast<int>(angles_deg.size());
+  wt.lights = static_cast<int>(lights.directions.size());
+  wt.angles_deg = angles_deg;
+  wt.w.assign(static_cast<std::size_t>(wt.rotations) * wt.lights * 3, 0.0);
+  return wt;
+}
+
+}  // namespace
+
 /// Per-pixel factor of the integration kind for pixels sampled at offset u_offset, each
 /// relative to the light of its cell. The Gaussians keep the env map's energy (issue 14): in
 /// each cell the kernel is a weighting of the cell's radiance, so it is scaled to
@@ -34,7 +76,7 @@ namespace {
 /// taken relative to its largest value in the cell (a log-space shift), so a kernel far
 /// narrower than a pixel never underflows to an all-zero cell: it tends to the radiance of the
 /// pixel nearest the light times the cell's solid angle.
-std::vector<float> pixel_factors(const CellMap& cells, const LightSet& lights, double u_offset,
+std::vector<float> kernel_factors(const CellMap& cells, const LightSet& lights, double u_offset,
                                  const IntegrateOptions& o) {
   const int w = cells.width, h = cells.height;
   std::vector<float> f(cells.cell.size(), 1.0f);
@@ -82,48 +124,6 @@ std::vector<float> pixel_factors(const CellMap& cells, const LightSet& lights, d
   return f;
 }
 
-void apply_intensities(Weights& wt, const LightSet& lights, IntensityUse use) {
-  if (use == IntensityUse::ignore) return;
-  for (int k = 0; k < wt.rotations; ++k)
-    for (int i = 0; i < wt.lights; ++i)
-      for (int c = 0; c < 3; ++c) {
-        double& v = wt.w[(static_cast<std::size_t>(k) * wt.lights + i) * 3 + c];
-        v = use == IntensityUse::divide ? v / lights.intensities[i][c]
-                                        : v * lights.intensities[i][c];
-      }
-}
-
-/// Adds the map over cells shifted by `shift` columns into rotation k's weights.
-void accumulate(const Image& env, const CellMap& cells, const std::vector<float>& factor,
-                const std::vector<double>& row_sr, int shift, double* wk) {
-  const int w = env.width;
-  for (int j = 0; j < env.height; ++j) {
-    const float* row = env.pixel(0, j);
-    const std::size_t base = static_cast<std::size_t>(j) * w;
-    for (int i = 0; i < w; ++i) {
-      int q = i + shift;
-      if (q >= w) q -= w;
-      const std::size_t qq = base + static_cast<std::size_t>(q);
-      const double s = row_sr[j] * factor[qq];
-      double* dst = wk + static_cast<std::size_t>(cells.cell[qq]) * 3;
-      dst[0] += s * row[i * 3 + 0];
-      dst[1] += s * row[i * 3 + 1];
-      dst[2] += s * row[i * 3 + 2];
-    }
-  }
-}
-
-Weights empty_weights(const LightSet& lights, const std::vector<double>& angles_deg) {
-  Weights wt;
-  wt.rotations = static_cast<int>(angles_deg.size());
-  wt.lights = static_cast<int>(lights.directions.size());
-  wt.angles_deg = angles_deg;
-  wt.w.assign(static_cast<std::size_t>(wt.rotations) * wt.lights * 3, 0.0);
-  return wt;
-}
-
-}  // namespace
-
 Weights integrate_weights(const Image& envmap, const LightSet& lights,
                           const std::vector<double>& angles_deg, const IntegrateOptions& options,
                           const CellMap* base_cells) {
@@ -159,7 +159,7 @@ Weights integrate_weights(const Image& envmap, const LightSet& lights,
       } else {
         o.cells = voronoi_cells(lights.directions, w, h, u_offset);
       }
-      o.factor = pixel_factors(o.cells, lights, u_offset, options);
+      o.factor = kernel_factors(o.cells, lights, u_offset, options);
       it = by_fraction.emplace(key, std::move(o)).first;
     }
     accumulate(envmap, it->second.cells, it->second.factor, row_sr, shift,
@@ -176,7 +176,7 @@ Weights weights_rotating_map(const Image& envmap, const LightSet& lights,
   Weights wt = empty_weights(lights, angles_deg);
   const auto row_sr = math::latlong_row_solid_angles(envmap.width, envmap.height);
   CellMap cells = voronoi_cells(lights.directions, envmap.width, envmap.height);
-  std::vector<float> factor = pixel_factors(cells, lights, 0.0, options);
+  std::vector<float> factor = kernel_factors(cells, lights, 0.0, options);
   for (int k = 0; k < wt.rotations; ++k) {
     Image rotated = math::rotate_latlong_y(envmap, angles_deg[k] * math::kPi / 180.0);
     accumulate(rotated, cells, factor, row_sr, 0,

@@ -53,6 +53,12 @@ struct IntegrateOptions {
   IntensityUse intensities = IntensityUse::divide;
 };
 
+/// The per-pixel factor of `options.kind` on `cells` (sampled at u = i + 0.5 + u_offset), each
+/// pixel's relative to the light of its cell: 1 for point; for the Gaussians the kernel scaled
+/// per cell so that its solid-angle integral is the cell's solid angle (see the enum).
+std::vector<float> kernel_factors(const artifacts::CellMap& cells, const artifacts::LightSet& lights,
+                                  double u_offset, const IntegrateOptions& options);
+
 /// Weights for every rotation in `angles_deg` (degrees about +y) of the RGB lat-long map
 /// `envmap` (linear radiance) over the cells of `lights`, by rotating the directions (see the
 /// file comment). `base_cells` (the cells at offset 0, e.g. from the voronoi stage) is reused

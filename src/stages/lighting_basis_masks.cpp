@@ -12,6 +12,7 @@
 #include <utility>
 
 #include "artifacts/cells.h"
+#include "artifacts/directions.h"
 #include "artifacts/light_owners.h"
 #include "artifacts/masks.h"
 #include "artifacts/weights.h"
@@ -20,6 +21,7 @@
 #include "io/envmap.h"
 #include "io/image_io.h"
 #include "math/latlong.h"
+#include "stages/integrate.h"
 #include "stages/params.h"
 
 namespace relight::stages {
@@ -148,7 +150,8 @@ MaskBasis masks_from_cells(const std::vector<std::int32_t>& cells, int width, in
   return b;
 }
 
-std::vector<double> integrate_masks(const Image& envmap, const MaskBasis& basis) {
+std::vector<double> integrate_masks(const Image& envmap, const MaskBasis& basis,
+                                    const std::vector<float>& factor) {
   if (envmap.width != basis.width || envmap.height != basis.height)
     fail("lighting_basis: the env map is {}x{}; the masks are {}x{}", envmap.width, envmap.height,
          basis.width, basis.height);
@@ -158,9 +161,11 @@ std::vector<double> integrate_masks(const Image& envmap, const MaskBasis& basis)
     for (int j = 0; j < basis.height; ++j)
       for (int i = 0; i < basis.width; ++i) {
         if (!basis.in(k, i, j)) continue;
+        const double f =
+            factor.empty() ? 1.0 : factor[static_cast<std::size_t>(j) * basis.width + i];
         for (int c = 0; c < 3; ++c) {
           const float v = envmap.at(i, j, envmap.channels >= 3 ? c : 0);
-          w[static_cast<std::size_t>(k) * 3 + c] += v * solid[static_cast<std::size_t>(j)];
+          w[static_cast<std::size_t>(k) * 3 + c] += v * f * solid[static_cast<std::size_t>(j)];
         }
       }
   return w;
@@ -233,6 +238,7 @@ constexpr SlotDecl kLightingBasisInputs[] = {
     {"envmap", Arity::one, ArtifactType::envmap},
     {"probes", Arity::any, ArtifactType::envmap},
     {"cells", Arity::optional, ArtifactType::cells},
+    {"directions", Arity::optional, ArtifactType::directions},
     {"lights", Arity::optional, ArtifactType::table},
     {"masks", Arity::any, ArtifactType::image},
     {"masks_low", Arity::any, ArtifactType::image},
@@ -297,6 +303,26 @@ constexpr ParamDecl kLightingBasisParams[] = {
     {.name = "overlaps",
      .type = ParamType::array,
      .doc = "[k, j] pairs: condition k is the overlap of condition j (planner)."},
+    {.name = "integration",
+     .type = ParamType::choice,
+     .default_json = R"("point")",
+     .choices = "point|gaussian_angular|gaussian_pixel",
+     .doc = "Cells basis: point (eq. 5.7) or a Gaussian around each cell's light (eq. 5.8), "
+            "keeping each cell's energy (planner, from stages.integrate.kind)."},
+    {.name = "sigma",
+     .type = ParamType::number,
+     .default_json = "5",
+     .lo = 0.0,
+     .hi = 180.0,
+     .lo_open = true,
+     .doc = "gaussian_angular: width, degrees (planner, from stages.integrate.sigma)."},
+    {.name = "variance",
+     .type = ParamType::number,
+     .default_json = "300",
+     .lo = 0.0,
+     .hi = 1e12,
+     .lo_open = true,
+     .doc = "gaussian_pixel: variance, pixels^2 (planner, from stages.integrate.variance)."},
     {.name = "condition_ids",
      .type = ParamType::array,
      .doc = "Condition ids in condition order, for the messages (planner)."},
@@ -317,7 +343,7 @@ constexpr ParamDecl kLightingBasisParams[] = {
 };
 }  // namespace
 
-RELIGHT_STAGE_KIND(lighting_basis) = {"lighting_basis",     6,
+RELIGHT_STAGE_KIND(lighting_basis) = {"lighting_basis",     7,
                                       kLightingBasisInputs, kLightingBasisOutputs,
                                       kLightingBasisParams, run_lighting_basis};
 
@@ -328,14 +354,14 @@ namespace {
 // the env map's light in that mask, in the capture's radiance units (what ground truth is in).
 // Returns the probe energies (condition x channel) and records them in `info`.
 std::vector<double> probe_mask_energies(const StageIO& io, const std::vector<Image>& probes,
-                                        const MaskBasis& basis, int conditions,
-                                        nlohmann::json& info) {
+                                        const MaskBasis& basis, const std::vector<float>& factor,
+                                        int conditions, nlohmann::json& info) {
   std::vector<double> probe_energy;
   const auto& pf = io.input_list("probes");
   nlohmann::json unlit = nlohmann::json::array();
   for (int k = 0; k < conditions; ++k) {
     const Image& pr = probes[static_cast<std::size_t>(k)];
-    const auto e = integrate_masks(pr, basis);
+    const auto e = integrate_masks(pr, basis, factor);
     double peak = 0.0;
     for (int c = 0; c < 3; ++c) {
       const double v = e[static_cast<std::size_t>(k) * 3 + c];
@@ -383,6 +409,13 @@ void run_lighting_basis(const StageIO& io) {
   const nlohmann::json& overlaps = p.raw("overlaps");
   const bool probe_units = p.choice("units") == "probe";
   const nlohmann::json& names_json = p.raw("condition_ids");
+  IntegrateOptions kernel;
+  const std::string integration = p.choice("integration");
+  kernel.kind = integration == "point"            ? IntegrationKind::point
+                : integration == "gaussian_pixel" ? IntegrationKind::gaussian_pixel
+                                                  : IntegrationKind::gaussian_angular;
+  kernel.angular_sigma = p.number("sigma") * math::kPi / 180.0;
+  kernel.pixel_variance = p.number("variance");
   p.finish();
   std::vector<std::string> names;
   if (names_json.is_array())
@@ -414,6 +447,7 @@ void run_lighting_basis(const StageIO& io) {
     }
   }
   MaskBasis basis;
+  std::vector<float> factor;  // per pixel: the kernel of eq. 5.8 (empty: 1, eq. 5.7 and 5.9)
   if (!io.input_list("cells").empty()) {
     const CellMap cells = read_cell_map(io.input("cells"), 1 << 30);
     if (cells.width != w || cells.height != h)
@@ -422,6 +456,18 @@ void run_lighting_basis(const StageIO& io) {
     const auto owner = read_light_owners(io.input("lights")).condition;
     basis = masks_from_cells(cells.cell, w, h, owner, conditions);
     info["source"] = "voronoi";
+    // Eq. 5.8: the Gaussian integration of each cell around its own light.
+    if (kernel.kind != IntegrationKind::point) {
+      if (io.input_list("directions").empty())
+        fail("lighting_basis: integration '{}' needs the lights' directions (input 'directions')",
+             integration);
+      const artifacts::LightSet lights = artifacts::read_light_set(io.input("directions"));
+      if (lights.directions.size() != owner.size())
+        fail("lighting_basis: {} lists {} lights; lights.json {}", io.input("directions").string(),
+             lights.directions.size(), owner.size());
+      factor = kernel_factors(cells, lights, 0.0, kernel);
+    }
+    info["integration"] = integration;
   } else {
     std::string chosen = mask_set;
     if (mask_set == "auto") {
@@ -503,7 +549,7 @@ void run_lighting_basis(const StageIO& io) {
   }
   std::vector<double> probe_energy;
   if (probe_units)
-    probe_energy = probe_mask_energies(io, probes, basis, conditions, info);
+    probe_energy = probe_mask_energies(io, probes, basis, factor, conditions, info);
   else
     info["units"] = "envmap";
   Weights weights;
@@ -513,7 +559,7 @@ void run_lighting_basis(const StageIO& io) {
   for (std::size_t r = 0; r < angles.size(); ++r) {
     const Image rotated =
         angles[r] == 0.0 ? envmap : math::rotate_latlong_y(envmap, angles[r] * math::kPi / 180.0);
-    auto wk = integrate_masks(rotated, basis);
+    auto wk = integrate_masks(rotated, basis, factor);
     if (probe_units) {
       for (std::size_t q = 0; q < wk.size(); ++q) {
         // A channel with (almost) no probe light in the mask contributes nothing rather than

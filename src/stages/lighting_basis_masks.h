@@ -63,7 +63,9 @@ artifacts::MaskBasis masks_from_cells(const std::vector<std::int32_t>& cells, in
 
 /// Eq. 5.9 for every mask: count x 3 weights (radiance x sr), row-major. `envmap` is RGB (a
 /// grey map is repeated) of the basis's size (throws UserError otherwise).
-std::vector<double> integrate_masks(const Image& envmap, const artifacts::MaskBasis& basis);
+/// `factor` (W x H, optional) weights every pixel: the Gaussian kernel of eq. 5.8 on cells.
+std::vector<double> integrate_masks(const Image& envmap, const artifacts::MaskBasis& basis,
+                                    const std::vector<float>& factor = {});
 
 /// The fixed resolution (width; height half) the auto mask-set measure is taken at, whatever
 /// the map's or the working resolution: a decision that flips with resolution is fragile.

@@ -85,13 +85,13 @@ TEST_CASE("load_capture throws every problem at once, each with FILE:LINE:COL") 
 }
 
 namespace {
-// The valid office pipeline with an integrate section (which the office-room planner does not
-// use, so the valid corpus leaves it out; decoding keeps any stage's params).
+// The valid office pipeline with an integrate section (the office-room planner reads it only
+// for Voronoi bases, so the valid corpus leaves it out; decoding keeps any stage's params).
 fs::path office_with_integrate() {
   std::string text = relight::read_file_text(repo() / "tests/manifests/valid/pipeline_office.yaml");
   const auto at = text.find("stages:\n");
   REQUIRE(at != std::string::npos);
-  text.insert(at + 8, "  integrate: {kind: gaussian, sigma: auto}\n");
+  text.insert(at + 8, "  integrate: {kind: gaussian, sigma: 7}\n");
   for (auto up = text.find("../../../"); up != std::string::npos; up = text.find("../../../"))
     text.replace(up, 9, repo().string() + "/");  // paths from the corpus folder, made absolute
   const fs::path file = fs::temp_directory_path() / "relight_decode_pipeline_office.yaml";
@@ -125,8 +125,8 @@ TEST_CASE("a bad override is reported with the --set text") {
   CHECK(!p.has_value());
   problems.sort();
   CHECK(problems.str() ==
-        "--set stages.integrate.sigma=-3: stages.integrate.sigma: expected angular standard "
-        "deviation in degrees (> 0, at most 180), or auto, found '-3'\n"
+        "--set stages.integrate.sigma=-3: stages.integrate.sigma: expected a number in (0, 180], "
+        "found -3\n"
         "--set render.rotatoins=360: render: unknown key 'rotatoins', did you mean "
         "'rotations'?");
 }

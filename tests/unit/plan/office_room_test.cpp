@@ -1,6 +1,7 @@
 // Graph shape of the office-room planner (src/plan/office_room.cpp, office_relight.cpp): HDR,
 // colour scaling and subtraction per condition, the lighting basis per env map, and which
 // nodes a param change reruns.
+#include "base/error.h"
 #include "plan_test_util.h"
 
 using namespace plan_test;
@@ -106,4 +107,43 @@ TEST_CASE("office_room planner: optimise when listed, and what a param change re
   CHECK(unwrap.count("basis/a"));
   for (const auto& id : ids_of_kind(base, "hdr_merge"))
     if (id.rfind("hdr/", 0) == 0) CHECK_FALSE(unwrap.count(id));
+}
+
+TEST_CASE("office_room planner: stages.integrate (eq. 5.8) and stages.stack reach their nodes") {
+  // Issue 14: the planner ignored both sections.
+  const Office o = office("office_integrate");
+  const std::string voronoi =
+      "pipeline: office_room\n"
+      "stages:\n  probe_unwrap: {resolution: [16, 8]}\n"
+      "  find_lights: {method: energy, direction: centroid}\n"
+      "  integrate: {kind: gaussian, sigma: 12}\n  stack: {precision: f16}\n"
+      "render:\n  envmaps: [a.hdr]\n  rotations: 2\n";
+  const plan::Plan p = plan_of(o.dir, voronoi, o.capture);
+  const auto& bp = node(p, "basis/a").params;
+  CHECK(bp["integration"] == "gaussian_angular");
+  CHECK(bp["sigma"] == 12);
+  CHECK(feeders(p, "basis/a", "directions") == std::vector<std::string>{"lights"});
+  CHECK(node(p, "stack").params["precision"] == "f16");
+  CHECK(node(p, "stack").params["linearise"] == "none");
+  const plan::Plan pixel =
+      plan_of(o.dir, voronoi, o.capture,
+              {"stages.integrate.kind=gaussian_pixel", "stages.integrate.variance=50"});
+  CHECK(node(pixel, "basis/a").params["integration"] == "gaussian_pixel");
+  CHECK(node(pixel, "basis/a").params["variance"] == 50);
+  // Point integration (the default) plans no directions slot: eq. 5.7.
+  const plan::Plan point = plan_of(o.dir, voronoi, o.capture, {"stages.integrate.kind=point"});
+  CHECK(!has_slot(point, "basis/a", "directions"));
+  // A Gaussian has no centre on hand-drawn masks: an error naming the section.
+  const std::string masks =
+      "pipeline: office_room\n"
+      "stages:\n  probe_unwrap: {resolution: [16, 8]}\n  find_lights: {method: masks}\n"
+      "  integrate: {kind: gaussian}\n"
+      "render:\n  envmaps: [a.hdr]\n  rotations: 2\n";
+  CHECK_THROWS_WITH_AS(plan_of(o.dir, masks, o.capture), doctest::Contains("eq. 5.8"), UserError);
+  const std::string gamma =
+      "pipeline: office_room\n"
+      "stages:\n  probe_unwrap: {resolution: [16, 8]}\n  stack: {linearise: gamma}\n"
+      "render:\n  envmaps: [a.hdr]\n  rotations: 2\n";
+  CHECK_THROWS_WITH_AS(plan_of(o.dir, gamma, o.capture), doctest::Contains("stack.linearise"),
+                       UserError);
 }

@@ -12,6 +12,9 @@
 #include <string>
 #include <vector>
 
+#include "artifacts/cells.h"
+#include "artifacts/directions.h"
+#include "artifacts/light_owners.h"
 #include "artifacts/masks.h"
 #include "artifacts/weights.h"
 #include "base/error.h"
@@ -20,6 +23,7 @@
 #include "math/latlong.h"
 #include "stages/integrate.h"
 #include "stages/optimise.h"
+#include "stages/voronoi.h"
 
 using namespace relight;
 using namespace relight::stages;
@@ -308,6 +312,49 @@ TEST_CASE("masks of any two conditions that overlap are made disjoint, with a wa
       CHECK(sum == doctest::Approx(4.0 * std::numbers::pi).epsilon(1e-6));
     }
   }
+}
+
+TEST_CASE("Voronoi cells basis: Gaussian integration (eq. 5.8) keeps a constant map's energy") {
+  // Four lights, two per condition; eq. 5.8 weights each cell around its own light. A constant
+  // map must give every condition its cells' solid angle (as point integration, eq. 5.7) at
+  // any width; a map bright only near light 0 must give condition 0 more than eq. 5.7 does.
+  const fs::path dir = fresh_dir("cells_gauss");
+  const std::vector<math::Vec3> dirs = {
+      {0, 0, 1}, {1, 0, 0}, {0, 0.6, -0.8}, {-0.8, -0.6, 0}};
+  LightSet lights;
+  lights.directions = dirs;
+  lights.intensities.assign(dirs.size(), {1.0, 1.0, 1.0});
+  write_light_set(dir / "directions.json", lights);
+  write_light_owners(dir / "lights.json", {"manual", {0, 0, 1, 1}, {"a", "b"}, {1, 1, 1, 1}});
+  write_cell_map(dir / "cells.rla", voronoi_cells(dirs, kW, kH));
+  io::write_image(dir / "flat.exr", Image(kW, kH, 3, 1.0f));
+  Image spot(kW, kH, 3, 0.0f);
+  const auto px = math::latlong_pixel_from_direction(dirs[0], kW, kH);
+  for (int c = 0; c < 3; ++c) spot.at(px.i, px.j, c) = 1.0f;
+  for (int c = 0; c < 3; ++c) spot.at((px.i + 3) % kW, px.j, c) = 1.0f;
+  io::write_image(dir / "spot.exr", spot);
+  auto run = [&](const std::string& env, const std::string& integration, double sigma) {
+    StageIO io = stage_io(dir, env + integration + std::to_string(sigma),
+                          {{"conditions", 2},
+                           {"units", "envmap"},
+                           {"integration", integration},
+                           {"sigma", sigma},
+                           {"rotations_deg", {0.0, 45.0}}});
+    io.inputs["envmap"] = {dir / (env + ".exr")};
+    io.inputs["cells"] = {dir / "cells.rla"};
+    io.inputs["lights"] = {dir / "lights.json"};
+    io.inputs["directions"] = {dir / "directions.json"};
+    run_lighting_basis(io);
+    return read_weights(io.output_dir / "weights.rla", io.output_dir / "weights.json");
+  };
+  const Weights point = run("flat", "point", 5.0);
+  for (double sigma : {0.5, 10.0, 90.0}) {
+    const Weights g = run("flat", "gaussian_angular", sigma);
+    for (int r = 0; r < 2; ++r)
+      for (int k = 0; k < 2; ++k)
+        CHECK(g.at(r, k, 1) == doctest::Approx(point.at(r, k, 1)).epsilon(1e-5));
+  }
+  CHECK(run("spot", "gaussian_angular", 10.0).at(0, 0, 0) > 1.5 * run("spot", "point", 5.0).at(0, 0, 0));
 }
 
 TEST_CASE("units probe: a weight is the env map's energy over the condition's probe energy") {

@@ -38,7 +38,7 @@ json schema() {
 }
 
 /// The branch of a property that carries its type (the number branch of a oneOf such as
-/// integrate.sigma: number or "auto").
+/// a number or "auto").
 const json& typed(const json& prop) {
   if (prop.contains("type") || !prop.contains("oneOf")) return prop;
   for (const json& b : prop["oneOf"])
