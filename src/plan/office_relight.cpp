@@ -220,13 +220,15 @@ void plan_office_relighting(NodeBuilder& b, Plan& plan, const PipelineManifest& 
   const std::string units = user_param(pipeline, "lighting_basis", "units").get<std::string>();
   const bool optimise = pipeline.stage("optimise") != nullptr;
   // stages.integrate: point (eq. 5.7) or Gaussian (eq. 5.8) integration of the Voronoi cells.
-  std::string integration = user_param(pipeline, "integrate", "kind").get<std::string>();
+  std::string integration = in.integrate_section
+                                ? user_param(pipeline, "integrate", "kind").get<std::string>()
+                                : "point";
   if (integration == "gaussian") integration = "gaussian_angular";
   const json sigma = user_param(pipeline, "integrate", "sigma");
   if (!sigma.is_number())
     fail("{}: integrate.sigma must be a number of degrees, found {}", where(pipeline, "integrate"),
          sigma.dump());
-  const manifest::StageParams* integ = pipeline.stage("integrate");
+  const manifest::StageParams* integ = in.integrate_section ? pipeline.stage("integrate") : nullptr;
   if (integ != nullptr && integ->params.contains("intensities"))
     fail("{}: integrate.intensities does not apply to office rooms (eq. 5.7 and 5.8 weigh the "
          "conditions' cells without light intensities)",

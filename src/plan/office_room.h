@@ -25,6 +25,10 @@ struct OfficeRelightInputs {
   double image_scale = 1.0;
   /// Synth's radiance -> image scale table for the truth nodes (PlanInputs::truth_scale).
   std::optional<std::filesystem::path> truth_scale;
+  /// Whether stages.integrate is the office method's (eq. 5.7/5.8 of Voronoi cells); false
+  /// when the section belongs to another method of the pipeline (simulated office: the dense
+  /// light-stage relighting), and the office cells are integrated point-wise.
+  bool integrate_section = true;
 };
 
 /// Plans the relighting of `in` under every env map of `pipeline`: stack, lighting basis

@@ -128,6 +128,7 @@ void plan_office_method(core::Graph& g, Plan& plan, const PipelineManifest& pipe
                         const CaptureManifest& capture, const CaptureManifest& office,
                         const std::vector<ConditionImages>& conds) {
   OfficeRelightInputs in;
+  in.integrate_section = false;  // stages.integrate is the dense method's
   for (std::size_t k = 0; k < conds.size(); ++k) {
     in.conditions.push_back(conds[k].c);
     in.objects.push_back(conds[k].object);

@@ -61,20 +61,24 @@ std::vector<std::uint8_t> residual_mask(const std::vector<std::vector<std::uint8
   return r;
 }
 
+namespace {
+/// Mean of RGB (or the one channel) of pixel q (row-major) of a processed probe.
+double probe_intensity(const Image& im, std::size_t q) {
+  const float* v = im.pixel(static_cast<int>(q % static_cast<std::size_t>(im.width)),
+                            static_cast<int>(q / static_cast<std::size_t>(im.width)));
+  return im.channels >= 3 ? (static_cast<double>(v[0]) + v[1] + v[2]) / 3.0
+                          : static_cast<double>(v[0]);
+}
+}  // namespace
+
 void remove_overlap(std::vector<std::uint8_t>& mask_k, std::vector<std::uint8_t>& mask_j,
                     const Image& probe_k, const Image& probe_j) {
   if (mask_k.size() != mask_j.size()) return;
   const bool by_probe = !probe_k.empty() && !probe_j.empty() && probe_k.same_size(probe_j) &&
                         probe_k.pixel_count() == mask_k.size();
-  auto intensity = [](const Image& im, std::size_t q) {
-    const float* v = im.pixel(static_cast<int>(q % static_cast<std::size_t>(im.width)),
-                              static_cast<int>(q / static_cast<std::size_t>(im.width)));
-    return im.channels >= 3 ? (static_cast<double>(v[0]) + v[1] + v[2]) / 3.0
-                            : static_cast<double>(v[0]);
-  };
   for (std::size_t q = 0; q < mask_k.size(); ++q) {
     if (!mask_k[q] || !mask_j[q]) continue;
-    if (by_probe && intensity(probe_k, q) > intensity(probe_j, q))
+    if (by_probe && probe_intensity(probe_k, q) > probe_intensity(probe_j, q))
       mask_j[q] = 0;
     else
       mask_k[q] = 0;
@@ -86,13 +90,6 @@ std::vector<MaskOverlap> make_disjoint(std::vector<std::vector<std::uint8_t>>& m
   const std::size_t n = masks.size();
   std::map<std::pair<int, int>, std::size_t> shared;
   const bool by_probe = probes.size() == n;
-  auto intensity = [&](std::size_t k, std::size_t q) {
-    const Image& im = probes[k];
-    const float* v = im.pixel(static_cast<int>(q % static_cast<std::size_t>(im.width)),
-                              static_cast<int>(q / static_cast<std::size_t>(im.width)));
-    return im.channels >= 3 ? (static_cast<double>(v[0]) + v[1] + v[2]) / 3.0
-                            : static_cast<double>(v[0]);
-  };
   const std::size_t size = masks.empty() ? 0 : masks.front().size();
   std::vector<std::size_t> members;
   for (std::size_t q = 0; q < size; ++q) {
@@ -103,7 +100,7 @@ std::vector<MaskOverlap> make_disjoint(std::vector<std::vector<std::uint8_t>>& m
     std::size_t keep = members.front();
     if (by_probe)
       for (std::size_t k : members)
-        if (intensity(k, q) > intensity(keep, q)) keep = k;
+        if (probe_intensity(probes[k], q) > probe_intensity(probes[keep], q)) keep = k;
     for (std::size_t a = 0; a < members.size(); ++a)
       for (std::size_t b = a + 1; b < members.size(); ++b)
         ++shared[{static_cast<int>(members[a]), static_cast<int>(members[b])}];
@@ -390,6 +387,60 @@ std::vector<double> probe_mask_energies(const StageIO& io, const std::vector<Ima
   return probe_energy;
 }
 
+/// The condition ids of param condition_ids (empty when absent).
+std::vector<std::string> condition_names(const nlohmann::json& ids) {
+  std::vector<std::string> names;
+  if (ids.is_array())
+    for (const auto& v : ids) names.push_back(v.is_string() ? v.get<std::string>() : v.dump());
+  return names;
+}
+
+/// The eq. 5.8 kernel of params integration (`integration`), sigma and variance.
+IntegrateOptions read_kernel(ParamReader& p, const std::string& integration) {
+  IntegrateOptions kernel;
+  kernel.kind = integration == "point"            ? IntegrationKind::point
+                : integration == "gaussian_pixel" ? IntegrationKind::gaussian_pixel
+                                                  : IntegrationKind::gaussian_angular;
+  kernel.angular_sigma = p.number("sigma") * math::kPi / 180.0;
+  kernel.pixel_variance = p.number("variance");
+  return kernel;
+}
+
+/// make_disjoint, with a warning per pair that shared pixels (in info["warnings"] and on
+/// stderr), naming the conditions by `names`.
+void disjoint_with_warnings(std::vector<std::vector<std::uint8_t>>& masks,
+                            const std::vector<Image>& probes, int skip,
+                            const std::vector<std::string>& names, int w, int h,
+                            nlohmann::json& info) {
+  auto name = [&](int k) {
+    return k < static_cast<int>(names.size()) ? names[static_cast<std::size_t>(k)]
+                                               : fmt::format("condition {}", k);
+  };
+  for (const MaskOverlap& o : make_disjoint(masks, probes, skip)) {
+    const std::string text = fmt::format(
+        "the masks of conditions '{}' and '{}' overlap in {} pixels of the {}x{} map: each "
+        "shared pixel went to one of them ({}), so no light is counted twice",
+        name(o.a), name(o.b), o.pixels, w, h,
+        probes.empty() ? "the lower condition index" : "the brighter processed probe");
+    info["warnings"].push_back(text);
+    std::fprintf(stderr, "warning: lighting_basis: %s\n", text.c_str());
+  }
+}
+
+/// The per-pixel Gaussian of eq. 5.8 on `cells` around each cell's light (input "directions",
+/// `lights` of them).
+std::vector<float> cell_kernel(const StageIO& io, const CellMap& cells, std::size_t lights,
+                               const IntegrateOptions& kernel, const std::string& integration) {
+  if (io.input_list("directions").empty())
+    fail("lighting_basis: integration '{}' needs the lights' directions (input 'directions')",
+         integration);
+  const artifacts::LightSet set = artifacts::read_light_set(io.input("directions"));
+  if (set.directions.size() != lights)
+    fail("lighting_basis: {} lists {} lights; lights.json {}", io.input("directions").string(),
+         set.directions.size(), lights);
+  return kernel_factors(cells, set, 0.0, kernel);
+}
+
 }  // namespace
 
 void run_lighting_basis(const StageIO& io) {
@@ -408,19 +459,10 @@ void run_lighting_basis(const StageIO& io) {
   const nlohmann::json& mask_of = p.raw("mask_of");
   const nlohmann::json& overlaps = p.raw("overlaps");
   const bool probe_units = p.choice("units") == "probe";
-  const nlohmann::json& names_json = p.raw("condition_ids");
-  IntegrateOptions kernel;
+  const std::vector<std::string> names = condition_names(p.raw("condition_ids"));
   const std::string integration = p.choice("integration");
-  kernel.kind = integration == "point"            ? IntegrationKind::point
-                : integration == "gaussian_pixel" ? IntegrationKind::gaussian_pixel
-                                                  : IntegrationKind::gaussian_angular;
-  kernel.angular_sigma = p.number("sigma") * math::kPi / 180.0;
-  kernel.pixel_variance = p.number("variance");
+  const IntegrateOptions kernel = read_kernel(p, integration);
   p.finish();
-  std::vector<std::string> names;
-  if (names_json.is_array())
-    for (const auto& v : names_json)
-      names.push_back(v.is_string() ? v.get<std::string>() : v.dump());
   std::vector<double> angles = {0.0};
   if (!rot.is_null()) {
     if (!rot.is_array() || rot.empty())
@@ -458,14 +500,7 @@ void run_lighting_basis(const StageIO& io) {
     info["source"] = "voronoi";
     // Eq. 5.8: the Gaussian integration of each cell around its own light.
     if (kernel.kind != IntegrationKind::point) {
-      if (io.input_list("directions").empty())
-        fail("lighting_basis: integration '{}' needs the lights' directions (input 'directions')",
-             integration);
-      const artifacts::LightSet lights = artifacts::read_light_set(io.input("directions"));
-      if (lights.directions.size() != owner.size())
-        fail("lighting_basis: {} lists {} lights; lights.json {}", io.input("directions").string(),
-             lights.directions.size(), owner.size());
-      factor = kernel_factors(cells, lights, 0.0, kernel);
+      factor = cell_kernel(io, cells, owner.size(), kernel, integration);
     }
     info["integration"] = integration;
   } else {
@@ -528,21 +563,8 @@ void run_lighting_basis(const StageIO& io) {
     // Any other masks that share pixels (drawn by hand, or declared without overlap_of): each
     // shared pixel goes to one condition, the brighter processed probe there (the lowest
     // condition index without probes), so no light is counted twice; each pair is named.
-    const std::vector<MaskOverlap> shared =
-        make_disjoint(masks, probe_units ? probes : std::vector<Image>{}, residual ? dark_index : -1);
-    for (const MaskOverlap& o : shared) {
-      auto name = [&](int k) {
-        return k < static_cast<int>(names.size()) ? names[static_cast<std::size_t>(k)]
-                                                   : fmt::format("condition {}", k);
-      };
-      const std::string text = fmt::format(
-          "the masks of conditions '{}' and '{}' overlap in {} pixels of the {}x{} map: each "
-          "shared pixel went to one of them ({}), so no light is counted twice",
-          name(o.a), name(o.b), o.pixels, w, h,
-          probe_units ? "the brighter processed probe" : "the lower condition index");
-      info["warnings"].push_back(text);
-      std::fprintf(stderr, "warning: lighting_basis: %s\n", text.c_str());
-    }
+    disjoint_with_warnings(masks, probe_units ? probes : std::vector<Image>{},
+                           residual ? dark_index : -1, names, w, h, info);
     basis = make_mask_basis(std::move(masks), w, h, residual ? dark_index : -1);
     info["source"] = "masks";
     info["mask_set"] = chosen;

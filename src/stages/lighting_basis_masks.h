@@ -104,7 +104,11 @@ MaskSetChoice choose_mask_set(const Image& envmap, double threshold);
 /// eq. 5.9 as the thesis wrote it, radiance x sr; probe: eq. 5.9 divided per channel by the
 /// same mask's integral of the condition's own probe, input "probes" (one processed lat-long
 /// probe per condition), which puts relit frames in the capture's radiance units; a condition
-/// without probe light in its mask gets weight 0 and is named in basis.json). Outputs:
+/// without probe light in its mask gets weight 0 and is named in basis.json), integration
+/// (cells: point, eq. 5.7, or gaussian_angular / gaussian_pixel with sigma (deg) / variance
+/// (px^2), eq. 5.8, around each cell's light, input "directions"; energy-keeping, integrate.h),
+/// condition_ids (for the messages). Masks of any conditions that share pixels are made
+/// disjoint (make_disjoint) and each pair is a warning in basis.json. Outputs:
 /// weights.rla, weights.json (K x N x 3, as the integrate stage writes them), envmap.exr (the
 /// working-resolution map), masks.rla (f32 [N, H, W] of 0/1), basis.json (pixels per mask,
 /// the mask set used, the measure and the reason). Throws UserError when a mask set is

@@ -438,10 +438,11 @@ constexpr ParamDecl kOptimiseParams[] = {
      .doc = "What the optimised weights fit."},
     {.name = "normals",
      .type = ParamType::choice,
-     .default_json = R"("visible")",
+     .default_json = R"("sphere")",
      .choices = "visible|sphere",
      .user = true,
-     .doc = "Normals of the irradiance objective."},
+     .doc = "Normals of the irradiance objective: sphere (every normal alike; the default, closest "
+            "to a Cycles render of the office room) or visible (the camera's side)."},
     {.name = "rescale",
      .type = ParamType::choice,
      .default_json = R"("mask_size")",
@@ -451,7 +452,7 @@ constexpr ParamDecl kOptimiseParams[] = {
 };
 }  // namespace
 
-RELIGHT_STAGE_KIND(optimise) = {"optimise",      3,           kOptimiseInputs, kOptimiseOutputs,
+RELIGHT_STAGE_KIND(optimise) = {"optimise",      4,           kOptimiseInputs, kOptimiseOutputs,
                                 kOptimiseParams, run_optimise};
 
 void run_optimise(const StageIO& io) {
