@@ -127,7 +127,9 @@ void run_colour_scale(const StageIO& io) {
   // does not reach the patch (what is left is noise around 0), its colour cannot be measured
   // there: the factors stay 1 (in probe units, the default, the weights cancel a per-channel
   // scale of image and probe alike), and the report says so.
-  bool measurable = true;
+  // A reference patch without light after subtraction (signed differences) cannot be
+  // measured against either.
+  bool measurable = rm[0] > 0.0 && rm[1] > 0.0 && rm[2] > 0.0;
   if (!io.input_list("tinted_before").empty()) {
     const auto before = patch_mean(io::read_image(io.input("tinted_before")), r);
     table["tinted_before_mean"] = before;
@@ -142,10 +144,10 @@ void run_colour_scale(const StageIO& io) {
   } else {
     table["unmeasured"] = fmt::format(
         "the condition's direct light holds less than {} of the wall patch's light in some "
-        "channel (patch mean after subtraction {:.3g} {:.3g} {:.3g}, before {:.3g} {:.3g} "
-        "{:.3g}): its colour cannot be measured there, factors 1",
-        min_direct, tm[0], tm[1], tm[2], table["tinted_before_mean"][0].get<double>(),
-        table["tinted_before_mean"][1].get<double>(), table["tinted_before_mean"][2].get<double>());
+        "channel, or the reference's holds none (patch means after subtraction: tinted {:.3g} "
+        "{:.3g} {:.3g}, reference {:.3g} {:.3g} {:.3g}): the colour cannot be measured there, "
+        "factors 1",
+        min_direct, tm[0], tm[1], tm[2], rm[0], rm[1], rm[2]);
     std::fprintf(stderr, "warning: colour_scale: %s\n",
                  table["unmeasured"].get<std::string>().c_str());
   }
