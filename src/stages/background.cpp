@@ -208,7 +208,7 @@ constexpr ParamDecl kBackgroundParams[] = {
 }  // namespace
 
 RELIGHT_STAGE_KIND(background) = {
-    "background", 2, kBackgroundInputs, kBackgroundOutputs, kBackgroundParams, run_background};
+    "background", 3, kBackgroundInputs, kBackgroundOutputs, kBackgroundParams, run_background};
 
 void run_background(const StageIO& io) {
   ParamReader p(relight_stage_kind_background, io.params);

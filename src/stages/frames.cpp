@@ -92,7 +92,7 @@ constexpr ParamDecl kFramesParams[] = {
 };
 }  // namespace
 
-RELIGHT_STAGE_KIND(frames) = {"frames",      1,         kFramesInputs, kFramesOutputs,
+RELIGHT_STAGE_KIND(frames) = {"frames",      2,         kFramesInputs, kFramesOutputs,
                               kFramesParams, run_frames};
 
 namespace {
@@ -164,9 +164,30 @@ void run_frames(const StageIO& io) {
   // Frame k: planar relit values interleaved, and where the mask is below 1 blended with the
   // env map rotated by the frame's angle, times the frame's weight scale (the same units as
   // the object whatever the normalisation and exposure).
+  // The relit frames may hold negative values (signed subtraction, issue 14): the outputs, and
+  // only they, are clamped at 0, and how much is said in clamped.json. The composer may run on
+  // several threads at once, one frame each: per-frame counters.
+  std::vector<std::size_t> negative(static_cast<std::size_t>(n), 0);
+  std::vector<double> negative_sum(static_cast<std::size_t>(n), 0.0),
+      total_sum(static_cast<std::size_t>(n), 0.0);
   FrameComposer compose = [&](int k, const float* planar, float* rgb) {
+    std::size_t neg = 0;
+    double neg_sum = 0.0, sum = 0.0;
     for (std::size_t q = 0; q < pixels; ++q)
-      for (int c = 0; c < 3; ++c) rgb[q * 3 + c] = planar[c * pixels + q];
+      for (int c = 0; c < 3; ++c) {
+        float value = planar[c * pixels + q];
+        sum += std::abs(value);
+        if (value < 0.0f) {
+          ++neg;
+          neg_sum -= value;
+          value = 0.0f;
+        }
+        rgb[q * 3 + c] = value;
+      }
+    const auto kk = static_cast<std::size_t>(k);
+    negative[kk] = neg;
+    negative_sum[kk] = neg_sum;
+    total_sum[kk] = sum;
     if (!bd.enabled()) return;
     std::vector<float> bg(pixels * 3, 0.0f);
     background_at_rotation(bd.table, bd.env, w.angles_deg[static_cast<std::size_t>(k)],
@@ -189,6 +210,22 @@ void run_frames(const StageIO& io) {
   });
   enc.finish();
   write_frame_set_index(dir, w.angles_deg, fw.scale);
+  std::size_t clamped_values = 0;
+  double clamped_sum = 0.0, sum = 0.0;
+  for (int k = 0; k < n; ++k) {
+    const auto kk = static_cast<std::size_t>(k);
+    clamped_values += negative[kk];
+    clamped_sum += negative_sum[kk];
+    sum += total_sum[kk];
+  }
+  const double values = 3.0 * static_cast<double>(pixels) * n;
+  const nlohmann::json clamped = {
+      {"clamped_values", clamped_values},
+      {"clamped_fraction", values > 0 ? static_cast<double>(clamped_values) / values : 0.0},
+      {"clamped_energy_fraction", sum > 0.0 ? clamped_sum / sum : 0.0},
+      {"clamped_values_per_frame", negative},
+      {"what", "negative colour values of the relit frames set to 0 in these outputs"}};
+  write_file_atomic(dir / "clamped.json", clamped.dump(1) + "\n");
 }
 
 }  // namespace relight::stages

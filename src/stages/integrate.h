@@ -28,12 +28,15 @@ namespace relight::stages {
 /// How a cell's pixels are weighted.
 enum class IntegrationKind {
   point,             ///< eq. 4.3-4.5: every pixel of the cell counts fully (Masselus et al.)
-  gaussian_pixel,    ///< eq. 4.6-4.8: times the thesis's 2-d Gaussian in map pixels around the
-                     ///< light's pixel, G = exp(-(dx^2 + dy^2) / 2 var) / (2 pi var), dx wrapped
-                     ///< around the seam; `pixel_variance` in (working-resolution pixels)^2
-  gaussian_angular,  ///< times exp((cos(angle to the light) - 1) / sigma^2): a Gaussian of
-                     ///< width ~sigma radians on the sphere, peak 1, right at seam and poles
+  gaussian_pixel,    ///< eq. 4.6-4.8: the thesis's 2-d Gaussian in map pixels around the
+                     ///< light's pixel, exp(-(dx^2 + dy^2) / 2 var), dx wrapped around the seam;
+                     ///< `pixel_variance` in (working-resolution pixels)^2
+  gaussian_angular,  ///< exp((cos(angle to the light) - 1) / sigma^2): a Gaussian of width
+                     ///< ~sigma radians on the sphere, right at seam and poles
 };
+// Both Gaussians weight the radiance inside each cell and keep its energy: per cell the kernel
+// is scaled so that its solid-angle integral is the cell's solid angle (a constant map gives
+// the point weights, at any width; relit frames keep the right brightness with normalise none).
 
 /// How the lights' intensities enter the weights.
 enum class IntensityUse {
@@ -49,6 +52,12 @@ struct IntegrateOptions {
   double angular_sigma = 0.1;     ///< gaussian_angular: width, radians
   IntensityUse intensities = IntensityUse::divide;
 };
+
+/// The per-pixel factor of `options.kind` on `cells` (sampled at u = i + 0.5 + u_offset), each
+/// pixel's relative to the light of its cell: 1 for point; for the Gaussians the kernel scaled
+/// per cell so that its solid-angle integral is the cell's solid angle (see the enum).
+std::vector<float> kernel_factors(const artifacts::CellMap& cells, const artifacts::LightSet& lights,
+                                  double u_offset, const IntegrateOptions& options);
 
 /// Weights for every rotation in `angles_deg` (degrees about +y) of the RGB lat-long map
 /// `envmap` (linear radiance) over the cells of `lights`, by rotating the directions (see the

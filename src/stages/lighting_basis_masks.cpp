@@ -2,12 +2,17 @@
 
 #include <fmt/format.h>
 
+#include <cstdio>
+
 #include <algorithm>
 #include <cmath>
 #include <nlohmann/json.hpp>
+#include <map>
 #include <numeric>
+#include <utility>
 
 #include "artifacts/cells.h"
+#include "artifacts/directions.h"
 #include "artifacts/light_owners.h"
 #include "artifacts/masks.h"
 #include "artifacts/weights.h"
@@ -16,6 +21,7 @@
 #include "io/envmap.h"
 #include "io/image_io.h"
 #include "math/latlong.h"
+#include "stages/integrate.h"
 #include "stages/params.h"
 
 namespace relight::stages {
@@ -55,24 +61,55 @@ std::vector<std::uint8_t> residual_mask(const std::vector<std::vector<std::uint8
   return r;
 }
 
+namespace {
+/// Mean of RGB (or the one channel) of pixel q (row-major) of a processed probe.
+double probe_intensity(const Image& im, std::size_t q) {
+  const float* v = im.pixel(static_cast<int>(q % static_cast<std::size_t>(im.width)),
+                            static_cast<int>(q / static_cast<std::size_t>(im.width)));
+  return im.channels >= 3 ? (static_cast<double>(v[0]) + v[1] + v[2]) / 3.0
+                          : static_cast<double>(v[0]);
+}
+}  // namespace
+
 void remove_overlap(std::vector<std::uint8_t>& mask_k, std::vector<std::uint8_t>& mask_j,
                     const Image& probe_k, const Image& probe_j) {
   if (mask_k.size() != mask_j.size()) return;
   const bool by_probe = !probe_k.empty() && !probe_j.empty() && probe_k.same_size(probe_j) &&
                         probe_k.pixel_count() == mask_k.size();
-  auto intensity = [](const Image& im, std::size_t q) {
-    const float* v = im.pixel(static_cast<int>(q % static_cast<std::size_t>(im.width)),
-                              static_cast<int>(q / static_cast<std::size_t>(im.width)));
-    return im.channels >= 3 ? (static_cast<double>(v[0]) + v[1] + v[2]) / 3.0
-                            : static_cast<double>(v[0]);
-  };
   for (std::size_t q = 0; q < mask_k.size(); ++q) {
     if (!mask_k[q] || !mask_j[q]) continue;
-    if (by_probe && intensity(probe_k, q) > intensity(probe_j, q))
+    if (by_probe && probe_intensity(probe_k, q) > probe_intensity(probe_j, q))
       mask_j[q] = 0;
     else
       mask_k[q] = 0;
   }
+}
+
+std::vector<MaskOverlap> make_disjoint(std::vector<std::vector<std::uint8_t>>& masks,
+                                       const std::vector<Image>& probes, int skip) {
+  const std::size_t n = masks.size();
+  std::map<std::pair<int, int>, std::size_t> shared;
+  const bool by_probe = probes.size() == n;
+  const std::size_t size = masks.empty() ? 0 : masks.front().size();
+  std::vector<std::size_t> members;
+  for (std::size_t q = 0; q < size; ++q) {
+    members.clear();
+    for (std::size_t k = 0; k < n; ++k)
+      if (static_cast<int>(k) != skip && masks[k].size() == size && masks[k][q]) members.push_back(k);
+    if (members.size() < 2) continue;
+    std::size_t keep = members.front();
+    if (by_probe)
+      for (std::size_t k : members)
+        if (probe_intensity(probes[k], q) > probe_intensity(probes[keep], q)) keep = k;
+    for (std::size_t a = 0; a < members.size(); ++a)
+      for (std::size_t b = a + 1; b < members.size(); ++b)
+        ++shared[{static_cast<int>(members[a]), static_cast<int>(members[b])}];
+    for (std::size_t k : members)
+      if (k != keep) masks[k][q] = 0;
+  }
+  std::vector<MaskOverlap> out;
+  for (const auto& [pair, pixels] : shared) out.push_back({pair.first, pair.second, pixels});
+  return out;
 }
 
 MaskBasis make_mask_basis(std::vector<std::vector<std::uint8_t>> masks, int width, int height,
@@ -110,7 +147,8 @@ MaskBasis masks_from_cells(const std::vector<std::int32_t>& cells, int width, in
   return b;
 }
 
-std::vector<double> integrate_masks(const Image& envmap, const MaskBasis& basis) {
+std::vector<double> integrate_masks(const Image& envmap, const MaskBasis& basis,
+                                    const std::vector<float>& factor) {
   if (envmap.width != basis.width || envmap.height != basis.height)
     fail("lighting_basis: the env map is {}x{}; the masks are {}x{}", envmap.width, envmap.height,
          basis.width, basis.height);
@@ -120,9 +158,11 @@ std::vector<double> integrate_masks(const Image& envmap, const MaskBasis& basis)
     for (int j = 0; j < basis.height; ++j)
       for (int i = 0; i < basis.width; ++i) {
         if (!basis.in(k, i, j)) continue;
+        const double f =
+            factor.empty() ? 1.0 : factor[static_cast<std::size_t>(j) * basis.width + i];
         for (int c = 0; c < 3; ++c) {
           const float v = envmap.at(i, j, envmap.channels >= 3 ? c : 0);
-          w[static_cast<std::size_t>(k) * 3 + c] += v * solid[static_cast<std::size_t>(j)];
+          w[static_cast<std::size_t>(k) * 3 + c] += v * f * solid[static_cast<std::size_t>(j)];
         }
       }
   return w;
@@ -195,6 +235,7 @@ constexpr SlotDecl kLightingBasisInputs[] = {
     {"envmap", Arity::one, ArtifactType::envmap},
     {"probes", Arity::any, ArtifactType::envmap},
     {"cells", Arity::optional, ArtifactType::cells},
+    {"directions", Arity::optional, ArtifactType::directions},
     {"lights", Arity::optional, ArtifactType::table},
     {"masks", Arity::any, ArtifactType::image},
     {"masks_low", Arity::any, ArtifactType::image},
@@ -259,6 +300,29 @@ constexpr ParamDecl kLightingBasisParams[] = {
     {.name = "overlaps",
      .type = ParamType::array,
      .doc = "[k, j] pairs: condition k is the overlap of condition j (planner)."},
+    {.name = "integration",
+     .type = ParamType::choice,
+     .default_json = R"("point")",
+     .choices = "point|gaussian_angular|gaussian_pixel",
+     .doc = "Cells basis: point (eq. 5.7) or a Gaussian around each cell's light (eq. 5.8), "
+            "keeping each cell's energy (planner, from stages.integrate.kind)."},
+    {.name = "sigma",
+     .type = ParamType::number,
+     .default_json = "5",
+     .lo = 0.0,
+     .hi = 180.0,
+     .lo_open = true,
+     .doc = "gaussian_angular: width, degrees (planner, from stages.integrate.sigma)."},
+    {.name = "variance",
+     .type = ParamType::number,
+     .default_json = "300",
+     .lo = 0.0,
+     .hi = 1e12,
+     .lo_open = true,
+     .doc = "gaussian_pixel: variance, pixels^2 (planner, from stages.integrate.variance)."},
+    {.name = "condition_ids",
+     .type = ParamType::array,
+     .doc = "Condition ids in condition order, for the messages (planner)."},
     {.name = "units",
      .type = ParamType::choice,
      .default_json = R"("probe")",
@@ -276,7 +340,7 @@ constexpr ParamDecl kLightingBasisParams[] = {
 };
 }  // namespace
 
-RELIGHT_STAGE_KIND(lighting_basis) = {"lighting_basis",     5,
+RELIGHT_STAGE_KIND(lighting_basis) = {"lighting_basis",     7,
                                       kLightingBasisInputs, kLightingBasisOutputs,
                                       kLightingBasisParams, run_lighting_basis};
 
@@ -287,14 +351,14 @@ namespace {
 // the env map's light in that mask, in the capture's radiance units (what ground truth is in).
 // Returns the probe energies (condition x channel) and records them in `info`.
 std::vector<double> probe_mask_energies(const StageIO& io, const std::vector<Image>& probes,
-                                        const MaskBasis& basis, int conditions,
-                                        nlohmann::json& info) {
+                                        const MaskBasis& basis, const std::vector<float>& factor,
+                                        int conditions, nlohmann::json& info) {
   std::vector<double> probe_energy;
   const auto& pf = io.input_list("probes");
   nlohmann::json unlit = nlohmann::json::array();
   for (int k = 0; k < conditions; ++k) {
     const Image& pr = probes[static_cast<std::size_t>(k)];
-    const auto e = integrate_masks(pr, basis);
+    const auto e = integrate_masks(pr, basis, factor);
     double peak = 0.0;
     for (int c = 0; c < 3; ++c) {
       const double v = e[static_cast<std::size_t>(k) * 3 + c];
@@ -323,6 +387,60 @@ std::vector<double> probe_mask_energies(const StageIO& io, const std::vector<Ima
   return probe_energy;
 }
 
+/// The condition ids of param condition_ids (empty when absent).
+std::vector<std::string> condition_names(const nlohmann::json& ids) {
+  std::vector<std::string> names;
+  if (ids.is_array())
+    for (const auto& v : ids) names.push_back(v.is_string() ? v.get<std::string>() : v.dump());
+  return names;
+}
+
+/// The eq. 5.8 kernel of params integration (`integration`), sigma and variance.
+IntegrateOptions read_kernel(ParamReader& p, const std::string& integration) {
+  IntegrateOptions kernel;
+  kernel.kind = integration == "point"            ? IntegrationKind::point
+                : integration == "gaussian_pixel" ? IntegrationKind::gaussian_pixel
+                                                  : IntegrationKind::gaussian_angular;
+  kernel.angular_sigma = p.number("sigma") * math::kPi / 180.0;
+  kernel.pixel_variance = p.number("variance");
+  return kernel;
+}
+
+/// make_disjoint, with a warning per pair that shared pixels (in info["warnings"] and on
+/// stderr), naming the conditions by `names`.
+void disjoint_with_warnings(std::vector<std::vector<std::uint8_t>>& masks,
+                            const std::vector<Image>& probes, int skip,
+                            const std::vector<std::string>& names, int w, int h,
+                            nlohmann::json& info) {
+  auto name = [&](int k) {
+    return k < static_cast<int>(names.size()) ? names[static_cast<std::size_t>(k)]
+                                               : fmt::format("condition {}", k);
+  };
+  for (const MaskOverlap& o : make_disjoint(masks, probes, skip)) {
+    const std::string text = fmt::format(
+        "the masks of conditions '{}' and '{}' overlap in {} pixels of the {}x{} map: each "
+        "shared pixel went to one of them ({}), so no light is counted twice",
+        name(o.a), name(o.b), o.pixels, w, h,
+        probes.empty() ? "the lower condition index" : "the brighter processed probe");
+    info["warnings"].push_back(text);
+    std::fprintf(stderr, "warning: lighting_basis: %s\n", text.c_str());
+  }
+}
+
+/// The per-pixel Gaussian of eq. 5.8 on `cells` around each cell's light (input "directions",
+/// `lights` of them).
+std::vector<float> cell_kernel(const StageIO& io, const CellMap& cells, std::size_t lights,
+                               const IntegrateOptions& kernel, const std::string& integration) {
+  if (io.input_list("directions").empty())
+    fail("lighting_basis: integration '{}' needs the lights' directions (input 'directions')",
+         integration);
+  const artifacts::LightSet set = artifacts::read_light_set(io.input("directions"));
+  if (set.directions.size() != lights)
+    fail("lighting_basis: {} lists {} lights; lights.json {}", io.input("directions").string(),
+         set.directions.size(), lights);
+  return kernel_factors(cells, set, 0.0, kernel);
+}
+
 }  // namespace
 
 void run_lighting_basis(const StageIO& io) {
@@ -341,6 +459,9 @@ void run_lighting_basis(const StageIO& io) {
   const nlohmann::json& mask_of = p.raw("mask_of");
   const nlohmann::json& overlaps = p.raw("overlaps");
   const bool probe_units = p.choice("units") == "probe";
+  const std::vector<std::string> names = condition_names(p.raw("condition_ids"));
+  const std::string integration = p.choice("integration");
+  const IntegrateOptions kernel = read_kernel(p, integration);
   p.finish();
   std::vector<double> angles = {0.0};
   if (!rot.is_null()) {
@@ -368,6 +489,7 @@ void run_lighting_basis(const StageIO& io) {
     }
   }
   MaskBasis basis;
+  std::vector<float> factor;  // per pixel: the kernel of eq. 5.8 (empty: 1, eq. 5.7 and 5.9)
   if (!io.input_list("cells").empty()) {
     const CellMap cells = read_cell_map(io.input("cells"), 1 << 30);
     if (cells.width != w || cells.height != h)
@@ -376,6 +498,11 @@ void run_lighting_basis(const StageIO& io) {
     const auto owner = read_light_owners(io.input("lights")).condition;
     basis = masks_from_cells(cells.cell, w, h, owner, conditions);
     info["source"] = "voronoi";
+    // Eq. 5.8: the Gaussian integration of each cell around its own light.
+    if (kernel.kind != IntegrationKind::point) {
+      factor = cell_kernel(io, cells, owner.size(), kernel, integration);
+    }
+    info["integration"] = integration;
   } else {
     std::string chosen = mask_set;
     if (mask_set == "auto") {
@@ -433,13 +560,18 @@ void run_lighting_basis(const StageIO& io) {
       }
       info["overlaps"] = overlaps;
     }
+    // Any other masks that share pixels (drawn by hand, or declared without overlap_of): each
+    // shared pixel goes to one condition, the brighter processed probe there (the lowest
+    // condition index without probes), so no light is counted twice; each pair is named.
+    disjoint_with_warnings(masks, probe_units ? probes : std::vector<Image>{},
+                           residual ? dark_index : -1, names, w, h, info);
     basis = make_mask_basis(std::move(masks), w, h, residual ? dark_index : -1);
     info["source"] = "masks";
     info["mask_set"] = chosen;
   }
   std::vector<double> probe_energy;
   if (probe_units)
-    probe_energy = probe_mask_energies(io, probes, basis, conditions, info);
+    probe_energy = probe_mask_energies(io, probes, basis, factor, conditions, info);
   else
     info["units"] = "envmap";
   Weights weights;
@@ -449,7 +581,7 @@ void run_lighting_basis(const StageIO& io) {
   for (std::size_t r = 0; r < angles.size(); ++r) {
     const Image rotated =
         angles[r] == 0.0 ? envmap : math::rotate_latlong_y(envmap, angles[r] * math::kPi / 180.0);
-    auto wk = integrate_masks(rotated, basis);
+    auto wk = integrate_masks(rotated, basis, factor);
     if (probe_units) {
       for (std::size_t q = 0; q < wk.size(); ++q) {
         // A channel with (almost) no probe light in the mask contributes nothing rather than

@@ -37,6 +37,19 @@ std::vector<std::uint8_t> residual_mask(const std::vector<std::vector<std::uint8
 void remove_overlap(std::vector<std::uint8_t>& mask_k, std::vector<std::uint8_t>& mask_j,
                     const Image& probe_k, const Image& probe_j);
 
+/// Two conditions whose masks shared pixels before make_disjoint.
+struct MaskOverlap {
+  int a = 0, b = 0;        ///< condition indices, a < b
+  std::size_t pixels = 0;  ///< pixels in both masks
+};
+
+/// Makes every mask but `skip` (the dark room that gets the residual, or -1) disjoint: a pixel
+/// in several masks goes to the condition whose processed probe (`probes`, one per mask, the
+/// masks' size, mean of RGB) is brightest there, or without probes (empty) to the lowest
+/// index. Returns each pair that shared pixels and how many, in index order.
+std::vector<MaskOverlap> make_disjoint(std::vector<std::vector<std::uint8_t>>& masks,
+                                       const std::vector<Image>& probes, int skip);
+
 /// Assembles a basis from per-condition memberships (each W x H). When `dark_index` is in
 /// range, that condition's mask is replaced by the residual of the others. Throws UserError
 /// when a membership has the wrong size.
@@ -50,7 +63,9 @@ artifacts::MaskBasis masks_from_cells(const std::vector<std::int32_t>& cells, in
 
 /// Eq. 5.9 for every mask: count x 3 weights (radiance x sr), row-major. `envmap` is RGB (a
 /// grey map is repeated) of the basis's size (throws UserError otherwise).
-std::vector<double> integrate_masks(const Image& envmap, const artifacts::MaskBasis& basis);
+/// `factor` (W x H, optional) weights every pixel: the Gaussian kernel of eq. 5.8 on cells.
+std::vector<double> integrate_masks(const Image& envmap, const artifacts::MaskBasis& basis,
+                                    const std::vector<float>& factor = {});
 
 /// The fixed resolution (width; height half) the auto mask-set measure is taken at, whatever
 /// the map's or the working resolution: a decision that flips with resolution is fragile.
@@ -89,7 +104,11 @@ MaskSetChoice choose_mask_set(const Image& envmap, double threshold);
 /// eq. 5.9 as the thesis wrote it, radiance x sr; probe: eq. 5.9 divided per channel by the
 /// same mask's integral of the condition's own probe, input "probes" (one processed lat-long
 /// probe per condition), which puts relit frames in the capture's radiance units; a condition
-/// without probe light in its mask gets weight 0 and is named in basis.json). Outputs:
+/// without probe light in its mask gets weight 0 and is named in basis.json), integration
+/// (cells: point, eq. 5.7, or gaussian_angular / gaussian_pixel with sigma (deg) / variance
+/// (px^2), eq. 5.8, around each cell's light, input "directions"; energy-keeping, integrate.h),
+/// condition_ids (for the messages). Masks of any conditions that share pixels are made
+/// disjoint (make_disjoint) and each pair is a warning in basis.json. Outputs:
 /// weights.rla, weights.json (K x N x 3, as the integrate stage writes them), envmap.exr (the
 /// working-resolution map), masks.rla (f32 [N, H, W] of 0/1), basis.json (pixels per mask,
 /// the mask set used, the measure and the reason). Throws UserError when a mask set is

@@ -1,6 +1,7 @@
 // Graph shape of the office-room planner (src/plan/office_room.cpp, office_relight.cpp): HDR,
 // colour scaling and subtraction per condition, the lighting basis per env map, and which
 // nodes a param change reruns.
+#include "base/error.h"
 #include "plan_test_util.h"
 
 using namespace plan_test;
@@ -59,9 +60,15 @@ TEST_CASE("office_room planner: per-condition processing and the basis per env m
     const auto& c = capture.conditions[k];
     const std::string id = c.id.value;
     const bool sub = c.overlap_of || c.role.value != manifest::Role::dark_room;
-    const std::string expect =
-        sub ? "sub/" + id + "/object" : (c.tinted.value ? "colour/" + id : "hdr/" + id);
-    CHECK(stack_in[k] == expect);
+    const std::string processed = sub ? "sub/" + id + "/object" : "hdr/" + id;
+    CHECK(stack_in[k] == (c.tinted.value ? "colour/" + id : processed));
+    // Colour scaling comes after subtraction (issue 14): it scales the tinted direct light,
+    // measured on the processed image, not the dark room's indirect light in it.
+    if (c.tinted.value) {
+      CHECK(feeders(p, "colour/" + id, "tinted") == std::vector<std::string>{processed});
+      CHECK(feeders(p, "colour/" + id, "targets") ==
+            std::vector<std::string>{processed, "sub/" + id + "/probe"});
+    }
   }
   CHECK(feeders(p, "basis/a", "probes").size() == n);
   CHECK(feeders(p, "relight/a", "weights") == std::vector<std::string>{"basis/a"});
@@ -69,7 +76,7 @@ TEST_CASE("office_room planner: per-condition processing and the basis per env m
   CHECK(feeders(p, "background/a", "envmap") == std::vector<std::string>{"basis/a"});
   const std::string ref = capture.reference()->id.value;
   for (const auto& id : ids_of_kind(p, "colour_scale"))
-    CHECK(feeders(p, id, "reference") == std::vector<std::string>{"hdr/" + ref});
+    CHECK(feeders(p, id, "reference") == std::vector<std::string>{"sub/" + ref + "/object"});
 }
 
 TEST_CASE("office_room planner: optimise when listed, and what a param change reruns") {
@@ -100,4 +107,43 @@ TEST_CASE("office_room planner: optimise when listed, and what a param change re
   CHECK(unwrap.count("basis/a"));
   for (const auto& id : ids_of_kind(base, "hdr_merge"))
     if (id.rfind("hdr/", 0) == 0) CHECK_FALSE(unwrap.count(id));
+}
+
+TEST_CASE("office_room planner: stages.integrate (eq. 5.8) and stages.stack reach their nodes") {
+  // Issue 14: the planner ignored both sections.
+  const Office o = office("office_integrate");
+  const std::string voronoi =
+      "pipeline: office_room\n"
+      "stages:\n  probe_unwrap: {resolution: [16, 8]}\n"
+      "  find_lights: {method: energy, direction: centroid}\n"
+      "  integrate: {kind: gaussian, sigma: 12}\n  stack: {precision: f16}\n"
+      "render:\n  envmaps: [a.hdr]\n  rotations: 2\n";
+  const plan::Plan p = plan_of(o.dir, voronoi, o.capture);
+  const auto& bp = node(p, "basis/a").params;
+  CHECK(bp["integration"] == "gaussian_angular");
+  CHECK(bp["sigma"] == 12);
+  CHECK(feeders(p, "basis/a", "directions") == std::vector<std::string>{"lights"});
+  CHECK(node(p, "stack").params["precision"] == "f16");
+  CHECK(node(p, "stack").params["linearise"] == "none");
+  const plan::Plan pixel =
+      plan_of(o.dir, voronoi, o.capture,
+              {"stages.integrate.kind=gaussian_pixel", "stages.integrate.variance=50"});
+  CHECK(node(pixel, "basis/a").params["integration"] == "gaussian_pixel");
+  CHECK(node(pixel, "basis/a").params["variance"] == 50);
+  // Point integration (the default) plans no directions slot: eq. 5.7.
+  const plan::Plan point = plan_of(o.dir, voronoi, o.capture, {"stages.integrate.kind=point"});
+  CHECK(!has_slot(point, "basis/a", "directions"));
+  // A Gaussian has no centre on hand-drawn masks: an error naming the section.
+  const std::string masks =
+      "pipeline: office_room\n"
+      "stages:\n  probe_unwrap: {resolution: [16, 8]}\n  find_lights: {method: masks}\n"
+      "  integrate: {kind: gaussian}\n"
+      "render:\n  envmaps: [a.hdr]\n  rotations: 2\n";
+  CHECK_THROWS_WITH_AS(plan_of(o.dir, masks, o.capture), doctest::Contains("eq. 5.8"), UserError);
+  const std::string gamma =
+      "pipeline: office_room\n"
+      "stages:\n  probe_unwrap: {resolution: [16, 8]}\n  stack: {linearise: gamma}\n"
+      "render:\n  envmaps: [a.hdr]\n  rotations: 2\n";
+  CHECK_THROWS_WITH_AS(plan_of(o.dir, gamma, o.capture), doctest::Contains("stack.linearise"),
+                       UserError);
 }

@@ -7,8 +7,11 @@
 #include <filesystem>
 #include <random>
 
+#include <nlohmann/json.hpp>
+
 #include "artifacts/frames.h"
 #include "base/error.h"
+#include "base/files.h"
 #include "io/image_io.h"
 #include "stages/frames_encode.h"
 #include "math/latlong.h"
@@ -95,5 +98,47 @@ TEST_CASE("frames: the encoder writes EXR, PNG and the sheet from frames in memo
     CHECK(p.at(3, 2, 1) == doctest::Approx(io::srgb_from_linear(e.at(3, 2, 1))).epsilon(0.01));
   }
   CHECK(fs::exists(dir / kContactSheetFile));
+  fs::remove_all(dir);
+}
+
+TEST_CASE("frames: only the outputs are clamped at 0, and how much is reported") {
+  // Issue 14: signed differences reach the relit frames; the frames stage writes them clamped
+  // and says how many values it clamped (clamped.json).
+  const fs::path dir = fs::temp_directory_path() / "relight_frames_clamp";
+  fs::remove_all(dir);
+  fs::create_directories(dir / "out");
+  const int w = 4, h = 2;
+  // Two lights: image 0 is 0.5 everywhere, image 1 is 1 at two values; weights (1, -0.75)
+  // make those two values -0.25 and leave the others 0.5.
+  artifacts::Stack stack = artifacts::Stack::in_memory(2, w, h, io::DType::f32);
+  for (int q = 0; q < 3 * w * h; ++q) {
+    stack.f32_row(0)[q] = 0.5f;
+    stack.f32_row(1)[q] = 0.0f;
+  }
+  stack.f32_row(1)[0 * w * h + 1] = 1.0f;      // R of pixel (1, 0)
+  stack.f32_row(1)[2 * w * h + w + 2] = 1.0f;  // B of pixel (2, 1)
+  artifacts::write_stack(dir / "stack.rla", stack);
+  artifacts::Weights wt;
+  wt.rotations = 1;
+  wt.lights = 2;
+  wt.angles_deg = {0.0};
+  wt.w = {1.0, 1.0, 1.0, -0.75, -0.75, -0.75};
+  artifacts::write_weights(dir, wt);
+  StageIO io;
+  io.inputs = {{"stack", {dir / "stack.rla"}},
+               {"weights", {dir / "weights.rla"}},
+               {"angles", {dir / "weights.json"}}};
+  io.params = {{"normalise", "none"}, {"exr", "float"},           {"png", false},
+               {"contact_sheet", false}, {"video", "no"}};
+  io.output_dir = dir / "out";
+  run_frames(io);
+  const Image out = io::read_image(io.output("frames") / frame_file_name(0, ".exr"));
+  CHECK(out.at(1, 0, 0) == 0.0f);
+  CHECK(out.at(2, 1, 2) == 0.0f);
+  CHECK(out.at(0, 0, 0) == 0.5f);
+  const auto j = nlohmann::json::parse(read_file_text(io.output("frames") / "clamped.json"));
+  CHECK(j["clamped_values"] == 2);
+  CHECK(j["clamped_fraction"].get<double>() == doctest::Approx(2.0 / 24.0));
+  CHECK(j["clamped_energy_fraction"].get<double>() == doctest::Approx(0.5 / (22 * 0.5 + 0.5)));
   fs::remove_all(dir);
 }
