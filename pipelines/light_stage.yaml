@@ -14,6 +14,9 @@ stages:
   background: {enabled: true, fov_deg: 53.13}
   frames: {fps: 30}
   evaluate: {interpolation: [nearest, gaussian], sigma_deg: 10}
+  # The lighting model: voronoi (the thesis's), lambertian | ptm | hsh | rbf (fitted per pixel),
+  # or auto (cross-validation on the capture picks): --set stages.basis.kind=auto
+  basis: {kind: voronoi}
 render:
   envmaps: [envmaps/tiny_sky.hdr]
   working_resolution: [128, 64]

@@ -33,6 +33,7 @@
 #include "plan/hdr.h"
 #include "plan/plan.h"
 #include "plan/stack.h"
+#include "plan/basis_relight.h"
 #include "plan/voronoi_relight.h"
 
 namespace relight::plan {
@@ -232,7 +233,7 @@ Plan plan_free_form(const PipelineManifest& pipeline, const CaptureManifest& cap
   const NodeHandle stack = plan_stack(b, plan, pipeline, capture, ref, settings, inputs);
 
   // 3. Per env map: cells, weights (all rotations), relight, display, truth (as the light stage).
-  add_voronoi_relighting(b, plan, pipeline, capture, "free-form", directions, stack,
+  add_relighting(b, plan, pipeline, capture, "free-form", directions, stack,
                          inputs.truth_scale);
   return plan;
 }

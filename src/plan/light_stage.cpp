@@ -25,6 +25,7 @@
 #include "plan/common.h"
 #include "plan/plan.h"
 #include "plan/stack.h"
+#include "plan/basis_relight.h"
 #include "plan/voronoi_relight.h"
 
 namespace relight::plan {
@@ -67,7 +68,7 @@ Plan plan_light_stage(const manifest::PipelineManifest& pipeline,
   // weights/<env> only), relight, background, frames, and for synthetic captures truth frames
   // in the relit frames' units, compared with the object-only relit frames within the object
   // mask (the synth light stage records the radiance -> image scale next to the scene).
-  add_voronoi_relighting(b, plan, pipeline, capture, "light-stage", directions, stack,
+  add_relighting(b, plan, pipeline, capture, "light-stage", directions, stack,
                          inputs.truth_scale);
 
   // Leave-one-light-out works on any light-stage capture (no ground truth needed).

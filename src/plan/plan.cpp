@@ -24,14 +24,14 @@ namespace {
 using namespace std::string_view_literals;
 
 // The stages.<kind> sections each pipeline reads (every other one is refused: stage_use.h).
-constexpr std::string_view kLightStageUses[] = {"stack",      "integrate", "relight",
-                                                "background", "frames",    "evaluate"};
+constexpr std::string_view kLightStageUses[] = {"stack",  "integrate", "relight", "background",
+                                                "frames", "evaluate",  "basis"};
 constexpr std::string_view kOfficeRoomUses[] = {
     "hdr_merge",      "colour_scale", "subtract", "probe_unwrap", "find_lights",
     "lighting_basis", "optimise",     "relight",  "background",   "frames"};
 constexpr std::string_view kFreeFormUses[] = {"highlight_direction", "hdr_merge", "stack",
                                               "integrate",           "relight",   "background",
-                                              "frames"};
+                                              "frames",              "basis"};
 constexpr std::string_view kSimulatedOfficeUses[] = {
     "simulate",    "stack",          "integrate", "relight",  "background", "frames",
     "evaluate",    "probe_unwrap",   "subtract",  "optimise", "find_lights",

@@ -29,6 +29,30 @@ json integrate_params(const manifest::PipelineManifest& pipeline,
   return p;
 }
 
+VoronoiEnvNodes add_voronoi_env_nodes(NodeBuilder& b, const manifest::PipelineManifest& pipeline,
+                                      const json& integ, const std::filesystem::path& envmap,
+                                      const std::string& e, const std::string& loc, const NodeHandle& directions,
+                                      const NodeHandle& stack, bool relight) {
+  const NodeHandle cells =
+      b.add("voronoi", "cells/" + e, working_resolution(pipeline),
+            {{"lights", {directions.out("directions")}}, {"envmap", {core::source(envmap)}}},
+            loc);
+  const NodeHandle w = b.add("integrate", "weights/" + e, integ,
+                             {{"lights", {directions.out("directions")}},
+                              {"cells", {cells.out("cells")}},
+                              {"envmap", {cells.out("envmap")}}},
+                             where(pipeline, "integrate"));
+  std::optional<NodeHandle> r;
+  if (relight)
+    r = b.add("relight", "relight/" + e, relight_params(pipeline),
+              {{"stack", {stack.out("stack")}},
+               {"weights", {w.out("weights")}},
+               {"angles", {w.out("angles")}},
+               {"pixels", pixels_of(stack)}},
+              loc);
+  return {cells, w, r};
+}
+
 void add_voronoi_relighting(NodeBuilder& b, Plan& plan, const manifest::PipelineManifest& pipeline,
                             const manifest::CaptureManifest& capture,
                             const std::string& pipeline_name, const NodeHandle& directions,
@@ -43,21 +67,11 @@ void add_voronoi_relighting(NodeBuilder& b, Plan& plan, const manifest::Pipeline
   for (const auto& env : pipeline.render.envmaps) {
     const std::string e = env_name(env.value, used);
     const std::string loc = env.loc.str();
-    const NodeHandle cells =
-        b.add("voronoi", "cells/" + e, working_resolution(pipeline),
-              {{"lights", {directions.out("directions")}}, {"envmap", {core::source(env.value)}}},
-              loc);
-    const NodeHandle w = b.add("integrate", "weights/" + e, integ,
-                               {{"lights", {directions.out("directions")}},
-                                {"cells", {cells.out("cells")}},
-                                {"envmap", {cells.out("envmap")}}},
-                               where(pipeline, "integrate"));
-    const NodeHandle r = b.add("relight", "relight/" + e, relight_params(pipeline),
-                               {{"stack", {stack.out("stack")}},
-                                {"weights", {w.out("weights")}},
-                                {"angles", {w.out("angles")}},
-                                {"pixels", pixels_of(stack)}},
-                               loc);
+    const VoronoiEnvNodes v =
+        add_voronoi_env_nodes(b, pipeline, integ, env.value, e, loc, directions, stack, true);
+    const NodeHandle& cells = v.cells;
+    const NodeHandle& w = v.weights;
+    const NodeHandle& r = *v.relit;
     add_display_nodes(b, plan, pipeline, capture, e, loc, r.out("relit"), cells.out("envmap"));
     b.publish(cells, "preview", "cells/" + e + ".png");
     add_truth_nodes(b, pipeline, capture, e, cells.out("envmap"), w, r.out("relit"), truth_scale);

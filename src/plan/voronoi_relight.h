@@ -22,6 +22,22 @@ namespace relight::plan {
 nlohmann::json integrate_params(const manifest::PipelineManifest& pipeline,
                                 const std::string& pipeline_name);
 
+/// The Voronoi nodes of one env map `e`: cells/<e>, weights/<e> and (with `relight`)
+/// relight/<e>.
+struct VoronoiEnvNodes {
+  NodeHandle cells;
+  NodeHandle weights;
+  std::optional<NodeHandle> relit;
+};
+
+/// Adds cells/<e> (of the env map file `envmap`), weights/<e> (integrate with `integ`) and, when `relight`, relight/<e> of
+/// `stack`, at manifest location `loc`.
+VoronoiEnvNodes add_voronoi_env_nodes(NodeBuilder& b, const manifest::PipelineManifest& pipeline,
+                                      const nlohmann::json& integ,
+                                      const std::filesystem::path& envmap, const std::string& e,
+                                      const std::string& loc, const NodeHandle& directions,
+                                      const NodeHandle& stack, bool relight);
+
 /// Adds the Voronoi relighting of `stack` (a compacted one with its pixel list) with the light
 /// set `directions` (its output "directions"), for every env map. `truth_scale` is synth's
 /// radiance -> image scale table (PlanInputs::truth_scale). Throws UserError when

@@ -1,0 +1,158 @@
+#include "stages/basis_fit.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <nlohmann/json.hpp>
+
+#include "artifacts/basis.h"
+#include "base/error.h"
+#include "base/files.h"
+#include "math/ridge.h"
+#include "stages/relight.h"
+#include "io/image_io.h"
+#include "stages/stack.h"
+
+namespace relight::stages {
+
+using artifacts::LightSet;
+using artifacts::Stack;
+using artifacts::StackView;
+
+void gather_samples(const StackView& stack, const LightSet& lights, std::size_t p0,
+                    std::size_t count, float* out) {
+  const int n = stack.images;
+  const std::size_t s = stack.stored_pixels();
+  std::vector<float> run(count);
+  for (int i = 0; i < n; ++i)
+    for (int c = 0; c < 3; ++c) {
+      const std::size_t at = (static_cast<std::size_t>(i) * 3 + c) * s + p0;
+      const float* src = nullptr;
+      if (stack.dtype == io::DType::f16) {
+        widen_halves(stack.f16 + at, run.data(), count);
+        src = run.data();
+      } else {
+        src = stack.f32 + at;
+      }
+      const float inv = static_cast<float>(1.0 / lights.intensities[i][c]);
+      for (std::size_t q = 0; q < count; ++q)
+        out[(q * n + i) * 3 + c] = src[q] * inv;
+    }
+}
+
+std::string basis_degeneracy(const math::LightBasis& basis, const LightSet& lights) {
+  const int n = static_cast<int>(lights.directions.size());
+  const int j = basis.terms();
+  std::vector<double> a(static_cast<std::size_t>(n) * j);
+  for (int i = 0; i < n; ++i) basis.eval(lights.directions[i], &a[static_cast<std::size_t>(i) * j]);
+  const int rank = math::design_rank(a, n, j);
+  if (rank >= j) return "";
+  return fmt::format("the {} light{} determine only {} of the {} {} terms{}", n, n == 1 ? "" : "s",
+                     rank, j, basis.name(),
+                     n < j ? fmt::format(" (it needs at least {} lights)", j)
+                           : " (the directions are degenerate, e.g. all in one plane)");
+}
+
+namespace {
+
+Stack empty_like(const StackView& v, int images) {
+  std::vector<std::uint32_t> idx;
+  if (v.compacted()) idx.assign(v.pixel_index, v.pixel_index + v.stored);
+  return Stack::in_memory(images, v.width, v.height, v.dtype, std::move(idx));
+}
+
+}  // namespace
+
+Stack fit_linear_basis(const StackView& stack, const LightSet& lights,
+                       const math::LightBasis& basis, double lambda, const std::string& what) {
+  const int n = stack.images;
+  const int j = basis.terms();
+  std::vector<double> a(static_cast<std::size_t>(n) * j);
+  for (int i = 0; i < n; ++i) basis.eval(lights.directions[i], &a[static_cast<std::size_t>(i) * j]);
+  std::string why;
+  const std::vector<double> p = math::ridge_pseudo_inverse(a, n, j, lambda, &why);
+  if (p.empty()) fail("{}: {}", what, why);
+  FrameWeights fw;
+  fw.frames = j;
+  fw.lights = n;
+  fw.scale.assign(static_cast<std::size_t>(j), 1.0);
+  for (int c = 0; c < 3; ++c) {
+    fw.plane[c].resize(static_cast<std::size_t>(j) * n);
+    for (int t = 0; t < j; ++t)
+      for (int i = 0; i < n; ++i)
+        fw.plane[c][static_cast<std::size_t>(t) * n + i] =
+            static_cast<float>(p[static_cast<std::size_t>(t) * n + i] / lights.intensities[i][c]);
+  }
+  Stack out = empty_like(stack, j);
+  relight_frames(stack, fw, default_block_bytes(stack), [&](int first, int count, const float* f) {
+    for (int b = 0; b < count; ++b)
+      out.set_planar(first + b, f + static_cast<std::size_t>(b) * stack.row_elements());
+  });
+  return out;
+}
+
+Stack fit_lambertian_basis(const StackView& stack, const LightSet& lights,
+                           const math::LambertianFitOptions& options) {
+  const int n = stack.images;
+  const std::size_t s = stack.stored_pixels();
+  const std::size_t p = stack.pixels();
+  std::vector<float> planes(static_cast<std::size_t>(math::kLambertianTerms) * 3 * p, 0.0f);
+  constexpr std::size_t kTile = 4096;
+  std::vector<float> y(kTile * n * 3);
+  std::vector<int> order;
+  double coeffs[math::kLambertianTerms * 3];
+  for (std::size_t p0 = 0; p0 < s; p0 += kTile) {
+    const std::size_t t = std::min(kTile, s - p0);
+    gather_samples(stack, lights, p0, t, y.data());
+    for (std::size_t q = 0; q < t; ++q) {
+      math::fit_lambertian_pixel(lights.directions, y.data() + q * n * 3, options, coeffs, order);
+      const std::size_t pix = stack.compacted() ? stack.pixel_index[p0 + q] : p0 + q;
+      for (int term = 0; term < math::kLambertianTerms; ++term)
+        for (int c = 0; c < 3; ++c)
+          planes[(static_cast<std::size_t>(term) * 3 + c) * p + pix] =
+              static_cast<float>(coeffs[term * 3 + c]);
+    }
+  }
+  Stack out = empty_like(stack, math::kLambertianTerms);
+  for (int term = 0; term < math::kLambertianTerms; ++term)
+    out.set_planar(term, planes.data() + static_cast<std::size_t>(term) * 3 * p);
+  return out;
+}
+
+void run_basis_fit(const StageIO& io, const std::string& kind, math::LightBasis basis,
+                   double lambda, bool skip_degenerate,
+                   const math::LambertianFitOptions& lambertian) {
+  const Stack stack = map_stack_input(io);
+  const StackView v = stack.view();
+  const LightSet lights = artifacts::read_light_set(io.input("lights"));
+  if (static_cast<int>(lights.directions.size()) != v.images)
+    fail("{}: {} lights for a stack of {} images", io.input("lights").string(),
+         lights.directions.size(), v.images);
+  nlohmann::json j = artifacts::basis_to_json(basis);
+  j["lights"] = v.images;
+  j["lambda"] = lambda;
+  const std::string why = basis_degeneracy(basis, lights);
+  if (!why.empty()) {
+    if (!skip_degenerate)
+      fail("{}: {}; choose a model with fewer terms (stages.basis.kind: lambertian or voronoi)",
+           kind, why);
+    j["skipped"] = why;
+    // A placeholder, so the output exists for the planner's wiring; never mapped as a stack.
+    const float zero = 0.0f;
+    io::write_array(io.output("coefficients.rla"), io::ArrayHeader{io::DType::f32, {1}}, &zero);
+    write_file_atomic(io.output("basis.json"), j.dump(1));
+    return;
+  }
+  Stack coeffs = basis.model == math::BasisModel::lambertian
+                     ? fit_lambertian_basis(v, lights, lambertian)
+                     : fit_linear_basis(v, lights, basis, lambda, kind);
+  if (basis.model == math::BasisModel::lambertian) {
+    j["drop_dark"] = lambertian.drop_dark;
+    j["drop_bright"] = lambertian.drop_bright;
+  }
+  artifacts::write_stack(io.output("coefficients.rla"), coeffs);
+  write_file_atomic(io.output("basis.json"), j.dump(1));
+}
+
+}  // namespace relight::stages
