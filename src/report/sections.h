@@ -27,6 +27,10 @@ std::string outputs_list(const RunResults& run);
 std::string result_section(const RunResults& run, std::size_t frames_index,
                            std::set<std::string>& shown_metrics);
 
+/// The `basis` nodes' model choice: every candidate's cross-validation error (basis_choice.cpp);
+/// empty when the run has no such node.
+std::string basis_choice(const RunResults& run);
+
 /// Node `node_id`'s metrics.json as tables and plots, under a heading; `sec` prefixes ids.
 std::string metrics_block(const RunResults& run, const std::string& sec,
                           const std::string& node_id);

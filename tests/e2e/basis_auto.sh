@@ -42,6 +42,11 @@ assert abs(scored["voronoi"] - nearest) <= 0.15 * nearest, (scored["voronoi"], n
 print(f"basis auto: {c['summary']} (evaluate's nearest LOLO {nearest:.3f})")
 PY
 grep -q '"basis"' "$tmp/out/run.json" || fail "run.json lacks the basis decision"
+for m in voronoi lambertian ptm hsh1 hsh2 hsh3 rbf; do
+  grep -q "<tr[^>]*><td>$m</td>" "$tmp/out/report.html" || fail "report.html lacks candidate $m"
+done
+grep -q 'id="basis-summary">[a-z0-9]* chosen: LOLO' "$tmp/out/report.html" ||
+  fail "report.html lacks the choice's summary"
 
 "$bin" synth --kind light_stage --lights 5 --size 32x24 --out "$tmp/cap5" > /dev/null
 sed -i '/^ground_truth:/,/^  scene:/d' "$tmp/cap5/capture.yaml"
