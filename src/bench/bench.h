@@ -64,6 +64,10 @@ int office_bench(const BenchArgs& args);
 /// synthetic captures: time, peak memory and error against truth, CSV + SVG (tradeoff.cpp).
 int tradeoff_bench(const BenchArgs& args);
 
+/// `bench bases`: per fitted lighting model, fit, weights and relight time and memory against
+/// the Voronoi path on the same synthetic stack (bases.cpp).
+int bases_bench(const BenchArgs& args);
+
 /// Parses `args.args` (in order) with `app`, which the benchmark has set up with its options.
 /// Returns -1 when parsing succeeded and the benchmark should run, else the exit code to
 /// return: 0 after --help (printed), 1 for a usage error (its message printed on stderr).

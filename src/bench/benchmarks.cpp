@@ -18,6 +18,8 @@ constexpr Benchmark kBenchmarks[] = {
     {"tradeoff",
      "quality presets draft/standard/final: time, peak memory and error vs truth (CSV, SVG)",
      tradeoff_bench},
+    {"bases", "fitted lighting bases vs the Voronoi path: fit, weights, relight time and memory",
+     bases_bench},
 };
 
 }  // namespace

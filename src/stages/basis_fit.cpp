@@ -120,6 +120,31 @@ Stack fit_lambertian_basis(const StackView& stack, const LightSet& lights,
   return out;
 }
 
+Stack lambertian_relight_planes(const StackView& c) {
+  std::vector<std::uint32_t> idx;
+  if (c.compacted()) idx.assign(c.pixel_index, c.pixel_index + c.stored);
+  Stack out = Stack::in_memory(math::kLambertianRelightTerms, c.width, c.height, io::DType::f32,
+                               std::move(idx));
+  const std::size_t s = c.stored_pixels();
+  std::vector<float> in(static_cast<std::size_t>(math::kLambertianTerms) * 3 * s);
+  for (int t = 0; t < math::kLambertianTerms; ++t) {
+    const std::size_t row = static_cast<std::size_t>(t) * 3 * s;
+    if (c.dtype == io::DType::f16)
+      widen_halves(c.f16 + row, in.data() + row, 3 * s);
+    else
+      std::copy(c.f32 + row, c.f32 + row + 3 * s, in.begin() + static_cast<std::ptrdiff_t>(row));
+  }
+  double terms[math::kLambertianRelightTerms];
+  for (int ch = 0; ch < 3; ++ch)
+    for (std::size_t q = 0; q < s; ++q) {
+      auto at = [&](int t) { return in[(static_cast<std::size_t>(t) * 3 + ch) * s + q]; };
+      math::lambertian_relight_terms(at(0), at(1), at(2), at(3), terms);
+      for (int m = 0; m < math::kLambertianRelightTerms; ++m)
+        out.f32_row(m)[ch * s + q] = static_cast<float>(terms[m]);
+    }
+  return out;
+}
+
 void run_basis_fit(const StageIO& io, const std::string& kind, math::LightBasis basis,
                    double lambda, bool skip_degenerate,
                    const math::LambertianFitOptions& lambertian) {

@@ -33,6 +33,10 @@ artifacts::Stack fit_lambertian_basis(const artifacts::StackView& stack,
                                       const artifacts::LightSet& lights,
                                       const math::LambertianFitOptions& options);
 
+/// The Lambertian relighting form (math/lambertian.h) of coefficient planes a_x, a_y, a_z, b
+/// (fit_lambertian_basis's): kLambertianRelightTerms planes in float, the same pixels.
+artifacts::Stack lambertian_relight_planes(const artifacts::StackView& coefficients);
+
 /// A clear error (or, with skip, the reason) when `basis` cannot be fitted from `lights`;
 /// "" when it can.
 std::string basis_degeneracy(const math::LightBasis& basis, const artifacts::LightSet& lights);
