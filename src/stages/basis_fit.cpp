@@ -48,10 +48,18 @@ std::string basis_degeneracy(const math::LightBasis& basis, const LightSet& ligh
   for (int i = 0; i < n; ++i) basis.eval(lights.directions[i], &a[static_cast<std::size_t>(i) * j]);
   const int rank = math::design_rank(a, n, j);
   if (rank >= j) return "";
+  int facing = 0;
+  for (const auto& d : lights.directions) facing += d.z > 0;
+  std::string cause;
+  if (n < j)
+    cause = fmt::format(" (it needs at least {} lights)", j);
+  else if (basis.model == math::BasisModel::hsh && facing < n)
+    cause = fmt::format(" (only {} of them face the camera's hemisphere, z > 0, where hsh is defined)",
+                        facing);
+  else
+    cause = " (the directions are degenerate, e.g. all in one plane)";
   return fmt::format("the {} light{} determine only {} of the {} {} terms{}", n, n == 1 ? "" : "s",
-                     rank, j, basis.name(),
-                     n < j ? fmt::format(" (it needs at least {} lights)", j)
-                           : " (the directions are degenerate, e.g. all in one plane)");
+                     rank, j, basis.name(), cause);
 }
 
 namespace {
