@@ -64,8 +64,8 @@ artifacts::Stack sphere_stack(const artifacts::LightSet& lights, int w, int h) {
       idx.push_back(static_cast<std::uint32_t>(y * w + x));
       normals.push_back({u, v, std::sqrt(1 - u * u - v * v)});
     }
-  artifacts::Stack st = artifacts::Stack::in_memory(static_cast<int>(lights.directions.size()),
-                                                    w, h, io::DType::f32, idx);
+  artifacts::Stack st = artifacts::Stack::in_memory(static_cast<int>(lights.directions.size()), w,
+                                                    h, io::DType::f32, idx);
   const std::size_t s = idx.size();
   for (std::size_t i = 0; i < lights.directions.size(); ++i) {
     float* row = st.f32_row(static_cast<int>(i));
@@ -89,7 +89,8 @@ Image sky(int w, int h) {
     for (int x = 0; x < w; ++x) {
       const math::Vec3 d = math::latlong_pixel_direction(x, y, w, h);
       const math::Vec3 sun = math::normalize(math::Vec3{0.5, 0.6, 0.4});
-      const double v = 0.2 + 0.8 * std::max(0.0, d.y) + 50 * std::pow(std::max(0.0, math::dot(d, sun)), 200);
+      const double v =
+          0.2 + 0.8 * std::max(0.0, d.y) + 50 * std::pow(std::max(0.0, math::dot(d, sun)), 200);
       for (int c = 0; c < 3; ++c) env.at(x, y, c) = static_cast<float>(v * (0.8 + 0.1 * c));
     }
   return env;
@@ -97,9 +98,11 @@ Image sky(int w, int h) {
 
 double consume(const artifacts::StackView& v, const stages::FrameWeights& fw) {
   double sum = 0;
-  stages::relight_frames(v, fw, stages::default_block_bytes(v), [&](int, int count, const float* f) {
-    for (int b = 0; b < count; ++b) sum += f[static_cast<std::size_t>(b) * v.row_elements()];
-  });
+  stages::relight_frames(v, fw, stages::default_block_bytes(v),
+                         [&](int, int count, const float* f) {
+                           for (int b = 0; b < count; ++b)
+                             sum += f[static_cast<std::size_t>(b) * v.row_elements()];
+                         });
   return sum;
 }
 
@@ -165,10 +168,9 @@ int bases_bench(const BenchArgs& args) {
   models[3].sigma = math::rbf_default_sigma(ls.directions);
   for (const auto& basis : models) {
     auto t0 = Clock::now();
-    artifacts::Stack coef =
-        basis.model == math::BasisModel::lambertian
-            ? stages::fit_lambertian_basis(sv, ls, {})
-            : stages::fit_linear_basis(sv, ls, basis, 1e-3, "bench bases");
+    artifacts::Stack coef = basis.model == math::BasisModel::lambertian
+                                ? stages::fit_lambertian_basis(sv, ls, {})
+                                : stages::fit_linear_basis(sv, ls, basis, 1e-3, "bench bases");
     artifacts::Stack planes = basis.model == math::BasisModel::lambertian
                                   ? stages::lambertian_relight_planes(coef.view())
                                   : artifacts::Stack();

@@ -15,12 +15,7 @@ namespace relight::math {
 double sampling_radius(const std::vector<Vec3>& lights) {
   if (lights.size() < 2) return kPi / 2;
   double r = 0;
-  for (std::size_t i = 0; i < lights.size(); ++i) {
-    double best = kPi;
-    for (std::size_t j = 0; j < lights.size(); ++j)
-      if (j != i) best = std::min(best, angle_between(lights[i], lights[j]));
-    r = std::max(r, best);
-  }
+  for (double a : nearest_neighbour_angles(lights)) r = std::max(r, a);
   return std::max(r, kPi / 180.0);
 }
 
@@ -48,7 +43,8 @@ struct Sample {
 
 }  // namespace
 
-std::vector<ProjectedLight> project_envmap(const Image& envmap, const std::vector<double>& angles_rad,
+std::vector<ProjectedLight> project_envmap(const Image& envmap,
+                                           const std::vector<double>& angles_rad,
                                            const LightBasis& basis, const std::vector<Vec3>& lights,
                                            const std::vector<std::array<double, 3>>& intensities,
                                            OutsideLight outside) {

@@ -38,7 +38,8 @@ struct ProjectedLight {
 /// Projects `envmap` (3 channels, linear) rotated by each of `angles_rad` onto `basis`
 /// (terms(): J, or kLambertianRelightTerms for lambertian) given the sampled `lights` and
 /// their per-channel intensities (for alpha).
-std::vector<ProjectedLight> project_envmap(const Image& envmap, const std::vector<double>& angles_rad,
+std::vector<ProjectedLight> project_envmap(const Image& envmap,
+                                           const std::vector<double>& angles_rad,
                                            const LightBasis& basis, const std::vector<Vec3>& lights,
                                            const std::vector<std::array<double, 3>>& intensities,
                                            OutsideLight outside);

@@ -50,8 +50,7 @@ void hsh_eval(int order, Vec3 l, double* out) {
   for (int ll = 0; ll <= order; ++ll)
     for (int m = -ll; m <= ll; ++m) {
       const int am = std::abs(m);
-      const double k =
-          std::sqrt((2 * ll + 1) * factorial(ll - am) / (kTwoPi * factorial(ll + am)));
+      const double k = std::sqrt((2 * ll + 1) * factorial(ll - am) / (kTwoPi * factorial(ll + am)));
       const double p = legendre(ll, am, x);
       if (m == 0)
         out[t++] = k * p;

@@ -11,20 +11,28 @@ namespace relight::math {
 
 int LightBasis::terms() const {
   switch (model) {
-    case BasisModel::lambertian: return kLambertianTerms;
-    case BasisModel::ptm: return kPtmTerms;
-    case BasisModel::hsh: return hsh_terms(order);
-    case BasisModel::rbf: return static_cast<int>(centres.size());
+    case BasisModel::lambertian:
+      return kLambertianTerms;
+    case BasisModel::ptm:
+      return kPtmTerms;
+    case BasisModel::hsh:
+      return hsh_terms(order);
+    case BasisModel::rbf:
+      return static_cast<int>(centres.size());
   }
   return 0;
 }
 
 void LightBasis::eval(Vec3 l, double* out) const {
   switch (model) {
-    case BasisModel::lambertian: return lambertian_terms(l, out);
-    case BasisModel::ptm: return ptm_terms(l, out);
-    case BasisModel::hsh: return hsh_eval(order, l, out);
-    case BasisModel::rbf: return rbf_eval(centres, sigma, l, out);
+    case BasisModel::lambertian:
+      return lambertian_terms(l, out);
+    case BasisModel::ptm:
+      return ptm_terms(l, out);
+    case BasisModel::hsh:
+      return hsh_eval(order, l, out);
+    case BasisModel::rbf:
+      return rbf_eval(centres, sigma, l, out);
   }
 }
 
@@ -43,10 +51,14 @@ std::optional<BasisModel> basis_model_from_name(const std::string& name) {
 
 const char* basis_model_name(BasisModel model) {
   switch (model) {
-    case BasisModel::lambertian: return "lambertian";
-    case BasisModel::ptm: return "ptm";
-    case BasisModel::hsh: return "hsh";
-    case BasisModel::rbf: return "rbf";
+    case BasisModel::lambertian:
+      return "lambertian";
+    case BasisModel::ptm:
+      return "ptm";
+    case BasisModel::hsh:
+      return "hsh";
+    case BasisModel::rbf:
+      return "rbf";
   }
   return "?";
 }

@@ -16,12 +16,7 @@ void rbf_eval(const std::vector<Vec3>& centres, double sigma, Vec3 l, double* ou
 double rbf_default_sigma(const std::vector<Vec3>& lights) {
   if (lights.size() < 2) return kPi / 4;
   double sum = 0;
-  for (std::size_t i = 0; i < lights.size(); ++i) {
-    double best = kPi;
-    for (std::size_t j = 0; j < lights.size(); ++j)
-      if (j != i) best = std::min(best, angle_between(lights[i], lights[j]));
-    sum += best;
-  }
+  for (double a : nearest_neighbour_angles(lights)) sum += a;
   return std::max(sum / static_cast<double>(lights.size()), kPi / 180.0);
 }
 

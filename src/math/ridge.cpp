@@ -51,14 +51,15 @@ int design_rank(const std::vector<double>& a, int m, int n) {
       if (used[i]) continue;
       const double f = g[static_cast<std::size_t>(i) * n + p] / piv;
       for (int j = 0; j < n; ++j)
-        if (!used[j]) g[static_cast<std::size_t>(i) * n + j] -= f * g[static_cast<std::size_t>(p) * n + j];
+        if (!used[j])
+          g[static_cast<std::size_t>(i) * n + j] -= f * g[static_cast<std::size_t>(p) * n + j];
     }
   }
   return rank;
 }
 
-std::vector<double> ridge_pseudo_inverse(const std::vector<double>& a, int m, int n,
-                                         double lambda, std::string* why) {
+std::vector<double> ridge_pseudo_inverse(const std::vector<double>& a, int m, int n, double lambda,
+                                         std::string* why) {
   assert(lambda >= 0 && a.size() == static_cast<std::size_t>(m) * n);
   const int rank = design_rank(a, m, n);
   if (rank < n) {

@@ -16,8 +16,8 @@ namespace relight::math {
 /// singular to 1e-9 of its largest diagonal (fewer lights than terms, or a degenerate
 /// direction set such as every light in one plane) the result is empty and `why` (when not
 /// null) says how many independent columns were found. Never returns NaN for finite input.
-std::vector<double> ridge_pseudo_inverse(const std::vector<double>& a, int m, int n,
-                                         double lambda, std::string* why = nullptr);
+std::vector<double> ridge_pseudo_inverse(const std::vector<double>& a, int m, int n, double lambda,
+                                         std::string* why = nullptr);
 
 /// The numerical rank of the m x n row-major `a` (Cholesky with a 1e-9 relative pivot
 /// threshold on A^T A, pivoting over the columns): the number of independent basis terms the

@@ -1,5 +1,6 @@
 #include "math/sphere.h"
 
+#include <algorithm>
 #include <cmath>
 
 namespace relight::math {
@@ -29,5 +30,13 @@ Vec3 rotate_y(Vec3 d, double angle) {
 }
 
 double angle_between(Vec3 a, Vec3 b) { return std::atan2(length(cross(a, b)), dot(a, b)); }
+
+std::vector<double> nearest_neighbour_angles(const std::vector<Vec3>& directions) {
+  std::vector<double> out(directions.size(), kPi);
+  for (std::size_t i = 0; i < directions.size(); ++i)
+    for (std::size_t j = 0; j < directions.size(); ++j)
+      if (j != i) out[i] = std::min(out[i], angle_between(directions[i], directions[j]));
+  return out;
+}
 
 }  // namespace relight::math

@@ -5,6 +5,8 @@
 ///   theta in [0, pi] measured from +y (up), phi = atan2(x, z) in (-pi, pi], phi = 0 is +z
 ///   (toward the camera), phi = +pi/2 is +x.
 /// Directions point from the object toward the light. Angles are radians.
+#include <vector>
+
 #include "math/vec.h"
 
 namespace relight::math {
@@ -38,5 +40,8 @@ Vec3 rotate_y(Vec3 d, double angle);
 
 /// Angle between two directions in radians ([0, pi]); robust near 0 and pi (atan2 form).
 double angle_between(Vec3 a, Vec3 b);
+
+/// For each direction, the angle (radians) to the nearest other one; pi for a lone direction.
+std::vector<double> nearest_neighbour_angles(const std::vector<Vec3>& directions);
 
 }  // namespace relight::math

@@ -23,12 +23,14 @@ struct FitSpec {
   json params;
 };
 
-std::vector<FitSpec> fit_specs(const manifest::PipelineManifest& pipeline, const std::string& kind) {
+std::vector<FitSpec> fit_specs(const manifest::PipelineManifest& pipeline,
+                               const std::string& kind) {
   auto param = [&](const char* key) { return user_param(pipeline, "basis", key); };
   const bool skip = kind == "auto";
   std::vector<FitSpec> out;
   if (kind == "auto" || kind == "lambertian")
-    out.push_back({"fit_lambertian", "fit/lambertian",
+    out.push_back({"fit_lambertian",
+                   "fit/lambertian",
                    {{"lambda", param("lambda")},
                     {"drop_dark", param("drop_dark")},
                     {"drop_bright", param("drop_bright")},
@@ -37,15 +39,18 @@ std::vector<FitSpec> fit_specs(const manifest::PipelineManifest& pipeline, const
     out.push_back({"fit_ptm", "fit/ptm", {{"lambda", param("lambda")}, {"skip_degenerate", skip}}});
   if (kind == "auto") {
     for (int order = 1; order <= 3; ++order)
-      out.push_back({"fit_hsh", "fit/hsh" + std::to_string(order),
+      out.push_back({"fit_hsh",
+                     "fit/hsh" + std::to_string(order),
                      {{"lambda", param("lambda")}, {"order", order}, {"skip_degenerate", true}}});
   } else if (kind == "hsh") {
     const int order = param("order").get<int>();
-    out.push_back({"fit_hsh", "fit/hsh" + std::to_string(order),
+    out.push_back({"fit_hsh",
+                   "fit/hsh" + std::to_string(order),
                    {{"lambda", param("lambda")}, {"order", order}, {"skip_degenerate", false}}});
   }
   if (kind == "auto" || kind == "rbf")
-    out.push_back({"fit_rbf", "fit/rbf",
+    out.push_back({"fit_rbf",
+                   "fit/rbf",
                    {{"lambda", param("lambda")},
                     {"rbf_sigma_deg", param("rbf_sigma_deg")},
                     {"skip_degenerate", skip}}});

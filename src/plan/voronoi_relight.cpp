@@ -31,12 +31,12 @@ json integrate_params(const manifest::PipelineManifest& pipeline,
 
 VoronoiEnvNodes add_voronoi_env_nodes(NodeBuilder& b, const manifest::PipelineManifest& pipeline,
                                       const json& integ, const std::filesystem::path& envmap,
-                                      const std::string& e, const std::string& loc, const NodeHandle& directions,
-                                      const NodeHandle& stack, bool relight) {
+                                      const std::string& e, const std::string& loc,
+                                      const NodeHandle& directions, const NodeHandle& stack,
+                                      bool relight) {
   const NodeHandle cells =
       b.add("voronoi", "cells/" + e, working_resolution(pipeline),
-            {{"lights", {directions.out("directions")}}, {"envmap", {core::source(envmap)}}},
-            loc);
+            {{"lights", {directions.out("directions")}}, {"envmap", {core::source(envmap)}}}, loc);
   const NodeHandle w = b.add("integrate", "weights/" + e, integ,
                              {{"lights", {directions.out("directions")}},
                               {"cells", {cells.out("cells")}},

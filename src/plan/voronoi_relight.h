@@ -30,8 +30,8 @@ struct VoronoiEnvNodes {
   std::optional<NodeHandle> relit;
 };
 
-/// Adds cells/<e> (of the env map file `envmap`), weights/<e> (integrate with `integ`) and, when `relight`, relight/<e> of
-/// `stack`, at manifest location `loc`.
+/// Adds cells/<e> (of the env map file `envmap`), weights/<e> (integrate with `integ`) and, when
+/// `relight`, relight/<e> of `stack`, at manifest location `loc`.
 VoronoiEnvNodes add_voronoi_env_nodes(NodeBuilder& b, const manifest::PipelineManifest& pipeline,
                                       const nlohmann::json& integ,
                                       const std::filesystem::path& envmap, const std::string& e,

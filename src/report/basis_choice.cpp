@@ -22,18 +22,18 @@ std::string basis_choice(const RunResults& run) {
     }
     const std::string chosen = j->value("chosen", "");
     s += "<p id=\"basis-summary\">" + esc(j->value("summary", "")) + "</p>\n";
-    s += fmt::format("<p class=\"note\">{} over {} lights on {} sampled pixels (relative RMSE of "
-                     "each held-out light's image, mean over the lights).</p>\n",
-                     esc(j->value("method", "")), j->value("lights", 0),
-                     j->value("sample_pixels", 0));
+    s += fmt::format(
+        "<p class=\"note\">{} over {} lights on {} sampled pixels (relative RMSE of "
+        "each held-out light's image, mean over the lights).</p>\n",
+        esc(j->value("method", "")), j->value("lights", 0), j->value("sample_pixels", 0));
     s += "<table id=\"basis-candidates\"><tr><th>model</th><th>error</th></tr>\n";
     for (const auto& c : (*j)["candidates"]) {
       const std::string name = c.value("name", "?");
       const std::string cell = c.contains("error") && c["error"].is_number()
                                    ? fmt::format("{:.4f}", c["error"].get<double>())
                                    : "skipped: " + esc(c.value("skipped", ""));
-      s += fmt::format("<tr{}><td>{}</td><td>{}</td></tr>\n",
-                       name == chosen ? " class=\"ok\"" : "", esc(name), cell);
+      s += fmt::format("<tr{}><td>{}</td><td>{}</td></tr>\n", name == chosen ? " class=\"ok\"" : "",
+                       esc(name), cell);
     }
     s += "</table></section>\n";
   }

@@ -140,8 +140,8 @@ void run(const StageIO& io) {
   for (const CvScore* sc : rest)
     others += fmt::format("{}{} {:.3f}", others.empty() ? "" : ", ", sc->name, sc->error);
   out["summary"] = fmt::format("{} chosen: {} {:.3f}{}{}", best->name,
-                               folds == n ? "LOLO" : fmt::format("{}-fold CV", folds),
-                               best->error, others.empty() ? "" : " vs ", others);
+                               folds == n ? "LOLO" : fmt::format("{}-fold CV", folds), best->error,
+                               others.empty() ? "" : " vs ", others);
   write_file_atomic(io.output("choice.json"), out.dump(1));
 }
 

@@ -87,7 +87,8 @@ CvScore cross_validate(const Candidate& candidate, const LightSet& lights,
     // Prediction rows r[t][s]: held-out light t from training light s (linear models).
     std::vector<double> rows;
     std::vector<int> nearest;
-    const bool lambertian = !candidate.voronoi && candidate.basis.model == math::BasisModel::lambertian;
+    const bool lambertian =
+        !candidate.voronoi && candidate.basis.model == math::BasisModel::lambertian;
     if (candidate.voronoi) {
       for (int t : fold.test) {
         int best = 0;

@@ -9,9 +9,9 @@
 #include "artifacts/basis.h"
 #include "base/error.h"
 #include "base/files.h"
+#include "io/image_io.h"
 #include "math/ridge.h"
 #include "stages/relight.h"
-#include "io/image_io.h"
 #include "stages/stack.h"
 
 namespace relight::stages {
@@ -36,8 +36,7 @@ void gather_samples(const StackView& stack, const LightSet& lights, std::size_t 
         src = stack.f32 + at;
       }
       const float inv = static_cast<float>(1.0 / lights.intensities[i][c]);
-      for (std::size_t q = 0; q < count; ++q)
-        out[(q * n + i) * 3 + c] = src[q] * inv;
+      for (std::size_t q = 0; q < count; ++q) out[(q * n + i) * 3 + c] = src[q] * inv;
     }
 }
 
@@ -54,8 +53,8 @@ std::string basis_degeneracy(const math::LightBasis& basis, const LightSet& ligh
   if (n < j)
     cause = fmt::format(" (it needs at least {} lights)", j);
   else if (basis.model == math::BasisModel::hsh && facing < n)
-    cause = fmt::format(" (only {} of them face the camera's hemisphere, z > 0, where hsh is defined)",
-                        facing);
+    cause = fmt::format(
+        " (only {} of them face the camera's hemisphere, z > 0, where hsh is defined)", facing);
   else
     cause = " (the directions are degenerate, e.g. all in one plane)";
   return fmt::format("the {} light{} determine only {} of the {} {} terms{}", n, n == 1 ? "" : "s",

@@ -14,6 +14,17 @@
 
 namespace relight::stages {
 
+/// The inputs and outputs every fit stage declares.
+inline constexpr SlotDecl kFitInputs[] = {
+    {"stack", Arity::one, ArtifactType::stack},
+    {"pixels", Arity::optional, ArtifactType::pixel_list},
+    {"lights", Arity::one, ArtifactType::directions},
+};
+inline constexpr OutputDecl kFitOutputs[] = {
+    {"coefficients", "coefficients.rla", ArtifactType::stack},
+    {"basis", "basis.json", ArtifactType::table},
+};
+
 /// The samples of stored pixels [p0, p0 + count) of `stack`: out[(q * N + i) * 3 + c] is
 /// pixel p0 + q under light i, channel c, divided by the light's intensity.
 void gather_samples(const artifacts::StackView& stack, const artifacts::LightSet& lights,
@@ -44,7 +55,8 @@ std::string basis_degeneracy(const math::LightBasis& basis, const artifacts::Lig
 /// The shared body of the fit stages: maps "stack" (+ "pixels") and "lights", fits `basis`
 /// (lambertian with `lambertian`), writes coefficients.rla and basis.json. When the lights
 /// cannot determine the basis: with `skip_degenerate` basis.json records why (no
-/// coefficients), else UserError "<kind>: <why>; choose a model with fewer terms (stages.basis.kind)".
+/// coefficients), else UserError "<kind>: <why>; choose a model with fewer terms
+/// (stages.basis.kind)".
 void run_basis_fit(const StageIO& io, const std::string& kind, math::LightBasis basis,
                    double lambda, bool skip_degenerate,
                    const math::LambertianFitOptions& lambertian = {});

@@ -11,8 +11,9 @@ inline constexpr ParamDecl kBasisLambdaParam = {
     .default_json = "0.001",
     .lo = 0.0,
     .hi = 1.0,
-    .doc = "Relative ridge of the least-squares fits: lambda times the mean squared column of "
-           "the design matrix is added to its normal equations."};
+    .doc =
+        "Relative ridge of the least-squares fits: lambda times the mean squared column of "
+        "the design matrix is added to its normal equations."};
 inline constexpr ParamDecl kBasisOrderParam = {
     .name = "order",
     .type = ParamType::integer,
@@ -26,8 +27,9 @@ inline constexpr ParamDecl kBasisSigmaParam = {
     .default_json = "0",
     .lo = 0.0,
     .hi = 180.0,
-    .doc = "rbf: width of the angular Gaussians, degrees; 0 for the mean angle from a light to "
-           "its nearest neighbour."};
+    .doc =
+        "rbf: width of the angular Gaussians, degrees; 0 for the mean angle from a light to "
+        "its nearest neighbour."};
 inline constexpr ParamDecl kBasisDropDarkParam = {
     .name = "drop_dark",
     .type = ParamType::number,

@@ -8,21 +8,12 @@
 namespace relight::stages {
 
 namespace {
-constexpr SlotDecl kInputs[] = {
-    {"stack", Arity::one, ArtifactType::stack},
-    {"pixels", Arity::optional, ArtifactType::pixel_list},
-    {"lights", Arity::one, ArtifactType::directions},
-};
-constexpr OutputDecl kOutputs[] = {
-    {"coefficients", "coefficients.rla", ArtifactType::stack},
-    {"basis", "basis.json", ArtifactType::table},
-};
 constexpr ParamDecl kParams[] = {kBasisLambdaParam, kBasisOrderParam, kBasisSkipParam};
 
 void run(const StageIO& io);
 }  // namespace
 
-RELIGHT_STAGE_KIND(fit_hsh) = {"fit_hsh", 1, kInputs, kOutputs, kParams, run};
+RELIGHT_STAGE_KIND(fit_hsh) = {"fit_hsh", 1, kFitInputs, kFitOutputs, kParams, run};
 
 namespace {
 void run(const StageIO& io) {

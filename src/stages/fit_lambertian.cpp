@@ -9,22 +9,13 @@
 namespace relight::stages {
 
 namespace {
-constexpr SlotDecl kInputs[] = {
-    {"stack", Arity::one, ArtifactType::stack},
-    {"pixels", Arity::optional, ArtifactType::pixel_list},
-    {"lights", Arity::one, ArtifactType::directions},
-};
-constexpr OutputDecl kOutputs[] = {
-    {"coefficients", "coefficients.rla", ArtifactType::stack},
-    {"basis", "basis.json", ArtifactType::table},
-};
 constexpr ParamDecl kParams[] = {kBasisLambdaParam, kBasisDropDarkParam, kBasisDropBrightParam,
                                  kBasisSkipParam};
 
 void run(const StageIO& io);
 }  // namespace
 
-RELIGHT_STAGE_KIND(fit_lambertian) = {"fit_lambertian", 1, kInputs, kOutputs, kParams, run};
+RELIGHT_STAGE_KIND(fit_lambertian) = {"fit_lambertian", 1, kFitInputs, kFitOutputs, kParams, run};
 
 namespace {
 void run(const StageIO& io) {

@@ -14,21 +14,12 @@
 namespace relight::stages {
 
 namespace {
-constexpr SlotDecl kInputs[] = {
-    {"stack", Arity::one, ArtifactType::stack},
-    {"pixels", Arity::optional, ArtifactType::pixel_list},
-    {"lights", Arity::one, ArtifactType::directions},
-};
-constexpr OutputDecl kOutputs[] = {
-    {"coefficients", "coefficients.rla", ArtifactType::stack},
-    {"basis", "basis.json", ArtifactType::table},
-};
 constexpr ParamDecl kParams[] = {kBasisLambdaParam, kBasisSigmaParam, kBasisSkipParam};
 
 void run(const StageIO& io);
 }  // namespace
 
-RELIGHT_STAGE_KIND(fit_rbf) = {"fit_rbf", 1, kInputs, kOutputs, kParams, run};
+RELIGHT_STAGE_KIND(fit_rbf) = {"fit_rbf", 1, kFitInputs, kFitOutputs, kParams, run};
 
 namespace {
 void run(const StageIO& io) {
@@ -40,8 +31,8 @@ void run(const StageIO& io) {
   math::LightBasis basis;
   basis.model = math::BasisModel::rbf;
   basis.centres = artifacts::read_light_set(io.input("lights")).directions;
-  basis.sigma = sigma_deg > 0 ? sigma_deg * math::kPi / 180.0
-                              : math::rbf_default_sigma(basis.centres);
+  basis.sigma =
+      sigma_deg > 0 ? sigma_deg * math::kPi / 180.0 : math::rbf_default_sigma(basis.centres);
   run_basis_fit(io, "fit_rbf", basis, lambda, skip);
 }
 }  // namespace

@@ -29,8 +29,8 @@
 #include "math/basis_projection.h"
 #include "math/lambertian.h"
 #include "math/sphere.h"
-#include "stages/params.h"
 #include "stages/basis_fit.h"
+#include "stages/params.h"
 #include "stages/relight.h"
 #include "stages/shared_params.h"
 
@@ -138,10 +138,9 @@ void run(const StageIO& io) {
   const StackView v = basis.model == math::BasisModel::lambertian ? planes.view() : coef.view();
   std::vector<double> angles;
   for (double a : angles_deg) angles.push_back(a * math::kPi / 180.0);
-  const auto projected =
-      math::project_envmap(env, angles, basis, lights.directions, lights.intensities,
-                           outside == "fade" ? math::OutsideLight::fade
-                                             : math::OutsideLight::nearest);
+  const auto projected = math::project_envmap(
+      env, angles, basis, lights.directions, lights.intensities,
+      outside == "fade" ? math::OutsideLight::fade : math::OutsideLight::nearest);
   FrameWeights fw;
   fw.frames = static_cast<int>(angles.size());
   fw.lights = v.images;
@@ -154,9 +153,10 @@ void run(const StageIO& io) {
       for (int c = 0; c < 3; ++c) {
         const float x = static_cast<float>(pk.weights[static_cast<std::size_t>(j) * 3 + c] * scale);
         if (!std::isfinite(x))
-          fail("relight_basis: the weight of frame {} term {} is not finite; check "
-               "exposure_stops",
-               k, j);
+          fail(
+              "relight_basis: the weight of frame {} term {} is not finite; check "
+              "exposure_stops",
+              k, j);
         fw.plane[c][static_cast<std::size_t>(k) * v.images + j] = x;
       }
   }

@@ -57,8 +57,10 @@ TEST_CASE("relight_basis: analytic value under a uniform sky, negative light cla
   artifacts::write_stack(d / "coefficients.rla", c);
   stages::StageIO io;
   io.params = {{"normalise", "none"}, {"exposure_stops", 0}, {"outside", "nearest"}};
-  io.inputs = {{"bases", {d / "basis.json"}},       {"coefficients", {d / "coefficients.rla"}},
-               {"lights", {d / "directions.json"}}, {"envmap", {d / "env.exr"}},
+  io.inputs = {{"bases", {d / "basis.json"}},
+               {"coefficients", {d / "coefficients.rla"}},
+               {"lights", {d / "directions.json"}},
+               {"envmap", {d / "env.exr"}},
                {"angles", {d / "weights.json"}}};
   io.output_dir = d / "out";
   fs::create_directories(io.output_dir);
@@ -89,9 +91,9 @@ TEST_CASE("fit_ptm: 5 lights fail with the reason, or are recorded as skipped") 
   fs::create_directories(io.output_dir);
   const auto* kind = stages::find_stage_kind("fit_ptm");
   REQUIRE(kind != nullptr);
-  CHECK_THROWS_WITH_AS(kind->run(io),
-                       doctest::Contains("fit_ptm: the 5 lights determine only 5 of the 6 ptm terms"),
-                       UserError);
+  CHECK_THROWS_WITH_AS(
+      kind->run(io), doctest::Contains("fit_ptm: the 5 lights determine only 5 of the 6 ptm terms"),
+      UserError);
   io.params["skip_degenerate"] = true;
   kind->run(io);
   const auto j = nlohmann::json::parse(read_file_text(io.output_dir / "basis.json"));
