@@ -95,6 +95,9 @@ std::string self_exe();
 /// `bench stack`: the stack stage on 8-bit PNGs vs OpenCV's imread of the same files and vs the
 /// former one-image-at-a-time path (stack.cpp).
 int stack_bench(const BenchArgs& args);
+/// `bench bases`: per fitted lighting model, fit, weights and relight time and memory against
+/// the Voronoi path on the same synthetic stack (bases.cpp).
+int bases_bench(const BenchArgs& args);
 
 /// Parses `args.args` (in order) with `app`, which the benchmark has set up with its options.
 /// Returns -1 when parsing succeeded and the benchmark should run, else the exit code to

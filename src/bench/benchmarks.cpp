@@ -29,6 +29,8 @@ constexpr Benchmark kBenchmarks[] = {
      accuracy_bench},
     {"stack", "stack from 8-bit PNGs: the stack stage vs OpenCV's imread of the same files",
      stack_bench},
+    {"bases", "fitted lighting bases vs the Voronoi path: fit, weights, relight time and memory",
+     bases_bench},
 };
 
 }  // namespace

@@ -21,11 +21,34 @@ json integrate_params(const manifest::PipelineManifest& pipeline,
   const json sigma = user_param(pipeline, "integrate", "sigma", nullptr);
   if (!sigma.is_null()) {
     if (!sigma.is_number())
-      fail(
-          "{}: integrate.sigma must be a number of degrees for the {} pipeline, found {}",
-          where(pipeline, "integrate"), pipeline_name, sigma.dump());
+      fail("{}: integrate.sigma must be a number of degrees for the {} pipeline, found {}",
+           where(pipeline, "integrate"), pipeline_name, sigma.dump());
   }
   return p;
+}
+
+VoronoiEnvNodes add_voronoi_env_nodes(NodeBuilder& b, const manifest::PipelineManifest& pipeline,
+                                      const json& integ, const std::filesystem::path& envmap,
+                                      const std::string& e, const std::string& loc,
+                                      const NodeHandle& directions, const NodeHandle& stack,
+                                      bool relight) {
+  const NodeHandle cells =
+      b.add("voronoi", "cells/" + e, working_resolution(pipeline),
+            {{"lights", {directions.out("directions")}}, {"envmap", {core::source(envmap)}}}, loc);
+  const NodeHandle w = b.add("integrate", "weights/" + e, integ,
+                             {{"lights", {directions.out("directions")}},
+                              {"cells", {cells.out("cells")}},
+                              {"envmap", {cells.out("envmap")}}},
+                             where(pipeline, "integrate"));
+  std::optional<NodeHandle> r;
+  if (relight)
+    r = b.add("relight", "relight/" + e, relight_params(pipeline),
+              {{"stack", {stack.out("stack")}},
+               {"weights", {w.out("weights")}},
+               {"angles", {w.out("angles")}},
+               {"pixels", pixels_of(stack)}},
+              loc);
+  return {cells, w, r};
 }
 
 void add_voronoi_relighting(NodeBuilder& b, Plan& plan, const manifest::PipelineManifest& pipeline,
@@ -42,25 +65,17 @@ void add_voronoi_relighting(NodeBuilder& b, Plan& plan, const manifest::Pipeline
   for (const auto& env : pipeline.render.envmaps) {
     const std::string e = env_name(env.value, used);
     const std::string loc = env.loc.str();
-    const NodeHandle cells =
-        b.add("voronoi", "cells/" + e, working_resolution(pipeline),
-              {{"lights", {directions.out("directions")}}, {"envmap", {core::source(env.value)}}},
-              loc);
-    const NodeHandle w = b.add("integrate", "weights/" + e, integ,
-                               {{"lights", {directions.out("directions")}},
-                                {"cells", {cells.out("cells")}},
-                                {"envmap", {cells.out("envmap")}}},
-                               where(pipeline, "integrate"));
+    const bool object_frames = object_frames_wanted(pipeline, capture);
+    const VoronoiEnvNodes v = add_voronoi_env_nodes(b, pipeline, integ, env.value, e, loc,
+                                                    directions, stack, object_frames);
     const std::vector<Slot> relight = {{"stack", {stack.out("stack")}},
-                                       {"weights", {w.out("weights")}},
-                                       {"angles", {w.out("angles")}},
+                                       {"weights", {v.weights.out("weights")}},
+                                       {"angles", {v.weights.out("angles")}},
                                        {"pixels", pixels_of(stack)}};
-    add_display_nodes(b, plan, pipeline, capture, e, loc, relight, cells.out("envmap"));
-    b.publish(cells, "preview", "cells/" + e + ".png");
-    if (object_frames_wanted(pipeline, capture)) {
-      const NodeHandle r = b.add("relight", "relight/" + e, relight_params(pipeline), relight, loc);
-      add_truth_nodes(b, pipeline, capture, e, env.value, r.out("relit"), truth_scale);
-    }
+    add_display_nodes(b, plan, pipeline, capture, e, loc, relight, v.cells.out("envmap"));
+    b.publish(v.cells, "preview", "cells/" + e + ".png");
+    if (v.relit)
+      add_truth_nodes(b, pipeline, capture, e, env.value, v.relit->out("relit"), truth_scale);
   }
 }
 

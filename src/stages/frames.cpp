@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <nlohmann/json.hpp>
+#include <optional>
 
 #include "base/error.h"
 #include "base/files.h"
@@ -23,6 +24,9 @@
 namespace relight::stages {
 
 using artifacts::frame_file_name;
+using artifacts::FrameSet;
+using artifacts::read_frame_scales;
+using artifacts::read_frame_set;
 using artifacts::write_frame_set_index;
 
 Image contact_sheet(const std::vector<Image>& frames, int tile_width) {
@@ -35,11 +39,14 @@ Image contact_sheet(const std::vector<Image>& frames, int tile_width) {
 bool ffmpeg_available() { return std::system("command -v ffmpeg >/dev/null 2>&1") == 0; }
 
 namespace {
+// Either the product's inputs (stack, weights, angles: relit here, fused with the encoding)
+// or `relit`, a frame set a relighting stage wrote already (a fitted basis: relight_basis).
 constexpr SlotDecl kFramesInputs[] = {
-    {"stack", Arity::one, ArtifactType::stack},
+    {"stack", Arity::optional, ArtifactType::stack},
     {"pixels", Arity::optional, ArtifactType::pixel_list},
-    {"weights", Arity::one, ArtifactType::weights},
-    {"angles", Arity::one, ArtifactType::angles},
+    {"weights", Arity::optional, ArtifactType::weights},
+    {"angles", Arity::optional, ArtifactType::angles},
+    {"relit", Arity::optional, ArtifactType::frames},
     {"envmap", Arity::optional, ArtifactType::envmap},
     {"background", Arity::optional, ArtifactType::background_table},
     {"mask", Arity::optional, ArtifactType::image},
@@ -119,10 +126,11 @@ Backdrop read_backdrop(const StageIO& io, int width, int height, double image_sc
   b.table = read_background_table(io.input("background"));
   if (b.table.width != width || b.table.height != height || b.table.env_width != b.env.width ||
       b.table.env_height != b.env.height)
-    fail("{}: the background table is for {}x{} frames and a {}x{} map, but the frames are {}x{} "
-         "and the map {}x{}",
-         io.input("background").string(), b.table.width, b.table.height, b.table.env_width,
-         b.table.env_height, width, height, b.env.width, b.env.height);
+    fail(
+        "{}: the background table is for {}x{} frames and a {}x{} map, but the frames are {}x{} "
+        "and the map {}x{}",
+        io.input("background").string(), b.table.width, b.table.height, b.table.env_width,
+        b.table.env_height, width, height, b.env.width, b.env.height);
   b.mask = working_object_mask(io.input("mask"), width, height, image_scale, "relit frames");
   return b;
 }
@@ -144,23 +152,48 @@ void run_frames(const StageIO& io) {
   const std::string video = p.choice("video");
   eo.fps = p.integer("fps");
   p.finish();
-  release_free_heap();
-  const artifacts::Stack stack = map_stack_input(io);
-  const artifacts::StackView v = stack.view();
-  const artifacts::Weights w = artifacts::read_weights(io.input("weights"), io.input("angles"));
-  if (w.lights != v.images)
-    fail("{}: weights are for {} lights but the stack {} holds {} images",
-         io.input("weights").string(), w.lights, io.input("stack").string(), v.images);
-  const FrameWeights fw = frame_weights(w, ro);
+  // The frames' source: the fused product, or a relit frame set read frame by frame.
+  const bool from_set = !io.input_list("relit").empty();
+  if (from_set == !io.input_list("stack").empty())
+    fail("frames: give either the inputs stack, weights and angles, or relit");
+  std::optional<artifacts::Stack> stack;
+  artifacts::StackView v;
+  artifacts::Weights w;
+  FrameWeights fw;
+  FrameSet relit_set;
+  int width = 0, height = 0;
+  if (from_set) {
+    relit_set = read_frame_set(io.input("relit"));
+    w.angles_deg = relit_set.angles_deg;
+    fw.frames = static_cast<int>(relit_set.files.size());
+    // The relighting stage applied the normalisation and exposure: its scales pass through.
+    fw.scale = read_frame_scales(io.input("relit"), relit_set.files.size());
+    if (fw.frames > 0) {
+      const io::ImageInfo info = io::read_image_info(relit_set.files[0]);
+      width = info.width;
+      height = info.height;
+    }
+  } else {
+    release_free_heap();
+    stack = map_stack_input(io);
+    v = stack->view();
+    w = artifacts::read_weights(io.input("weights"), io.input("angles"));
+    if (w.lights != v.images)
+      fail("{}: weights are for {} lights but the stack {} holds {} images",
+           io.input("weights").string(), w.lights, io.input("stack").string(), v.images);
+    fw = frame_weights(w, ro);
+    width = v.width;
+    height = v.height;
+  }
   const int n = fw.frames;
   const bool have_ffmpeg = video != "no" && ffmpeg_available();
   if (video == "yes" && !have_ffmpeg)
     fail("frames: video: yes, but no ffmpeg was found on PATH (scripts/setup installs it)");
   eo.video = have_ffmpeg && (video == "yes" || n >= 2);
-  const Backdrop bd = read_backdrop(io, v.width, v.height, image_scale);
+  const Backdrop bd = read_backdrop(io, width, height, image_scale);
   const auto dir = io.output("frames");
   std::filesystem::create_directories(dir);
-  const std::size_t pixels = static_cast<std::size_t>(v.width) * v.height;
+  const std::size_t pixels = static_cast<std::size_t>(width) * height;
   // Frame k: planar relit values interleaved, and where the mask is below 1 blended with the
   // env map rotated by the frame's angle, times the frame's weight scale (the same units as
   // the object whatever the normalisation and exposure).
@@ -196,18 +229,33 @@ void run_frames(const StageIO& io) {
     for (std::size_t q = 0; q < pixels; ++q) {
       const float m = bd.mask.data[q];
       if (m >= 1.0f) continue;
-      for (int c = 0; c < 3; ++c)
-        rgb[q * 3 + c] = m * rgb[q * 3 + c] + (1.0f - m) * bg[q * 3 + c];
+      for (int c = 0; c < 3; ++c) rgb[q * 3 + c] = m * rgb[q * 3 + c] + (1.0f - m) * bg[q * 3 + c];
     }
   };
-  FrameEncoder enc(dir, v.width, v.height, n, eo, compose);
-  relight_frames(v, fw, default_block_bytes(v), [&](int first, int count, const float* frames) {
-    for (int b = 0; b < count; ++b) {
-      enc.add(first + b, frames + static_cast<std::size_t>(b) * v.row_elements());
-      io.report(static_cast<double>(first + b + 1) / (n + 1),
-                fmt::format("frame {}/{}", first + b + 1, n));
+  FrameEncoder enc(dir, width, height, n, eo, compose);
+  if (from_set) {
+    std::vector<float> planar(pixels * 3);
+    for (int k = 0; k < n; ++k) {
+      const Image img = io::read_image(relit_set.files[static_cast<std::size_t>(k)]);
+      if (img.width != width || img.height != height || img.channels < 3)
+        fail("{}: frame is {}x{} with {} channels, expected {}x{} RGB",
+             relit_set.files[static_cast<std::size_t>(k)].string(), img.width, img.height,
+             img.channels, width, height);
+      const auto ch = static_cast<std::size_t>(img.channels);
+      for (std::size_t q = 0; q < pixels; ++q)
+        for (std::size_t c = 0; c < 3; ++c) planar[c * pixels + q] = img.data[q * ch + c];
+      enc.add(k, planar.data());
+      io.report(static_cast<double>(k + 1) / (n + 1), fmt::format("frame {}/{}", k + 1, n));
     }
-  });
+  } else {
+    relight_frames(v, fw, default_block_bytes(v), [&](int first, int count, const float* frames) {
+      for (int b = 0; b < count; ++b) {
+        enc.add(first + b, frames + static_cast<std::size_t>(b) * v.row_elements());
+        io.report(static_cast<double>(first + b + 1) / (n + 1),
+                  fmt::format("frame {}/{}", first + b + 1, n));
+      }
+    });
+  }
   enc.finish();
   write_frame_set_index(dir, w.angles_deg, fw.scale);
   std::size_t clamped_values = 0;

@@ -5,18 +5,17 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
-#include <random>
-
 #include <nlohmann/json.hpp>
+#include <random>
 
 #include "artifacts/frames.h"
 #include "base/error.h"
 #include "base/files.h"
 #include "io/image_io.h"
-#include "stages/frames_encode.h"
 #include "math/latlong.h"
 #include "math/sphere.h"
 #include "stage_test_helpers.h"
+#include "stages/frames_encode.h"
 
 using namespace relight;
 using namespace relight::stages;
@@ -128,8 +127,11 @@ TEST_CASE("frames: only the outputs are clamped at 0, and how much is reported")
   io.inputs = {{"stack", {dir / "stack.rla"}},
                {"weights", {dir / "weights.rla"}},
                {"angles", {dir / "weights.json"}}};
-  io.params = {{"normalise", "none"}, {"exr", "float"},           {"png", false},
-               {"contact_sheet", false}, {"video", "no"}};
+  io.params = {{"normalise", "none"},
+               {"exr", "float"},
+               {"png", false},
+               {"contact_sheet", false},
+               {"video", "no"}};
   io.output_dir = dir / "out";
   run_frames(io);
   const Image out = io::read_image(io.output("frames") / frame_file_name(0, ".exr"));
