@@ -117,7 +117,7 @@ class CaptureDecoder {
   void camera(const YAML::Node& n) {
     m_.camera.loc = r_.loc(n);
     if (!r_.mapping(n, "camera", "response and its parameters")) return;
-    r_.keys(n, "camera", {"response", "gamma", "smoothness"}, {"response"});
+    r_.keys(n, "camera", {"response", "gamma", "smoothness", "solver"}, {"response"});
     if (has(n, "response")) {
       if (auto c = r_.choice(at(n, "response"), "camera.response",
                              {"linear", "gamma", "srgb", "calibrate"}))
@@ -130,6 +130,13 @@ class CaptureDecoder {
       if (auto s = r_.number(at(n, "smoothness"), "camera.smoothness", 0, 1e6))
         m_.camera.smoothness = *s;
     }
+    if (has(n, "solver")) {
+      static const char* const kSolvers[] = {"auto", "debevec_malik", "robertson",
+                                             "mitsunaga_nayar"};
+      if (auto c = r_.choice(at(n, "solver"), "camera.solver",
+                             {kSolvers[0], kSolvers[1], kSolvers[2], kSolvers[3]}))
+        m_.camera.solver = {kSolvers[c->value], c->loc};
+    }
     if (!m_.camera.response.loc.known()) return;
     Response resp = m_.camera.response.value;
     if (resp == Response::gamma && !has(n, "gamma"))
@@ -138,6 +145,10 @@ class CaptureDecoder {
       r_.problem(
           at(n, "gamma"), "camera.gamma",
           fmt::format("only allowed with response gamma, found response {}", response_name(resp)));
+    if (resp != Response::calibrate && has(n, "solver"))
+      r_.problem(at(n, "solver"), "camera.solver",
+                 fmt::format("only allowed with response calibrate, found response {}",
+                             response_name(resp)));
     if (resp != Response::calibrate && has(n, "smoothness"))
       r_.problem(at(n, "smoothness"), "camera.smoothness",
                  fmt::format("only allowed with response calibrate, found response {}",
@@ -299,7 +310,7 @@ class CaptureDecoder {
     if (!r_.mapping(n, field, "a lighting condition")) return;
     r_.keys(n, field,
             {"id", "description", "role", "overlap_of", "brackets", "images", "shutters", "stops",
-             "shutter", "aperture", "iso", "probe", "tinted", "lights"},
+             "shutter", "aperture", "iso", "probe", "tinted", "lights", "align", "deghost"},
             {"id"});
     Condition c;
     c.loc = r_.loc(n);
@@ -341,6 +352,13 @@ class CaptureDecoder {
     if (has(n, "aperture")) c.aperture = aperture(at(n, "aperture"), field_key(field, "aperture"));
     if (has(n, "iso")) c.iso = r_.number(at(n, "iso"), field_key(field, "iso"), 0, 1e7, true);
     if (has(n, "probe")) c.probe = probe(at(n, "probe"), field_key(field, "probe"));
+    if (has(n, "align")) {
+      if (auto a = r_.choice(at(n, "align"), field_key(field, "align"), {"none", "mtb"}))
+        c.align_mtb = {a->value == 1, a->loc};
+    }
+    if (has(n, "deghost")) {
+      if (auto b = r_.boolean(at(n, "deghost"), field_key(field, "deghost"))) c.deghost = *b;
+    }
     if (has(n, "tinted")) {
       if (auto b = r_.boolean(at(n, "tinted"), field_key(field, "tinted"))) c.tinted = *b;
     }

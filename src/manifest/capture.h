@@ -36,6 +36,9 @@ struct Camera {
   Located<Response> response{Response::srgb, {}};
   Located<double> gamma{2.2, {}};        ///< exponent for Response::gamma (> 0)
   Located<double> smoothness{50.0, {}};  ///< Debevec-Malik lambda for Response::calibrate (>= 0)
+  /// Solver for Response::calibrate: auto (best held-out fit) | debevec_malik | robertson |
+  /// mitsunaga_nayar.
+  Located<std::string> solver{"auto", {}};
   Loc loc;                               ///< the `camera:` mapping
 };
 
@@ -128,6 +131,8 @@ struct Condition {
   std::optional<Probe> probe;
   Located<bool> tinted{false, {}};     ///< needs a colour scaling factor (5.4.2)
   std::vector<LightSelection> lights;  ///< manual light selections on the probe
+  Located<bool> align_mtb{false, {}};  ///< align: mtb (true) | none: translate the brackets
+  Located<bool> deghost{false, {}};    ///< moving content from the reference exposure
   Loc loc;                             ///< the condition's list entry
 };
 

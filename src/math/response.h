@@ -1,7 +1,8 @@
 #pragma once
 /// Camera response curves for HDR assembly (thesis section 2.2.3): the map from a stored pixel
 /// value z (a code normalised to [0, 1], as io returns 8/16-bit files) to the relative linear
-/// exposure X that produced it, and the Debevec-Malik (SIGGRAPH 97) solve for a measured curve.
+/// exposure X that produced it.
+/// Recovering a curve from brackets is math/response_solve.h.
 #include <array>
 #include <cstdint>
 #include <span>
@@ -33,16 +34,5 @@ struct CameraResponse {
 /// The hat weight of eq. 2.1 on [0, 1]: 0 at and below `low`, 0 at and above `high`, rising
 /// linearly to 1 at the midpoint of [low, high]. Requires 0 <= low < high <= 1.
 double hat_weight(double z, double low, double high);
-
-/// Debevec-Malik response recovery for one channel: given `codes` (pixels x images, row-major,
-/// integer codes 0..255) of the same scene points under `log_exposures` (ln of each image's
-/// relative exposure), solves in the least-squares sense
-///   w(Z_ij) (g(Z_ij) - ln E_i - ln t_j) = 0,  lambda w(z) g''(z) = 0,  g(128) = 0,
-/// with the hat weight w(z) = min(z, 255 - z). Returns g(0..255) (natural log of exposure).
-/// lambda >= 0 sets the smoothness. The normal equations are solved by Cholesky with a tiny
-/// ridge so that scene points seen only saturated still give a finite answer; g is then made
-/// non-decreasing (a response is monotonic) by a running maximum.
-std::vector<double> solve_debevec_malik(std::span<const std::uint8_t> codes, int pixels,
-                                        std::span<const double> log_exposures, double lambda);
 
 }  // namespace relight::math

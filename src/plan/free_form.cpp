@@ -115,7 +115,8 @@ NodeHandle light_node(NodeBuilder& b, const PipelineManifest& pipeline,
     // Several exposures of the ball (or a curve to calibrate): merge them first.
     const NodeHandle h = add_hdr_merge(
         b, "hdr_probe/" + id,
-        hdr_params(&pipeline, capture, bracket_exposures(probe->brackets, c, s, inputs), 1.0),
+        hdr_params(&pipeline, capture, bracket_exposures(probe->brackets, c, s, inputs), 1.0,
+                   &c),
         probe->brackets, std::nullopt, probe->loc.str());
     image = h.out("radiance");
     p["response"] = "linear";
@@ -191,7 +192,7 @@ NodeHandle plan_stack(NodeBuilder& b, Plan& plan, const PipelineManifest& pipeli
     for (std::size_t k = 0; k < capture.conditions.size(); ++k) {
       const Condition& c = capture.conditions[k];
       const NodeHandle h = add_hdr_merge(
-          b, "hdr/" + c.id.value, hdr_params(&pipeline, capture, object_exposures[k], ref_exposure),
+          b, "hdr/" + c.id.value, hdr_params(&pipeline, capture, object_exposures[k], ref_exposure, &c),
           c.brackets, std::nullopt, c.loc.str());
       images.push_back(h.out("radiance"));
     }

@@ -29,7 +29,8 @@ core::InputRef add_probe(NodeBuilder& b, const std::string& prefix,
   if (!single_hdr || pr.brackets.front().shutter || pr.brackets.front().stops) {
     const NodeHandle h = add_hdr_merge(
         b, prefix + "hdr_probe/" + id,
-        hdr_params(hdr_section ? &pipeline : nullptr, capture, exposures, reference), pr.brackets,
+        hdr_params(hdr_section ? &pipeline : nullptr, capture, exposures, reference, &c),
+        pr.brackets,
         std::nullopt, pr.loc.str());
     merged = h.out("radiance");
   }

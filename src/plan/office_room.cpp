@@ -115,7 +115,7 @@ Plan plan_office_room(const PipelineManifest& pipeline, const CaptureManifest& c
         b, "hdr/" + id,
         hdr_params(&pipeline, capture,
                           bracket_exposures(c.brackets, c, s, inputs, &plan.decisions),
-                          ref_exposure),
+                          ref_exposure, &c),
         c.brackets, valid, c.loc.str());
     b.publish(h, "radiance", "hdr/" + id + ".exr");
     b.publish(h, "confidence", "hdr/" + id + ".confidence.exr");

@@ -4,6 +4,7 @@
 
 #include "base/error.h"
 #include "base/strings.h"
+#include "plan/hdr.h"
 #include "plan/stage_use.h"
 
 namespace relight::plan {
@@ -70,6 +71,7 @@ Plan plan_pipeline(const manifest::PipelineManifest& pipeline,
     if (p.kind != pipeline.kind.value) continue;
     require_stage_use(pipeline);
     Plan plan = p.plan(pipeline, capture, inputs);
+    share_camera_response(plan, capture);  // one calibrated response per camera
     plan.graph.validate();
     return plan;
   }

@@ -42,6 +42,7 @@ std::string page_body(const RunResults& run) {
       other += metrics_block(run, slug(n.id), n.id);
   if (!other.empty())
     body += "<section id=\"capture-metrics\"><h2>Capture metrics</h2>\n" + other + "</section>\n";
+  body += hdr_section(run);
   body += decisions(run);
   body += timings(run);
   body += outputs_list(run);

@@ -20,6 +20,10 @@ std::string timings(const RunResults& run);
 /// Every publication with its state, and thumbnails of published images (at most 16).
 std::string outputs_list(const RunResults& run);
 
+/// The HDR section (hdr_section.cpp): the capture's calibrated response and every hdr_merge
+/// node's response, bracket shifts and ghosted fraction; empty when no node merges brackets.
+std::string hdr_section(const RunResults& run);
+
 /// The section of frames node number `frames_index` (result_section.cpp): how it was made, the
 /// basis and weights figures, the frames (contact sheet, video), the metrics computed
 /// downstream of its relight node (their ids are added to `shown_metrics`) and the "auto"

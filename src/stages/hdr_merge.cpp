@@ -1,205 +1,58 @@
 #include "stages/hdr_merge.h"
 
 #include <algorithm>
-#include <cfloat>
 #include <cmath>
-#include <numeric>
-#include <random>
 #include <string>
 #include <vector>
 
 #include "base/error.h"
 #include "base/files.h"
 #include "io/image_io.h"
+#include "math/deghost.h"
+#include "math/mtb.h"
+#include "math/response_calibrate.h"
+#include "stages/hdr_merge_params.h"
 #include "stages/params.h"
 
 namespace relight::stages {
 
-namespace {
-
-int colour_channels(const Image& im) { return im.channels >= 3 ? 3 : 1; }
-
-void check_brackets(std::span<const HdrBracket> brackets, const HdrMergeOptions& options) {
-  if (brackets.empty()) fail("hdr_merge: no brackets were given; expected at least one image");
-  const Image& first = *brackets[0].image;
-  for (std::size_t k = 0; k < brackets.size(); ++k) {
-    const Image& im = *brackets[k].image;
-    if (im.empty()) fail("hdr_merge: bracket {} is an empty image", k);
-    if (!im.same_size(first) || im.channels != first.channels)
-      fail("hdr_merge: bracket {} is {}x{} with {} channels; bracket 0 is {}x{} with {}", k,
-           im.width, im.height, im.channels, first.width, first.height, first.channels);
-    const double e = brackets[k].exposure;
-    if (!(e > 0.0) || !std::isfinite(e))
-      fail("hdr_merge: bracket {} has exposure {}; expected a positive finite value", k, e);
-  }
-  if (options.valid_mask != nullptr && !options.valid_mask->same_size(first))
-    fail("hdr_merge: the valid-pixel mask is {}x{}; the brackets are {}x{}",
-         options.valid_mask->width, options.valid_mask->height, first.width, first.height);
-  if (!(options.low >= 0.0 && options.low < options.high && options.high <= 1.0))
-    fail("hdr_merge: thresholds must satisfy 0 <= low < high <= 1, found low {} high {}",
-         options.low, options.high);
+std::optional<std::array<float, 3>> read_invalid_colour(ParamReader& p, const char* kind) {
+  const nlohmann::json& invalid = p.raw("invalid_colour");
+  if (invalid.is_null()) return std::nullopt;
+  if (!invalid.is_array() || invalid.size() != 3 || !invalid[0].is_number() ||
+      !invalid[1].is_number() || !invalid[2].is_number())
+    fail("{}: 'invalid_colour' must be [r, g, b] 8-bit codes, found {}", kind, invalid.dump());
+  return std::array<float, 3>{invalid[0].get<float>() / 255.0f, invalid[1].get<float>() / 255.0f,
+                              invalid[2].get<float>() / 255.0f};
 }
 
-// True when bracket pixel `px` (colour channels `ch`) must be left out.
-bool is_invalid(const float* px, int ch, const HdrMergeOptions& options) {
-  if (!options.invalid_colour || ch < 3) return false;
-  const auto& c = *options.invalid_colour;
-  constexpr float tol = 0.5f / 255.0f;
-  return std::abs(px[0] - c[0]) <= tol && std::abs(px[1] - c[1]) <= tol &&
-         std::abs(px[2] - c[2]) <= tol;
-}
-
-bool mask_valid(const HdrMergeOptions& options, int x, int y) {
-  return options.valid_mask == nullptr || options.valid_mask->at(x, y, 0) > 0.5f;
-}
-
-double finite_radiance(double v) {
-  if (!std::isfinite(v)) return v > 0 ? FLT_MAX : 0.0;
-  return std::clamp(v, 0.0, static_cast<double>(FLT_MAX));
-}
-
-}  // namespace
-
-nlohmann::json HdrMergeResult::summary() const {
-  return {{"pixels", radiance.pixel_count()},
-          {"saturated_everywhere", saturated},
-          {"dark_everywhere", dark},
-          {"some_bracket_excluded", excluded},
-          {"invalid_everywhere", invalid}};
-}
-
-HdrMergeResult merge_hdr(std::span<const HdrBracket> brackets, const HdrMergeOptions& options) {
-  check_brackets(brackets, options);
-  const Image& first = *brackets[0].image;
-  const int w = first.width, h = first.height, ch = colour_channels(first);
-  const std::size_t nb = brackets.size();
-  // Shortest and longest exposure: fallbacks for pixels no bracket exposes well.
-  std::vector<std::size_t> order(nb);
-  std::iota(order.begin(), order.end(), std::size_t{0});
-  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
-    return brackets[a].exposure < brackets[b].exposure;
-  });
-  HdrMergeResult r;
-  r.radiance = Image(w, h, ch, 0.0f);
-  r.confidence = Image(w, h, 1, 0.0f);
-  r.flags = Image(w, h, 1, 0.0f);
-  std::vector<char> valid(nb);
-  for (int y = 0; y < h; ++y)
-    for (int x = 0; x < w; ++x) {
-      int flags = 0;
-      std::size_t n_valid = 0;
-      const bool mask_ok = mask_valid(options, x, y);
-      for (std::size_t k = 0; k < nb; ++k) {
-        valid[k] = mask_ok && !is_invalid(brackets[k].image->pixel(x, y), ch, options);
-        n_valid += valid[k] ? 1 : 0;
-      }
-      if (n_valid < nb) flags |= kHdrExcluded;
-      if (n_valid == 0) {
-        flags |= kHdrInvalid;
-        r.flags.at(x, y) = static_cast<float>(flags);
-        ++r.invalid;
-        ++r.excluded;
-        continue;
-      }
-      double confidence = 1.0;
-      for (int c = 0; c < ch; ++c) {
-        double sum_w = 0.0, sum = 0.0;
-        for (std::size_t k = 0; k < nb; ++k) {
-          if (!valid[k]) continue;
-          const double z = brackets[k].image->at(x, y, c);
-          const double wt = math::hat_weight(z, options.low, options.high);
-          if (wt <= 0.0) continue;
-          const double lin = options.response.linear(z, c);
-          if (!(lin > 0.0) || !std::isfinite(lin)) continue;
-          sum_w += wt;
-          sum += options.domain == HdrDomain::log
-                     ? wt * (std::log(lin) - std::log(brackets[k].exposure))
-                     : wt * (lin / brackets[k].exposure);
-        }
-        double value = 0.0;
-        if (sum_w > 0.0) {
-          value = options.domain == HdrDomain::log ? std::exp(sum / sum_w) : sum / sum_w;
-        } else {
-          // No well-exposed sample: saturated (shortest valid exposure still clipped) or dark.
-          std::size_t shortest = nb, longest = nb;
-          for (std::size_t k : order)
-            if (valid[k]) {
-              if (shortest == nb) shortest = k;
-              longest = k;
-            }
-          const double zs = brackets[shortest].image->at(x, y, c);
-          if (zs >= options.high) {
-            flags |= kHdrSaturated;
-            value = options.response.linear(zs, c) / brackets[shortest].exposure;
-          } else {
-            flags |= kHdrDark;
-            // The longest exposure that is not clipped bounds the radiance best.
-            std::size_t pick = longest;
-            for (std::size_t k : order)
-              if (valid[k] && brackets[k].image->at(x, y, c) < options.high) pick = k;
-            value = options.response.linear(brackets[pick].image->at(x, y, c), c) /
-                    brackets[pick].exposure;
-          }
-        }
-        r.radiance.at(x, y, c) = static_cast<float>(finite_radiance(value));
-        confidence = std::min(confidence, std::min(1.0, sum_w));
-      }
-      if (flags & kHdrSaturated) ++r.saturated;
-      if (flags & kHdrDark) ++r.dark;
-      if (flags & kHdrExcluded) ++r.excluded;
-      r.confidence.at(x, y) = static_cast<float>(confidence);
-      r.flags.at(x, y) = static_cast<float>(flags);
+math::CameraResponse response_from_json(const nlohmann::json& j, const std::string& what) {
+  math::CameraResponse r;
+  r.curve = math::ResponseCurve::table;
+  const nlohmann::json* curve = j.is_object() && j.contains("curve") ? &j["curve"] : nullptr;
+  if (curve == nullptr || !curve->is_array() || curve->size() != 3)
+    fail("{}: expected a response with 'curve': 3 lists of 256 log exposures", what);
+  for (std::size_t c = 0; c < 3; ++c) {
+    const nlohmann::json& t = (*curve)[c];
+    if (!t.is_array() || t.size() != 256)
+      fail("{}: curve {} must list 256 log exposures", what, c);
+    for (const auto& v : t) {
+      if (!v.is_number() || !std::isfinite(v.get<double>()))
+        fail("{}: curve {} holds a value that is not a finite number", what, c);
+      r.log_table[c].push_back(v.get<double>());
     }
+    for (std::size_t z = 1; z < 256; ++z)
+      if (r.log_table[c][z] < r.log_table[c][z - 1])
+        fail("{}: curve {} falls at code {}; a response never decreases", what, c, z);
+  }
   return r;
-}
-
-math::CameraResponse calibrate_response(std::span<const HdrBracket> brackets,
-                                        const HdrMergeOptions& options, int samples, double lambda,
-                                        std::uint64_t seed) {
-  check_brackets(brackets, options);
-  if (brackets.size() < 2)
-    fail("hdr_merge: calibrating a response needs at least 2 brackets, found {}", brackets.size());
-  const Image& first = *brackets[0].image;
-  const int ch = colour_channels(first);
-  std::vector<std::size_t> candidates;
-  for (int y = 0; y < first.height; ++y)
-    for (int x = 0; x < first.width; ++x) {
-      bool ok = mask_valid(options, x, y);
-      for (const auto& b : brackets) ok = ok && !is_invalid(b.image->pixel(x, y), ch, options);
-      if (ok) candidates.push_back(static_cast<std::size_t>(y) * first.width + x);
-    }
-  if (candidates.empty())
-    fail("hdr_merge: no pixel is valid in every bracket; cannot calibrate the response");
-  std::mt19937_64 rng(seed);
-  std::shuffle(candidates.begin(), candidates.end(), rng);
-  candidates.resize(std::min(candidates.size(), static_cast<std::size_t>(std::max(samples, 1))));
-  std::vector<double> log_t;
-  for (const auto& b : brackets) log_t.push_back(std::log(b.exposure));
-  math::CameraResponse resp;
-  resp.curve = math::ResponseCurve::table;
-  for (int c = 0; c < 3; ++c) {
-    if (c >= ch) {
-      resp.log_table[static_cast<std::size_t>(c)] = resp.log_table[0];
-      continue;
-    }
-    std::vector<std::uint8_t> codes;
-    codes.reserve(candidates.size() * brackets.size());
-    for (std::size_t p : candidates)
-      for (const auto& b : brackets) {
-        const float v = b.image->data[p * static_cast<std::size_t>(b.image->channels) +
-                                      static_cast<std::size_t>(c)];
-        codes.push_back(static_cast<std::uint8_t>(std::lround(std::clamp(v, 0.0f, 1.0f) * 255.0f)));
-      }
-    resp.log_table[static_cast<std::size_t>(c)] =
-        math::solve_debevec_malik(codes, static_cast<int>(candidates.size()), log_t, lambda);
-  }
-  return resp;
 }
 
 namespace {
 constexpr SlotDecl kHdrMergeInputs[] = {
     {"brackets", Arity::many, ArtifactType::image},
     {"valid_mask", Arity::optional, ArtifactType::image},
+    {"response", Arity::optional, ArtifactType::table},
 };
 constexpr OutputDecl kHdrMergeOutputs[] = {
     {"radiance", "radiance.exr", ArtifactType::image},
@@ -214,51 +67,21 @@ constexpr ParamDecl kHdrMergeParams[] = {
     {.name = "response",
      .type = ParamType::choice,
      .default_json = R"("srgb")",
-     .choices = "linear|gamma|srgb|calibrate",
-     .doc = "Camera response curve (capture.camera.response)."},
+     .choices = "linear|gamma|srgb|calibrate|table",
+     .doc = "Camera response curve (capture.camera.response); table: the response input (the "
+            "capture's one calibrated response); calibrate: solved from this node's brackets."},
     {.name = "gamma",
      .type = ParamType::number,
      .default_json = R"(2.2)",
      .lo = 0.1,
      .hi = 10.0,
      .doc = "Exponent of the gamma response."},
-    {.name = "smoothness",
-     .type = ParamType::number,
-     .default_json = R"(50)",
-     .lo = 0.0,
-     .hi = 1000000.0,
-     .doc = "Debevec-Malik smoothness lambda (response calibrate)."},
-    {.name = "samples",
-     .type = ParamType::integer,
-     .default_json = R"(200)",
-     .lo = 2,
-     .hi = 100000,
-     .user = true,
-     .doc = "Pixels sampled for the Debevec-Malik solve."},
-    {.name = "seed",
-     .type = ParamType::integer,
-     .default_json = R"(1)",
-     .lo = 0,
-     .hi = 2147483647,
-     .doc = "Seed of the calibration's pixel sampling."},
-    {.name = "darkness",
-     .type = ParamType::number,
-     .default_json = R"(0.00196078431372549)",
-     .lo = 0.0,
-     .hi = 1.0,
-     .hi_open = true,
-     .user = true,
-     .doc = "Code value [0..1) at or below which a pixel counts as too dark (weight 0). Default "
-            "0.5/255."},
-    {.name = "saturation",
-     .type = ParamType::number,
-     .default_json = R"(0.9980392156862745)",
-     .lo = 0.0,
-     .hi = 1.0,
-     .lo_open = true,
-     .user = true,
-     .doc = "Code value (0..1] at or above which a pixel counts as saturated (weight 0). Default "
-            "254.5/255."},
+    kHdrSmoothnessParam,
+    kHdrSamplesParam,
+    kHdrSeedParam,
+    kHdrSolverParam,
+    kHdrDarknessParam,
+    kHdrSaturationParam,
     {.name = "weighting",
      .type = ParamType::choice,
      .default_json = R"("hat")",
@@ -273,14 +96,82 @@ constexpr ParamDecl kHdrMergeParams[] = {
      .choices = "log|linear",
      .user = true,
      .doc = "Whether the weighted mean is over log radiances or radiances."},
-    {.name = "invalid_colour",
-     .type = ParamType::array,
-     .doc = "RGB code value of pixels the camera marks invalid (capture.invalid_pixels.color)."},
+    kHdrInvalidColourParam,
+    {.name = "align",
+     .type = ParamType::choice,
+     .default_json = R"("none")",
+     .choices = "none|mtb",
+     .doc = "Bracket alignment (condition align): mtb = median-threshold-bitmap translation."},
+    {.name = "deghost",
+     .type = ParamType::boolean,
+     .default_json = "false",
+     .doc = "Ghost removal (condition deghost): moving content from the reference exposure."},
+    {.name = "deghost_threshold",
+     .type = ParamType::number,
+     .default_json = "0.5",
+     .lo = 0.01,
+     .hi = 10.0,
+     .doc = "Disagreement with the reference exposure, in stops, that marks a ghost."},
 };
+
+// The response the merge uses: an analytic curve, the response input, or a calibration of this
+// node's own brackets; `table` gets what to record about it.
+math::CameraResponse merge_response(const StageIO& io, const std::string& response, double gamma,
+                                    std::span<const HdrBracket> brackets,
+                                    const HdrMergeOptions& options,
+                                    const math::CalibrateOptions& cal, nlohmann::json& table) {
+  math::CameraResponse r;
+  r.gamma = gamma;
+  if (response == "table") {
+    if (io.input_list("response").empty())
+      fail("hdr_merge: response 'table' needs the 'response' input (a response stage's output)");
+    const nlohmann::json j = nlohmann::json::parse(read_file_text(io.input("response")));
+    r = response_from_json(j, io.input("response").string());
+    table["calibration"] = {{"solver", j.value("solver", "")},
+                            {"degree", j.value("degree", 0)},
+                            {"reason", j.value("reason", "")},
+                            {"node", "the capture's response node (one curve per camera)"}};
+    return r;
+  }
+  if (response == "calibrate") {
+    math::BracketSet set;
+    for (const auto& b : brackets) {
+      set.images.push_back(b.image);
+      set.exposures.push_back(b.exposure);
+    }
+    set.valid_mask = options.valid_mask;
+    const math::Calibration c = math::calibrate_camera_response({&set, 1}, cal);
+    table["calibration"] = {{"solver", c.solver}, {"degree", c.degree}, {"reason", c.reason}};
+    table["curve"] = {c.response.log_table[0], c.response.log_table[1], c.response.log_table[2]};
+    return c.response;
+  }
+  r.curve = response == "linear"  ? math::ResponseCurve::linear
+            : response == "gamma" ? math::ResponseCurve::gamma
+                                  : math::ResponseCurve::srgb;
+  return r;
+}
+
+// Shifts of every bracket to the reference exposure (MTB), recorded in `table`.
+std::vector<std::array<int, 2>> align_brackets(std::span<const HdrBracket> brackets,
+                                               std::span<const double> exposures, int reference,
+                                               nlohmann::json& table) {
+  std::vector<std::array<int, 2>> shifts(brackets.size(), {0, 0});
+  nlohmann::json list = nlohmann::json::array();
+  for (std::size_t k = 0; k < brackets.size(); ++k) {
+    if (static_cast<int>(k) != reference)
+      shifts[k] = math::mtb_shift(*brackets[static_cast<std::size_t>(reference)].image,
+                                  *brackets[k].image);
+    list.push_back({{"bracket", k}, {"exposure", exposures[k]}, {"dx", shifts[k][0]},
+                    {"dy", shifts[k][1]}});
+  }
+  table["alignment"] = {{"method", "mtb"}, {"reference", reference}, {"shifts", list}};
+  return shifts;
+}
+
 }  // namespace
 
 RELIGHT_STAGE_KIND(hdr_merge) = {
-    "hdr_merge", 1, kHdrMergeInputs, kHdrMergeOutputs, kHdrMergeParams, run_hdr_merge};
+    "hdr_merge", 2, kHdrMergeInputs, kHdrMergeOutputs, kHdrMergeParams, run_hdr_merge};
 
 void run_hdr_merge(const StageIO& io) {
   ParamReader p(relight_stage_kind_hdr_merge, io.params);
@@ -293,31 +184,31 @@ void run_hdr_merge(const StageIO& io) {
         files.size(), exposures_json.dump());
   HdrMergeOptions options;
   const std::string response = p.choice("response");
-  options.response.gamma = p.number("gamma");
-  const double lambda = p.number("smoothness");
+  const double gamma = p.number("gamma");
+  math::CalibrateOptions cal;
+  cal.lambda = p.number("smoothness");
   const int samples = p.integer("samples");
-  const auto seed = static_cast<std::uint64_t>(p.integer("seed"));
-  options.low = p.number("darkness");
-  options.high = p.number("saturation");
+  cal.seed = static_cast<std::uint64_t>(p.integer("seed"));
+  cal.solver = p.choice("solver");
+  options.low = cal.low = p.number("darkness");
+  options.high = cal.high = p.number("saturation");
   options.domain = p.choice("domain") == "log" ? HdrDomain::log : HdrDomain::linear;
-  const nlohmann::json& invalid = p.raw("invalid_colour");
-  if (!invalid.is_null()) {
-    if (!invalid.is_array() || invalid.size() != 3 || !invalid[0].is_number() ||
-        !invalid[1].is_number() || !invalid[2].is_number())
-      fail("hdr_merge: 'invalid_colour' must be [r, g, b] 8-bit codes, found {}", invalid.dump());
-    options.invalid_colour =
-        std::array<float, 3>{invalid[0].get<float>() / 255.0f, invalid[1].get<float>() / 255.0f,
-                             invalid[2].get<float>() / 255.0f};
-  }
+  options.invalid_colour = cal.invalid_colour = read_invalid_colour(p, "hdr_merge");
+  const bool align = p.choice("align") == "mtb";
+  const bool deghost = p.boolean("deghost");
+  const double threshold = p.number("deghost_threshold");
   p.finish();
+  cal.per_bin = std::max(1, samples / (3 * 32 * static_cast<int>(std::max<std::size_t>(files.size(), 1))));
   std::vector<Image> images;
   images.reserve(files.size());
   for (const auto& f : files) images.push_back(io::read_image(f));
   std::vector<HdrBracket> brackets;
+  std::vector<double> exposures;
   for (std::size_t k = 0; k < images.size(); ++k) {
     if (!exposures_json[k].is_number())
       fail("hdr_merge: exposure {} must be a number, found {}", k, exposures_json[k].dump());
-    brackets.push_back({&images[k], exposures_json[k].get<double>()});
+    exposures.push_back(exposures_json[k].get<double>());
+    brackets.push_back({&images[k], exposures.back()});
   }
   Image mask;
   if (!io.input_list("valid_mask").empty()) {
@@ -325,20 +216,38 @@ void run_hdr_merge(const StageIO& io) {
     options.valid_mask = &mask;
   }
   nlohmann::json table;
-  if (response == "calibrate") {
-    options.response = calibrate_response(brackets, options, samples, lambda, seed);
-    table["curve"] = {options.response.log_table[0], options.response.log_table[1],
-                      options.response.log_table[2]};
-  } else {
-    options.response.curve = response == "linear"  ? math::ResponseCurve::linear
-                             : response == "gamma" ? math::ResponseCurve::gamma
-                                                   : math::ResponseCurve::srgb;
+  options.response = merge_response(io, response, gamma, brackets, options, cal, table);
+  const int reference = math::reference_bracket(exposures);
+  if (align && brackets.size() > 1) {
+    io.report(0.05, "aligning");
+    options.shifts = align_brackets(brackets, exposures, reference, table);
   }
-  io.report(0.1, "merging");
+  math::GhostMap ghosts;
+  if (deghost && brackets.size() > 1) {
+    io.report(0.1, "finding ghosts");
+    std::vector<const Image*> ims;
+    for (const auto& im : images) ims.push_back(&im);
+    math::GhostOptions go;
+    go.threshold_stops = threshold;
+    go.low = options.low;
+    go.high = options.high;
+    ghosts = math::detect_ghosts(ims, exposures, options.shifts, options.response, go);
+    options.ghosts = &ghosts.bits;
+  }
+  io.report(0.2, "merging");
   const HdrMergeResult r = merge_hdr(brackets, options);
   io::write_image(io.output("radiance.exr"), r.radiance);
   io::write_image(io.output("confidence.exr"), r.confidence);
   io::write_image(io.output("flags.exr"), r.flags);
+  if (deghost)
+    table["deghost"] = {
+        {"reference", reference},
+        {"threshold_stops", threshold},
+        {"ghosted_pixels", ghosts.ghosted_pixels},
+        {"ghosted_fraction", r.radiance.pixel_count() > 0
+                                 ? static_cast<double>(ghosts.ghosted_pixels) /
+                                       static_cast<double>(r.radiance.pixel_count())
+                                 : 0.0}};
   table["response"] = response;
   table["flags"] = r.summary();
   write_file_atomic(io.output("hdr_merge.json"), table.dump(2) + "\n");

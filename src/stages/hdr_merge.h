@@ -6,12 +6,16 @@
 /// Pixels no bracket exposes well are never NaN or 0-divided: saturated in every bracket they
 /// take the shortest exposure's value, dark in every bracket the longest's, and they are
 /// flagged. Invalid pixels (a marker colour or a mask) are left out of the sums and flagged.
+/// The merge is one pass per bracket over 16-bit lookup tables of weight and log (or linear)
+/// value, threaded over rows; its working memory is within 2x of the output images.
 #include <array>
 #include <cstddef>
 #include <cstdint>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <span>
+#include <string>
+#include <vector>
 
 #include "math/image.h"
 #include "math/response.h"
@@ -39,6 +43,12 @@ struct HdrMergeOptions {
   std::optional<std::array<float, 3>> invalid_colour;
   /// One-channel mask of the brackets' size: value > 0.5 is valid, else invalid everywhere.
   const Image* valid_mask = nullptr;
+  /// Per bracket (empty: none): the translation (dx, dy) that aligns it to the reference,
+  /// i.e. the merge reads bracket k at (x - dx, y - dy); pixels shifted in from outside are
+  /// left out of that bracket (and flagged excluded).
+  std::vector<std::array<int, 2>> shifts;
+  /// Per pixel (empty: none): bit k set = bracket k is a ghost here (math/deghost.h), left out.
+  const std::vector<std::uint32_t>* ghosts = nullptr;
 };
 
 /// Bits of the flags map (stored as exact small integers in a float image).
@@ -47,6 +57,7 @@ enum HdrFlag : int {
   kHdrDark = 2,       ///< some channel was dark in every bracket (longest value used)
   kHdrExcluded = 4,   ///< at least one bracket was invalid here and left out
   kHdrInvalid = 8,    ///< every bracket was invalid here: radiance 0, confidence 0
+  kHdrGhost = 16,     ///< some bracket disagreed with the reference exposure and was left out
 };
 
 /// What merge_hdr produces.
@@ -54,7 +65,7 @@ struct HdrMergeResult {
   Image radiance;    ///< linear radiance per unit relative exposure; 1 or 3 channels
   Image confidence;  ///< 1 channel in [0, 1]: min over channels of min(1, sum of hat weights)
   Image flags;       ///< 1 channel: OR of HdrFlag bits
-  std::size_t saturated = 0, dark = 0, excluded = 0, invalid = 0;  ///< pixel counts per flag
+  std::size_t saturated = 0, dark = 0, excluded = 0, invalid = 0, ghost = 0;  ///< pixel counts
 
   /// Counts and the pixel total as JSON (for the stage's table).
   nlohmann::json summary() const;
@@ -65,14 +76,9 @@ struct HdrMergeResult {
 /// Every output value is finite (radiances beyond float range are clamped to FLT_MAX).
 HdrMergeResult merge_hdr(std::span<const HdrBracket> brackets, const HdrMergeOptions& options);
 
-/// Calibrates a Debevec-Malik response from the brackets themselves: `samples` pixels chosen
-/// by a generator seeded with `seed` among those valid in every bracket, quantised to 8-bit
-/// codes, solved per channel with smoothness `lambda` (math::solve_debevec_malik). Returns a
-/// ResponseCurve::table response. Throws UserError when fewer than 2 brackets are given or no
-/// pixel is valid in all of them.
-math::CameraResponse calibrate_response(std::span<const HdrBracket> brackets,
-                                        const HdrMergeOptions& options, int samples, double lambda,
-                                        std::uint64_t seed);
+/// The calibrated response of a `response` stage's response.json (3 x 256 log tables).
+/// Throws UserError naming `what` when the JSON is not one.
+math::CameraResponse response_from_json(const nlohmann::json& j, const std::string& what);
 
 /// Stage `hdr_merge`. Inputs: "brackets" (one image per exposure, in the order of the
 /// `exposures` param), optional "valid_mask" (1-channel image, white = valid). Params:

@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "synth/parallel.h"
+#include "base/parallel.h"
 #include "synth/random.h"
 
 namespace relight::synth {

@@ -10,7 +10,7 @@
 #include "math/sphere.h"
 #include "synth/capture_util.h"
 #include "synth/captures.h"
-#include "synth/parallel.h"
+#include "base/parallel.h"
 #include "synth/random.h"
 #include "synth/shading.h"
 

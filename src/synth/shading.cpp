@@ -8,7 +8,7 @@
 #include "math/latlong.h"
 #include "math/sphere.h"
 #include "synth/colour.h"
-#include "synth/parallel.h"
+#include "base/parallel.h"
 
 namespace relight::synth {
 namespace {

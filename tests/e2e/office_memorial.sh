@@ -20,12 +20,16 @@ cd "$src"
 tail -n 1 "$tmp/run1.txt" | grep -Eq '^ran [0-9]+ of [0-9]+ nodes' || { cat "$tmp/run1.txt"; exit 1; }
 test -s "$tmp/out/hdr/memorial.exr"
 test -s "$tmp/out/hdr/memorial.confidence.exr"
-# The flags table: the blue border is excluded somewhere, the calibrated curve has 256 entries.
-/usr/bin/python3 - "$tmp/out/hdr/memorial.json" <<'PY'
+# The flags table: the blue border is excluded somewhere; the capture's one calibrated curve
+# (hdr/response.json, read by the merge as its response table) has 256 entries per channel.
+/usr/bin/python3 - "$tmp/out/hdr/memorial.json" "$tmp/out/hdr/response.json" <<'PY'
 import json, sys
 t = json.load(open(sys.argv[1]))
 f = t["flags"]
-assert t["response"] == "calibrate", t["response"]
+assert t["response"] == "table", t["response"]
+r = json.load(open(sys.argv[2]))
+assert t["calibration"]["solver"] == r["solver"], (t["calibration"], r["solver"])
+t["curve"] = r["curve"]
 assert f["pixels"] == 512 * 768, f
 assert f["some_bracket_excluded"] > 1000, f  # Debevec's pure-blue border, mostly in short exposures
 assert len(t["curve"]) == 3 and all(len(c) == 256 for c in t["curve"])

@@ -9,6 +9,7 @@
 #include "math/kmeans_sphere.h"
 #include "math/latlong.h"
 #include "math/response.h"
+#include "math/response_solve.h"
 #include "math/sampling.h"
 #include "math/sphere.h"
 

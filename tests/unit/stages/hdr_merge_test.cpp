@@ -10,6 +10,7 @@
 
 #include "base/error.h"
 #include "math/response.h"
+#include "math/response_calibrate.h"
 
 using namespace relight;
 using namespace relight::stages;
@@ -114,7 +115,7 @@ TEST_CASE("invalid pixels (pure blue marker or mask) are excluded and flagged") 
   CHECK((static_cast<int>(merge_hdr(br, opt).flags.at(2, 0)) & kHdrInvalid) != 0);
 }
 
-TEST_CASE("a calibrated Debevec-Malik response merges gamma brackets correctly") {
+TEST_CASE("every solver's calibrated response merges gamma brackets correctly") {
   // Camera with z = X^(1/2.2): the calibrated curve must give radiance ratios like the truth.
   Image truth(16, 8, 3);
   for (int y = 0; y < 8; ++y)
@@ -134,9 +135,25 @@ TEST_CASE("a calibrated Debevec-Malik response merges gamma brackets correctly")
   }
   std::vector<HdrBracket> br;
   for (std::size_t k = 0; k < im.size(); ++k) br.push_back({&im[k], ex[k]});
+  math::BracketSet set;
+  for (std::size_t k = 0; k < im.size(); ++k) {
+    set.images.push_back(&im[k]);
+    set.exposures.push_back(ex[k]);
+  }
+  // Robertson is left out: with the 58 flat points of this tiny picture its curve is off by
+  // up to 20% (the held-out residual says so, and auto does not pick it).
+  for (const char* solver : {"debevec_malik", "mitsunaga_nayar", "auto"}) {
+  const std::string solver_name = solver;
+  CAPTURE(solver_name);
+  math::CalibrateOptions co;
+  co.solver = solver;
+  co.lambda = 20.0;
   HdrMergeOptions opt;
-  opt.response = calibrate_response(br, opt, 128, 20.0, 3);
+  const math::Calibration cal = math::calibrate_camera_response({&set, 1}, co);
+  opt.response = cal.response;
   CHECK(opt.response.curve == math::ResponseCurve::table);
+  CHECK(cal.scores.size() == 3);
+  if (solver_name == "auto") CHECK(cal.solver != "robertson");
   const auto r = merge_hdr(br, opt);
   // Compare ratios to a mid pixel (the calibrated curve is known up to a scale).
   const int mid = 64 * 3;
@@ -148,6 +165,7 @@ TEST_CASE("a calibrated Debevec-Malik response merges gamma brackets correctly")
     ++checked;
   }
   CHECK(checked > 200);
+  }
 }
 
 TEST_CASE("bad brackets are user errors naming the bracket") {

@@ -1,5 +1,5 @@
 #pragma once
-/// A minimal fork-join loop for the renderer: splits [0, n) into contiguous chunks run on up
+/// A minimal fork-join loop (the renderer, the HDR merge): splits [0, n) into contiguous chunks run on up
 /// to hardware_concurrency() threads. Work items must be independent; results are the same for
 /// any thread count because every item writes only its own outputs.
 #include <algorithm>
@@ -8,7 +8,7 @@
 #include <thread>
 #include <vector>
 
-namespace relight::synth {
+namespace relight {
 
 /// Number of worker threads parallel_for uses (>= 1).
 inline int worker_count() {
@@ -48,4 +48,4 @@ void parallel_for(std::size_t n, std::size_t min_chunk, const Body& body) {
   }
 }
 
-}  // namespace relight::synth
+}  // namespace relight
