@@ -42,14 +42,26 @@ struct Bitmaps {
 };
 
 Bitmaps bitmaps(const Grey& g, int exclude) {
-  // Median from a histogram of the rounded codes (as OpenCV).
+  // Median from a histogram of the rounded codes (as OpenCV), but of the pixels that are
+  // neither black nor clipped when there are enough of them: a picture of an object on black
+  // has its plain median at 0, where the bitmap holds no edge but the object's outline.
   std::vector<std::size_t> hist(256, 0);
   for (float v : g.v) ++hist[static_cast<std::size_t>(std::clamp(std::lround(v), 0L, 255L))];
+  std::size_t lo = 0, hi = 255, total = 0;
+  for (std::size_t z = static_cast<std::size_t>(exclude) + 1; z < 255 - static_cast<std::size_t>(exclude); ++z)
+    total += hist[z];
+  if (total < g.v.size() / 10) {
+    lo = 0;
+    total = g.v.size();
+  } else {
+    lo = static_cast<std::size_t>(exclude) + 1;
+    hi = 254 - static_cast<std::size_t>(exclude);
+  }
   std::size_t acc = 0;
-  int median = 0;
-  for (; median < 256; ++median) {
+  int median = static_cast<int>(lo);
+  for (; median <= static_cast<int>(hi); ++median) {
     acc += hist[static_cast<std::size_t>(median)];
-    if (acc >= g.v.size() / 2) break;
+    if (acc >= total / 2) break;
   }
   Bitmaps b{g.w, g.h, std::vector<std::uint8_t>(g.v.size()), std::vector<std::uint8_t>(g.v.size())};
   for (std::size_t p = 0; p < g.v.size(); ++p) {
@@ -84,8 +96,12 @@ std::size_t mismatch(const Bitmaps& a, const Bitmaps& b, int dx, int dy) {
 
 std::array<int, 2> mtb_shift(const Image& reference, const Image& moving, int max_bits,
                              int exclude) {
+  // As OpenCV, but the coarsest level keeps at least 16 pixels on its short side (a 6 x 4 top
+  // level of a small picture picks a shift at random).
   const int levels = std::min(
-      static_cast<int>(std::log2(std::max(reference.width, reference.height))) - 1, max_bits - 1);
+      {static_cast<int>(std::log2(std::max(reference.width, reference.height))) - 1,
+       max_bits - 1,
+       static_cast<int>(std::log2(std::max(std::min(reference.width, reference.height), 16) / 16.0))});
   std::vector<Grey> pa{grey_of(reference)}, pb{grey_of(moving)};
   for (int l = 1; l <= levels; ++l) {
     pa.push_back(half(pa.back()));
@@ -97,9 +113,11 @@ std::array<int, 2> mtb_shift(const Image& reference, const Image& moving, int ma
     sy *= 2;
     const Bitmaps a = bitmaps(pa[static_cast<std::size_t>(l)], exclude);
     const Bitmaps b = bitmaps(pb[static_cast<std::size_t>(l)], exclude);
-    std::size_t best = a.threshold.size() + 1;
+    // The current shift first, and only a strictly better one replaces it: a tie (no
+    // information) never drifts to a corner.
+    std::size_t best = mismatch(a, b, sx, sy);
     int bx = sx, by = sy;
-    for (int i = -1; i <= 1; ++i)  // x outer, y inner: ties break as in OpenCV
+    for (int i = -1; i <= 1; ++i)  // x outer, y inner, as OpenCV
       for (int j = -1; j <= 1; ++j) {
         const std::size_t e = mismatch(a, b, sx + i, sy + j);
         if (e < best) {

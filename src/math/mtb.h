@@ -3,7 +3,8 @@
 /// each picture's grey image is thresholded at its median, so pictures of different exposure
 /// give the same bitmap; the translation that minimises the XOR of two bitmaps (leaving out
 /// pixels within `exclude` codes of the median) is searched coarse to fine over a pyramid, one
-/// pixel at each of `max_bits` levels, so shifts reach +-(2^max_bits - 1) pixels.
+/// pixel at each of `max_bits` levels, so shifts reach +-(2^max_bits - 1) pixels (fewer
+/// levels for a small picture: the coarsest keeps 16 pixels on its short side).
 #include <array>
 
 #include "math/image.h"

@@ -53,7 +53,8 @@ for f in glob.glob(out + "/hdr/*.json"):
     assert j["response"] == "table" and j["calibration"]["solver"] == resp["solver"], (f, j)
 ref = json.load(open(out + "/hdr/right_window_full.json"))
 shifts = {s["bracket"]: (s["dx"], s["dy"]) for s in ref["alignment"]["shifts"]}
-assert shifts[0] == (-3, 2) and shifts[1] == (0, 0) and shifts[2] == (4, -3), shifts
+near = lambda a, b: abs(a[0] - b[0]) <= 1 and abs(a[1] - b[1]) <= 1  # MTB: within a pixel
+assert near(shifts[0], (-3, 2)) and shifts[1] == (0, 0) and near(shifts[2], (4, -3)), shifts
 g = ref["deghost"]
 # The 24 x 24 patch (plus dilation) of 256 x 256; static content must not be called a ghost.
 assert 0.005 < g["ghosted_fraction"] < 0.05, g

@@ -58,8 +58,9 @@ TEST_CASE("MTB shifts match OpenCV's AlignMTB and the true shift across exposure
   for (int i = 0; i < 4; ++i) {
     CAPTURE(i);
     const Image mov = picture(200, 150, exposures[i], shifts[i][0], shifts[i][1], 10 + i);
-    const auto ours = math::mtb_shift(ref, mov);
-    const cv::Point cv = cv::createAlignMTB()->calculateShift(grey8(ref), grey8(mov));
+    // 4 levels (shifts up to 15 px) for both: a 200 x 150 picture's 6-level top is 6 x 4.
+    const auto ours = math::mtb_shift(ref, mov, 4);
+    const cv::Point cv = cv::createAlignMTB(4)->calculateShift(grey8(ref), grey8(mov));
     // Ours reads the moving picture at (x - dx, y - dy): the negated content shift.
     CHECK(ours[0] == -shifts[i][0]);
     CHECK(ours[1] == -shifts[i][1]);
