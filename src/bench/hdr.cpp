@@ -266,12 +266,10 @@ void speed_part(const HdrBenchOptions& o) {
       "output images %.0f MB, its working buffers %.0f MB more\n",
       w, h, static_cast<double>(truth.pixel_count()) / 1e6, o.speed_brackets, camera_name(cam),
       o.repeats, output_mb, static_cast<double>(truth.pixel_count()) * 13 / 1e6);
-  if (o.only == "ours") {
-    speed_row(ours(images, times, &known, o.repeats), nullptr, nullptr, 1.0);
-    return;
-  }
-  if (o.only == "opencv") {
-    speed_row(hdr::opencv_debevec(images, times, &known_linear, o.repeats), nullptr, nullptr, 1.0);
+  if (!o.only.empty()) {
+    const Result r = o.only == "ours" ? ours(images, times, &known, o.repeats)
+                                      : hdr::opencv_debevec(images, times, &known_linear, o.repeats);
+    speed_row(r, nullptr, nullptr, r.seconds);
     return;
   }
   const std::vector<char> use = recoverable(images);
