@@ -81,13 +81,14 @@ HdrMergeResult merge_hdr(std::span<const HdrBracket> brackets, const HdrMergeOpt
 math::CameraResponse response_from_json(const nlohmann::json& j, const std::string& what);
 
 /// Stage `hdr_merge`. Inputs: "brackets" (one image per exposure, in the order of the
-/// `exposures` param), optional "valid_mask" (1-channel image, white = valid). Params:
-/// exposures (list of relative exposures, one per bracket, required), response (linear |
-/// gamma | srgb | calibrate, default srgb), gamma (2.2), smoothness (Debevec lambda, 50),
-/// samples (calibration pixels, 200), seed (1), low/high (dark and saturation thresholds on
-/// stored values, 0.5/255 and 254.5/255), domain (log | linear, default log), invalid_colour
-/// ([r, g, b] 8-bit codes, optional). Outputs: radiance.exr, confidence.exr, flags.exr,
-/// hdr_merge.json (flag counts, the response used and, when calibrated, its 3 x 256 curve).
+/// `exposures` param), optional "valid_mask" (1-channel image, white = valid), optional
+/// "response" (a response stage's response.json). Params: exposures (relative, one per bracket,
+/// any order), response (linear | gamma | srgb | table: the response input | calibrate: from
+/// this node's own brackets), gamma, smoothness, samples, seed, solver, darkness/saturation
+/// (clipping levels on stored values), domain (log | linear), invalid_colour ([r, g, b] 8-bit
+/// codes), align (none | mtb), deghost (+ deghost_threshold, stops). Outputs: radiance.exr,
+/// confidence.exr, flags.exr, hdr_merge.json (flag counts, the response used and why, the
+/// alignment shifts, the ghosted fraction).
 void run_hdr_merge(const StageIO& io);
 
 }  // namespace relight::stages

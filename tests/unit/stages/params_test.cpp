@@ -136,7 +136,7 @@ TEST_CASE("real kinds: a missing key gets the default, out of range names kind a
   const StageKind& hdr = *find_stage_kind("hdr_merge");
   const json none = json::object();
   ParamReader p(hdr, none);
-  CHECK(p.integer("samples") == 200);
+  CHECK(p.integer("samples") == 3000);  // calibration points of the one response
   CHECK(p.number("saturation") == 254.5 / 255.0);  // exactly the former literal
   CHECK(p.number("darkness") == 0.5 / 255.0);
   const json low = {{"samples", 1}};
