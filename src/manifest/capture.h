@@ -45,6 +45,9 @@ struct Camera {
   /// The brackets are camera RAW files (io/raw.h: read linear), so `response` is linear: set
   /// when the manifest leaves `camera.response` out (another response is refused).
   bool response_from_raw = false;
+  /// Solver for Response::calibrate: auto (best held-out fit) | debevec_malik | robertson |
+  /// mitsunaga_nayar.
+  Located<std::string> solver{"auto", {}};
   Loc loc;                               ///< the `camera:` mapping
 };
 
@@ -141,6 +144,8 @@ struct Condition {
   std::optional<Probe> probe;
   Located<bool> tinted{false, {}};     ///< needs a colour scaling factor (5.4.2)
   std::vector<LightSelection> lights;  ///< manual light selections on the probe
+  Located<bool> align_mtb{false, {}};  ///< align: mtb (true) | none: translate the brackets
+  Located<bool> deghost{false, {}};    ///< moving content from the reference exposure
   Loc loc;                             ///< the condition's list entry
 };
 

@@ -4,6 +4,7 @@
 
 #include "base/error.h"
 #include "base/strings.h"
+#include "plan/hdr.h"
 #include "plan/stage_use.h"
 
 namespace relight::plan {
@@ -73,6 +74,7 @@ Plan plan_pipeline(const manifest::PipelineManifest& pipeline,
     if (capture.camera.response_from_raw)  // recorded in run.json's planner notes
       plan.decisions["camera.response"] = {
           {"value", "linear"}, {"reason", "the brackets are camera RAW files, read linear"}};
+    share_camera_response(plan, capture);  // one calibrated response per camera
     plan.graph.validate();
     return plan;
   }

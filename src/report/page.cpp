@@ -43,6 +43,7 @@ std::string page_body(const RunResults& run) {
   if (!other.empty())
     body += "<section id=\"capture-metrics\"><h2>Capture metrics</h2>\n" + other + "</section>\n";
   body += basis_choice(run);
+  body += hdr_section(run);
   body += decisions(run);
   body += timings(run);
   body += outputs_list(run);
