@@ -13,6 +13,7 @@
 #include "math/response_calibrate.h"
 #include "stages/hdr_merge_params.h"
 #include "stages/params.h"
+#include "stages/progress.h"
 
 namespace relight::stages {
 
@@ -201,7 +202,11 @@ void run_hdr_merge(const StageIO& io) {
   cal.per_bin = std::max(1, samples / (3 * 32 * static_cast<int>(std::max<std::size_t>(files.size(), 1))));
   std::vector<Image> images;
   images.reserve(files.size());
-  for (const auto& f : files) images.push_back(io::read_image(f));
+  StepProgress progress(io, files.size(), "bracket", 0.0, 0.5);  // decoding: half the work
+  for (const auto& f : files) {
+    images.push_back(io::read_image(f));
+    progress.step();
+  }
   std::vector<HdrBracket> brackets;
   std::vector<double> exposures;
   for (std::size_t k = 0; k < images.size(); ++k) {

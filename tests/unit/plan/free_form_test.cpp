@@ -121,14 +121,16 @@ TEST_CASE("free-form planner: the stack holds only the object's pixels with a ma
   CHECK(has_input(*stack, "mask"));
   CHECK(std::find(stack->outputs.begin(), stack->outputs.end(), "pixels.rla") !=
         stack->outputs.end());
-  const core::Node* relight = plan.graph.find("relight/env");
-  REQUIRE(relight != nullptr);
-  CHECK(has_input(*relight, "pixels"));
+  // The frames node relights (fused with the encoding: no relight/<env> without ground truth).
+  CHECK(plan.graph.find("relight/env") == nullptr);
+  const core::Node* frames = plan.graph.find("frames/env");
+  REQUIRE(frames != nullptr);
+  CHECK(has_input(*frames, "pixels"));
   CHECK(plan.decisions["stack_object_pixels_only"]["value"] == true);
   // Without the mask: the full frames.
   const plan::Plan full = plan_of(d, "{image: b.jpg}", false);
   CHECK_FALSE(has_input(*full.graph.find("stack"), "mask"));
-  CHECK_FALSE(has_input(*full.graph.find("relight/env"), "pixels"));
+  CHECK_FALSE(has_input(*full.graph.find("frames/env"), "pixels"));
   CHECK(full.decisions["stack_object_pixels_only"]["value"] == false);
 }
 
@@ -149,9 +151,9 @@ TEST_CASE("free-form planner: one light node per condition feeding the light set
   write_jpeg(d / "b.jpg", 1, 100, 8.0, 100);
   cv::imwrite((d / "env.hdr").string(), cv::Mat(8, 16, CV_32FC3, cv::Scalar(1, 1, 1)));
   const plan::Plan p = plan_of(d, "{image: b.jpg}", false);
-  // light/ref, light/b, directions, stack; per env map cells, weights, relight, frames (no
-  // mask: no background; no ground truth: no truth).
-  CHECK(p.graph.nodes().size() == 8);
+  // light/ref, light/b, directions, stack; per env map cells, weights, frames (which relights;
+  // no mask: no background; no ground truth: no relight/<env> and no truth).
+  CHECK(p.graph.nodes().size() == 7);
   const core::Node* dirs = p.graph.find("directions");
   REQUIRE(dirs != nullptr);
   CHECK(dirs->kind == "collect_directions");
@@ -159,8 +161,10 @@ TEST_CASE("free-form planner: one light node per condition feeding the light set
   REQUIRE(dirs->inputs[0].refs.size() == 2);
   CHECK(std::get<core::NodeOutputRef>(dirs->inputs[0].refs[0]).node == "light/ref");
   CHECK(std::get<core::NodeOutputRef>(dirs->inputs[0].refs[1]).node == "light/b");
-  const core::Node* relight = p.graph.find("relight/env");
-  REQUIRE(relight != nullptr);
-  CHECK(p.graph.find("frames/env")->inputs.at(0).refs.at(0) ==
-        core::output_of("relight/env", relight->outputs.at(0)));
+  const core::Node* frames = p.graph.find("frames/env");
+  REQUIRE(frames != nullptr);
+  const core::Node* stack = p.graph.find("stack");
+  REQUIRE(stack != nullptr);
+  CHECK(frames->inputs.at(0).name == "stack");
+  CHECK(frames->inputs.at(0).refs.at(0) == core::output_of("stack", stack->outputs.at(0)));
 }

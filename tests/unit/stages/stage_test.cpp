@@ -108,8 +108,10 @@ TEST_CASE("every declaration is self-consistent: names unique, defaults valid") 
     for (const OutputDecl& o : k->outputs) {
       CHECK(outputs.emplace(o.name).second);
       CHECK(files.emplace(o.file).second);
-      CHECK((o.file.find('/') ==
-             (o.type == ArtifactType::frames ? o.file.size() - 1 : std::string_view::npos)));
+      // Folders (a trailing '/') are the artifacts made of several files: frame sets and the
+      // background table; every other output is one file.
+      const bool folder = o.type == ArtifactType::frames || o.type == ArtifactType::background_table;
+      CHECK((o.file.find('/') == (folder ? o.file.size() - 1 : std::string_view::npos)));
       CHECK(o.indexed == (o.file.find('{') != std::string_view::npos));
     }
     CHECK_FALSE(k->outputs.empty());
