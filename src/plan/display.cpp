@@ -40,7 +40,10 @@ void add_display_nodes(NodeBuilder& b, Plan& plan, const manifest::PipelineManif
 
 bool object_frames_wanted(const manifest::PipelineManifest& pipeline,
                           const manifest::CaptureManifest& capture) {
+  // A simulated office room compares the office method's object frames with the dense
+  // method's, frame by frame: both need them.
   return capture.ground_truth.has_value() ||
+         pipeline.kind.value == manifest::PipelineKind::simulated_office ||
          user_param(pipeline, "relight", "object_frames", false).get<bool>();
 }
 

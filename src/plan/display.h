@@ -27,7 +27,8 @@ void add_display_nodes(NodeBuilder& b, Plan& plan, const manifest::PipelineManif
                        const core::InputRef& envmap);
 
 /// True when the plan needs the object-only relit frames relight/<e>: the capture has ground
-/// truth (evaluate/truth compares them) or the pipeline sets relight.object_frames.
+/// truth (evaluate/truth compares them), the pipeline is a simulated office room (office vs
+/// dense, frame by frame) or the pipeline sets relight.object_frames.
 bool object_frames_wanted(const manifest::PipelineManifest& pipeline,
                           const manifest::CaptureManifest& capture);
 

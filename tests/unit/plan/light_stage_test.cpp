@@ -52,9 +52,13 @@ TEST_CASE("light_stage planner: nodes per env map, wiring and published outputs"
   CHECK(feeders(p, "relight/a", "pixels") == std::vector<std::string>{"stack"});
   CHECK(feeders(p, "relight/a", "weights") == std::vector<std::string>{"weights/a"});
   CHECK(feeders(p, "relight/b", "angles") == std::vector<std::string>{"weights/b"});
-  CHECK(feeders(p, "background/a", "relit") == std::vector<std::string>{"relight/a"});
-  CHECK(feeders(p, "frames/a", "frames") == std::vector<std::string>{"background/a"});
-  CHECK(feeders(p, "truth/a", "weights") == std::vector<std::string>{"weights/a"});
+  // frames/a relights, composites and encodes in one pass (issue 16): it reads the stack and
+  // the weights itself, and the background's table, which reads only the working env map.
+  CHECK(feeders(p, "frames/a", "stack") == std::vector<std::string>{"stack"});
+  CHECK(feeders(p, "frames/a", "weights") == std::vector<std::string>{"weights/a"});
+  CHECK(feeders(p, "frames/a", "background") == std::vector<std::string>{"background/a"});
+  CHECK(feeders(p, "background/a", "envmap") == std::vector<std::string>{"cells/a"});
+  CHECK(p.graph.find("background/a")->inputs.size() == 1);
   CHECK(feeders(p, "evaluate/truth/a", "frames") == std::vector<std::string>{"relight/a"});
   // The truth renders one frame per rotation.
   CHECK(feeders(p, "evaluate/truth/a", "truth").size() == 3);
@@ -71,12 +75,13 @@ TEST_CASE("light_stage planner: nodes per env map, wiring and published outputs"
 TEST_CASE("light_stage planner: what a param change reruns") {
   const LightStage ls = light_stage("ls_rerun");
   const plan::Plan base = plan_of(ls.dir, kPipeline, ls.capture);
-  // The exposure change is a param of relight and truth only: their display and evaluation
-  // follow; directions, stack, cells and weights stay cached.
+  // The exposure change is a param of relight, frames and truth only: the evaluation
+  // follows; directions, stack, cells, weights and the background table (keyed by the env
+  // map and the camera alone) stay cached.
   const auto exposure = rerun(base, plan_of(ls.dir, kPipeline, ls.capture,
                                             {"render.exposure_stops=1"}));
   CHECK(kinds_of(base, exposure) ==
-        std::set<std::string>{"relight", "truth", "background", "frames", "evaluate"});
+        std::set<std::string>{"relight", "truth", "frames", "evaluate"});
   CHECK_FALSE(exposure.count("evaluate/leave_one_light_out"));
   // The rotation count is a param of the weights: cells and the stack stay.
   const auto rotations = rerun(base, plan_of(ls.dir, kPipeline, ls.capture,

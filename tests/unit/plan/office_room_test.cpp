@@ -97,7 +97,7 @@ TEST_CASE("office_room planner: optimise when listed, and what a param change re
   const auto exposure =
       rerun(base, plan_of(o.dir, kPipeline, o.capture, {"render.exposure_stops=-1"}));
   CHECK(kinds_of(base, exposure) ==
-        std::set<std::string>{"relight", "truth", "background", "frames", "evaluate"});
+        std::set<std::string>{"relight", "truth", "frames", "evaluate"});
   // A probe_unwrap param: the probes, their subtraction and everything reading probes, never
   // an object image's HDR merge (the stack may rerun only through a tinted condition's colour
   // node, which scales object and probe together, and is then cut off by identical bytes).
