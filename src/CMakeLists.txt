@@ -12,8 +12,9 @@ relight_area(synth  DEPS relight_artifacts relight_math relight_io relight_manif
 relight_area(plan   DEPS relight_core relight_manifest relight_stages relight_synth spdlog::spdlog)
 relight_area(author DEPS relight_io relight_math relight_manifest)  # `init`: a capture manifest from a folder of photographs
 relight_area(report DEPS relight_core relight_io relight_artifacts relight_stages nlohmann_json::nlohmann_json)  # report.html
+relight_area(edit   DEPS relight_manifest relight_report yaml-cpp nlohmann_json::nlohmann_json)  # `edit`: the mask and light editor page
 relight_area(bench  DEPS relight_core relight_manifest relight_artifacts relight_stages relight_synth relight_plan CLI11::CLI11 opencv::photo)  # `bench NAME`
-relight_area(cli    DEPS relight_author relight_plan relight_core relight_manifest relight_stages relight_synth relight_report relight_bench CLI11::CLI11 spdlog::spdlog)
+relight_area(cli    DEPS relight_author relight_edit relight_plan relight_core relight_manifest relight_stages relight_synth relight_report relight_bench CLI11::CLI11 spdlog::spdlog)
 # The table of stage kinds (the stages' and synth's truth), generated from the
 # RELIGHT_STAGE_KIND markers of the stage files; the plan library owns it.
 include(stage_table)

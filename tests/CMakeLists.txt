@@ -17,6 +17,7 @@ relight_unit_tests(plan     relight_plan)
 relight_unit_tests(author   relight_author)
 relight_unit_tests(report   relight_report)
 relight_stage_table(test_report GLOBS ${CMAKE_SOURCE_DIR}/src/stages/*.cpp)  # kinds whose outputs it finds
+relight_unit_tests(edit     relight_edit)
 relight_unit_tests(bench    relight_bench)
 relight_unit_tests(cli      relight_cli)
 

@@ -36,6 +36,7 @@ int main(int argc, char** argv) {
   add_verify_verb(app, exit_code);
   add_probe_verb(app, exit_code);
   add_init_verb(app, exit_code);
+  add_edit_verb(app, exit_code);
   add_validate_verb(app, exit_code);
   add_synth_verb(app, exit_code);
   add_bench_verb(app, exit_code);

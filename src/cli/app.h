@@ -15,6 +15,7 @@ int main(int argc, char** argv);
 void add_probe_verb(CLI::App& app, int& exit_code);  ///< `probe`: light probe -> lat-long map
 void add_validate_verb(CLI::App& app, int& exit_code);  ///< `validate`: check manifests
 void add_init_verb(CLI::App& app, int& exit_code);  ///< `init`: a manifest from a folder
+void add_edit_verb(CLI::App& app, int& exit_code);  ///< `edit`: the mask and light editor page
 void add_synth_verb(CLI::App& app, int& exit_code);  ///< `synth`: synthetic captures, truth
 void add_bench_verb(CLI::App& app, int& exit_code);  ///< `bench`: benchmarks with ratios
 /// `run`, `status`, `dag`, `clean` (runner.cpp), registered once a pipeline kind can be planned
