@@ -343,14 +343,21 @@ function flowSafe(n) {
   const t = n.p;
   return /^[A-Za-z0-9_.\/+~-][A-Za-z0-9_.\/+~\-"' ]*$/.test(t) && !/ #|: |\s$|^-( |$)/.test(t);
 }
+// A short list of flow-safe scalars, or a short mapping of such scalars and lists, goes on one
+// line, as `{image: a.png, circle: [4, 4, 3]}`.
+function flowable(n, depth) {
+  if (isScalar(n)) return flowSafe(n);
+  if (isEmpty(n) || depth > 3) return false;
+  if (Array.isArray(n)) return n.every(flowSafe);  // a list of mappings stays one item a line
+  return n.m.every(function (kv) { return flowSafe(kv[0]) && flowable(kv[1], depth + 1); });
+}
 function canFlow(n) {
-  if (isScalar(n) || isEmpty(n)) return false;
-  const items = Array.isArray(n) ? n : [].concat.apply([], n.m);
-  return items.every(flowSafe) && flowText(n).length <= 90;
+  return !isScalar(n) && !isEmpty(n) && flowable(n, 0) && flowText(n).length <= 90;
 }
 function flowText(n) {
-  if (Array.isArray(n)) return '[' + n.map(scalarText).join(', ') + ']';
-  return '{' + n.m.map(function (kv) { return scalarText(kv[0]) + ': ' + scalarText(kv[1]); }).join(', ') + '}';
+  if (isScalar(n)) return scalarText(n);
+  if (Array.isArray(n)) return '[' + n.map(flowText).join(', ') + ']';
+  return '{' + n.m.map(function (kv) { return scalarText(kv[0]) + ': ' + flowText(kv[1]); }).join(', ') + '}';
 }
 function inline(n) {
   if (isScalar(n)) return scalarText(n);

@@ -337,13 +337,16 @@ def run(cdp, a, problems):
     drag(stroke)
     tool("erase")
     radius(1.6)
-    ex, ey = css(r, 30.2, 6.1)
-    erase = [(ex, ey + 5 * n) for n in range(0, 15)]
+    ex, ey = css(r, 21.0, 10.0)
+    erase = [(ex, ey + 5 * n) for n in range(0, 15)]  # across the stroke
     drag(erase)
+    fx, fy = css(r, 40.3, 15.2)
+    erase2 = [(fx + 7 * n, fy) for n in range(0, 21)]  # through the window's own mask
+    drag(erase2)
     sa, sb = grid(r, *stroke[0]), grid(r, *stroke[-1])
-    ea, eb = grid(r, *erase[0]), grid(r, *erase[-1])
     painted = capsule(W, H, sa, sb, 2.7)
-    erased = capsule(W, H, ea, eb, 1.6)
+    erased = capsule(W, H, grid(r, *erase[0]), grid(r, *erase[-1]), 1.6) | \
+        capsule(W, H, grid(r, *erase2[0]), grid(r, *erase2[-1]), 1.6)
     # 2. A new mask set with one dot on condition 0.
     cdp.js("document.getElementById('new-set').value='edited';document.getElementById('add-set').click()")
     r0 = rect(dot_k)
