@@ -32,7 +32,7 @@ grep -Eq 'https?://' "$tmp/page.html" && fail "the page names a URL"
 set +e
 "$bin" edit "$tmp/none.yaml" --no-open > "$tmp/out1.txt" 2>&1; rc1=$?
 mkdir -p "$tmp/noprobe"
-cp -r "$tmp/cap/images" "$tmp/noprobe/"
+cp -r "$tmp/cap/images" "$tmp/cap/masks" "$tmp/cap/truth" "$tmp/noprobe/" 2>/dev/null || true
 grep -v '    probe:' "$tmp/cap/capture.yaml" | sed '/^mask_sets:/,$d' > "$tmp/noprobe/capture.yaml"
 "$bin" validate "$tmp/noprobe/capture.yaml" > "$tmp/v0.txt" 2>&1 || { cat "$tmp/v0.txt"; fail "the probe-less capture should validate"; }
 "$bin" edit "$tmp/noprobe/capture.yaml" --no-open > "$tmp/out2.txt" 2>&1; rc2=$?
