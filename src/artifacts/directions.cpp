@@ -1,5 +1,6 @@
 #include "artifacts/directions.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "base/error.h"
@@ -25,6 +26,10 @@ nlohmann::json light_set_to_json(const LightSet& lights) {
   for (const auto& d : lights.directions) j["directions"].push_back({d.x, d.y, d.z});
   j["intensities"] = nlohmann::json::array();
   for (const auto& i : lights.intensities) j["intensities"].push_back({i[0], i[1], i[2]});
+  nlohmann::json skipped = nlohmann::json::array();
+  for (std::size_t i = 0; i < lights.skipped.size(); ++i)
+    if (lights.skipped[i]) skipped.push_back(i);
+  if (!skipped.empty()) j["skipped"] = skipped;
   return j;
 }
 
@@ -56,6 +61,19 @@ LightSet light_set_from_json(const nlohmann::json& j, const std::string& source)
     fail("{}: {} directions but {} intensities", source, out.directions.size(),
          out.intensities.size());
   if (out.directions.empty()) fail("{}: no lights", source);
+  if (j.contains("skipped")) {
+    const auto& sk = j["skipped"];
+    if (!sk.is_array()) fail("{}: 'skipped' must be a list of light indices", source);
+    out.skipped.assign(out.directions.size(), false);
+    for (const auto& v : sk) {
+      if (!v.is_number_unsigned() || v.get<std::size_t>() >= out.directions.size())
+        fail("{}: 'skipped' must hold light indices in [0, {}), found {}", source,
+             out.directions.size(), v.dump());
+      out.skipped[v.get<std::size_t>()] = true;
+    }
+    if (std::find(out.skipped.begin(), out.skipped.end(), false) == out.skipped.end())
+      fail("{}: every light is skipped", source);
+  }
   return out;
 }
 

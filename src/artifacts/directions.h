@@ -7,7 +7,10 @@
 /// one entry per light (per image of the stack, in light order). A direction is a unit vector
 /// from the object toward the light in the world frame (DESIGN "Conventions": y up, the camera
 /// at +z looking along -z). An intensity is the light's relative radiance per channel R, G, B
-/// (unitless, > 0; all 1 when the capture gives none).
+/// (unitless, > 0; all 1 when the capture gives none). Optional "skipped": [i, ...], the lights
+/// whose pictures are not used (a free-form highlight too uncertain, on_uncertain: skip): they
+/// keep their place (the stack still holds their pictures) but own no Voronoi cell, so their
+/// weight is 0. Absent when none is skipped.
 ///
 /// light.json, one condition's light (written by `highlight_direction`, read by
 /// `collect_directions`): a JSON object with at least "condition" (the condition id),
@@ -30,12 +33,16 @@ namespace relight::artifacts {
 struct LightSet {
   std::vector<math::Vec3> directions;
   std::vector<std::array<double, 3>> intensities;
+  /// Per light: true when its picture is skipped (see above); empty when none is.
+  std::vector<bool> skipped;
+  bool is_skipped(std::size_t i) const { return i < skipped.size() && skipped[i]; }
 };
 
 /// JSON form {"directions": [[x,y,z],...], "intensities": [[r,g,b],...]}.
 nlohmann::json light_set_to_json(const LightSet& lights);
 /// Reads the JSON form; throws UserError naming `source` when it is malformed, the two lists
-/// differ in length, a direction is not unit length (to 1e-6) or an intensity is not > 0.
+/// differ in length, a direction is not unit length (to 1e-6), an intensity is not > 0, or
+/// "skipped" is not a list of light indices leaving at least one light.
 LightSet light_set_from_json(const nlohmann::json& j, const std::string& source);
 /// Reads a directions.json file (see light_set_from_json). Throws UserError naming the file
 /// when it is missing, not JSON (a damaged or short file) or not a light set.

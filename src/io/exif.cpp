@@ -113,6 +113,15 @@ ExifExposure read_exif(const std::filesystem::path& path) {
     s.capture_time = exif_time(when);
     const std::string make = text(data, "Exif.Image.Make"), model = text(data, "Exif.Image.Model");
     s.camera = trim(model.rfind(make, 0) == 0 ? model : trim(make + " " + model));
+    s.focal_mm = positive(data, "Exif.Photo.FocalLength");
+    s.focal_35mm = positive(data, "Exif.Photo.FocalLengthIn35mmFilm");
+    if (const auto xres = positive(data, "Exif.Photo.FocalPlaneXResolution")) {
+      std::optional<double> width = positive(data, "Exif.Photo.PixelXDimension");
+      if (!width && image->pixelWidth() > 0) width = static_cast<double>(image->pixelWidth());
+      const auto unit = positive(data, "Exif.Photo.FocalPlaneResolutionUnit");
+      const double mm_per_unit = !unit || *unit == 2 ? 25.4 : *unit == 3 ? 10.0 : *unit == 4 ? 1.0 : 0.0;
+      if (width && mm_per_unit > 0) s.sensor_width_mm = *width / *xres * mm_per_unit;
+    }
     return s;
   } catch (const Exiv2::AnyError& e) {
     fail("{}: cannot read EXIF data: {}", path.string(), e.what());

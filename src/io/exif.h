@@ -24,6 +24,13 @@ struct ExifExposure {
   std::optional<double> iso;            ///< Exif.Photo.ISOSpeedRatings
   std::optional<double> capture_time;   ///< DateTimeOriginal (seconds since 1970, as if UTC)
   std::string camera;                   ///< Make and Model ("" when absent)
+  /// The lens (math::BallView's field of view when the manifest gives none):
+  std::optional<double> focal_mm;       ///< Exif.Photo.FocalLength, mm
+  std::optional<double> focal_35mm;     ///< Exif.Photo.FocalLengthIn35mmFilm, mm
+  /// Sensor width, mm: the picture's width in pixels (Exif.Photo.PixelXDimension, else the
+  /// image's own) over Exif.Photo.FocalPlaneXResolution (in its FocalPlaneResolutionUnit:
+  /// 2 inch, 3 cm, 4 mm; default inch).
+  std::optional<double> sensor_width_mm;
   /// What the metadata library logged while reading (exiv2 warnings and errors), in order.
   std::vector<std::string> library_messages;
 };

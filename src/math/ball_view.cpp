@@ -4,6 +4,8 @@
 #include <cassert>
 #include <cmath>
 
+#include <fmt/format.h>
+
 #include "math/latlong.h"
 
 namespace relight::math {
@@ -18,6 +20,47 @@ double focal_px_from_fov(double fov_deg, int width) {
 
 double focal_px_from_lens(double focal_mm, double sensor_width_mm, int width) {
   return focal_mm / sensor_width_mm * width;
+}
+
+double fov_from_35mm(double focal_35mm, int width, int height) {
+  const double diag_35mm = std::hypot(36.0, 24.0);
+  const double focal_px = focal_35mm / diag_35mm * std::hypot(width, height);
+  return 2.0 * std::atan(0.5 * width / focal_px) * 180.0 / kPiHere;
+}
+
+const char* fov_source_name(FovSource s) {
+  switch (s) {
+    case FovSource::manifest: return "manifest";
+    case FovSource::exif_35mm: return "EXIF 35mm-equivalent";
+    case FovSource::exif_focal_sensor: return "EXIF focal + sensor";
+    case FovSource::orthographic: break;
+  }
+  return "orthographic default";
+}
+
+std::string FieldOfView::describe() const {
+  if (!fov_deg) return fov_source_name(source);
+  return fmt::format("{:.2f} deg ({})", *fov_deg, fov_source_name(source));
+}
+
+FieldOfView resolve_field_of_view(std::optional<double> manifest_fov_deg, const ExifLens& exif,
+                                  int width, int height) {
+  const auto usable = [](double v) { return std::isfinite(v) && v > 0.01 && v < 179.99; };
+  FieldOfView out;
+  if (manifest_fov_deg && usable(*manifest_fov_deg)) {
+    out.fov_deg = manifest_fov_deg;
+    out.source = FovSource::manifest;
+  } else if (exif.focal_35mm && width > 0 && height > 0 &&
+             usable(fov_from_35mm(*exif.focal_35mm, width, height))) {
+    out.fov_deg = fov_from_35mm(*exif.focal_35mm, width, height);
+    out.source = FovSource::exif_35mm;
+  } else if (exif.focal_mm && exif.sensor_width_mm &&
+             usable(2.0 * std::atan(*exif.sensor_width_mm / (2.0 * *exif.focal_mm)) * 180.0 /
+                    kPiHere)) {
+    out.fov_deg = 2.0 * std::atan(*exif.sensor_width_mm / (2.0 * *exif.focal_mm)) * 180.0 / kPiHere;
+    out.source = FovSource::exif_focal_sensor;
+  }
+  return out;
 }
 
 BallView BallView::orthographic(const Circle& circle) {

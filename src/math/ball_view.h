@@ -18,6 +18,9 @@
 /// Directions are in the camera frame in both models, so lights found from a perspective ball
 /// and an orthographic one compare directly; the orthographic model is the perspective one as
 /// f -> infinity (the axis becomes -z and every ray q = -z).
+#include <optional>
+#include <string>
+
 #include "math/image.h"
 #include "math/probe.h"
 #include "math/vec.h"
@@ -31,6 +34,41 @@ double focal_px_from_fov(double fov_deg, int width);
 /// The camera's focal length in pixels from the lens focal length and the sensor width (mm),
 /// for an image `width` pixels wide covering the whole sensor width.
 double focal_px_from_lens(double focal_mm, double sensor_width_mm, int width);
+
+/// The camera's horizontal field of view (degrees) from a 35 mm-equivalent focal length (EXIF
+/// FocalLengthIn35mmFilm), for a `width` x `height` picture. The equivalent is defined on the
+/// diagonal (CIPA DC-008: the lens a 36 x 24 mm frame needs for the same diagonal angle), so
+/// f_px = f35 / 43.27 mm x the picture's diagonal in pixels; for a 3:2 landscape picture this
+/// is 2 atan(36 / (2 f35)), the 36 mm width directly.
+double fov_from_35mm(double focal_35mm, int width, int height);
+
+/// Where a camera's field of view came from, in the order they are tried.
+enum class FovSource { manifest, exif_35mm, exif_focal_sensor, orthographic };
+/// "manifest", "EXIF 35mm-equivalent", "EXIF focal + sensor", "orthographic default".
+const char* fov_source_name(FovSource s);
+
+/// The lens data a picture's EXIF block holds (each unset when absent).
+struct ExifLens {
+  std::optional<double> focal_mm, focal_35mm, sensor_width_mm;
+};
+
+/// A camera's field of view and where it came from; fov_deg unset: orthographic.
+struct FieldOfView {
+  std::optional<double> fov_deg;
+  FovSource source = FovSource::orthographic;
+  /// Not stated in the manifest (taken from EXIF, or the orthographic default): a warning.
+  bool guessed() const { return source != FovSource::manifest; }
+  std::string describe() const;  ///< "39.6 deg (EXIF 35mm-equivalent)", "orthographic default"
+};
+
+/// The field of view of a `width` x `height` picture: the manifest's (camera.fov_deg, or
+/// focal_mm + sensor_mm, as manifest::camera_fov_deg gives it) when set, else EXIF's 35 mm
+/// equivalent (what phones and most cameras write, computed by the camera from its own crop
+/// factor), else EXIF's FocalLength over the sensor width from FocalPlaneXResolution (often
+/// missing, or stated for another image size), else none (the orthographic model). Values
+/// outside (0.01, 179.99) degrees are ignored.
+FieldOfView resolve_field_of_view(std::optional<double> manifest_fov_deg, const ExifLens& exif,
+                                  int width, int height);
 
 /// How one ball is seen. Build with orthographic() or perspective().
 class BallView {

@@ -109,7 +109,8 @@ NodeHandle light_node(NodeBuilder& b, const PipelineManifest& pipeline,
   p["mode"] = "detect";
   p["circle"] = circle;
   if (const auto fov = manifest::camera_fov_deg(capture.camera)) p["fov_deg"] = *fov;
-  core::InputRef image = core::source(probe->brackets.front().image.value);
+  const core::InputRef camera_picture = core::source(probe->brackets.front().image.value);
+  core::InputRef image = camera_picture;
   const bool single = probe->brackets.size() == 1;
   if (single && capture.camera.response.value != manifest::Response::calibrate) {
     p["response"] = manifest::response_name(capture.camera.response.value);
@@ -124,7 +125,11 @@ NodeHandle light_node(NodeBuilder& b, const PipelineManifest& pipeline,
     image = h.out("radiance");
     p["response"] = "linear";
   }
-  return b.add("highlight_direction", "light/" + id, p, {{"ball", {image}}}, probe->loc.str());
+  // A merged ball carries no EXIF: the camera's picture gives the lens (when fov_deg is not set).
+  std::vector<Slot> slots = {{"ball", {image}}};
+  if (!single || capture.camera.response.value == manifest::Response::calibrate)
+    if (!p.contains("fov_deg")) slots.push_back({"exif", {camera_picture}});
+  return b.add("highlight_direction", "light/" + id, p, slots, probe->loc.str());
 }
 
 /// Refuses conditions the free-form pipeline cannot use; returns the reference condition.
@@ -220,6 +225,16 @@ Plan plan_free_form(const PipelineManifest& pipeline, const CaptureManifest& cap
   std::vector<math::ExposureSettings> settings;
   for (const Condition& c : capture.conditions)
     settings.push_back(condition_settings(c, inputs, plan.decisions));
+
+  // Skipped pictures (on_uncertain: skip) own no Voronoi cell; the basis fits would take them
+  // as samples, so they are refused there.
+  if (section(pipeline, "highlight_direction").value("on_uncertain", "fail") == "skip" &&
+      user_param(pipeline, "basis", "kind").get<std::string>() != "voronoi")
+    fail(
+        "{}: stages.highlight_direction.on_uncertain: skip works with Voronoi relighting "
+        "(stages.basis.kind: voronoi) only: a basis fit would use the skipped pictures with a "
+        "wrong light; give their lights by hand instead",
+        where(pipeline, "highlight_direction"));
 
   // 1. One light direction per condition, then the light set voronoi/integrate take.
   std::vector<core::InputRef> lights;

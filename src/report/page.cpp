@@ -44,6 +44,7 @@ std::string page_body(const RunResults& run) {
     body += "<section id=\"capture-metrics\"><h2>Capture metrics</h2>\n" + other + "</section>\n";
   body += basis_choice(run);
   body += hdr_section(run);
+  body += free_form_section(run);
   body += decisions(run);
   body += timings(run);
   body += outputs_list(run);

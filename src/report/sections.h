@@ -24,6 +24,11 @@ std::string outputs_list(const RunResults& run);
 /// node's response, bracket shifts and ghosted fraction; empty when no node merges brackets.
 std::string hdr_section(const RunResults& run);
 
+/// The free-form section (free_form_section.cpp): from each collect_directions node's
+/// highlights.json, the pictures used, skipped (on_uncertain: skip, with the reason) and merged
+/// (one light direction), and where the field of view came from; empty without such a node.
+std::string free_form_section(const RunResults& run);
+
 /// The section of frames node number `frames_index` (result_section.cpp): how it was made, the
 /// basis and weights figures, the frames (contact sheet, video), the metrics computed
 /// downstream of its relight node (their ids are added to `shown_metrics`) and the "auto"

@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cstdio>
 #include <cmath>
 #include <nlohmann/json.hpp>
 #include <optional>
@@ -11,6 +12,7 @@
 #include "artifacts/directions.h"
 #include "base/error.h"
 #include "base/files.h"
+#include "io/exif.h"
 #include "io/image_io.h"
 #include "math/response.h"
 #include "math/sphere.h"
@@ -54,6 +56,32 @@ std::string override_hint(const std::string& condition) {
       "'lights: [{{theta: T, phi: P}}]' (degrees) or 'lights: [{{ball_pixel: [x, y]}}]' (the "
       "highlight's pixel in the probe image)",
       condition);
+}
+
+/// The camera's field of view for the ball picture: the planner's fov_deg (the manifest's
+/// camera.fov_deg or focal_mm + sensor_mm), else the lens in the EXIF block of the "exif" input
+/// (the camera's picture behind a merged ball) or of the ball picture itself (8/16-bit files;
+/// a merged float image carries none), else the orthographic model.
+math::FieldOfView field_of_view(const StageIO& io, const nlohmann::json& fov,
+                                const io::ImageInfo& info, int width, int height) {
+  math::ExifLens lens;
+  if (fov.is_null()) {
+    const bool has_exif_input = !io.input_list("exif").empty();
+    const bool camera_file = info.format == "jpeg" || info.format == "tiff" ||
+                             info.format == "png" || info.format == "raw";
+    if (has_exif_input || camera_file) {
+      const auto& picture = has_exif_input ? io.input("exif") : io.input("ball");
+      try {
+        const io::ExifExposure e = io::read_exif(picture);
+        lens = {e.focal_mm, e.focal_35mm, e.sensor_width_mm};
+      } catch (const UserError&) {
+        // No readable EXIF block: the orthographic default, said in light.json.
+      }
+    }
+  }
+  return math::resolve_field_of_view(
+      fov.is_number() ? std::optional<double>(fov.get<double>()) : std::nullopt, lens, width,
+      height);
 }
 
 }  // namespace
@@ -232,6 +260,9 @@ Highlight find_highlight(const Image& image, const math::BallView& view,
 namespace {
 constexpr SlotDecl kHighlightDirectionInputs[] = {
     {"ball", Arity::optional, ArtifactType::image},
+    // The camera's own picture of the ball when "ball" is a merge of it (no EXIF in the EXR):
+    // where the lens's EXIF focal length is read when fov_deg is not given.
+    {"exif", Arity::optional, ArtifactType::image},
 };
 constexpr OutputDecl kHighlightDirectionOutputs[] = {
     {"light", "light.json", ArtifactType::light},
@@ -257,7 +288,7 @@ constexpr ParamDecl kHighlightDirectionParams[] = {
      .lo = 0.01,
      .hi = 179.99,
      .doc = "Horizontal field of view of the ball's picture (planner, camera.fov_deg); none: "
-            "orthographic."},
+            "the picture's EXIF lens, else orthographic."},
     {.name = "ball_pixel",
      .type = ParamType::array,
      .doc = "mode ball_pixel: [x, y] of the highlight on the ball image."},
@@ -319,10 +350,16 @@ constexpr ParamDecl kHighlightDirectionParams[] = {
      .hi = 1.0,
      .user = true,
      .doc = "Least confidence of a detected highlight."},
+    {.name = "on_uncertain",
+     .type = ParamType::choice,
+     .default_json = R"("fail")",
+     .choices = "fail|skip",
+     .user = true,
+     .doc = "A picture without a certain highlight: fail the run, or skip the picture."},
 };
 }  // namespace
 
-RELIGHT_STAGE_KIND(highlight_direction) = {"highlight_direction",     2,
+RELIGHT_STAGE_KIND(highlight_direction) = {"highlight_direction",     3,
                                            kHighlightDirectionInputs, kHighlightDirectionOutputs,
                                            kHighlightDirectionParams, run_highlight_direction};
 
@@ -378,6 +415,7 @@ void run_highlight_direction(const StageIO& io) {
     o.min_cover = p.number("min_cover");
     const double min_confidence = p.number("min_confidence");
     const nlohmann::json fov = p.raw("fov_deg");
+    const std::string on_uncertain = p.choice("on_uncertain");
     p.finish();
     const auto& path = io.input("ball");
     const io::ImageInfo info = io::read_image_info(path);
@@ -404,27 +442,39 @@ void run_highlight_direction(const StageIO& io) {
     if (!fov.is_null() && !(fov.is_number() && fov.get<double>() > 0 && fov.get<double>() < 180))
       fail("highlight_direction (condition {}): fov_deg must be a number in (0, 180), found {}",
            condition, fov.dump());
-    view = fov.is_null() ? math::BallView::orthographic(*circle)
-                         : math::BallView::perspective(
-                               *circle, img.width, img.height,
-                               math::focal_px_from_fov(fov.get<double>(), img.width));
-    if (view->is_perspective()) {
-      const math::Vec3 t = view->toward_camera();
-      out["camera"] = {{"fov_deg", fov}, {"ball_toward_camera", vec_json(t)}};
-    }
+    const math::FieldOfView lens = field_of_view(io, fov, info, img.width, img.height);
+    view = !lens.fov_deg ? math::BallView::orthographic(*circle)
+                         : math::BallView::perspective(*circle, img.width, img.height,
+                                                       math::focal_px_from_fov(*lens.fov_deg, img.width));
+    out["camera"] = {{"fov_deg", lens.fov_deg ? nlohmann::json(*lens.fov_deg) : nlohmann::json()},
+                     {"fov_source", math::fov_source_name(lens.source)},
+                     {"guessed", lens.guessed()}};
+    if (view->is_perspective()) out["camera"]["ball_toward_camera"] = vec_json(view->toward_camera());
     const Highlight h = find_highlight(img, *view, o);
+    std::string uncertain;  // why the highlight is not certain enough (empty: it is)
     if (!h.found)
-      fail("condition '{}': no highlight found on the mirror ball in {}: {}; {}", condition,
-           path.string(), h.reason, override_hint(condition));
-    if (h.confidence < min_confidence)
-      fail(
-          "condition '{}': the highlight on the mirror ball in {} is uncertain (confidence {:.3f} "
-          "< min_confidence {}: contrast {:.2f}, dominance {:.2f} of {} bright regions, rim "
-          "{:.2f}); {}, or lower highlight_direction.min_confidence",
-          condition, path.string(), h.confidence, min_confidence, h.contrast, h.dominance,
-          h.components, h.rim, override_hint(condition));
-    d = h.direction;
-    confidence = h.confidence;
+      uncertain = fmt::format("no highlight found on the mirror ball in {}: {}", path.string(),
+                              h.reason);
+    else if (h.confidence < min_confidence)
+      uncertain = fmt::format(
+          "the highlight on the mirror ball in {} is uncertain (confidence {:.3f} < "
+          "min_confidence {}: contrast {:.2f}, dominance {:.2f} of {} bright regions, rim {:.2f})",
+          path.string(), h.confidence, min_confidence, h.contrast, h.dominance, h.components,
+          h.rim);
+    if (!uncertain.empty() && on_uncertain == "fail")
+      fail("condition '{}': {}; {}, lower highlight_direction.min_confidence, or skip such "
+           "pictures with a warning (stages.highlight_direction.on_uncertain: skip)",
+           condition, uncertain, override_hint(condition));
+    if (!uncertain.empty()) {
+      // on_uncertain: skip. The picture keeps its place in the stack but owns no cell
+      // (collect_directions marks it skipped); its best guess is kept for the record.
+      std::fprintf(stderr, "warning: highlight_direction: condition '%s' skipped: %s\n",
+                   condition.c_str(), uncertain.c_str());
+      out["skipped"] = true;
+      out["skip_reason"] = uncertain;
+    }
+    d = h.found ? h.direction : math::Vec3{0, 0, 1};
+    confidence = h.found ? h.confidence : 0.0;
     out["source"] = "detected";
     out["image"] = path.filename().string();
     out["detector"] = {

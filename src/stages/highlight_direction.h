@@ -106,15 +106,22 @@ math::Vec3 direction_from_ball_pixel(const math::Circle& circle, double px, doub
 ///    applied to 8/16-bit inputs only, float images are taken as linear), gamma (2.2),
 ///    quantile, peak_fraction, min_contrast, subsamples, rim_pixels, min_cover
 ///    (HighlightOptions), min_confidence
-///    (default 0.01: below it the stage fails as when nothing is found);
+///    (default 0.01), on_uncertain (fail | skip, default fail), fov_deg (the manifest's camera
+///    field of view; none: the lens in the picture's EXIF, else orthographic);
 ///  - direction: direction [x, y, z] (any length > 0, object toward the light);
 ///  - ball_pixel: circle, ball_pixel [x, y] (integer = pixel centre).
-/// Input (detect only): "ball", the picture showing the ball. Output: light.json with
+/// Inputs (detect only): "ball", the picture showing the ball; optional "exif", the camera's
+/// own picture when "ball" is a merge of it (EXIF read there). Output: light.json with
 /// condition, source (detected | manual direction | manual ball pixel), direction, theta_deg,
-/// phi_deg, ball_pixel (integer = pixel centre), confidence and, when detected, the
-/// detector's diagnostics. Throws UserError naming the condition and the image, and
-/// suggesting a manual override, when no highlight is found or its confidence is below
-/// min_confidence.
+/// phi_deg, ball_pixel (integer = pixel centre), confidence and, when detected, camera
+/// ({fov_deg, fov_source: manifest | EXIF 35mm-equivalent | EXIF focal + sensor | orthographic
+/// default, guessed}) and the detector's diagnostics.
+/// A highlight is uncertain when none is found (the peak under min_contrast x the ball's
+/// median: no clear highlight, or a ball clipped over half its area or more) or its confidence is below min_confidence (several bright
+/// regions: dominance; the highlight at the rim, where a pixel spans tens of degrees: rim;
+/// a peak close to the median: contrast). on_uncertain fail: throws UserError naming the
+/// condition and the image, suggesting a manual override; skip: a warning on stderr and
+/// light.json with skipped: true and skip_reason (confidence 0 when nothing was found).
 void run_highlight_direction(const StageIO& io);
 
 }  // namespace relight::stages

@@ -157,7 +157,7 @@ Weights integrate_weights(const Image& envmap, const LightSet& lights,
         assert(base_cells->width == w && base_cells->height == h);
         o.cells = *base_cells;
       } else {
-        o.cells = voronoi_cells(lights.directions, w, h, u_offset);
+        o.cells = voronoi_cells(lights, w, h, u_offset);
       }
       o.factor = kernel_factors(o.cells, lights, u_offset, options);
       it = by_fraction.emplace(key, std::move(o)).first;
@@ -165,6 +165,7 @@ Weights integrate_weights(const Image& envmap, const LightSet& lights,
     accumulate(envmap, it->second.cells, it->second.factor, row_sr, shift,
                wt.w.data() + static_cast<std::size_t>(k) * wt.lights * 3);
   }
+  share_same_direction_weights(wt, lights);  // repeated pictures: merged (voronoi.h)
   apply_intensities(wt, lights, options.intensities);
   return wt;
 }
@@ -175,13 +176,14 @@ Weights weights_rotating_map(const Image& envmap, const LightSet& lights,
   assert(envmap.channels == 3 && !lights.directions.empty());
   Weights wt = empty_weights(lights, angles_deg);
   const auto row_sr = math::latlong_row_solid_angles(envmap.width, envmap.height);
-  CellMap cells = voronoi_cells(lights.directions, envmap.width, envmap.height);
+  CellMap cells = voronoi_cells(lights, envmap.width, envmap.height);
   std::vector<float> factor = kernel_factors(cells, lights, 0.0, options);
   for (int k = 0; k < wt.rotations; ++k) {
     Image rotated = math::rotate_latlong_y(envmap, angles_deg[k] * math::kPi / 180.0);
     accumulate(rotated, cells, factor, row_sr, 0,
                wt.w.data() + static_cast<std::size_t>(k) * wt.lights * 3);
   }
+  share_same_direction_weights(wt, lights);  // repeated pictures: merged (voronoi.h)
   apply_intensities(wt, lights, options.intensities);
   return wt;
 }

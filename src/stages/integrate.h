@@ -62,7 +62,9 @@ std::vector<float> kernel_factors(const artifacts::CellMap& cells, const artifac
 /// Weights for every rotation in `angles_deg` (degrees about +y) of the RGB lat-long map
 /// `envmap` (linear radiance) over the cells of `lights`, by rotating the directions (see the
 /// file comment). `base_cells` (the cells at offset 0, e.g. from the voronoi stage) is reused
-/// when given and must match the map's size. The map must have 3 channels (asserted).
+/// when given and must match the map's size. The map must have 3 channels (asserted). Skipped
+/// lights get weight 0; lights of one direction share their cell's weight equally
+/// (share_same_direction_weights, voronoi.h), in both functions.
 artifacts::Weights integrate_weights(const Image& envmap, const artifacts::LightSet& lights,
                                      const std::vector<double>& angles_deg,
                                      const IntegrateOptions& options,

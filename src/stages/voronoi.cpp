@@ -55,6 +55,51 @@ CellMap voronoi_cells(const std::vector<math::Vec3>& directions, int width, int 
   return out;
 }
 
+CellMap voronoi_cells(const LightSet& lights, int width, int height, double u_offset) {
+  if (lights.skipped.empty()) return voronoi_cells(lights.directions, width, height, u_offset);
+  std::vector<math::Vec3> kept;
+  std::vector<std::int32_t> index;  // kept light -> light index
+  for (std::size_t i = 0; i < lights.directions.size(); ++i) {
+    if (lights.is_skipped(i)) continue;
+    kept.push_back(lights.directions[i]);
+    index.push_back(static_cast<std::int32_t>(i));
+  }
+  CellMap cells = voronoi_cells(kept, width, height, u_offset);
+  for (auto& c : cells.cell) c = index[static_cast<std::size_t>(c)];
+  return cells;
+}
+
+std::vector<std::vector<std::size_t>> same_direction_groups(const LightSet& lights) {
+  const std::size_t n = lights.directions.size();
+  std::vector<bool> taken(n, false);
+  std::vector<std::vector<std::size_t>> groups;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (taken[i] || lights.is_skipped(i)) continue;
+    std::vector<std::size_t> g{i};
+    for (std::size_t k = i + 1; k < n; ++k)
+      if (!taken[k] && !lights.is_skipped(k) &&
+          math::dot(lights.directions[i], lights.directions[k]) > 1.0 - 1e-12) {
+        g.push_back(k);
+        taken[k] = true;
+      }
+    if (g.size() > 1) groups.push_back(std::move(g));
+  }
+  return groups;
+}
+
+void share_same_direction_weights(artifacts::Weights& weights, const LightSet& lights) {
+  const auto groups = same_direction_groups(lights);
+  for (int k = 0; k < weights.rotations; ++k) {
+    double* wk = weights.w.data() + static_cast<std::size_t>(k) * weights.lights * 3;
+    for (const auto& g : groups)
+      for (int c = 0; c < 3; ++c) {
+        double sum = 0.0;
+        for (std::size_t i : g) sum += wk[i * 3 + static_cast<std::size_t>(c)];
+        for (std::size_t i : g) wk[i * 3 + static_cast<std::size_t>(c)] = sum / static_cast<double>(g.size());
+      }
+  }
+}
+
 Image draw_cells(const CellMap& cells, const Image& envmap,
                  const std::vector<math::Vec3>& directions) {
   assert(cells.width == envmap.width && cells.height == envmap.height);
@@ -84,7 +129,7 @@ Image draw_cells(const CellMap& cells, const Image& envmap,
     }
   }
   for (const auto& d : directions) {
-    auto px = math::latlong_pixel_from_direction(d, cells.width, cells.height);
+    const auto px = math::latlong_pixel_from_direction(d, cells.width, cells.height);
     out.at(px.i, px.j, 0) = 1.0f;
     out.at(px.i, px.j, 1) = 0.0f;
     out.at(px.i, px.j, 2) = 0.0f;
@@ -141,7 +186,7 @@ void run_voronoi(const StageIO& io) {
     rgb.attributes = env.attributes;
     env = std::move(rgb);
   }
-  CellMap cells = voronoi_cells(lights.directions, env.width, env.height);
+  CellMap cells = voronoi_cells(lights, env.width, env.height);
   write_cell_map(io.output("cells.rla"), cells);
   io::write_image(io.output("envmap.exr"), env);
   io::write_display_png(io.output("cells.png"), draw_cells(cells, env, lights.directions));

@@ -9,6 +9,8 @@
 #include <vector>
 
 #include "artifacts/cells.h"
+#include "artifacts/directions.h"
+#include "artifacts/weights.h"
 #include "math/image.h"
 #include "math/vec.h"
 #include "stages/stage.h"
@@ -22,6 +24,24 @@ namespace relight::stages {
 /// `directions` must not be empty and W, H >= 1 (asserted; validated by callers).
 artifacts::CellMap voronoi_cells(const std::vector<math::Vec3>& directions, int width, int height,
                                  double u_offset = 0.0);
+
+/// voronoi_cells of a light set: its skipped lights (LightSet::skipped) own no cell, the others
+/// as above (ties to the lowest index). At least one light must not be skipped (asserted; the
+/// light-set reader checks it).
+artifacts::CellMap voronoi_cells(const artifacts::LightSet& lights, int width, int height,
+                                 double u_offset = 0.0);
+
+/// Lights that show the same direction (dot > 1 - 1e-12: a repeated picture, or two highlights
+/// at one ball pixel), skipped lights left out: each group has >= 2 indices, ascending, the
+/// groups ordered by their first index.
+std::vector<std::vector<std::size_t>> same_direction_groups(const artifacts::LightSet& lights);
+
+/// Merges the pictures of each same-direction group: the group's cell (all of it goes to the
+/// group's first light, ties to the lowest index) is shared equally, every light of the group
+/// getting the mean of the group's weights, so the relit image uses the group's mean picture
+/// under one light (what averaging the pictures and keeping one light would give). In every
+/// rotation of `weights` ([rotations, lights, 3], lights as in `lights`).
+void share_same_direction_weights(artifacts::Weights& weights, const artifacts::LightSet& lights);
 
 /// A display picture of the cells over `envmap` (linear, same size as the cells): cell borders
 /// drawn in white and each light's own pixel marked red, like thesis figure 4.7.

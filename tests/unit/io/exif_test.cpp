@@ -123,3 +123,39 @@ TEST_CASE("exiv2's log of a broken Canon maker note becomes one warning line nam
   CHECK_FALSE(exif_library_warning(p, again));  // once per file
   std::filesystem::remove(p);
 }
+
+TEST_CASE("EXIF lens: FocalLength, FocalLengthIn35mmFilm and the sensor width") {
+  const auto p = temp_png("lens.png");  // 4 x 2 pixels
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wdeprecated-declarations"
+  auto write = [&](bool pixel_dimension, int unit) {
+    Exiv2::Image::AutoPtr im = Exiv2::ImageFactory::open(p.string());
+    im->readMetadata();
+    Exiv2::ExifData data;
+    data["Exif.Photo.FocalLength"] = Exiv2::URational(235, 10);
+    data["Exif.Photo.FocalLengthIn35mmFilm"] = uint16_t(35);
+    data["Exif.Photo.FocalPlaneXResolution"] = Exiv2::URational(6000, 9);  // per unit
+    if (unit > 0) data["Exif.Photo.FocalPlaneResolutionUnit"] = uint16_t(unit);
+    if (pixel_dimension) data["Exif.Photo.PixelXDimension"] = uint32_t(6000);
+    im->setExifData(data);
+    im->writeMetadata();
+  };
+#pragma GCC diagnostic pop
+  write(true, 3);  // 6000 px at 666.7 px per cm: 9 cm = 90 mm
+  ExifExposure e = read_exif(p);
+  REQUIRE(e.focal_mm);
+  CHECK(*e.focal_mm == doctest::Approx(23.5));
+  REQUIRE(e.focal_35mm);
+  CHECK(*e.focal_35mm == doctest::Approx(35));
+  REQUIRE(e.sensor_width_mm);
+  CHECK(*e.sensor_width_mm == doctest::Approx(90.0));
+  write(true, 0);  // unit absent: inches (the EXIF default): 9 inch = 228.6 mm
+  e = read_exif(p);
+  REQUIRE(e.sensor_width_mm);
+  CHECK(*e.sensor_width_mm == doctest::Approx(228.6));
+  write(false, 4);  // no PixelXDimension: the picture's own 4 px at 666.7 px per mm
+  e = read_exif(p);
+  REQUIRE(e.sensor_width_mm);
+  CHECK(*e.sensor_width_mm == doctest::Approx(4 * 9.0 / 6000));
+  std::filesystem::remove(p);
+}

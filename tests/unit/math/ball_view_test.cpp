@@ -166,3 +166,36 @@ TEST_CASE("ball_view: focal length from the field of view or the lens") {
   for (double a = -0.8; a <= 0.8; a += 0.2)
     CHECK(angle_deg(p.direction_at(c.cx + a * c.r, c.cy + 0.3 * c.r), o.direction_at(c.cx + a * c.r, c.cy + 0.3 * c.r)) < 0.1);
 }
+
+TEST_CASE("field of view: 35 mm equivalent on the diagonal, the manifest first, then EXIF") {
+  // 3:2 landscape: the 36 mm width directly; 3:2 portrait: the 24 mm width; 4:3: the diagonal.
+  CHECK(fov_from_35mm(50, 3000, 2000) == doctest::Approx(2 * std::atan(18.0 / 50) / kDeg));
+  CHECK(fov_from_35mm(50, 2000, 3000) == doctest::Approx(2 * std::atan(12.0 / 50) / kDeg));
+  const double diag = std::hypot(36.0, 24.0);  // 43.27 mm; a 4:3 picture's width is 0.8 diag
+  CHECK(fov_from_35mm(26, 4000, 3000) == doctest::Approx(2 * std::atan(0.4 * diag / 26) / kDeg));
+  ExifLens lens;
+  FieldOfView f = resolve_field_of_view(std::nullopt, lens, 3000, 2000);
+  CHECK_FALSE(f.fov_deg);
+  CHECK(f.source == FovSource::orthographic);
+  CHECK(f.guessed());
+  CHECK(f.describe() == "orthographic default");
+  lens.focal_mm = 35;
+  f = resolve_field_of_view(std::nullopt, lens, 3000, 2000);
+  CHECK_FALSE(f.fov_deg);  // a focal length without a sensor size says nothing
+  lens.sensor_width_mm = 23.5;
+  f = resolve_field_of_view(std::nullopt, lens, 3000, 2000);
+  CHECK(f.source == FovSource::exif_focal_sensor);
+  CHECK(*f.fov_deg == doctest::Approx(2 * std::atan(23.5 / 70) / kDeg));
+  lens.focal_35mm = 52;
+  f = resolve_field_of_view(std::nullopt, lens, 3000, 2000);
+  CHECK(f.source == FovSource::exif_35mm);
+  CHECK(*f.fov_deg == doctest::Approx(2 * std::atan(18.0 / 52) / kDeg));
+  CHECK(f.describe() == "38.18 deg (EXIF 35mm-equivalent)");
+  f = resolve_field_of_view(40.0, lens, 3000, 2000);
+  CHECK(f.source == FovSource::manifest);
+  CHECK(*f.fov_deg == 40.0);
+  CHECK_FALSE(f.guessed());
+  lens = {};
+  lens.focal_35mm = 0.001;  // nonsense: a 179.99+ degree lens is ignored
+  CHECK_FALSE(resolve_field_of_view(std::nullopt, lens, 3000, 2000).fov_deg);
+}

@@ -323,3 +323,52 @@ TEST_CASE("highlight: error by distance from the view axis, rim pixels and hones
     CHECK(conf[1][2] < conf[1][1]);
   }
 }
+
+TEST_CASE("highlight stage: on_uncertain fail names the picture, skip records it") {
+  const fs::path dir = fresh_dir("uncertain");
+  // Two equal lobes (a second lamp, or the table as bright as the light): dominance 0.5, and
+  // a flat ball with no highlight at all.
+  const Vec3 d1 = math::direction_from_angles(50 * kDeg, -60 * kDeg);
+  const Vec3 d2 = math::direction_from_angles(50 * kDeg, 60 * kDeg);
+  Image two = glare_ball(40, 16.0, d1, 10 * kDeg, 6.0, 0.0);
+  const Image other = glare_ball(40, 16.0, d2, 10 * kDeg, 6.0, 0.0);
+  for (std::size_t i = 0; i < two.data.size(); ++i) two.data[i] = std::max(two.data[i], other.data[i]);
+  io::write_image(dir / "two_blobs.png", two);
+  io::write_image(dir / "flat.png", Image(40, 40, 3, 0.3f));
+  auto run = [&](const std::string& picture, const std::string& on_uncertain, double min_conf) {
+    stages::StageIO io;
+    io.params = {{"condition", "light_042"},    {"circle", {20, 20, 16}},
+                 {"response", "linear"},        {"min_confidence", min_conf},
+                 {"on_uncertain", on_uncertain}};
+    io.inputs["ball"] = {dir / picture};
+    io.output_dir = dir / "out";
+    fs::remove_all(io.output_dir);
+    fs::create_directories(io.output_dir);
+    stages::run_highlight_direction(io);
+    return nlohmann::json::parse(read_file_text(io.output("light.json")));
+  };
+  // Default (fail): the run stops naming the condition, the picture and the way out.
+  for (const std::string picture : {"two_blobs.png", "flat.png"}) {
+    try {
+      run(picture, "fail", 0.6);
+      FAIL("expected a UserError for " << picture);
+    } catch (const UserError& e) {
+      const std::string m = e.what();
+      CHECK(m.find("condition 'light_042'") != std::string::npos);
+      CHECK(m.find(picture) != std::string::npos);
+      CHECK(m.find("on_uncertain: skip") != std::string::npos);
+    }
+  }
+  // The same pictures pass the default threshold when certain enough: the two blobs do at 0.01.
+  CHECK_FALSE(run("two_blobs.png", "fail", 0.01).contains("skipped"));
+  // skip: light.json says so, with the reason; the direction is the detector's best guess.
+  nlohmann::json j = run("two_blobs.png", "skip", 0.6);
+  CHECK(j["skipped"] == true);
+  CHECK(j["skip_reason"].get<std::string>().find("uncertain") != std::string::npos);
+  CHECK(j["skip_reason"].get<std::string>().find("two_blobs.png") != std::string::npos);
+  CHECK(j["detector"]["components"].get<int>() >= 2);
+  j = run("flat.png", "skip", 0.01);
+  CHECK(j["skipped"] == true);
+  CHECK(j["skip_reason"].get<std::string>().find("no highlight found") != std::string::npos);
+  CHECK(j["confidence"] == 0.0);
+}

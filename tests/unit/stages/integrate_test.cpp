@@ -2,6 +2,7 @@
 
 #include <doctest/doctest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "math/latlong.h"
@@ -204,4 +205,54 @@ TEST_CASE("integrate: weights write and read back") {
   CHECK(r.angles_deg[1] == 90.0);
   CHECK(r.at(1, 4, 2) == doctest::Approx(w.at(1, 4, 2)).epsilon(1e-6));
   std::filesystem::remove_all(dir);
+}
+
+TEST_CASE("integrate: lights of one direction share their cell, skipped lights weigh 0") {
+  // A map with structure (a bright patch and a gradient), so the cells' weights differ.
+  Image env(64, 32, 3, 0.0f);
+  for (int j = 0; j < 32; ++j)
+    for (int i = 0; i < 64; ++i)
+      for (int c = 0; c < 3; ++c)
+        env.at(i, j, c) = 0.1f + 0.02f * static_cast<float>(i) * (c + 1) +
+                          ((i > 20 && i < 26 && j > 8 && j < 12) ? 50.0f : 0.0f);
+  const std::vector<math::Vec3> dirs = ls_test::fibonacci_directions(12);
+  const LightSet base = ls_test::light_set(dirs);
+  // Light 3 repeated at the end (the same picture twice): merged.
+  std::vector<math::Vec3> with_repeat = dirs;
+  with_repeat.push_back(dirs[3]);
+  const LightSet repeat = ls_test::light_set(with_repeat);
+  REQUIRE(same_direction_groups(repeat).size() == 1);
+  CHECK(same_direction_groups(repeat)[0] == std::vector<std::size_t>{3, 12});
+  for (const bool rotating : {false, true}) {
+    const std::vector<double> angles{0.0, 37.5};
+    const Weights w1 = rotating ? weights_rotating_map(env, base, angles, {})
+                                : integrate_weights(env, base, angles, {});
+    const Weights w2 = rotating ? weights_rotating_map(env, repeat, angles, {})
+                                : integrate_weights(env, repeat, angles, {});
+    REQUIRE(w2.lights == 13);
+    for (int k = 0; k < 2; ++k)
+      for (int c = 0; c < 3; ++c) {
+        CHECK(w1.at(k, 3, c) > 0.0);
+        CHECK(w2.at(k, 3, c) == doctest::Approx(0.5 * w1.at(k, 3, c)));
+        CHECK(w2.at(k, 12, c) == doctest::Approx(0.5 * w1.at(k, 3, c)));
+        for (int i = 0; i < 12; ++i)
+          if (i != 3) CHECK(w2.at(k, i, c) == doctest::Approx(w1.at(k, i, c)));
+      }
+  }
+  // Light 5 skipped: weight 0, its cell goes to its neighbours, the same as the set without it.
+  LightSet skipped = base;
+  skipped.skipped.assign(12, false);
+  skipped.skipped[5] = true;
+  std::vector<math::Vec3> without = dirs;
+  without.erase(without.begin() + 5);
+  const Weights ws = integrate_weights(env, skipped, {0.0, 90.0}, {});
+  const Weights wo = integrate_weights(env, ls_test::light_set(without), {0.0, 90.0}, {});
+  for (int k = 0; k < 2; ++k)
+    for (int c = 0; c < 3; ++c) {
+      CHECK(ws.at(k, 5, c) == 0.0);
+      for (int i = 0; i < 12; ++i)
+        if (i != 5) CHECK(ws.at(k, i, c) == doctest::Approx(wo.at(k, i < 5 ? i : i - 1, c)));
+    }
+  const CellMap cells = voronoi_cells(skipped, 64, 32);
+  CHECK(std::count(cells.cell.begin(), cells.cell.end(), 5) == 0);
 }
