@@ -90,7 +90,7 @@ set +e
 rc=$?
 set -e
 [ "$rc" = 1 ] || { cat "$tmp/val.txt"; fail "expected exit 1 for on_uncertain: maybe, got $rc"; }
-grep -q "bad_pipeline.yaml:[0-9]*" "$tmp/val.txt" && grep -q "on_uncertain" "$tmp/val.txt" ||
+grep -q "bad_pipeline.yaml:[0-9]*:[0-9]*: stages.highlight_direction.on_uncertain: expected one of fail, skip, found 'maybe'" \
+  "$tmp/val.txt" ||
   { cat "$tmp/val.txt"; fail "the error names no file, line or field"; }
-cat "$tmp/val.txt" | head -3
 echo "ok"
