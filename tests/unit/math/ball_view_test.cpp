@@ -190,7 +190,7 @@ TEST_CASE("field of view: 35 mm equivalent on the diagonal, the manifest first, 
   f = resolve_field_of_view(std::nullopt, lens, 3000, 2000);
   CHECK(f.source == FovSource::exif_35mm);
   CHECK(*f.fov_deg == doctest::Approx(2 * std::atan(18.0 / 52) / kDeg));
-  CHECK(f.describe() == "38.18 deg (EXIF 35mm-equivalent)");
+  CHECK(f.describe() == "38.19 deg (EXIF 35mm-equivalent)");
   f = resolve_field_of_view(40.0, lens, 3000, 2000);
   CHECK(f.source == FovSource::manifest);
   CHECK(*f.fov_deg == 40.0);

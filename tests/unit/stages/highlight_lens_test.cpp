@@ -182,10 +182,11 @@ TEST_CASE("highlight stage: the lens from EXIF (35 mm equivalent, focal + sensor
         doctest::Approx(2 * std::atan(24.0 / (2 * 18.7)) / kDeg).epsilon(1e-4));
   CHECK(o["camera"]["fov_source"] == "orthographic default");
   CHECK(o["camera"]["fov_deg"].is_null());
-  // The perspective model through the EXIF lens is as good as the manifest's; the orthographic
-  // default is off by several degrees for this off-axis ball.
-  CHECK(err(m) < 2.0);
-  CHECK(err(e35) < 2.0);
-  CHECK(err(es) < 2.0);
-  CHECK(err(o) > 2.0 * std::max(err(e35), 1.0));
+  // The perspective model through the EXIF lens is the manifest's (the same 65.47 deg from the
+  // 35 mm equivalent), within the issue's 3 degrees (measured 2.3: a 10-degree lobe clipped in
+  // 8 bits on an 18 px ball); the orthographic default is off by far more (measured 18.7).
+  CHECK(err(e35) == doctest::Approx(err(m)).epsilon(1e-9));
+  CHECK(err(m) < 3.0);
+  CHECK(err(es) < 3.0);
+  CHECK(err(o) > 10.0);
 }
