@@ -25,6 +25,19 @@ nlohmann::json light_set_to_json(const LightSet& lights) {
   for (const auto& d : lights.directions) j["directions"].push_back({d.x, d.y, d.z});
   j["intensities"] = nlohmann::json::array();
   for (const auto& i : lights.intensities) j["intensities"].push_back({i[0], i[1], i[2]});
+  if (lights.near) {
+    const math::NearLights& n = *lights.near;
+    nlohmann::json near;
+    near["positions"] = nlohmann::json::array();
+    for (const auto& q : n.positions) near["positions"].push_back({q.x, q.y, q.z});
+    const math::NearGeometry& g = n.geometry;
+    near["geometry"] = {{"view_width", g.view_width},
+                        {"centre", {g.centre_x, g.centre_y}},
+                        {"plane",
+                         {{"point", {g.point.x, g.point.y, g.point.z}},
+                          {"normal", {g.normal.x, g.normal.y, g.normal.z}}}}};
+    j["near"] = near;
+  }
   return j;
 }
 
@@ -56,6 +69,42 @@ LightSet light_set_from_json(const nlohmann::json& j, const std::string& source)
     fail("{}: {} directions but {} intensities", source, out.directions.size(),
          out.intensities.size());
   if (out.directions.empty()) fail("{}: no lights", source);
+  if (j.contains("near")) {
+    const nlohmann::json& n = j["near"];
+    if (!n.is_object() || !n.contains("positions") || !n["positions"].is_array() ||
+        !n.contains("geometry") || !n["geometry"].is_object())
+      fail("{}: near must be an object with 'positions' and 'geometry'", source);
+    math::NearLights near;
+    for (std::size_t i = 0; i < n["positions"].size(); ++i) {
+      auto a = triple(n["positions"][i], "near.positions", i);
+      near.positions.push_back({a[0], a[1], a[2]});
+    }
+    if (near.positions.size() != out.directions.size())
+      fail("{}: {} near.positions for {} lights", source, near.positions.size(),
+           out.directions.size());
+    const nlohmann::json& g = n["geometry"];
+    auto number = [&](const nlohmann::json& v, const char* what) {
+      if (!v.is_number()) fail("{}: near.geometry.{} must be a number, found {}", source, what, v.dump());
+      return v.get<double>();
+    };
+    near.geometry.view_width = number(g.value("view_width", nlohmann::json()), "view_width");
+    const nlohmann::json c = g.value("centre", nlohmann::json());
+    if (!c.is_array() || c.size() != 2)
+      fail("{}: near.geometry.centre must be [x, y], found {}", source, c.dump());
+    near.geometry.centre_x = number(c[0], "centre[0]");
+    near.geometry.centre_y = number(c[1], "centre[1]");
+    const nlohmann::json pl = g.value("plane", nlohmann::json());
+    if (!pl.is_object() || !pl.contains("point") || !pl.contains("normal"))
+      fail("{}: near.geometry.plane must hold 'point' and 'normal'", source);
+    auto pt = triple(pl["point"], "near.geometry.plane.point", 0);
+    auto nm = triple(pl["normal"], "near.geometry.plane.normal", 0);
+    near.geometry.point = {pt[0], pt[1], pt[2]};
+    near.geometry.normal = math::normalize({nm[0], nm[1], nm[2]});
+    std::string why = math::near_geometry_problem(near.geometry);
+    if (why.empty()) why = math::near_reference(near);
+    if (!why.empty()) fail("{}: near: {}", source, why);
+    out.near = std::move(near);
+  }
   return out;
 }
 

@@ -9,6 +9,12 @@
 /// at +z looking along -z). An intensity is the light's relative radiance per channel R, G, B
 /// (unitless, > 0; all 1 when the capture gives none).
 ///
+/// Near lights (a light stage given by `positions`, math/near_light.h) add
+///   "near": {"positions": [[x, y, z], ...], "geometry": {"view_width": w, "centre": [cx, cy],
+///            "plane": {"point": [x, y, z], "normal": [x, y, z]}}}
+/// (world units); "directions" then hold the reference directions (from the surface point at
+/// the image centre) and "intensities" the irradiance there. Far-light sets have no "near".
+///
 /// light.json, one condition's light (written by `highlight_direction`, read by
 /// `collect_directions`): a JSON object with at least "condition" (the condition id),
 /// "direction" ([x, y, z], unit, object toward the light, as above) and "confidence" (in
@@ -18,9 +24,11 @@
 #include <array>
 #include <filesystem>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 #include <vector>
 
+#include "math/near_light.h"
 #include "math/vec.h"
 
 namespace relight::artifacts {
@@ -30,6 +38,8 @@ namespace relight::artifacts {
 struct LightSet {
   std::vector<math::Vec3> directions;
   std::vector<std::array<double, 3>> intensities;
+  /// Near lights: positions and geometry (reference_* filled); empty for distant lights.
+  std::optional<math::NearLights> near;
 };
 
 /// JSON form {"directions": [[x,y,z],...], "intensities": [[r,g,b],...]}.

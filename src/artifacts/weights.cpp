@@ -19,26 +19,82 @@ void write_weights(const std::filesystem::path& dir, const Weights& weights) {
   io::ArrayHeader h{io::DType::f32,
                     {static_cast<std::uint64_t>(weights.rotations),
                      static_cast<std::uint64_t>(weights.lights), 3}};
-  io::write_array(dir / "weights.rla", h, v.data());
   nlohmann::json j;
   j["angles_deg"] = weights.angles_deg;
+  if (weights.anchors) {
+    const WeightAnchors& a = *weights.anchors;
+    for (double x : a.w) {
+      v.push_back(static_cast<float>(x));
+      if (!std::isfinite(v.back()))
+        fail("{}: an anchor weight is not finite ({})", (dir / "weights.rla").string(), x);
+    }
+    h.shape.insert(h.shape.begin(), static_cast<std::uint64_t>(1 + a.count()));
+    const math::NearGeometry& g = a.geometry;
+    j["near"] = {{"grid", {a.grid_x, a.grid_y}},
+                 {"x", {a.x0, a.x1}},
+                 {"y", {a.y0, a.y1}},
+                 {"geometry",
+                  {{"view_width", g.view_width},
+                   {"centre", {g.centre_x, g.centre_y}},
+                   {"plane",
+                    {{"point", {g.point.x, g.point.y, g.point.z}},
+                     {"normal", {g.normal.x, g.normal.y, g.normal.z}}}}}}};
+  }
+  io::write_array(dir / "weights.rla", h, v.data());
   write_file_atomic(dir / "weights.json", j.dump(1));
 }
 
 Weights read_weights(const std::filesystem::path& rla, const std::filesystem::path& json) {
   io::MappedArray a(rla);
-  if (a.dtype() != io::DType::f32 || a.shape().size() != 3 || a.shape()[2] != 3)
-    fail("{}: expected an f32 array [rotations, lights, 3]", rla.string());
+  const auto& shape = a.shape();
+  const bool near = shape.size() == 4;
+  if (a.dtype() != io::DType::f32 || (shape.size() != 3 && !near) || shape.back() != 3 ||
+      (near && shape[0] < 2))
+    fail("{}: expected an f32 array [rotations, lights, 3] (or [1 + anchors, rotations, lights, "
+         "3] for near lights)",
+         rla.string());
   Weights wt;
-  wt.rotations = static_cast<int>(a.shape()[0]);
-  wt.lights = static_cast<int>(a.shape()[1]);
-  wt.w.assign(a.f32(), a.f32() + a.element_count());
-  for (std::size_t q = 0; q < wt.w.size(); ++q)
-    if (!std::isfinite(wt.w[q])) fail("{}: weight {} is not finite ({})", rla.string(), q, wt.w[q]);
+  const std::size_t o = near ? 1 : 0;
+  wt.rotations = static_cast<int>(shape[o]);
+  wt.lights = static_cast<int>(shape[o + 1]);
+  const std::size_t slab = static_cast<std::size_t>(wt.rotations) * wt.lights * 3;
+  for (std::size_t q = 0; q < a.element_count(); ++q)
+    if (!std::isfinite(a.f32()[q]))
+      fail("{}: weight {} is not finite ({})", rla.string(), q, a.f32()[q]);
+  wt.w.assign(a.f32(), a.f32() + slab);
   nlohmann::json j;
   try {
     j = nlohmann::json::parse(read_file_text(json));
     wt.angles_deg = j.at("angles_deg").get<std::vector<double>>();
+    if (near != j.contains("near"))
+      fail("{}: {} 'near' for the {}-dimensional {}", json.string(), near ? "no" : "a",
+           shape.size(), rla.string());
+    if (near) {
+      const nlohmann::json& n = j.at("near");
+      WeightAnchors an;
+      an.grid_x = n.at("grid").at(0).get<int>();
+      an.grid_y = n.at("grid").at(1).get<int>();
+      an.x0 = n.at("x").at(0).get<double>();
+      an.x1 = n.at("x").at(1).get<double>();
+      an.y0 = n.at("y").at(0).get<double>();
+      an.y1 = n.at("y").at(1).get<double>();
+      const nlohmann::json& g = n.at("geometry");
+      an.geometry.view_width = g.at("view_width").get<double>();
+      an.geometry.centre_x = g.at("centre").at(0).get<double>();
+      an.geometry.centre_y = g.at("centre").at(1).get<double>();
+      const auto pt = g.at("plane").at("point").get<std::vector<double>>();
+      const auto nm = g.at("plane").at("normal").get<std::vector<double>>();
+      if (pt.size() != 3 || nm.size() != 3) fail("{}: near.geometry.plane: expected [x, y, z]", json.string());
+      an.geometry.point = {pt[0], pt[1], pt[2]};
+      an.geometry.normal = {nm[0], nm[1], nm[2]};
+      const std::string why = math::near_geometry_problem(an.geometry);
+      if (!why.empty()) fail("{}: near.geometry: {}", json.string(), why);
+      if (an.grid_x < 2 || an.grid_y < 2 || static_cast<std::size_t>(an.count()) + 1 != shape[0])
+        fail("{}: near.grid {}x{} does not match the {} anchor slabs of {}", json.string(),
+             an.grid_x, an.grid_y, shape[0] - 1, rla.string());
+      an.w.assign(a.f32() + slab, a.f32() + a.element_count());
+      wt.anchors = std::move(an);
+    }
   } catch (const nlohmann::json::exception& e) {
     fail("{}: expected {{\"angles_deg\": [...]}}: {}", json.string(), e.what());
   }

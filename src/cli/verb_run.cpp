@@ -46,6 +46,13 @@ void run_pipeline(const Options& o, int& exit_code, std::filesystem::path& out_d
                   {"cache", opt.cache_dir.string()},
                   {"overrides", o.overrides},
                   {"decisions", loaded.plan.decisions}};
+  // A decision taken at run time names the file that records it (basis: auto ->
+  // basis_choice.json): run.json carries that file's content under its name.
+  for (const auto& [name, d] : loaded.plan.decisions.items())
+    if (d.is_object() && d.contains("record") && d["record"].is_string()) {
+      const std::filesystem::path rec = d["record"].get<std::string>();
+      opt.run_json_records[rec.stem().string()] = rec;
+    }
   StageRunner runner;
   core::Executor executor(loaded.plan.graph, runner, opt);
   if (o.dry_run) {

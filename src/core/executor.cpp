@@ -101,6 +101,16 @@ bool stream_is_tty(std::FILE* f, const std::optional<bool>& hint) {
 std::string Executor::run_json(const RunSummary& s) const {
   nlohmann::json doc = s.to_json();
   for (const auto& [k, v] : options_.run_info.items()) doc[k] = v;
+  for (const auto& [k, rel] : options_.run_json_records) {
+    std::error_code ec;
+    const fs::path p = options_.out_dir / rel;
+    if (options_.out_dir.empty() || !fs::is_regular_file(p, ec)) continue;
+    try {
+      doc[k] = nlohmann::json::parse(read_file_text(p));
+    } catch (const std::exception&) {
+      // not JSON: left out (the file itself is published as it is)
+    }
+  }
   return doc.dump(2) + "\n";
 }
 

@@ -149,6 +149,9 @@ struct ExecutorOptions {
   std::filesystem::path out_dir;
   /// Extra fields merged into run.json (e.g. the planner's `auto` decisions with reasons).
   nlohmann::json run_info = nlohmann::json::object();
+  /// run.json fields read from files the run published: key -> path under out_dir (JSON),
+  /// read after publishing; a key whose file is absent or not JSON is left out.
+  std::map<std::string, std::filesystem::path> run_json_records;
   /// How long to wait for another run holding the cache lock, in seconds; 0 fails at once.
   /// While waiting, one message is printed. On timeout: UserError naming the lock file.
   double lock_timeout_seconds = 300;

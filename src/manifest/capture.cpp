@@ -602,12 +602,34 @@ class CaptureDecoder {
     if (!r_.mapping(n, "light_stage", "directions, images and convention")) return;
     r_.keys(
         n, "light_stage",
-        {"directions", "intensities", "convention", "images", "pattern", "count", "start", "gamma"},
-        {"directions"});
+        {"directions", "positions", "geometry", "intensities", "convention", "images", "pattern",
+         "count", "start", "gamma"},
+        {});
     LightStage ls;
     ls.loc = r_.loc(n);
+    if (has(n, "directions") == has(n, "positions"))
+      r_.problem(n, "light_stage",
+                 has(n, "directions")
+                     ? "expected either 'directions' (distant lights) or 'positions' (near "
+                       "lights), found both"
+                     : "expected 'directions' (a file of light directions) or 'positions' (a "
+                       "file of light positions, with 'geometry'), found neither");
     if (has(n, "directions")) {
       if (auto p = r_.path(at(n, "directions"), "light_stage.directions")) ls.directions = *p;
+    } else if (has(n, "positions")) {
+      ls.positions = true;
+      if (auto p = r_.path(at(n, "positions"), "light_stage.positions")) ls.directions = *p;
+      if (!has(n, "geometry"))
+        r_.problem(n, "light_stage",
+                   "'positions' needs 'geometry' (where the pixels lie: {view_width, centre, "
+                   "plane: {point, normal}}), found none");
+    }
+    if (has(n, "geometry")) {
+      if (!has(n, "positions"))
+        r_.problem(at(n, "geometry"), "light_stage.geometry",
+                   "'geometry' goes with 'positions' (near lights)");
+      else
+        ls.geometry = near_geometry(at(n, "geometry"));
     }
     if (has(n, "intensities"))
       ls.intensities = r_.path(at(n, "intensities"), "light_stage.intensities");
@@ -662,6 +684,64 @@ class CaptureDecoder {
       }
     }
     m_.light_stage = std::move(ls);
+  }
+
+  /// light_stage.geometry: {view_width, centre: [x, y], plane: {point: [x, y, z], normal}}.
+  std::optional<Located<math::NearGeometry>> near_geometry(const YAML::Node& n) {
+    const std::string f = "light_stage.geometry";
+    if (!r_.mapping(n, f, "{view_width, centre, plane: {point, normal}}")) return std::nullopt;
+    r_.keys(n, f, {"view_width", "centre", "plane"}, {"view_width"});
+    math::NearGeometry g;
+    bool ok = true;
+    if (auto w = r_.number(at(n, "view_width"), field_key(f, "view_width"), 0, 1e12, true))
+      g.view_width = w->value;
+    else
+      ok = false;
+    auto numbers = [&](const YAML::Node& list, const std::string& field, std::size_t count,
+                       const std::string& what, double* out) {
+      if (!fixed_list(list, field, count, what)) return false;
+      bool good = true;
+      for (std::size_t i = 0; i < count; ++i) {
+        if (auto v = r_.number(list[i], field_index(field, i), -1e12, 1e12))
+          out[i] = v->value;
+        else
+          good = false;
+      }
+      return good;
+    };
+    if (has(n, "centre")) {
+      double c[2] = {0, 0};
+      ok = numbers(at(n, "centre"), field_key(f, "centre"), 2,
+                   "the image centre [x, y] in world units", c) && ok;
+      g.centre_x = c[0];
+      g.centre_y = c[1];
+    }
+    if (has(n, "plane")) {
+      const YAML::Node pl = at(n, "plane");
+      const std::string pf = field_key(f, "plane");
+      if (r_.mapping(pl, pf, "{point: [x, y, z], normal: [x, y, z]}")) {
+        r_.keys(pl, pf, {"point", "normal"}, {});
+        double v[3] = {0, 0, 0};
+        if (has(pl, "point")) {
+          ok = numbers(at(pl, "point"), field_key(pf, "point"), 3, "a point [x, y, z]", v) && ok;
+          g.point = {v[0], v[1], v[2]};
+        }
+        if (has(pl, "normal")) {
+          ok = numbers(at(pl, "normal"), field_key(pf, "normal"), 3, "a normal [x, y, z]", v) &&
+               ok;
+          g.normal = math::normalize({v[0], v[1], v[2]});
+        }
+      } else {
+        ok = false;
+      }
+    }
+    if (!ok) return std::nullopt;
+    const std::string why = math::near_geometry_problem(g);
+    if (!why.empty()) {
+      r_.problem(n, f, why);
+      return std::nullopt;
+    }
+    return Located<math::NearGeometry>{g, r_.loc(n)};
   }
 
   void ground_truth(const YAML::Node& n) {

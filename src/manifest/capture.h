@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "manifest/located.h"
+#include "math/near_light.h"
 
 namespace relight::manifest {
 
@@ -197,6 +198,11 @@ struct LightStage {
   std::vector<Located<std::filesystem::path>> images;
   std::optional<Located<std::string>> pattern;  ///< as written, when the images came from it
   Located<double> gamma{2.2, {}};               ///< 8-bit images are linearised as (p/255)^gamma
+  /// Near lights: `positions: FILE` instead of `directions` (then `directions` holds that
+  /// file: N lines "x y z", light positions in world units; `convention` does not apply) and
+  /// `geometry`, where the pixels lie (math/near_light.h).
+  bool positions = false;
+  std::optional<Located<math::NearGeometry>> geometry;
   Loc loc;
 };
 

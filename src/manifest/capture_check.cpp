@@ -305,13 +305,18 @@ class CaptureChecker {
     if (ls.directions.loc.known()) {
       // The light_directions stage's own grammar (io/number_table.h): '#' comments, blank
       // lines, commas, CRLF and an optional count line.
-      if (auto rows = light_table(ls.directions, "light_stage.directions", false)) {
+      const std::string field = ls.positions ? "light_stage.positions" : "light_stage.directions";
+      if (auto rows = light_table(ls.directions, field, false)) {
         bool ok = true;
         for (const auto& row : *rows) {
           std::string why;
           if (row.values.size() != 3) {
-            why = fmt::format("expected three numbers 'x y z' (a direction), found {}",
-                              row.values.size());
+            why = fmt::format("expected three numbers 'x y z' (a {}), found {}",
+                              ls.positions ? "position" : "direction", row.values.size());
+          } else if (ls.positions) {
+            if (!std::all_of(row.values.begin(), row.values.end(),
+                             [](double v) { return std::abs(v) <= 1e12; }))
+              why = "expected a position with coordinates within +-1e12 world units";
           } else {
             // The stage normalises each direction: its length must survive squaring.
             double len = std::hypot(row.values[0], row.values[1], row.values[2]);
@@ -322,7 +327,7 @@ class CaptureChecker {
                   kMinDirectionLength, kMaxDirectionLength, len);
           }
           if (why.empty()) continue;
-          r_.problem(ls.directions.loc, "light_stage.directions",
+          r_.problem(ls.directions.loc, field,
                      fmt::format("{}:{}: {}", ls.directions.value.string(), row.line, why));
           ok = false;
           break;

@@ -90,7 +90,9 @@ void add_relighting(NodeBuilder& b, Plan& plan, const manifest::PipelineManifest
         {"value", "auto"},
         {"reason",
          "cross-validation on the capture picks the model at run time (node basis/choice): "
-         "every candidate's error is in basis_choice.json and the report"}};
+         "every candidate's error is in basis_choice.json, run.json's basis_choice, "
+         "metrics.json (synthetic captures) and the report"},
+        {"record", "basis_choice.json"}};
   } else {
     plan.decisions["basis"] = {{"value", kind}, {"reason", "stages.basis.kind"}};
   }
@@ -118,7 +120,8 @@ void add_relighting(NodeBuilder& b, Plan& plan, const manifest::PipelineManifest
     b.publish(r, "used", metrics_name(pipeline, "basis_used", e));
     add_display_nodes(b, plan, pipeline, capture, e, eloc, {{"relit", {r.out("relit")}}},
                       v.cells.out("envmap"));
-    add_truth_nodes(b, pipeline, capture, e, env.value, r.out("relit"), truth_scale);
+    add_truth_nodes(b, pipeline, capture, e, env.value, r.out("relit"), truth_scale,
+                    choice ? std::optional(choice->out("choice")) : std::nullopt);
   }
 }
 

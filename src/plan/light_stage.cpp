@@ -45,13 +45,20 @@ Plan plan_light_stage(const manifest::PipelineManifest& pipeline,
   // Light directions and intensities.
   std::vector<Slot> dir_slots = {{"directions", {core::source(ls.directions.value)}}};
   if (ls.intensities) dir_slots.push_back({"intensities", {core::source(ls.intensities->value)}});
-  const NodeHandle directions = b.add(
-      "light_directions", "directions",
-      {{"convention", ls.convention.value == manifest::DirectionConvention::from_object
-                          ? "from_object"
-                          : "toward_object"},
-       {"count", static_cast<int>(ls.images.size())}},
-      std::move(dir_slots), ls_loc);
+  json dir_params = {{"convention", ls.convention.value == manifest::DirectionConvention::from_object
+                                        ? "from_object"
+                                        : "toward_object"},
+                     {"count", static_cast<int>(ls.images.size())}};
+  if (ls.positions && ls.geometry) {  // near lights (math/near_light.h)
+    const math::NearGeometry& g = ls.geometry->value;
+    dir_params["geometry"] = {{"view_width", g.view_width},
+                              {"centre", {g.centre_x, g.centre_y}},
+                              {"plane",
+                               {{"point", {g.point.x, g.point.y, g.point.z}},
+                                {"normal", {g.normal.x, g.normal.y, g.normal.z}}}}};
+  }
+  const NodeHandle directions =
+      b.add("light_directions", "directions", dir_params, std::move(dir_slots), ls_loc);
 
   // The stack: one linearised, channel-planar array of every image (only the object's pixels
   // with an object mask and the background composited: less memory, and relighting multiplies

@@ -23,7 +23,7 @@ NodeHandle add_truth_evaluation(NodeBuilder& b, const manifest::PipelineManifest
   const NodeHandle ev =
       b.add("evaluate", id, {{"mode", "truth"}, {"image_scale", pipeline.render.image_scale.value}},
             std::move(slots), loc);
-  b.publish(ev, "metrics", to);
+  if (!to.empty()) b.publish(ev, "metrics", to);
   return ev;
 }
 
@@ -31,7 +31,8 @@ std::optional<NodeHandle> add_truth_nodes(NodeBuilder& b, const manifest::Pipeli
                                           const manifest::CaptureManifest& capture,
                                           const std::string& e, const std::filesystem::path& envmap,
                                           const core::InputRef& relit,
-                                          const std::optional<std::filesystem::path>& truth_scale) {
+                                          const std::optional<std::filesystem::path>& truth_scale,
+                                          const std::optional<core::InputRef>& choice) {
   if (!capture.ground_truth) return std::nullopt;
   const std::string gt_loc = capture.ground_truth->loc.str();
   std::vector<Slot> slots = {{"scene", {core::source(capture.ground_truth->scene.value)}},
@@ -48,8 +49,14 @@ std::optional<NodeHandle> add_truth_nodes(NodeBuilder& b, const manifest::Pipeli
   OutputChoice out;
   out.counts["frames"] = static_cast<int>(pipeline.render.rotations.value.size());
   const NodeHandle t = b.add("truth", "truth/" + e, params, std::move(slots), gt_loc, out);
-  add_truth_evaluation(b, pipeline, capture, "evaluate/truth/" + e, relit, t.outs("frames"),
-                       gt_loc, metrics_name(pipeline, "metrics", e));
+  const std::string to = metrics_name(pipeline, "metrics", e);
+  const NodeHandle ev = add_truth_evaluation(b, pipeline, capture, "evaluate/truth/" + e, relit,
+                                             t.outs("frames"), gt_loc, choice ? "" : to);
+  if (choice) {  // basis: auto: metrics.json also records every candidate's CV error
+    const NodeHandle m = b.add("metrics_choice", "metrics/" + e, json::object(),
+                               {{"metrics", {ev.out("metrics")}}, {"choice", {*choice}}}, gt_loc);
+    b.publish(m, "merged", to);
+  }
   return t;
 }
 

@@ -26,7 +26,8 @@ std::optional<NodeHandle> add_truth_nodes(NodeBuilder& b, const manifest::Pipeli
                                           const manifest::CaptureManifest& capture,
                                           const std::string& e, const std::filesystem::path& envmap,
                                           const core::InputRef& relit,
-                                          const std::optional<std::filesystem::path>& truth_scale);
+                                          const std::optional<std::filesystem::path>& truth_scale,
+                                          const std::optional<core::InputRef>& choice = std::nullopt);
 
 /// evaluate/<id> in mode truth: `frames` against `truth` within the capture's object mask, at
 /// render.image_scale, published to `to`.

@@ -7,9 +7,11 @@
 #include <nlohmann/json.hpp>
 
 #include "artifacts/basis.h"
+#include "base/parallel.h"
 #include "base/error.h"
 #include "base/files.h"
 #include "io/image_io.h"
+#include "math/near_light.h"
 #include "math/ridge.h"
 #include "stages/relight.h"
 #include "stages/stack.h"
@@ -69,10 +71,95 @@ Stack empty_like(const StackView& v, int images) {
   return Stack::in_memory(images, v.width, v.height, v.dtype, std::move(idx));
 }
 
+/// The image pixel (row-major) of stored pixel q.
+std::size_t image_pixel(const StackView& v, std::size_t q) {
+  return v.compacted() ? v.pixel_index[q] : q;
+}
+
+/// The planes[(t * 3 + c) * P + pixel] of `terms` terms as a stack like `like`.
+Stack stack_from_planes(const StackView& like, int terms, const std::vector<float>& planes) {
+  Stack out = empty_like(like, terms);
+  for (int t = 0; t < terms; ++t)
+    out.set_planar(t, planes.data() + static_cast<std::size_t>(t) * 3 * like.pixels());
+  return out;
+}
+
+/// Near lights (math/near_light.h): every pixel is fitted with its own light directions and
+/// its samples divided by each light's inverse-square gain there. `fit_pixel(dirs, y, out)`
+/// fits one pixel's N x 3 samples y (intensities and gains divided out) into out[t * 3 + c].
+template <typename FitPixel>
+Stack fit_near(const StackView& stack, const LightSet& lights, int terms,
+               const FitPixel& fit_pixel) {
+  const int n = stack.images;
+  const std::size_t s = stack.stored_pixels();
+  const std::size_t p = stack.pixels();
+  std::vector<float> planes(static_cast<std::size_t>(terms) * 3 * p, 0.0f);
+  constexpr std::size_t kTile = 1024;
+  std::vector<float> y(kTile * n * 3);
+  for (std::size_t p0 = 0; p0 < s; p0 += kTile) {
+    const std::size_t t = std::min(kTile, s - p0);
+    gather_samples(stack, lights, p0, t, y.data());
+    parallel_for(t, 64, [&](std::size_t begin, std::size_t end) {
+      std::vector<math::Vec3> dirs;
+      std::vector<double> gains;
+      std::vector<float> yq(static_cast<std::size_t>(n) * 3);
+      std::vector<double> coeffs(static_cast<std::size_t>(terms) * 3);
+      for (std::size_t q = begin; q < end; ++q) {
+        const std::size_t pix = image_pixel(stack, p0 + q);
+        math::near_samples_at_pixel(*lights.near, stack.width, stack.height,
+                                    static_cast<int>(pix % static_cast<std::size_t>(stack.width)),
+                                    static_cast<int>(pix / static_cast<std::size_t>(stack.width)),
+                                    dirs, gains);
+        for (int i = 0; i < n; ++i)
+          for (int c = 0; c < 3; ++c) {
+            const std::size_t at = static_cast<std::size_t>(i) * 3 + c;
+            yq[at] = static_cast<float>(y[(q * n) * 3 + at] / gains[static_cast<std::size_t>(i)]);
+          }
+        fit_pixel(dirs, yq.data(), coeffs.data());
+        for (int term = 0; term < terms; ++term)
+          for (int c = 0; c < 3; ++c)
+            planes[(static_cast<std::size_t>(term) * 3 + c) * p + pix] =
+                static_cast<float>(coeffs[static_cast<std::size_t>(term) * 3 + c]);
+      }
+    });
+  }
+  return stack_from_planes(stack, terms, planes);
+}
+
 }  // namespace
+
+Stack fit_linear_basis_near(const StackView& stack, const LightSet& lights,
+                            const math::LightBasis& basis, double lambda, const std::string& what) {
+  const int n = stack.images;
+  const int j = basis.terms();
+  auto design = [&](const std::vector<math::Vec3>& dirs) {
+    std::vector<double> a(static_cast<std::size_t>(n) * j);
+    for (int i = 0; i < n; ++i) basis.eval(dirs[static_cast<std::size_t>(i)], &a[static_cast<std::size_t>(i) * j]);
+    return a;
+  };
+  std::string why;
+  // The reference directions' pseudo-inverse: the fallback of a pixel whose own directions
+  // do not determine the basis (e.g. a light in its plane).
+  const std::vector<double> p_ref = math::ridge_pseudo_inverse(design(lights.directions), n, j,
+                                                               lambda, &why);
+  if (p_ref.empty()) fail("{}: {}", what, why);
+  return fit_near(stack, lights, j, [&](const std::vector<math::Vec3>& dirs, const float* y,
+                                        double* out) {
+    std::vector<double> pinv = math::ridge_pseudo_inverse(design(dirs), n, j, lambda);
+    const std::vector<double>& pm = pinv.empty() ? p_ref : pinv;
+    for (int t = 0; t < j; ++t)
+      for (int c = 0; c < 3; ++c) {
+        double sum = 0.0;
+        for (int i = 0; i < n; ++i)
+          sum += pm[static_cast<std::size_t>(t) * n + i] * y[static_cast<std::size_t>(i) * 3 + c];
+        out[t * 3 + c] = sum;
+      }
+  });
+}
 
 Stack fit_linear_basis(const StackView& stack, const LightSet& lights,
                        const math::LightBasis& basis, double lambda, const std::string& what) {
+  if (lights.near) return fit_linear_basis_near(stack, lights, basis, lambda, what);
   const int n = stack.images;
   const int j = basis.terms();
   std::vector<double> a(static_cast<std::size_t>(n) * j);
@@ -101,6 +188,12 @@ Stack fit_linear_basis(const StackView& stack, const LightSet& lights,
 
 Stack fit_lambertian_basis(const StackView& stack, const LightSet& lights,
                            const math::LambertianFitOptions& options) {
+  if (lights.near)
+    return fit_near(stack, lights, math::kLambertianTerms,
+                    [&](const std::vector<math::Vec3>& dirs, const float* y, double* out) {
+                      std::vector<int> order;
+                      math::fit_lambertian_pixel(dirs, y, options, out, order);
+                    });
   const int n = stack.images;
   const std::size_t s = stack.stored_pixels();
   const std::size_t p = stack.pixels();
@@ -164,6 +257,7 @@ void run_basis_fit(const StageIO& io, const std::string& kind, math::LightBasis 
   nlohmann::json j = artifacts::basis_to_json(basis);
   j["lights"] = v.images;
   j["lambda"] = lambda;
+  if (lights.near) j["near_lights"] = "per-pixel directions and inverse-square gains";
   const std::string why = basis_degeneracy(basis, lights);
   if (!why.empty()) {
     if (!skip_degenerate)

@@ -39,7 +39,18 @@ artifacts::Stack fit_linear_basis(const artifacts::StackView& stack,
                                   const artifacts::LightSet& lights, const math::LightBasis& basis,
                                   double lambda, const std::string& what);
 
-/// Fits the robust Lambertian model (math/lambertian.h) to every pixel.
+/// fit_linear_basis for near lights (lights.near, math/near_light.h; fit_linear_basis calls it
+/// for them): each pixel's own ridge pseudo-inverse of the design at its light directions,
+/// applied to its samples divided by the lights' inverse-square gains there. A pixel whose
+/// directions do not determine the basis uses the reference directions' pseudo-inverse. Cost
+/// per pixel N J^2 + J^3 (rbf: J = N).
+artifacts::Stack fit_linear_basis_near(const artifacts::StackView& stack,
+                                       const artifacts::LightSet& lights,
+                                       const math::LightBasis& basis, double lambda,
+                                       const std::string& what);
+
+/// Fits the robust Lambertian model (math/lambertian.h) to every pixel (near lights: with each
+/// pixel's own directions and the gains divided out, as fit_linear_basis_near).
 artifacts::Stack fit_lambertian_basis(const artifacts::StackView& stack,
                                       const artifacts::LightSet& lights,
                                       const math::LambertianFitOptions& options);

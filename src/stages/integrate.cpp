@@ -10,6 +10,7 @@
 #include "base/files.h"
 #include "io/image_io.h"
 #include "math/latlong.h"
+#include "math/near_light.h"
 #include "stages/params.h"
 #include "stages/voronoi.h"
 #include "stages/shared_params.h"
@@ -169,6 +170,45 @@ Weights integrate_weights(const Image& envmap, const LightSet& lights,
   return wt;
 }
 
+Weights integrate_weights_near(const Image& envmap, const LightSet& lights,
+                               const std::vector<double>& angles_deg,
+                               const IntegrateOptions& options, int grid,
+                               const CellMap* base_cells) {
+  assert(lights.near && grid >= 2);
+  Weights wt = integrate_weights(envmap, lights, angles_deg, options, base_cells);
+  const math::NearLights& near = *lights.near;
+  const math::NearGeometry& g = near.geometry;
+  artifacts::WeightAnchors an;
+  an.grid_x = an.grid_y = grid;
+  an.geometry = g;
+  an.x0 = g.centre_x - 0.5 * g.view_width;
+  an.x1 = g.centre_x + 0.5 * g.view_width;
+  an.y0 = g.centre_y - 0.5 * g.view_width;
+  an.y1 = g.centre_y + 0.5 * g.view_width;
+  const std::size_t n = lights.directions.size();
+  for (int ay = 0; ay < grid; ++ay)
+    for (int ax = 0; ax < grid; ++ax) {
+      const double x = an.x0 + (an.x1 - an.x0) * ax / (grid - 1);
+      const double y = an.y1 - (an.y1 - an.y0) * ay / (grid - 1);
+      const math::Vec3 at = math::plane_point(g, x, y);
+      LightSet la;
+      la.intensities = lights.intensities;
+      std::vector<double> gain(n);
+      for (std::size_t i = 0; i < n; ++i) {
+        const math::NearSample s = math::near_sample(near.positions[i], near.reference_distances[i],
+                                                     near.reference_directions[i], at);
+        la.directions.push_back(s.direction);
+        gain[i] = s.gain;
+      }
+      const Weights wa = integrate_weights(envmap, la, angles_deg, options);
+      for (int k = 0; k < wa.rotations; ++k)
+        for (std::size_t i = 0; i < n; ++i)
+          for (int c = 0; c < 3; ++c) an.w.push_back(wa.at(k, static_cast<int>(i), c) / gain[i]);
+    }
+  wt.anchors = std::move(an);
+  return wt;
+}
+
 Weights weights_rotating_map(const Image& envmap, const LightSet& lights,
                              const std::vector<double>& angles_deg,
                              const IntegrateOptions& options) {
@@ -219,6 +259,12 @@ constexpr ParamDecl kIntegrateParams[] = {
     {.name = "rotations_deg",
      .type = ParamType::array,
      .doc = "Rotations of the env map about +y, degrees (render.rotations)."},
+    {.name = "near_grid",
+     .type = ParamType::integer,
+     .default_json = "4",
+     .lo = 2,
+     .hi = 32,
+     .doc = "Near lights: anchors per side of the grid of per-anchor weights."},
 };
 }  // namespace
 
@@ -240,6 +286,7 @@ void run_integrate(const StageIO& io) {
       angles.push_back(a.get<double>());
     }
   }
+  const int near_grid = p.integer("near_grid");
   p.finish();
   const LightSet lights = read_light_set(io.input("lights"));
   const Image env = io::read_image(io.input("envmap"));
@@ -250,7 +297,8 @@ void run_integrate(const StageIO& io) {
   if (cells.width != env.width || cells.height != env.height)
     fail("{}: cells are {}x{} but the env map is {}x{}", io.input("cells").string(), cells.width,
          cells.height, env.width, env.height);
-  Weights wt = integrate_weights(env, lights, angles, o, &cells);
+  Weights wt = lights.near ? integrate_weights_near(env, lights, angles, o, near_grid, &cells)
+                           : integrate_weights(env, lights, angles, o, &cells);
   write_weights(io.output_dir, wt);
 }
 

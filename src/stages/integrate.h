@@ -68,6 +68,18 @@ artifacts::Weights integrate_weights(const Image& envmap, const artifacts::Light
                                      const IntegrateOptions& options,
                                      const artifacts::CellMap* base_cells = nullptr);
 
+/// Near lights (lights.near, math/near_light.h): the weights at the reference point (the
+/// distant-light weights of lights.directions, what normalisation uses) plus a grid x grid
+/// set of anchors on the surface plane covering the square view_width wide around the image
+/// centre (artifacts/weights.h): each anchor integrated over the cells of the directions from
+/// it to the lights and divided by the lights' inverse-square gains there, so a pixel's
+/// blended weights take each light from where it is seen at that pixel. Pixels outside the
+/// square (a portrait image's top and bottom) take the nearest anchor row.
+artifacts::Weights integrate_weights_near(const Image& envmap, const artifacts::LightSet& lights,
+                                          const std::vector<double>& angles_deg,
+                                          const IntegrateOptions& options, int grid,
+                                          const artifacts::CellMap* base_cells = nullptr);
+
 /// Reference path: each rotation resamples the map (math::rotate_latlong_y) and integrates it
 /// over the fixed cells. Same result as integrate_weights up to interpolation.
 artifacts::Weights weights_rotating_map(const Image& envmap, const artifacts::LightSet& lights,
@@ -82,7 +94,8 @@ IntegrateOptions read_integrate_options(ParamReader& p);
 /// Stage `integrate`. Inputs: "lights" (directions.json), "cells" (cells.rla), "envmap"
 /// (working-resolution envmap.exr). Params: kind (point | gaussian_pixel | gaussian_angular),
 /// variance (px^2), sigma_deg (degrees), intensities (divide | multiply | ignore),
-/// rotations_deg (list of degrees, default [0]). Outputs: weights.rla, weights.json.
+/// rotations_deg (list of degrees, default [0]), near_grid (anchors per side for near lights,
+/// default 4). Outputs: weights.rla, weights.json.
 void run_integrate(const StageIO& io);
 
 }  // namespace relight::stages

@@ -78,6 +78,55 @@ std::vector<std::array<double, 3>> parse_light_intensities(std::string_view text
   return out;
 }
 
+math::NearLights near_lights_from(std::string_view text, const std::string& source,
+                                  const nlohmann::json& geometry, std::optional<int> expected_count) {
+  math::NearLights near;
+  for (const auto& nl : strip_count(number_lines(text, source), source, false)) {
+    if (nl.values.size() != 3)
+      fail("{}:{}: expected three numbers 'x y z' (a light's position), found {}", source, nl.line,
+           nl.values.size());
+    near.positions.push_back({nl.values[0], nl.values[1], nl.values[2]});
+  }
+  if (near.positions.empty()) fail("{}: no light positions", source);
+  if (expected_count && static_cast<int>(near.positions.size()) != *expected_count)
+    fail("{}: expected {} light positions (one per image), found {}", source, *expected_count,
+         near.positions.size());
+  auto number = [&](const nlohmann::json& v, const char* what, double fallback) {
+    if (v.is_null()) return fallback;
+    if (!v.is_number()) fail("light_directions: geometry.{} must be a number, found {}", what, v.dump());
+    return v.get<double>();
+  };
+  auto list = [&](const nlohmann::json& v, std::size_t n, const char* what) {
+    if (!v.is_array() || v.size() != n)
+      fail("light_directions: geometry.{} must be a list of {} numbers, found {}", what, n, v.dump());
+    return v;
+  };
+  math::NearGeometry& g = near.geometry;
+  g.view_width = number(geometry.value("view_width", nlohmann::json()), "view_width", 0.0);
+  if (geometry.contains("centre")) {
+    const auto c = list(geometry["centre"], 2, "centre");
+    g.centre_x = number(c[0], "centre", 0.0);
+    g.centre_y = number(c[1], "centre", 0.0);
+  }
+  if (geometry.contains("plane")) {
+    const nlohmann::json& pl = geometry["plane"];
+    if (pl.contains("point")) {
+      const auto v = list(pl["point"], 3, "plane.point");
+      g.point = {number(v[0], "plane.point", 0), number(v[1], "plane.point", 0),
+                 number(v[2], "plane.point", 0)};
+    }
+    if (pl.contains("normal")) {
+      const auto v = list(pl["normal"], 3, "plane.normal");
+      g.normal = math::normalize({number(v[0], "plane.normal", 0), number(v[1], "plane.normal", 0),
+                                  number(v[2], "plane.normal", 0)});
+    }
+  }
+  std::string why = math::near_geometry_problem(g);
+  if (why.empty()) why = math::near_reference(near);
+  if (!why.empty()) fail("{}: {}", source, why);
+  return near;
+}
+
 namespace {
 constexpr SlotDecl kLightDirectionsInputs[] = {
     {"directions", Arity::one, ArtifactType::capture_file},
@@ -97,6 +146,9 @@ constexpr ParamDecl kLightDirectionsParams[] = {
      .lo = 1,
      .hi = 1 << 20,
      .doc = "Number of images the directions must match (planner)."},
+    {.name = "geometry",
+     .type = ParamType::object,
+     .doc = "Near lights: the file holds positions; where the pixels lie (light_stage.geometry)."},
 };
 }  // namespace
 
@@ -109,11 +161,17 @@ void run_light_directions(const StageIO& io) {
   auto convention = direction_convention_from_name(p.choice("convention"), "light_directions");
   std::optional<int> count;
   if (p.has("count")) count = p.integer("count");
+  const nlohmann::json geometry = p.has("geometry") ? p.raw("geometry") : nlohmann::json();
   p.finish();
   const auto& dir_path = io.input("directions");
   LightSet lights;
-  lights.directions =
-      parse_light_directions(read_file_text(dir_path), dir_path.string(), convention, count);
+  if (geometry.is_null()) {
+    lights.directions =
+        parse_light_directions(read_file_text(dir_path), dir_path.string(), convention, count);
+  } else {
+    lights.near = near_lights_from(read_file_text(dir_path), dir_path.string(), geometry, count);
+    lights.directions = lights.near->reference_directions;
+  }
   const int n = static_cast<int>(lights.directions.size());
   if (!io.input_list("intensities").empty()) {
     const auto& int_path = io.input("intensities");

@@ -46,9 +46,20 @@ std::vector<std::array<double, 3>> parse_light_intensities(std::string_view text
                                                            const std::string& source,
                                                            int expected_count);
 
+/// Near lights (math/near_light.h): positions read from a text file in the same line format
+/// ("x y z" per light, world units, optional count line) and the geometry as JSON
+/// ({view_width, centre: [x, y], plane: {point, normal}}, light_stage.geometry), with the
+/// reference directions and distances filled. Throws UserError naming the file (and line)
+/// for a malformed line, a count mismatch, an unusable geometry or a light at the reference
+/// point.
+math::NearLights near_lights_from(std::string_view text, const std::string& source,
+                                  const nlohmann::json& geometry,
+                                  std::optional<int> expected_count = std::nullopt);
+
 /// Stage `light_directions`. Inputs: "directions" (text file), optional "intensities" (text
 /// file). Params: convention (from_object | toward_object, default from_object), count (number
-/// of images, optional). Output: directions.json.
+/// of images, optional), geometry (near lights: the directions file holds positions, see
+/// near_lights_from). Output: directions.json (with "near" for near lights).
 void run_light_directions(const StageIO& io);
 
 }  // namespace relight::stages

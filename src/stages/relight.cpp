@@ -1,5 +1,7 @@
 #include "stages/relight.h"
 
+#include "math/near_light.h"
+
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -20,6 +22,7 @@
 #include "base/files.h"
 #include "io/image_io.h"
 #include "math/blas.h"
+#include "math/near_light.h"
 #include "stages/parallel.h"
 #include "stages/params.h"
 #include "stages/stack.h"
@@ -100,8 +103,103 @@ FrameWeights frame_weights(const Weights& weights, const RelightOptions& options
         fw.plane[c][static_cast<std::size_t>(k) * fw.lights + i] = v;
       }
   }
+  if (weights.anchors) {
+    const artifacts::WeightAnchors& an = *weights.anchors;
+    fw.anchors = an;
+    fw.anchors.w.clear();
+    fw.anchor_plane.resize(static_cast<std::size_t>(an.count()));
+    for (int a = 0; a < an.count(); ++a)
+      for (int c = 0; c < 3; ++c) {
+        auto& pl = fw.anchor_plane[static_cast<std::size_t>(a)][c];
+        pl.resize(kn);
+        for (int k = 0; k < fw.frames; ++k)
+          for (int i = 0; i < fw.lights; ++i) {
+            const std::size_t at = static_cast<std::size_t>(k) * fw.lights + i;
+            const float v = static_cast<float>(
+                an.w[(static_cast<std::size_t>(a) * kn + at) * 3 + c] *
+                fw.scale[static_cast<std::size_t>(k)]);
+            if (!std::isfinite(v))
+              fail("relight: near-light weight of frame {} light {} is not finite; check "
+                   "exposure_stops ({})",
+                   k, i, options.exposure_stops);
+            pl[at] = v;
+          }
+      }
+  }
   return fw;
 }
+
+double anchor_weight(const artifacts::WeightAnchors& an, int ax, int ay, double x, double y) {
+  auto coord = [](double v, double lo, double hi, int n) {
+    const double t = hi != lo ? (v - lo) / (hi - lo) * (n - 1) : 0.0;
+    return std::clamp(t, 0.0, static_cast<double>(n - 1));
+  };
+  const double tx = coord(x, an.x0, an.x1, an.grid_x);
+  const double ty = coord(y, an.y1, an.y0, an.grid_y);  // row 0 on top (y1)
+  return std::max(0.0, 1.0 - std::abs(tx - ax)) * std::max(0.0, 1.0 - std::abs(ty - ay));
+}
+
+namespace {
+
+/// relight_frames for near-light weights: one product per anchor, blended per pixel.
+void relight_frames_near(const StackView& stack, const FrameWeights& weights,
+                         const RelightTiling& tiling, const FrameSink& sink) {
+  const std::size_t p = stack.pixels();
+  const std::size_t s = stack.stored_pixels();
+  const int per = frames_per_block(
+      stack, weights.frames, tiling.block_bytes > 0 ? tiling.block_bytes : default_block_bytes(stack));
+  const artifacts::WeightAnchors& an = weights.anchors;
+  // Per stored pixel its world (x, y), for the blend.
+  std::vector<double> wx(s), wy(s);
+  for (std::size_t q = 0; q < s; ++q) {
+    const std::size_t pix = stack.compacted() ? stack.pixel_index[q] : q;
+    const math::Vec3 x = math::surface_point(
+        an.geometry, stack.width, stack.height,
+        static_cast<double>(pix % static_cast<std::size_t>(stack.width)),
+        static_cast<double>(pix / static_cast<std::size_t>(stack.width)));
+    wx[q] = x.x;
+    wy[q] = x.y;
+  }
+  std::vector<float> beta(s);
+  for (int first = 0; first < weights.frames; first += per) {
+    const int count = std::min(per, weights.frames - first);
+    std::vector<float> acc(static_cast<std::size_t>(count) * 3 * p, 0.0f);
+    for (int a = 0; a < an.count(); ++a) {
+      bool any = false;
+      for (std::size_t q = 0; q < s; ++q) {
+        beta[q] = static_cast<float>(anchor_weight(an, a % an.grid_x, a / an.grid_x, wx[q], wy[q]));
+        any = any || beta[q] > 0.0f;
+      }
+      if (!any) continue;
+      FrameWeights sub;
+      sub.frames = count;
+      sub.lights = weights.lights;
+      for (int c = 0; c < 3; ++c) {
+        const auto& pl = weights.anchor_plane[static_cast<std::size_t>(a)][c];
+        sub.plane[c].assign(pl.begin() + static_cast<std::ptrdiff_t>(first) * weights.lights,
+                            pl.begin() + static_cast<std::ptrdiff_t>(first + count) * weights.lights);
+      }
+      sub.scale.assign(weights.scale.begin() + first, weights.scale.begin() + first + count);
+      RelightTiling t = tiling;
+      t.block_bytes = static_cast<std::size_t>(count) * stack.stored_row_elements() * sizeof(float);
+      relight_frames(stack, sub, t, [&](int f0, int c, const float* frames) {
+        for (int b = 0; b < c; ++b) {
+          const float* row = frames + static_cast<std::size_t>(b) * 3 * p;
+          float* out = acc.data() + static_cast<std::size_t>(f0 + b) * 3 * p;
+          for (int ch = 0; ch < 3; ++ch)
+            for (std::size_t q = 0; q < s; ++q) {
+              if (beta[q] == 0.0f) continue;
+              const std::size_t pix = stack.compacted() ? stack.pixel_index[q] : q;
+              out[ch * p + pix] += beta[q] * row[ch * p + pix];
+            }
+        }
+      });
+    }
+    sink(first, count, acc.data());
+  }
+}
+
+}  // namespace
 
 std::size_t default_block_bytes(const StackView& stack) {
   return std::max<std::size_t>(stack.bytes() * 15 / 100,
@@ -121,6 +219,10 @@ void relight_frames(const StackView& stack, const FrameWeights& weights,
                     const RelightTiling& tiling, const FrameSink& sink) {
   assert(weights.lights == stack.images);
   if (weights.frames <= 0) return;
+  if (!weights.anchor_plane.empty()) {
+    relight_frames_near(stack, weights, tiling, sink);
+    return;
+  }
   const int n = stack.images;
   const std::size_t s = stack.stored_pixels();
   const std::size_t row = stack.stored_row_elements();

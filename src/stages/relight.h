@@ -39,7 +39,16 @@ struct FrameWeights {
   /// alpha_k (alpha_k the largest channel sum, eq. 4.10-4.13; 1 for none or a black frame).
   /// Anything shown beside the object (the background) must be scaled by it too.
   std::vector<double> scale;
+  /// Near lights (artifacts/weights.h): per anchor the three K x N planes, scaled by `scale`
+  /// like `plane`; a pixel is relit with the bilinear blend of its four anchors (relight_frames).
+  /// Empty for distant lights.
+  std::vector<std::array<std::vector<float>, 3>> anchor_plane;
+  artifacts::WeightAnchors anchors;  ///< the grid (its w unused here)
 };
+
+/// The bilinear weight of anchor (ax, ay) of `anchors` at world (x, y) (clamped to the grid):
+/// in [0, 1], and the weights of all anchors sum to 1 at any point.
+double anchor_weight(const artifacts::WeightAnchors& anchors, int ax, int ay, double x, double y);
 
 /// Applies normalisation and exposure to `weights`. A frame whose weight sums are all 0 (a
 /// black env map) is left at 0 rather than divided by 0. Throws UserError when a resulting
@@ -71,7 +80,8 @@ struct RelightTiling {
 /// single-threaded meanwhile (math::BlasSingleThreadScope). A compacted stack's block holds
 /// the stored pixels; each frame is then scattered into one full frame (0 outside the stored
 /// pixels, written once) and handed over alone; a full stack's block is handed over whole.
-/// The weights' light count must equal the stack's image count (asserted).
+/// The weights' light count must equal the stack's image count (asserted). Near-light
+/// weights (anchor_plane) run the product once per anchor and blend the frames per pixel.
 void relight_frames(const artifacts::StackView& stack, const FrameWeights& weights,
                     const RelightTiling& tiling, const FrameSink& sink);
 

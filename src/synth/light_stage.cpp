@@ -60,6 +60,9 @@ CaptureSummary write_light_stage(const Scene& scene, const CaptureOptions& o,
   }
   const int n = o.lights;
   const std::vector<math::Vec3> dirs = light_stage_directions(n, scene.seed);
+  const bool near = o.light_distance > 0.0;
+  if (near && !(o.light_distance < 1e9))
+    fail("synth --light-distance: expected a distance in world units, found {}", o.light_distance);
   std::vector<Rgb> intensity;
   Random rng(scene.seed, 0x1a);
   for (int i = 0; i < n; ++i) {
@@ -75,17 +78,38 @@ CaptureSummary write_light_stage(const Scene& scene, const CaptureOptions& o,
   low.width = std::max(1, scene.width / factor);
   low.height = std::max(1, scene.height / factor);
   const SurfaceBuffer low_surface = cast_scene(low);
-  double peak = 0.0;
-  for (int i = 0; i < n; ++i) {
-    peak = std::max(
-        peak, bright_value(shade_directional(low_surface, dirs[i], intensity[i], {}), low_surface));
+  const SurfaceBuffer surface = cast_scene(scene);
+  // Near lights: point lights at light_distance from the origin, intensity[i] being their
+  // irradiance at the origin's distance. The geometry plane (math/near_light.h) is z = the
+  // mean depth of the object's pixels; the intensities file holds the irradiance at its
+  // reference point (the plane at the image centre), as the pipeline reads it.
+  double plane_z = 0.0;
+  if (near) {
+    std::size_t hits = 0;
+    for (std::size_t p = 0; p < surface.pixel_count(); ++p)
+      if (surface.hit(p)) {
+        plane_z += surface.depth[p];
+        ++hits;
+      }
+    if (hits > 0) plane_z /= static_cast<double>(hits);
   }
+  const math::Vec3 reference{scene.camera.centre_x, scene.camera.centre_y, plane_z};
+  std::vector<math::Vec3> positions;
+  for (int i = 0; i < n; ++i) positions.push_back(o.light_distance * dirs[i]);
+  auto shade = [&](const SurfaceBuffer& s, const Scene& sc, int i, const Rgb& background) {
+    return near ? shade_point(sc, s, positions[static_cast<std::size_t>(i)], o.light_distance,
+                              intensity[static_cast<std::size_t>(i)], background)
+                : shade_directional(s, dirs[static_cast<std::size_t>(i)],
+                                    intensity[static_cast<std::size_t>(i)], background);
+  };
+  double peak = 0.0;
+  for (int i = 0; i < n; ++i)
+    peak = std::max(peak, bright_value(shade(low_surface, low, i, {}), low_surface));
   const double scale = peak > 0.0 ? 1.0 / peak : 1.0;
 
-  const SurfaceBuffer surface = cast_scene(scene);
   parallel_for(static_cast<std::size_t>(n), 1, [&](std::size_t begin, std::size_t end) {
     for (std::size_t i = begin; i < end; ++i) {
-      Image img = shade_directional(surface, dirs[i], intensity[i], scene.background);
+      Image img = shade(surface, scene, static_cast<int>(i), scene.background);
       for (float& v : img.data) {
         const double s = std::clamp(v * scale, 0.0, 1.0);
         v = static_cast<float>(std::round(std::pow(s, 1.0 / 2.2) * 255.0) / 255.0);
@@ -98,11 +122,18 @@ CaptureSummary write_light_stage(const Scene& scene, const CaptureOptions& o,
   std::string intensities;
   for (int i = 0; i < n; ++i) {
     // The public light-stage files point from the light toward the object.
-    directions += fmt::format("{:.9f} {:.9f} {:.9f}\n", -dirs[i].x, -dirs[i].y, -dirs[i].z);
-    intensities +=
-        fmt::format("{:.6f} {:.6f} {:.6f}\n", intensity[i].x, intensity[i].y, intensity[i].z);
+    Rgb e = intensity[i];
+    if (near) {
+      const auto& q = positions[static_cast<std::size_t>(i)];
+      directions += fmt::format("{:.9f} {:.9f} {:.9f}\n", q.x, q.y, q.z);
+      const double r = math::length(q - reference);
+      e = (o.light_distance / r) * (o.light_distance / r) * e;
+    } else {
+      directions += fmt::format("{:.9f} {:.9f} {:.9f}\n", -dirs[i].x, -dirs[i].y, -dirs[i].z);
+    }
+    intensities += fmt::format("{:.6f} {:.6f} {:.6f}\n", e.x, e.y, e.z);
   }
-  detail::write_text(out / "light_directions.txt", directions);
+  detail::write_text(out / (near ? "light_positions.txt" : "light_directions.txt"), directions);
   detail::write_text(out / "light_intensities.txt", intensities);
   detail::write_png8(out / "masks" / "object.png", object_mask(surface));
   const std::string scene_path = detail::write_truth_scene(scene, out);
@@ -111,22 +142,37 @@ CaptureSummary write_light_stage(const Scene& scene, const CaptureOptions& o,
   truth["lights"] = n;
   truth["linear_scale"] = scale;
   truth["note"] =
-      "image code p (0..255) decodes to (p/255)^2.2 = linear_scale * radiance; light i has "
-      "irradiance intensities[i] from direction -directions[i]";
+      near ? "image code p (0..255) decodes to (p/255)^2.2 = linear_scale * radiance; light i "
+             "is a point light at positions[i] with irradiance intensities[i] at the reference "
+             "point (the geometry plane at the image centre)"
+           : "image code p (0..255) decodes to (p/255)^2.2 = linear_scale * radiance; light i has "
+             "irradiance intensities[i] from direction -directions[i]";
+  if (near) truth["light_distance"] = o.light_distance;
   artifacts::write_truth_record(out / "truth" / "light_stage.json", truth);
 
   std::string y = detail::schema_comment(out);
   y += "# Synthetic light-stage capture written by `relight-pipeline synth --kind light_stage`.\n";
   y += fmt::format("capture: {}_light_stage\n", scene.name);
   y += fmt::format(
-      "description: \"Scene '{}' under {} directional lights ({} above the horizon), 8-bit PNG "
+      "description: \"Scene '{}' under {} {} ({} above the horizon), 8-bit PNG "
       "with gamma 2.2, {}x{} pixels.\"\n",
-      scene.name, n, std::lround(2.0 * n / 3.0), scene.width, scene.height);
+      scene.name, n,
+      near ? fmt::format("point lights at distance {}", o.light_distance) : "directional lights",
+      std::lround(2.0 * n / 3.0), scene.width, scene.height);
   y += "object_mask: masks/object.png\n";
   y += "light_stage:\n";
-  y += "  directions: light_directions.txt\n";
+  if (near) {
+    y += "  positions: light_positions.txt    # near lights, world units\n";
+    y += fmt::format(
+        "  geometry: {{view_width: {}, centre: [{}, {}], plane: {{point: [{}, {}, {:.6f}], "
+        "normal: [0, 0, 1]}}}}\n",
+        scene.camera.width, scene.camera.centre_x, scene.camera.centre_y, scene.camera.centre_x,
+        scene.camera.centre_y, plane_z);
+  } else {
+    y += "  directions: light_directions.txt\n";
+  }
   y += "  intensities: light_intensities.txt\n";
-  y += "  convention: toward_object\n";
+  if (!near) y += "  convention: toward_object\n";
   y += "  pattern: images/light_{i}.png\n";
   y += fmt::format("  count: {}\n", n);
   y += "  gamma: 2.2\n";

@@ -27,6 +27,7 @@ SurfaceBuffer cast_scene(const Scene& scene) {
   s.object.assign(n, -1);
   s.lobe.assign(n, -1);
   s.normal.assign(3 * n, 0.0f);
+  s.depth.assign(n, 0.0f);
   s.albedo.assign(3 * n, 0.0f);
   s.specular.assign(3 * n, 0.0f);
   std::vector<int> lobe_of(scene.objects.size());
@@ -69,6 +70,7 @@ SurfaceBuffer cast_scene(const Scene& scene) {
       const std::size_t idx = static_cast<std::size_t>(j) * s.width + i;
       s.object[idx] = best;
       s.lobe[idx] = lobe_of[static_cast<std::size_t>(best)];
+      s.depth[idx] = static_cast<float>(best_z);
       float* nn = &s.normal[3 * idx];
       nn[0] = static_cast<float>(nrm.x);
       nn[1] = static_cast<float>(nrm.y);

@@ -16,6 +16,7 @@ struct SurfaceBuffer {
   int height = 0;
   std::vector<int> object;        ///< index into Scene::objects, -1 where the ray misses
   std::vector<float> normal;      ///< 3 per pixel: unit world normal (0 where missed)
+  std::vector<float> depth;       ///< world z of the surface point (0 where missed)
   std::vector<float> albedo;      ///< 3 per pixel: diffuse albedo (linear)
   std::vector<float> specular;    ///< 3 per pixel: specular albedo (linear)
   std::vector<int> lobe;          ///< index into `exponents` (-1 where missed)

@@ -83,6 +83,45 @@ Image shade_directional(const SurfaceBuffer& s, const math::Vec3& wi, const Rgb&
   return out;
 }
 
+Image shade_point(const Scene& scene, const SurfaceBuffer& s, const math::Vec3& position,
+                  double reference_distance, const Rgb& e, const Rgb& background) {
+  Image out(s.width, s.height, 3);
+  parallel_for(s.pixel_count(), 4096, [&](std::size_t begin, std::size_t end) {
+    for (std::size_t p = begin; p < end; ++p) {
+      float* o = &out.data[3 * p];
+      if (!s.hit(p)) {
+        o[0] = static_cast<float>(background.x);
+        o[1] = static_cast<float>(background.y);
+        o[2] = static_cast<float>(background.z);
+        continue;
+      }
+      double x = 0, y = 0;
+      pixel_world_xy(scene, static_cast<double>(p % static_cast<std::size_t>(s.width)),
+                     static_cast<double>(p / static_cast<std::size_t>(s.width)), x, y);
+      const math::Vec3 d = position - math::Vec3{x, y, s.depth[p]};
+      const double r = std::max(math::length(d), 1e-6 * reference_distance);
+      const math::Vec3 l = math::normalize(d);
+      const double gain = (reference_distance / r) * (reference_distance / r);
+      const float* nf = &s.normal[3 * p];
+      const math::Vec3 n{nf[0], nf[1], nf[2]};
+      const double cn = math::dot(n, l);
+      if (cn <= 0.0) {
+        o[0] = o[1] = o[2] = 0.0f;
+        continue;
+      }
+      const math::Vec3 rr = reflect(kViewDirection, n);
+      const double spec =
+          phong_lobe(s.exponents[static_cast<std::size_t>(s.lobe[p])], math::dot(rr, l));
+      for (int c = 0; c < 3; ++c) {
+        const double kd = s.albedo[3 * p + c];
+        const double ks = s.specular[3 * p + c];
+        o[c] = static_cast<float>((kd * kInvPi * cn + ks * spec) * comp(e, c) * gain);
+      }
+    }
+  });
+  return out;
+}
+
 void check_envmap(const Image& map, const std::string& name) {
   if (map.channels != 3) {
     fail("{}: expected a 3-channel (RGB) lat-long env map, found {} channel(s)", name,

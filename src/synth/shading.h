@@ -32,6 +32,14 @@ double lobe_threshold(double exponent);
 Image shade_directional(const SurfaceBuffer& surface, const math::Vec3& wi, const Rgb& irradiance,
                         const Rgb& background);
 
+/// Radiance image of `surface` (of `scene`, for the pixels' world positions) lit by an
+/// isotropic point light at world `position` whose irradiance at distance `reference_distance`
+/// (on a surface facing it) is `irradiance`: at a surface point x the light comes from
+/// (position - x) / r with irradiance irradiance (reference_distance / r)^2, r = |position - x|
+/// (near lights, math/near_light.h; r is clamped at 1e-6 reference_distance).
+Image shade_point(const Scene& scene, const SurfaceBuffer& surface, const math::Vec3& position,
+                  double reference_distance, const Rgb& irradiance, const Rgb& background);
+
 /// Throws UserError starting with `name` unless `map` is a 3-channel image of at least 2x1
 /// pixels whose values are all finite and non-negative (naming the first bad pixel).
 void check_envmap(const Image& map, const std::string& name);

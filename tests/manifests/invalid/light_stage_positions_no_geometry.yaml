@@ -1,0 +1,5 @@
+# yaml-language-server: $schema=../../../schemas/capture.schema.json
+capture: x
+light_stage:
+  positions: ../valid/data/positions2.txt
+  images: [../../../captures/sample/images/lamp_0.png, ../../../captures/sample/images/lamp_1.png]
