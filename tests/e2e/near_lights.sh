@@ -5,7 +5,7 @@
 # positions + geometry) and, from the same images, with the lights treated as distant
 # (directions from the reference point, no falloff). Near handling must be within its
 # tolerance and clearly better, for the Voronoi path (integrate) and a fitted basis
-# (fit_lambertian). Then basis: {kind: auto} on it: every candidate's cross-validation error
+# (fit_rbf; fit_lambertian is printed). Then basis: {kind: auto} on it: every candidate's cross-validation error
 # is in basis_choice.json, metrics.json and run.json (issue 18 item 3).
 set -euo pipefail
 src="${RELIGHT_SOURCE_DIR:?}"
@@ -56,7 +56,7 @@ run() {  # capture out kind
     --set outputs.video=no --set outputs.png=false --no-report > "$2.log" 2>&1 ||
     { cat "$2.log"; fail "run $1 $3"; }
 }
-for kind in voronoi lambertian; do
+for kind in voronoi rbf lambertian; do
   run "$tmp/near" "$tmp/out_near_$kind" "$kind"
   run "$tmp/far" "$tmp/out_far_$kind" "$kind"
 done
@@ -65,11 +65,16 @@ import json, sys
 t = sys.argv[1]
 def err(side, kind):
     return json.load(open(f"{t}/out_{side}_{kind}/metrics.json"))["summary"]["mean_relative_rmse"]
-for kind, tol in (("voronoi", 0.08), ("lambertian", 0.08)):
+# Lambertian is printed, not held to the tolerance: with lights all around the disk, half its
+# samples are attached shadows (README "Measured: synthetic light stages": 0.23-0.27 there).
+for kind, tol in (("voronoi", 0.03), ("rbf", 0.03), ("lambertian", None)):
     near, far = err("near", kind), err("far", kind)
     print(f"near lights, {kind}: mean relative RMSE against truth near {near:.4f}, as far {far:.4f}")
-    assert near < tol, (kind, near, tol)
-    assert far > 2.0 * near, (kind, near, far)
+    if tol is not None:
+        assert near < tol, (kind, near, tol)
+        assert far > 3.0 * near, (kind, near, far)
+    else:
+        assert near < far, (kind, near, far)
 PY
 
 # basis: auto records every candidate in basis_choice.json, metrics.json and run.json.

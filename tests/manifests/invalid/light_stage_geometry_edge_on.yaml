@@ -1,4 +1,5 @@
 # yaml-language-server: $schema=../../../schemas/capture.schema.json
+# semantic-only: the schema cannot say that the plane is not seen edge-on (normal z != 0)
 capture: x
 light_stage:
   positions: ../valid/data/positions2.txt
