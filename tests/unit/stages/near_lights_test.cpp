@@ -75,12 +75,13 @@ NearCapture make_capture(const std::vector<Vec3>& positions,
       for (int i = 0; i < kSize; ++i) {
         const Vec3 x = pixel_position(i, j);
         const Vec3 d{L.x - x.x, L.y - x.y, L.z - x.z};
-        const double r = std::sqrt(d.x * d.x + d.y * d.y + d.z * d.z);
+        // A pixel exactly at a light sees it from nowhere: 0 (the capture stays finite).
+        const double r = std::max(std::sqrt(d.x * d.x + d.y * d.y + d.z * d.z), 1e-9);
         const double cos_n = d.z / r;
         for (int c = 0; c < 3; ++c)
           planar[c * p + static_cast<std::size_t>(j) * kSize + i] = static_cast<float>(
               albedo(i, j, c) / kPi * std::max(0.0, cos_n) * intensity[static_cast<std::size_t>(l)][c] *
-              (r_ref * r_ref) / (r * r));
+              (r_ref * r_ref) / std::max(r * r, 1e-6));
       }
     cap.stack.set_planar(l, planar.data());
   }
@@ -191,7 +192,7 @@ TEST_CASE("near lights: a Lambertian plane under point lights at 2x its size, ag
   const double voronoi_far = relative_rmse(voronoi_relit(cap.far, cap.stack, env), e);
   std::printf("near lights, voronoi: relative RMSE near %.4f, as far %.4f\n", voronoi_near,
               voronoi_far);
-  CHECK(voronoi_near < 0.06);
+  CHECK(voronoi_near < 0.01);
   CHECK(voronoi_far > 3.0 * voronoi_near);
 
   // The fits, on the lights in front of the plane (a light stage for a flat object).
@@ -215,7 +216,7 @@ TEST_CASE("near lights: a Lambertian plane under point lights at 2x its size, ag
   std::printf("near lights, lambertian fit (%zu front lights): relative RMSE near %.4f, as far "
               "%.4f\n",
               front.size(), lam_near, lam_far);
-  CHECK(lam_near < 0.02);
+  CHECK(lam_near < 0.005);
   CHECK(lam_far > 3.0 * lam_near);
 
   // PTM (fit_linear_basis).
@@ -234,7 +235,7 @@ TEST_CASE("near lights: a Lambertian plane under point lights at 2x its size, ag
       fitted_relit(stages::fit_linear_basis(fv, fcap.far, ptm, 1e-3, "ptm"), 6, env, ptm_value), e);
   std::printf("near lights, ptm fit (%zu front lights): relative RMSE near %.4f, as far %.4f\n",
               front.size(), ptm_near, ptm_far);
-  CHECK(ptm_near < 0.1);
+  CHECK(ptm_near < 0.05);
   CHECK(ptm_far > 2.0 * ptm_near);
 }
 
@@ -253,6 +254,7 @@ TEST_CASE("near lights: extremes stay finite in integrate, relight and every fit
     }
     CAPTURE(pass);
     const NearCapture cap = make_capture(positions, intensity);
+    REQUIRE(all_finite(cap.stack));
     const Image env = ls_test::smooth_env(32, 16);
     for (float x : voronoi_relit(cap.near, cap.stack, env)) REQUIRE(std::isfinite(x));
     const artifacts::StackView v = cap.stack.view();
@@ -288,7 +290,7 @@ TEST_CASE("near lights: directions.json keeps positions and geometry; far sets u
   CHECK(back.near->positions[1].y == 2.0);
   CHECK(back.near->geometry.view_width == 1.5);
   CHECK(back.near->geometry.centre_x == doctest::Approx(0.1));
-  CHECK(back.near->reference_distances[0] == doctest::Approx(2.8));
+  CHECK(back.near->reference_distances[0] == doctest::Approx(std::sqrt(0.01 + 2.8 * 2.8)));
 }
 
 TEST_CASE("near lights: the positions file and geometry, with errors naming the file and line") {
