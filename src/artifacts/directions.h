@@ -12,6 +12,12 @@
 /// keep their place (the stack still holds their pictures) but own no Voronoi cell, so their
 /// weight is 0. Absent when none is skipped.
 ///
+/// Near lights (a light stage given by `positions`, math/near_light.h) add
+///   "near": {"positions": [[x, y, z], ...], "geometry": {"view_width": w, "centre": [cx, cy],
+///            "plane": {"point": [x, y, z], "normal": [x, y, z]}}}
+/// (world units); "directions" then hold the reference directions (from the surface point at
+/// the image centre) and "intensities" the irradiance there. Far-light sets have no "near".
+///
 /// light.json, one condition's light (written by `highlight_direction`, read by
 /// `collect_directions`): a JSON object with at least "condition" (the condition id),
 /// "direction" ([x, y, z], unit, object toward the light, as above) and "confidence" (in
@@ -21,9 +27,11 @@
 #include <array>
 #include <filesystem>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 #include <vector>
 
+#include "math/near_light.h"
 #include "math/vec.h"
 
 namespace relight::artifacts {
@@ -33,9 +41,14 @@ namespace relight::artifacts {
 struct LightSet {
   std::vector<math::Vec3> directions;
   std::vector<std::array<double, 3>> intensities;
+<<<<<<< HEAD
   /// Per light: true when its picture is skipped (see above); empty when none is.
   std::vector<bool> skipped;
   bool is_skipped(std::size_t i) const { return i < skipped.size() && skipped[i]; }
+=======
+  /// Near lights: positions and geometry (reference_* filled); empty for distant lights.
+  std::optional<math::NearLights> near;
+>>>>>>> near
 };
 
 /// JSON form {"directions": [[x,y,z],...], "intensities": [[r,g,b],...]}.
