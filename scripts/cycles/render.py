@@ -1,7 +1,7 @@
 """Renders a reference scene with Blender Cycles (the project's independent truth).
 
     blender -b --factory-startup --python scripts/cycles/render.py -- --scene S.yaml --out DIR
-        [--samples N] [--truth-samples N] [--size WxH]
+        [--samples N] [--truth-samples N] [--size WxH] [--truth-only | --capture-only]
 
 The scene description (YAML or JSON) has `kind:` mapping | light_stage | free_form | office
 (see scripts/cycles/README.md and the scene_*.py module of each kind). Every kind but mapping
@@ -35,6 +35,8 @@ def main(argv):
     ap.add_argument("--size")
     ap.add_argument("--truth-only", action="store_true",
                     help="re-render only DIR/truth (the capture in DIR is kept)")
+    ap.add_argument("--capture-only", action="store_true",
+                    help="render only the capture (no DIR/truth/cycles_truth.json frames)")
     a = ap.parse_args(argv)
     desc = load_description(a.scene)
     desc["_dir"] = os.path.dirname(os.path.abspath(a.scene))
@@ -65,7 +67,7 @@ def main(argv):
         desc.setdefault("truth", {}).setdefault("linear_scale", old["linear_scale"])
     else:
         m.render(desc, os.path.abspath(a.out))
-    if kind != "mapping" and desc.get("truth"):
+    if kind != "mapping" and desc.get("truth") and not a.capture_only:
         import truth
         truth.render(desc, os.path.abspath(a.out))
     print("cycles: %s scene rendered into %s in %.1f s" % (kind, a.out, time.time() - t0))

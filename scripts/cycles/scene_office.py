@@ -1,7 +1,8 @@
 """kind: office. The office room (office_room.py) with the object, a white wall card and, for
 the probe pictures, a chrome ball at the object's place. Per condition: the object picture as
 3 sRGB 8-bit brackets 2 stops apart around a Program-mode exposure, the ball picture as 5
-sRGB 16-bit brackets 2 stops apart, both with shot and read noise (sensor value s = L t at
+sRGB 16-bit brackets 2 stops apart (and shorter ones until no pixel clips, as a careful user
+brackets a probe: probe_stops), both with shot and read noise (sensor value s = L t at
 ISO 100, f/8; s = 1 is full scale). Masks are boxes on the unwrapped probe around each
 condition's light, as a user draws them (low_freq: 12 deg beyond the light, high_freq: 4 deg);
 the dark room gets the residual. The noise-free renders go to DIR/truth/radiance/ and
@@ -46,6 +47,18 @@ def metered(rgba, target=0.18):
     n = len(rgba) // 4
     mean = sum(rgba[4 * q] + rgba[4 * q + 1] + rgba[4 * q + 2] for q in range(n)) / (3.0 * n)
     return int(round(math.log2(target / max(mean, 1e-9))))
+
+
+def probe_stops(rgba, kb, full=0.9):
+    """log2 shutters of the ball's brackets: 5 brackets 2 stops apart around the metered kb,
+    and, as a careful user brackets a light probe, shorter ones 2 stops apart until the
+    brightest pixel is below `full` of full scale (a small lamp seen in the ball clips ~4
+    stops above the metered exposure; its light would be lost in every bracket)."""
+    peak = max(max(rgba[4 * q], rgba[4 * q + 1], rgba[4 * q + 2]) for q in range(len(rgba) // 4))
+    ks = [kb - 4, kb - 2, kb, kb + 2, kb + 4]
+    while peak * 2.0 ** ks[0] > full:
+        ks.insert(0, ks[0] - 2)
+    return ks
 
 
 def write_brackets(rgba, w, h, ks, prefix, out, bits, rng, noise):
@@ -148,7 +161,7 @@ def render(desc, out):
         k = metered(img)
         obj_b = write_brackets(img, w, h, [k - 2, k, k + 2], "images/" + cid, out, 8, rng, noise)
         kb = metered(bimg, 0.05)
-        ball_b = write_brackets(bimg, probe, probe, [kb - 4, kb - 2, kb, kb + 2, kb + 4],
+        ball_b = write_brackets(bimg, probe, probe, probe_stops(bimg, kb),
                                 "probes/" + cid, out, 16, rng, noise)
         if role == "reference":
             truth["linear_scale"] = 2.0 ** (k - 2)
@@ -199,8 +212,8 @@ def render(desc, out):
         json.dump(truth, f, indent=1)
     desc.setdefault("truth", {}).setdefault("linear_scale", truth["linear_scale"])
     y = ("# Office-room capture rendered by Blender Cycles (scripts/cycles/render.py, kind office):\n"
-         "# %d conditions, object %dx%d (3 sRGB 8-bit brackets), chrome ball %d px (5 sRGB 16-bit\n"
-         "# brackets), %d samples per pixel, noise %s.\n"
+         "# %d conditions, object %dx%d (3 sRGB 8-bit brackets), chrome ball %d px (5+ sRGB 16-bit\n"
+         "# brackets, down to no clipping), %d samples per pixel, noise %s.\n"
          % (len(office_room.CONDITIONS), w, h, probe, samples, "on" if noise else "off"))
     y += "capture: cycles_office\ncamera:\n  response: srgb\nobject_mask: masks/object.png\n"
     y += "colour_patches:\n  - {name: white_card, rect: [%d, %d, %d, %d]}\n" % (

@@ -110,6 +110,7 @@ struct Row {
   std::string mode, method, label, env;
   cycles::Score s;
   double limit = NAN;
+  double limit_brightness = NAN;  ///< the limit's own <p, t> / <t, t>
   std::string error;
 };
 
@@ -152,7 +153,8 @@ std::vector<Image> basis_images(const std::string& mode, const fs::path& dir) {
 
 /// Runs method `m` on the rendered scene `dir` and scores every env map.
 std::vector<Row> run_method(const BenchArgs& args, const AccuracyOptions& o, const fs::path& dir,
-                            const cycles::Truth& truth, const std::vector<double>& limits, const Method& m,
+                            const cycles::Truth& truth, const std::vector<cycles::Score>& limits,
+                            const Method& m,
                             const fs::path& work, std::FILE* log) {
   std::string envs, rots;
   for (const auto& e : truth.envs)
@@ -188,7 +190,8 @@ std::vector<Row> run_method(const BenchArgs& args, const AccuracyOptions& o, con
   std::vector<Row> rows;
   std::set<std::string> used;
   for (std::size_t k = 0; k < truth.envs.size(); ++k) {
-    Row r{mode, m.name, m.label, truth.envs[k].name, {}, limits[k], run_error};
+    Row r{mode, m.name, m.label, truth.envs[k].name, {}, limits[k].absolute, limits[k].brightness,
+          run_error};
     const std::string e = plan::env_name(truth.envs[k].file, used);
     std::vector<Image> frames;
     for (std::size_t f = 0; f < truth.rotations_deg.size(); ++f) {
@@ -277,9 +280,9 @@ int run_accuracy(const BenchArgs& args, const AccuracyOptions& o) {
     const fs::path dir = rendered.empty() ? cycles::rendered_scene(r, scene) : fs::path(rendered);
     const cycles::Truth truth = cycles::read_truth(dir);
     const std::vector<Image> basis = basis_images(mode, dir);
-    std::vector<double> limits;
+    std::vector<cycles::Score> limits;
     for (std::size_t k = 0; k < truth.envs.size(); ++k)
-      limits.push_back(cycles::basis_limit(basis, truth, k));
+      limits.push_back(cycles::basis_limit_score(basis, truth, k));
     json jm = {{"scene", scene.string()}, {"rendered", dir.string()},
                {"truth_samples", truth.samples}, {"truth_noise", truth.noise},
                {"basis_images", basis.size()}, {"rows", json::array()}};
@@ -293,6 +296,9 @@ int run_accuracy(const BenchArgs& args, const AccuracyOptions& o) {
         jm["rows"].push_back({{"method", row.method}, {"env", row.env},
                               {"absolute", row.s.absolute}, {"scaled", row.s.scaled},
                               {"brightness", row.s.brightness}, {"limit", row.limit},
+                              {"best_scale", row.s.best_scale}, {"mean_ratio", row.s.mean_ratio},
+                              {"limit_brightness", row.limit_brightness},
+                              {"scaled_ratio", row.s.scaled / row.limit},
                               {"error", row.error}});
       }
       if (mode == "free_form")
@@ -304,19 +310,24 @@ int run_accuracy(const BenchArgs& args, const AccuracyOptions& o) {
   }
   std::fclose(log);
   std::printf("| mode | method | env map | rel. RMSE | after best scale | brightness | "
-              "basis limit | ratio to limit |\n|---|---|---|---|---|---|---|---|\n");
-  std::string csv = "mode,method,env,absolute,scaled,brightness,limit,error\n";
+              "mean ratio | basis limit | limit brightness | ratio to limit | scaled ratio |\n"
+              "|---|---|---|---|---|---|---|---|---|---|---|\n");
+  std::string csv =
+      "mode,method,env,absolute,scaled,brightness,limit,mean_ratio,limit_brightness,error\n";
   for (const Row& w : rows) {
-    std::printf("| %s | %s | %s | %s | %s | %s | %s | %s |%s\n", w.mode.c_str(), w.label.c_str(),
-                w.env.c_str(), num(w.s.absolute).c_str(), num(w.s.scaled).c_str(),
-                num(w.s.brightness).c_str(), num(w.limit).c_str(),
-                num(w.s.absolute / w.limit).c_str(),
+    std::printf("| %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s |%s\n", w.mode.c_str(),
+                w.label.c_str(), w.env.c_str(), num(w.s.absolute).c_str(),
+                num(w.s.scaled).c_str(), num(w.s.brightness).c_str(),
+                num(w.s.mean_ratio).c_str(), num(w.limit).c_str(),
+                num(w.limit_brightness).c_str(), num(w.s.absolute / w.limit).c_str(),
+                num(w.s.scaled / w.limit).c_str(),
                 w.error.empty() ? "" : (" failed: " + w.error).c_str());
     std::string err = w.error;
     std::replace(err.begin(), err.end(), ',', ';');
     std::replace(err.begin(), err.end(), '\n', ' ');
-    csv += fmt::format("{},{},{},{},{},{},{},{}\n", w.mode, w.method, w.env, w.s.absolute,
-                       w.s.scaled, w.s.brightness, w.limit, err);
+    csv += fmt::format("{},{},{},{},{},{},{},{},{},{}\n", w.mode, w.method, w.env, w.s.absolute,
+                       w.s.scaled, w.s.brightness, w.limit, w.s.mean_ratio, w.limit_brightness,
+                       err);
   }
   for (const auto& [mode, jm] : out["modes"].items())
     if (jm.contains("directions") && !jm["directions"].empty())

@@ -109,7 +109,7 @@ Score score(const std::vector<Image>& frames, const Truth& truth, std::size_t en
     fail("bench accuracy: {} frames for {} rotations of {}", frames.size(), et.frames.size(),
          et.name);
   const std::vector<std::size_t> px = object_pixels(truth.mask);
-  double ft = 0.0, ff = 0.0, tt = 0.0;
+  double ft = 0.0, ff = 0.0, tt = 0.0, fs = 0.0, ts = 0.0;
   for (std::size_t k = 0; k < frames.size(); ++k) {
     check_size(frames[k], truth.mask, "a relit frame of " + et.name);
     for (std::size_t p : px)
@@ -119,11 +119,15 @@ Score score(const std::vector<Image>& frames, const Truth& truth, std::size_t en
         ft += f * t;
         ff += f * f;
         tt += t * t;
+        fs += f;
+        ts += t;
       }
   }
   const double s = ff > 0.0 ? ft / ff : 0.0;
   Score sc;
   sc.brightness = tt > 0.0 ? ft / tt : NAN;
+  sc.best_scale = s;
+  sc.mean_ratio = ts != 0.0 ? fs / ts : NAN;
   // Pooled over the frames: ||f - t||^2 = ff - 2 ft + tt, and with f scaled by s.
   sc.absolute = std::sqrt(std::max(0.0, ff - 2.0 * ft + tt) / tt);
   sc.scaled = std::sqrt(std::max(0.0, s * s * ff - 2.0 * s * ft + tt) / tt);
@@ -131,6 +135,10 @@ Score score(const std::vector<Image>& frames, const Truth& truth, std::size_t en
 }
 
 double basis_limit(const std::vector<Image>& basis, const Truth& truth, std::size_t env) {
+  return basis_limit_score(basis, truth, env).absolute;
+}
+
+Score basis_limit_score(const std::vector<Image>& basis, const Truth& truth, std::size_t env) {
   const EnvTruth& et = truth.envs.at(env);
   const std::vector<std::size_t> px = object_pixels(truth.mask);
   const int n = static_cast<int>(basis.size());
@@ -147,7 +155,8 @@ double basis_limit(const std::vector<Image>& basis, const Truth& truth, std::siz
         for (std::size_t p : px) s += value(basis[a], p, c) * value(basis[b], p, c);
         g[c][a * un + b] = g[c][b * un + a] = s;
       }
-  double err_sum = 0.0, tt_sum = 0.0;
+  double err_sum = 0.0, tt_sum = 0.0, pt_sum = 0.0, ps_sum = 0.0, ts_sum = 0.0;
+  std::vector<double> col_sum(un, 0.0);  // per channel, below
   for (const Image& t : et.frames) {
     double err = 0.0, tt = 0.0;
     for (int c = 0; c < 3; ++c) {
@@ -157,9 +166,17 @@ double basis_limit(const std::vector<Image>& basis, const Truth& truth, std::siz
         for (std::size_t p : px) h[a] += value(basis[a], p, c) * value(t, p, c);
       for (std::size_t p : px) ttc += value(t, p, c) * value(t, p, c);
       const math::NnlsResult r = math::nnls_normal(g[c], h, n, 0.0, 50 * n);
+      for (int a = 0; a < n; ++a) {
+        double s = 0.0;
+        for (std::size_t p : px) s += value(basis[a], p, c);
+        col_sum[static_cast<std::size_t>(a)] = s;
+      }
+      for (std::size_t p : px) ts_sum += value(t, p, c);
       // ||A x - t||^2 = x^T G x - 2 h^T x + t^T t.
       double e = ttc;
       for (std::size_t a = 0; a < un; ++a) {
+        pt_sum += h[a] * r.x[a];
+        ps_sum += col_sum[a] * r.x[a];
         e -= 2.0 * h[a] * r.x[a];
         for (std::size_t b = 0; b < un; ++b) e += r.x[a] * g[c][a * un + b] * r.x[b];
       }
@@ -169,7 +186,12 @@ double basis_limit(const std::vector<Image>& basis, const Truth& truth, std::siz
     err_sum += err;
     tt_sum += tt;
   }
-  return std::sqrt(err_sum / tt_sum);
+  Score sc;
+  sc.absolute = sc.scaled = std::sqrt(err_sum / tt_sum);
+  sc.brightness = tt_sum > 0.0 ? pt_sum / tt_sum : NAN;
+  sc.best_scale = 1.0;
+  sc.mean_ratio = ts_sum != 0.0 ? ps_sum / ts_sum : NAN;
+  return sc;
 }
 
 }  // namespace relight::bench::cycles

@@ -49,13 +49,19 @@ struct Score {
   double absolute = 0.0;    ///< relative RMSE ||f - t|| / ||t||
   double scaled = 0.0;      ///< the same after the best global scale of f (one per env map)
   double brightness = 0.0;  ///< <f, t> / <t, t> over every frame: 1 is the right brightness
+  double best_scale = 0.0;  ///< <f, t> / <f, f>: the global scale `scaled` applies to f
+  double mean_ratio = 0.0;  ///< sum f / sum t over every frame and channel (exposure)
 };
 Score score(const std::vector<Image>& frames, const Truth& truth, std::size_t env);
 
-/// The basis's limit: per frame, the relative RMSE of the best non-negative combination of
-/// `basis` (same size as the truth) fitted to the truth frame inside the mask (NNLS per colour
-/// channel, as the pipeline's weights are per image and channel), pooled over the env map's
-/// frames as Score is.
+/// The basis's limit: per frame, the best non-negative combination p of `basis` (same size as
+/// the truth) fitted to the truth frame t inside the mask (NNLS per colour channel, as the
+/// pipeline's weights are per image and channel), pooled over the env map's frames as Score
+/// is: absolute = scaled = ||p - t|| / ||t||, brightness = <p, t> / <t, t> (= 1 - absolute^2,
+/// as the fit is a projection: the best the basis can do is that much darker than the truth
+/// by this measure).
+Score basis_limit_score(const std::vector<Image>& basis, const Truth& truth, std::size_t env);
+/// basis_limit_score(...).absolute.
 double basis_limit(const std::vector<Image>& basis, const Truth& truth, std::size_t env);
 
 }  // namespace relight::bench::cycles

@@ -66,3 +66,22 @@ TEST_CASE("bench accuracy: the basis limit is 0 when the truth is a non-negative
   CHECK(lim > 1e-3);
   CHECK(lim <= bench::cycles::basis_limit({a}, tn, 0) + 1e-9);
 }
+
+TEST_CASE("bench accuracy: the best scale, the mean ratio, and the limit's own brightness") {
+  const Truth t = truth_of({ramp(1, 1)});
+  std::vector<Image> half = t.envs[0].frames;
+  for (Image& f : half)
+    for (float& v : f.data) v *= 0.5f;
+  const auto s = bench::cycles::score(half, t, 0);
+  CHECK(s.best_scale == doctest::Approx(2.0));
+  CHECK(s.mean_ratio == doctest::Approx(0.5));
+  CHECK(s.brightness == doctest::Approx(0.5));
+  // A basis that cannot reach the truth: its NNLS fit is a projection, so <p, t> = <p, p> and
+  // its brightness is 1 - limit^2 (< 1: the best fit is darker than the truth by <f, t>).
+  const Image a = ramp(1, 0);
+  const auto lim = bench::cycles::basis_limit_score({a}, t, 0);
+  CHECK(lim.absolute > 0.1);
+  CHECK(lim.brightness == doctest::Approx(1.0 - lim.absolute * lim.absolute).epsilon(1e-6));
+  CHECK(lim.brightness < 0.99);
+  CHECK(lim.absolute == doctest::Approx(bench::cycles::basis_limit({a}, t, 0)));
+}
