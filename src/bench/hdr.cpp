@@ -52,8 +52,9 @@ struct HdrBenchOptions {
   int speed_width = 3000, speed_height = 2000, speed_brackets = 4;
   int repeats = 3;
   double noise = 1.0;  // scale of the shot and read noise
+  double noise_power = stages::HdrMergeOptions{}.noise_power;  // our merge weights' noise power
   std::string data, work, only;
-  bool pfstools = true, speed = true, accuracy = true, slow_peers = false;
+  bool pfstools = true, speed = true, accuracy = true, slow_peers = false, detail = false;
 };
 
 // The synthetic cameras: code in [0, 1] from linear exposure X in [0, 1] (clipped above).
@@ -155,9 +156,40 @@ std::vector<char> recoverable(const std::vector<Image>& images) {
   return use;
 }
 
+// The truth's inverse response at the 256 codes, as our table and as OpenCV's linear values.
+math::CameraResponse true_response(Camera cam, std::vector<std::vector<double>>* linear) {
+  math::CameraResponse known;
+  known.curve = math::ResponseCurve::table;
+  if (linear) linear->assign(3, std::vector<double>(256));
+  for (int c = 0; c < 3; ++c)
+    for (int z = 0; z < 256; ++z) {
+      const double x = camera_inverse(cam, z / 255.0, c);
+      if (linear) (*linear)[static_cast<std::size_t>(c)][static_cast<std::size_t>(z)] = x;
+      known.log_table[static_cast<std::size_t>(c)].push_back(std::log(x));
+    }
+  return known;
+}
+
+// Pixels of `use` whose brightest unclipped green code (over the brackets) lies in [lo, hi).
+std::vector<char> band(const std::vector<Image>& images, const std::vector<char>& use, int lo,
+                       int hi) {
+  std::vector<char> out(use.size(), 0);
+  for (std::size_t p = 0; p < use.size(); ++p) {
+    if (!use[p]) continue;
+    int best = -1;
+    for (const auto& b : images) {
+      const int z = static_cast<int>(std::lround(b.data[p * 3 + 1] * 255.0f));
+      if (z < 245) best = std::max(best, z);
+    }
+    out[p] = best >= lo && best < hi;
+  }
+  return out;
+}
+
 Result ours(const std::vector<Image>& images, const std::vector<double>& times,
             const math::CameraResponse* known, int repeats,
-            const std::optional<std::array<float, 3>>& invalid = std::nullopt) {
+            const std::optional<std::array<float, 3>>& invalid = std::nullopt,
+            double noise_power = stages::HdrMergeOptions{}.noise_power) {
   Result r{known ? "ours merge, same response" : "ours calibrate+merge", {}, 0, true, ""};
   std::vector<stages::HdrBracket> br;
   math::BracketSet set;
@@ -171,6 +203,7 @@ Result ours(const std::vector<Image>& images, const std::vector<double>& times,
     const auto t0 = Clock::now();
     stages::HdrMergeOptions opt;
     opt.invalid_colour = invalid;
+    opt.noise_power = noise_power;
     if (known) {
       opt.response = *known;
     } else {
@@ -209,14 +242,14 @@ void accuracy_part(const HdrBenchOptions& o) {
       "accuracy: %dx%d, %d brackets, shot + read noise x%.2g, 8-bit; median / p95 error vs "
       "truth in stops over the pixels some bracket exposes well\n",
       w, h, o.brackets, o.noise);
-  std::printf("  %-48s %5s  %-15s %-15s %-15s %-15s %s\n", "camera", "stops", "ours", "OpenCV Deb.",
-              "OpenCV Rob.", "pfstools", "our solver");
+  std::printf("  %-48s %5s  %-15s %-15s %-15s %-15s %-15s %s\n", "camera", "stops", "ours",
+              "OpenCV Deb.", "OpenCV Rob.", "pfstools", "ours, true resp", "our solver");
   for (Camera cam : {Camera::gamma22, Camera::film, Camera::toe_shoulder})
     for (double stops : {1.0, 2.0}) {
       const std::vector<double> times = exposure_times(o.brackets, stops);
       const std::vector<Image> images = render_brackets(truth, times, cam, o.noise);
       const std::vector<char> use = recoverable(images);
-      const Result a = ours(images, times, nullptr, 1);
+      const Result a = ours(images, times, nullptr, 1, std::nullopt, o.noise_power);
       const Result b = hdr::opencv_debevec(images, times, nullptr, 1);
       const Result c = hdr::opencv_robertson(images, times, 1);
       Result d{"pfstools", {}, 0, false, ""};
@@ -227,9 +260,27 @@ void accuracy_part(const HdrBenchOptions& o) {
       auto err = [&](const Result& r) {
         return r.ok ? hdr::log_error(r.radiance, truth, use) : LogError{};
       };
-      std::printf("  %-48s %5.0f  %-15s %-15s %-15s %-15s %s\n", camera_name(cam), stops,
+      const math::CameraResponse known = true_response(cam, nullptr);
+      const Result t = ours(images, times, &known, 1, std::nullopt, o.noise_power);
+      std::printf("  %-48s %5.0f  %-15s %-15s %-15s %-15s %-15s %s\n", camera_name(cam), stops,
                   cell(a, err(a)).c_str(), cell(b, err(b)).c_str(), cell(c, err(c)).c_str(),
-                  cell(d, err(d)).c_str(), a.note.c_str());
+                  cell(d, err(d)).c_str(), cell(t, err(t)).c_str(), a.note.c_str());
+      if (o.detail) {
+        // Where the errors are: by the pixel's brightest unclipped green code.
+        const int edges[] = {0, 32, 64, 128, 192, 245};
+        for (int i = 0; i + 1 < 6; ++i) {
+          const std::vector<char> u = band(images, use, edges[i], edges[i + 1]);
+          const auto n = std::count(u.begin(), u.end(), 1);
+          auto e = [&](const Result& r) {
+            return r.ok ? cell(r, hdr::log_error(r.radiance, truth, u)) : std::string("-");
+          };
+          std::printf("    best code %3d..%3d (%5.1f%%)%20s %-15s %-15s %-15s %-15s %-15s\n",
+                      edges[i], edges[i + 1] - 1,
+                      100.0 * static_cast<double>(n) / static_cast<double>(std::max<std::ptrdiff_t>(
+                                                           1, std::count(use.begin(), use.end(), 1))),
+                      "", e(a).c_str(), e(b).c_str(), e(c).c_str(), e(d).c_str(), e(t).c_str());
+        }
+      }
     }
 }
 
@@ -250,16 +301,8 @@ void speed_part(const HdrBenchOptions& o) {
   const std::vector<double> times = exposure_times(o.speed_brackets, 2.0);
   const std::vector<Image> images = render_brackets(truth, times, cam, o.noise);
   // The same response for both merges: the truth's inverse at the 256 codes.
-  math::CameraResponse known;
-  known.curve = math::ResponseCurve::table;
-  std::vector<std::vector<double>> known_linear(3, std::vector<double>(256));
-  for (int c = 0; c < 3; ++c)
-    for (int z = 0; z < 256; ++z) {
-      known_linear[static_cast<std::size_t>(c)][static_cast<std::size_t>(z)] =
-          camera_inverse(cam, z / 255.0, c);
-      known.log_table[static_cast<std::size_t>(c)].push_back(
-          std::log(known_linear[static_cast<std::size_t>(c)][static_cast<std::size_t>(z)]));
-    }
+  std::vector<std::vector<double>> known_linear;
+  const math::CameraResponse known = true_response(cam, &known_linear);
   const double output_mb = static_cast<double>(truth.pixel_count()) * 5 * 4 / 1e6;
   std::printf(
       "\nspeed: %dx%d (%.1f MP), %d brackets 2 stops apart, %s; best of %d; the merge's "
@@ -358,6 +401,9 @@ int hdr_bench(const BenchArgs& args) {
       ->check(CLI::Range(2, 16));
   app.add_option("--repeats", o.repeats, "timing repeats (best of)")->check(CLI::Range(1, 100));
   app.add_option("--noise", o.noise, "scale of the camera noise")->check(CLI::Range(0.0, 50.0));
+  app.add_option("--noise-power", o.noise_power,
+                 "accuracy: our merge weights' noise power (0: the hat weight alone)")
+      ->check(CLI::Range(0.0, 8.0));
   app.add_option("--data", o.data, "folder of the Memorial Church brackets");
   app.add_option("--work", o.work, "scratch folder for pfstools files");
   app.add_option("--only", o.only,
@@ -368,6 +414,8 @@ int hdr_bench(const BenchArgs& args) {
   app.add_flag("--slow-peers", o.slow_peers,
                "time OpenCV's Robertson pair and pfstools on the large scene too");
   app.add_flag("!--no-accuracy", o.accuracy, "skip the accuracy scenes and Memorial");
+  app.add_flag("--detail", o.detail,
+               "accuracy errors by the pixel's brightest unclipped code (where the tail is)");
   if (const int rc = parse_bench_args(app, args); rc >= 0) return rc;
   if (!o.only.empty()) {
     speed_part(o);

@@ -123,6 +123,8 @@ void write_dng(const std::filesystem::path& path, const Image& linear, const Dng
          o.white);
   for (double n : o.as_shot_neutral)
     if (!(n > 0.0 && n <= 1.0)) fail("{}: as-shot neutral values must be in (0, 1], got {}", name, n);
+  for (double n : o.daylight_neutral)
+    if (!(n > 0.0 && n <= 1.0)) fail("{}: daylight neutral values must be in (0, 1], got {}", name, n);
   detail::check_finite(name, linear, "refusing to write");
   std::string pixels;
   pixels.reserve(linear.pixel_count() * 2);
@@ -164,7 +166,9 @@ void write_dng(const std::filesystem::path& path, const Image& linear, const Dng
   e[50708] = ascii("relight synthetic DNG");
   e[50714] = longs({static_cast<std::uint32_t>(o.black)});
   e[50717] = longs({static_cast<std::uint32_t>(o.white)});
-  e[50721] = rationals(kXyzToSrgb, true, 1e6);
+  std::vector<double> matrix = kXyzToSrgb;
+  for (std::size_t i = 0; i < matrix.size(); ++i) matrix[i] *= o.daylight_neutral[i / 3];
+  e[50721] = rationals(matrix, true, 1e6);
   e[50728] = rationals({o.as_shot_neutral[0], o.as_shot_neutral[1], o.as_shot_neutral[2]}, false);
   e[50778] = shorts({21});  // D65
   write_file_atomic(path, tiff_file(e, x, pixels));

@@ -19,6 +19,10 @@ struct DngOptions {
   /// The camera's response to white (R, G, B; green 1): raw = linear * neutral, so a reader
   /// that applies the as-shot white balance (multipliers 1 / neutral) gets `linear` back.
   std::array<double, 3> as_shot_neutral{0.5, 1.0, 0.8};
+  /// The camera's response to daylight (D65) white (R, G, B; green 1): ColorMatrix1's rows
+  /// (XYZ -> linear sRGB) are scaled by it, so a reader's daylight multipliers are
+  /// 1 / daylight_neutral and its colour conversion stays sRGB.
+  std::array<double, 3> daylight_neutral{1.0, 1.0, 1.0};
   double shutter = 0;             ///< seconds (written when > 0)
   double aperture = 0;            ///< f-number (written when > 0)
   double iso = 0;                 ///< written when > 0

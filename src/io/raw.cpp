@@ -45,17 +45,24 @@ std::unique_ptr<LibRaw> open_raw(const std::filesystem::path& path) {
   return raw;
 }
 
-std::array<double, 3> as_shot_multipliers(const LibRaw& raw) {
-  const float* m = raw.imgdata.color.cam_mul;
+// R, G, B multipliers with green 1, or nullopt when any is not positive.
+std::optional<std::array<double, 3>> green_one(const float* m) {
   std::array<double, 3> out{m[0], m[1], m[2]};
-  if (!(out[0] > 0 && out[1] > 0 && out[2] > 0)) {
-    const float* d = raw.imgdata.color.pre_mul;  // daylight, from the colour matrix
-    out = {d[0], d[1], d[2]};
-  }
-  if (!(out[0] > 0 && out[1] > 0 && out[2] > 0)) return {1, 1, 1};
+  if (!(out[0] > 0 && out[1] > 0 && out[2] > 0) || !std::isfinite(out[0] + out[1] + out[2]))
+    return std::nullopt;
   const double g = out[1];
   for (double& v : out) v /= g;
   return out;
+}
+
+// Daylight: from the colour matrix (pre_mul); unit multipliers when the file has none.
+std::array<double, 3> daylight_multipliers(const LibRaw& raw) {
+  return green_one(raw.imgdata.color.pre_mul).value_or(std::array<double, 3>{1, 1, 1});
+}
+
+std::array<double, 3> as_shot_multipliers(const LibRaw& raw) {
+  if (auto m = green_one(raw.imgdata.color.cam_mul)) return *m;
+  return daylight_multipliers(raw);
 }
 
 }  // namespace
@@ -82,18 +89,29 @@ RawMetadata read_raw_metadata(const std::filesystem::path& path) {
   m.black = d.color.black;
   m.white = d.color.maximum;
   m.as_shot = as_shot_multipliers(*raw);
+  m.daylight = daylight_multipliers(*raw);
   return m;
+}
+
+std::array<double, 3> raw_white_balance(const RawMetadata& m, const RawOptions& options,
+                                        const std::string& what) {
+  if (!options.white_balance) return options.daylight ? m.daylight : m.as_shot;
+  std::array<double, 3> wb = *options.white_balance;
+  if (!(wb[0] > 0 && wb[1] > 0 && wb[2] > 0) || !std::isfinite(wb[0] + wb[1] + wb[2]))
+    fail("{}: white balance multipliers must be positive, found [{}, {}, {}]", what, wb[0],
+         wb[1], wb[2]);
+  const double g = wb[1];
+  for (double& v : wb) v /= g;
+  return wb;
 }
 
 Image read_raw(const std::filesystem::path& path, const RawOptions& options) {
   const std::string name = path.string();
   const auto raw = open_raw(path);
   detail::check_dimensions(name, raw->imgdata.sizes.width, raw->imgdata.sizes.height);
-  if (options.white_balance) {
-    const auto& wb = *options.white_balance;
-    if (!(wb[0] > 0 && wb[1] > 0 && wb[2] > 0) || !std::isfinite(wb[0] + wb[1] + wb[2]))
-      fail("{}: white balance multipliers must be positive, found [{}, {}, {}]", name, wb[0],
-           wb[1], wb[2]);
+  if (options.white_balance || options.daylight) {
+    const std::array<double, 3> wb =
+        options.white_balance ? raw_white_balance({}, options, name) : daylight_multipliers(*raw);
     auto& p = raw->imgdata.params;
     p.use_camera_wb = 0;
     for (int c = 0; c < 3; ++c) p.user_mul[c] = static_cast<float>(wb[static_cast<size_t>(c)]);

@@ -31,14 +31,23 @@ struct RawMetadata {
   std::string camera;                    ///< make and model
   double black = 0, white = 0;           ///< black and white levels (sensor units)
   std::array<double, 3> as_shot{1, 1, 1};  ///< as-shot white balance multipliers (R, G, B)
+  /// Daylight (D65) multipliers (R, G, B; green 1): LibRaw's, from the file's colour matrix.
+  std::array<double, 3> daylight{1, 1, 1};
 };
 
 /// White balance of read_raw.
 struct RawOptions {
   /// R, G, B multipliers (only their ratios count; the smallest becomes 1): nullopt = the
-  /// camera's as-shot multipliers.
+  /// camera's as-shot multipliers (or the daylight ones with `daylight`).
   std::optional<std::array<double, 3>> white_balance;
+  /// With no `white_balance`: the daylight multipliers (RawMetadata::daylight) instead.
+  bool daylight = false;
 };
+
+/// The multipliers (R, G, B, green 1) read_raw applies with `options` to a file whose metadata
+/// is `m`. Throws UserError naming `what` when given multipliers are not positive and finite.
+std::array<double, 3> raw_white_balance(const RawMetadata& m, const RawOptions& options,
+                                        const std::string& what);
 
 /// Reads the metadata of a RAW file. Throws UserError naming the file when LibRaw cannot open
 /// or parse it.

@@ -127,9 +127,12 @@ class CaptureDecoder {
     m_.camera.loc = r_.loc(n);
     if (!r_.mapping(n, "camera", "response and its parameters")) return;
     r_.keys(n, "camera",
-            {"response", "gamma", "smoothness", "solver", "fov_deg", "focal_mm", "sensor_mm"},
-            {"response"});
+            {"response", "gamma", "smoothness", "solver", "white_balance", "fov_deg", "focal_mm",
+             "sensor_mm"},
+            // RAW brackets imply `response: linear`, so a white balance may stand alone.
+            has(n, "white_balance") ? std::vector<std::string>{} : std::vector<std::string>{"response"});
     lens(n);
+    if (has(n, "white_balance")) white_balance(at(n, "white_balance"));
     if (has(n, "response")) {
       if (auto c = r_.choice(at(n, "response"), "camera.response",
                              {"linear", "gamma", "srgb", "calibrate"}))
@@ -165,6 +168,28 @@ class CaptureDecoder {
       r_.problem(at(n, "smoothness"), "camera.smoothness",
                  fmt::format("only allowed with response calibrate, found response {}",
                              response_name(resp)));
+  }
+
+  // as_shot | daylight | none | [r, g, b] (positive multipliers).
+  void white_balance(const YAML::Node& n) {
+    const std::string field = "camera.white_balance";
+    if (n.IsSequence()) {
+      if (!fixed_list(n, field, 3, "as_shot, daylight, none or multipliers [r, g, b]")) return;
+      std::array<double, 3> m{};
+      bool ok = true;
+      for (std::size_t i = 0; i < 3; ++i) {
+        auto v = r_.number(n[i], field_index(field, i), 0, 1e6, true);
+        ok = ok && v.has_value();
+        if (v) m[i] = v->value;
+      }
+      if (!ok) return;
+      m_.camera.white_balance = {"custom", r_.loc(n)};
+      m_.camera.white_balance_multipliers = m;
+      return;
+    }
+    static const char* const kModes[] = {"as_shot", "daylight", "none"};
+    if (auto c = r_.choice(n, field, {kModes[0], kModes[1], kModes[2]}))
+      m_.camera.white_balance = {kModes[c->value], c->loc};
   }
 
   void lens(const YAML::Node& n) {

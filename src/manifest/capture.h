@@ -48,6 +48,11 @@ struct Camera {
   /// Solver for Response::calibrate: auto (best held-out fit) | debevec_malik | robertson |
   /// mitsunaga_nayar.
   Located<std::string> solver{"auto", {}};
+  /// White balance of camera RAW brackets (io/raw.h): as_shot (the file's multipliers),
+  /// daylight (from its colour matrix), none (unit multipliers) or custom (the given R, G, B
+  /// multipliers, positive). Refused when no bracket is a RAW file.
+  Located<std::string> white_balance{"as_shot", {}};
+  std::optional<std::array<double, 3>> white_balance_multipliers;  ///< for custom
   Loc loc;                               ///< the `camera:` mapping
 };
 

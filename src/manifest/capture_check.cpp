@@ -467,7 +467,12 @@ void raw_response(Reader& r, CaptureManifest& m) {
     look(c.brackets);
     if (c.probe && c.probe->brackets.size() > 1) look(c.probe->brackets);
   }
-  if (raw == nullptr) return;
+  if (raw == nullptr) {
+    if (m.camera.white_balance.loc.known())
+      r.problem(m.camera.white_balance.loc, "camera.white_balance",
+                "only for camera RAW brackets (DNG, CR2, NEF, ...), found none");
+    return;
+  }
   if (coded != nullptr) {
     r.problem(coded->image.loc, "image",
               fmt::format("mixes camera RAW pictures ({}) with 8/16-bit ones ({}): RAW files are "

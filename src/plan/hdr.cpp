@@ -25,6 +25,11 @@ json hdr_params(const manifest::PipelineManifest* pipeline,
   p["smoothness"] = capture.camera.smoothness.value;
   if (capture.camera.response.value == manifest::Response::calibrate)
     p["solver"] = capture.camera.solver.value;
+  if (capture.camera.white_balance.loc.known()) {  // camera RAW brackets only (validated)
+    p["white_balance"] = capture.camera.white_balance.value;
+    if (const auto& m = capture.camera.white_balance_multipliers)
+      p["white_balance_multipliers"] = {(*m)[0], (*m)[1], (*m)[2]};
+  }
   json ex = json::array();
   for (double e : exposures) ex.push_back(e / reference);
   p["exposures"] = ex;

@@ -8,6 +8,7 @@
 #include "base/error.h"
 #include "base/files.h"
 #include "io/image_io.h"
+#include "io/raw.h"
 #include "math/deghost.h"
 #include "math/mtb.h"
 #include "math/response_calibrate.h"
@@ -107,6 +108,15 @@ constexpr ParamDecl kHdrMergeParams[] = {
      .type = ParamType::boolean,
      .default_json = "false",
      .doc = "Ghost removal (condition deghost): moving content from the reference exposure."},
+    {.name = "white_balance",
+     .type = ParamType::choice,
+     .default_json = R"("as_shot")",
+     .choices = "as_shot|daylight|none|custom",
+     .doc = "White balance of camera RAW brackets (camera.white_balance): the file's as-shot or "
+            "daylight multipliers, none (unit), or custom (white_balance_multipliers)."},
+    {.name = "white_balance_multipliers",
+     .type = ParamType::array,
+     .doc = "R, G, B multipliers of white_balance custom (positive; only ratios count)."},
     {.name = "deghost_threshold",
      .type = ParamType::number,
      .default_json = "0.5",
@@ -169,6 +179,29 @@ std::vector<std::array<int, 2>> align_brackets(std::span<const HdrBracket> brack
   return shifts;
 }
 
+// The white balance params as RAW read options (custom: positive R, G, B multipliers).
+io::RawOptions raw_options(ParamReader& p) {
+  io::RawOptions o;
+  const std::string wb = p.choice("white_balance");
+  const nlohmann::json& m = p.raw("white_balance_multipliers");
+  if (wb == "custom") {
+    if (!m.is_array() || m.size() != 3 || !m[0].is_number() || !m[1].is_number() ||
+        !m[2].is_number())
+      fail("hdr_merge: white_balance custom needs 'white_balance_multipliers': [r, g, b], found {}",
+           m.dump());
+    o.white_balance = std::array<double, 3>{m[0].get<double>(), m[1].get<double>(),
+                                            m[2].get<double>()};
+    for (double v : *o.white_balance)
+      if (!(v > 0.0) || !std::isfinite(v))
+        fail("hdr_merge: white_balance_multipliers must be positive, found {}", m.dump());
+  } else if (!m.is_null()) {
+    fail("hdr_merge: 'white_balance_multipliers' needs white_balance custom, found {}", wb);
+  }
+  if (wb == "none") o.white_balance = std::array<double, 3>{1.0, 1.0, 1.0};
+  o.daylight = wb == "daylight";
+  return o;
+}
+
 }  // namespace
 
 RELIGHT_STAGE_KIND(hdr_merge) = {
@@ -198,15 +231,34 @@ void run_hdr_merge(const StageIO& io) {
   const bool align = p.choice("align") == "mtb";
   const bool deghost = p.boolean("deghost");
   const double threshold = p.number("deghost_threshold");
+  const std::string white_balance = p.choice("white_balance");
+  const io::RawOptions raw = raw_options(p);
   p.finish();
   cal.per_bin = std::max(1, samples / (3 * 32 * static_cast<int>(std::max<std::size_t>(files.size(), 1))));
   std::vector<Image> images;
   images.reserve(files.size());
   StepProgress progress(io, files.size(), "bracket", 0.0, 0.5);  // decoding: half the work
+  nlohmann::json table;
+  nlohmann::json wb_used = nlohmann::json::array();
   for (const auto& f : files) {
-    images.push_back(io::read_image(f));
+    if (io::is_raw_file(f)) {  // camera RAW: linear, white-balanced as the manifest says
+      const io::RawMetadata meta = io::read_raw_metadata(f);
+      const std::array<double, 3> m = io::raw_white_balance(meta, raw, f.string());
+      images.push_back(io::read_raw(f, raw));
+      wb_used.push_back({{"file", f.filename().string()}, {"multipliers", {m[0], m[1], m[2]}}});
+    } else {
+      images.push_back(io::read_image(f));
+    }
     progress.step();
   }
+  if (!wb_used.empty())
+    table["white_balance"] = {
+        {"setting", white_balance},
+        {"from", white_balance == "as_shot"    ? "each RAW file's as-shot multipliers"
+                 : white_balance == "daylight" ? "each RAW file's daylight (D65) multipliers"
+                 : white_balance == "none"     ? "unit multipliers (the sensor's colours)"
+                                               : "camera.white_balance of the manifest"},
+        {"brackets", wb_used}};
   std::vector<HdrBracket> brackets;
   std::vector<double> exposures;
   for (std::size_t k = 0; k < images.size(); ++k) {
@@ -220,7 +272,6 @@ void run_hdr_merge(const StageIO& io) {
     mask = io::read_image(io.input("valid_mask"));
     options.valid_mask = &mask;
   }
-  nlohmann::json table;
   options.response = merge_response(io, response, gamma, brackets, options, cal, table);
   const int reference = math::reference_bracket(exposures);
   if (align && brackets.size() > 1) {

@@ -38,6 +38,10 @@ struct HdrMergeOptions {
   double low = 0.5 / 255.0;       ///< values <= low are dark: weight 0
   double high = 254.5 / 255.0;    ///< values >= high are saturated: weight 0
   HdrDomain domain = HdrDomain::log;
+  /// Power p of the noise factor min(1, (s_ref / s(z))^p) that scales the hat weight, s the
+  /// response's log slope d ln X / dz and s_ref its median over the unclipped codes (where a
+  /// code step is a large step in log radiance an observation is noisier); 0: the hat alone.
+  double noise_power = 2.0;
   /// Stored RGB value (in [0, 1]) that marks an invalid pixel in a bracket (e.g. Debevec's
   /// pure blue (0, 0, 1)); matched within half a code of 8 bits.
   std::optional<std::array<float, 3>> invalid_colour;
@@ -86,9 +90,10 @@ math::CameraResponse response_from_json(const nlohmann::json& j, const std::stri
 /// any order), response (linear | gamma | srgb | table: the response input | calibrate: from
 /// this node's own brackets), gamma, smoothness, samples, seed, solver, darkness/saturation
 /// (clipping levels on stored values), domain (log | linear), invalid_colour ([r, g, b] 8-bit
-/// codes), align (none | mtb), deghost (+ deghost_threshold, stops). Outputs: radiance.exr,
-/// confidence.exr, flags.exr, hdr_merge.json (flag counts, the response used and why, the
-/// alignment shifts, the ghosted fraction).
+/// codes), align (none | mtb), deghost (+ deghost_threshold, stops), white_balance (as_shot |
+/// daylight | none | custom with white_balance_multipliers: how camera RAW brackets are read).
+/// Outputs: radiance.exr, confidence.exr, flags.exr, hdr_merge.json (flag counts, the response
+/// used and why, the alignment shifts, the ghosted fraction, the RAW white balance applied).
 void run_hdr_merge(const StageIO& io);
 
 }  // namespace relight::stages

@@ -5,6 +5,7 @@
 #include <cfloat>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <numeric>
 #include <vector>
 
@@ -53,16 +54,55 @@ struct Tables {
   std::vector<float> fallback;  // linear value, for pixels no bracket weighs
 };
 
+// The noise factor of channel c's weights at 256 points z = k / 255: min(1, (s_ref / s(z))^p)
+// with s = d ln X / dz (central differences two codes wide on the response) and s_ref its
+// median over the unclipped codes. Where one code step is a large step in log radiance (the
+// dark codes of a gamma curve, the toe and shoulder of a film curve) an observation's log
+// value is that much noisier (quantisation and sensor noise are about constant in codes), so
+// its weight falls as 1 / s^p; elsewhere the hat alone.
+std::vector<double> noise_factor(const HdrMergeOptions& o, int c) {
+  constexpr int kCodes = 256;
+  std::vector<double> slope(kCodes, 0.0), factor(kCodes, 1.0);
+  if (o.noise_power <= 0.0) return factor;
+  const double h = 2.0 / 255.0;
+  std::vector<double> inside;
+  for (int k = 0; k < kCodes; ++k) {
+    const double z = k / 255.0, a = std::max(0.0, z - h), b = std::min(1.0, z + h);
+    const double la = std::log(o.response.linear(a, c)), lb = std::log(o.response.linear(b, c));
+    slope[static_cast<std::size_t>(k)] =
+        std::isfinite(la) && std::isfinite(lb) ? (lb - la) / (b - a)
+                                               : std::numeric_limits<double>::infinity();
+    if (z > o.low && z < o.high) inside.push_back(slope[static_cast<std::size_t>(k)]);
+  }
+  if (inside.empty()) return factor;
+  std::nth_element(inside.begin(), inside.begin() + static_cast<std::ptrdiff_t>(inside.size() / 2),
+                   inside.end());
+  const double ref = inside[inside.size() / 2];
+  if (!(ref > 0.0) || !std::isfinite(ref)) return factor;
+  for (int k = 0; k < kCodes; ++k) {
+    const double s = slope[static_cast<std::size_t>(k)];
+    factor[static_cast<std::size_t>(k)] = s > ref ? std::pow(ref / s, o.noise_power) : 1.0;
+  }
+  return factor;
+}
+
 Tables make_tables(const HdrMergeOptions& o, int ch) {
   Tables t;
   const auto n = static_cast<std::size_t>(kLut) * static_cast<std::size_t>(ch);
   t.wv.resize(2 * n);
   t.fallback.resize(n);
-  for (int c = 0; c < ch; ++c)
+  for (int c = 0; c < ch; ++c) {
+    const std::vector<double> factor = noise_factor(o, c);
     for (int i = 0; i < kLut; ++i) {
       const double z = i / static_cast<double>(kLut - 1);
       const double lin = o.response.linear(z, c);
-      double w = math::hat_weight(z, o.low, o.high);
+      // The factor between its 256 points, linearly.
+      const double fz = z * 255.0;
+      const int k0 = std::min(254, static_cast<int>(fz));
+      const double f = factor[static_cast<std::size_t>(k0)] +
+                       (fz - k0) * (factor[static_cast<std::size_t>(k0 + 1)] -
+                                    factor[static_cast<std::size_t>(k0)]);
+      double w = math::hat_weight(z, o.low, o.high) * f;
       if (!(lin > 0.0) || !std::isfinite(lin)) w = 0.0;
       const std::size_t k = static_cast<std::size_t>(c) * kLut + static_cast<std::size_t>(i);
       t.wv[2 * k] = static_cast<float>(w);
@@ -70,6 +110,7 @@ Tables make_tables(const HdrMergeOptions& o, int ch) {
           w > 0.0 ? static_cast<float>(o.domain == HdrDomain::log ? std::log(lin) : lin) : 0.0f;
       t.fallback[k] = static_cast<float>(std::isfinite(lin) ? std::max(lin, 0.0) : 0.0);
     }
+  }
   return t;
 }
 

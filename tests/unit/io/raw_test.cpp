@@ -159,3 +159,71 @@ TEST_CASE("a damaged RAW file is a user error naming it") {
                        doctest::Contains("even width"), UserError);
   fs::remove_all(dir);
 }
+
+namespace {
+
+/// Mean of channel c over the interior of `im` (4 pixels from each edge).
+double interior_mean(const Image& im, int c) {
+  double sum = 0;
+  int n = 0;
+  for (int y = 4; y < im.height - 4; ++y)
+    for (int x = 4; x < im.width - 4; ++x, ++n) sum += im.at(x, y, c);
+  return sum / n;
+}
+
+}  // namespace
+
+TEST_CASE("RAW white balance: as shot, daylight, none and given multipliers") {
+  // A flat scene (R, G, B) = (0.2, 0.25, 0.3); the camera sees it times the as-shot neutral
+  // (0.5, 1, 0.8) and daylight white as (0.6, 1, 0.7). The expected ratios are worked out
+  // by hand from those numbers (the sensor code is scene x neutral), not from the reader.
+  const fs::path dir = work_dir();
+  const fs::path dng = dir / "flat.dng";
+  const std::array<double, 3> scene_rgb{0.2, 0.25, 0.3}, neutral{0.5, 1.0, 0.8},
+      day_neutral{0.6, 1.0, 0.7};
+  Image flat(32, 32, 3);
+  for (std::size_t i = 0; i < flat.data.size(); ++i)
+    flat.data[i] = static_cast<float>(scene_rgb[i % 3]);
+  io::DngOptions o = options();
+  o.as_shot_neutral = neutral;
+  o.daylight_neutral = day_neutral;
+  io::write_dng(dng, flat, o);
+  const io::RawMetadata m = io::read_raw_metadata(dng);
+  CHECK(m.daylight[0] == doctest::Approx(1 / 0.6).epsilon(1e-3));
+  CHECK(m.daylight[1] == doctest::Approx(1.0));
+  CHECK(m.daylight[2] == doctest::Approx(1 / 0.7).epsilon(1e-3));
+
+  struct Case {
+    const char* name;
+    io::RawOptions options;
+    std::array<double, 3> multipliers;  // applied to the sensor's (scene x neutral) values
+  };
+  io::RawOptions as_shot, day, none, given;
+  day.daylight = true;
+  none.white_balance = std::array<double, 3>{1, 1, 1};
+  given.white_balance = std::array<double, 3>{4, 2, 6};  // ratios 2 : 1 : 3
+  const Case cases[] = {
+      {"as_shot", as_shot, {1 / 0.5, 1, 1 / 0.8}},
+      {"daylight", day, {1 / 0.6, 1, 1 / 0.7}},
+      {"none", none, {1, 1, 1}},
+      {"given", given, {2, 1, 3}},
+  };
+  for (const Case& k : cases) {
+    CAPTURE(k.name);
+    const Image im = io::read_raw(dng, k.options);
+    const std::array<double, 3> used = io::raw_white_balance(m, k.options, dng.string());
+    for (int c = 0; c < 3; ++c) {
+      const auto cc = static_cast<std::size_t>(c);
+      CHECK(used[cc] == doctest::Approx(k.multipliers[cc]).epsilon(1e-3));
+      // Channel ratio to green: (scene_c neutral_c mult_c) / (scene_g neutral_g mult_g).
+      const double want = scene_rgb[cc] * neutral[cc] * k.multipliers[cc] / (scene_rgb[1] * neutral[1] * k.multipliers[1]);
+      CHECK(interior_mean(im, c) / interior_mean(im, 1) == doctest::Approx(want).epsilon(0.01));
+    }
+  }
+  io::RawOptions bad;
+  bad.white_balance = std::array<double, 3>{1, 0, 1};
+  CHECK_THROWS_WITH_AS(io::read_raw(dng, bad), doctest::Contains("flat.dng"), UserError);
+  CHECK_THROWS_WITH_AS(io::raw_white_balance(m, bad, "flat.dng"),
+                       doctest::Contains("must be positive"), UserError);
+  fs::remove_all(dir);
+}

@@ -4,11 +4,18 @@
 
 #include <doctest/doctest.h>
 
+#include <fmt/format.h>
+
 #include <cmath>
+#include <filesystem>
 #include <limits>
+#include <nlohmann/json.hpp>
 #include <vector>
 
 #include "base/error.h"
+#include "base/files.h"
+#include "io/dng.h"
+#include "io/image_io.h"
 #include "math/response.h"
 #include "math/response_calibrate.h"
 
@@ -176,4 +183,85 @@ TEST_CASE("bad brackets are user errors naming the bracket") {
   CHECK_THROWS_WITH_AS(merge_hdr(zero, {}), doctest::Contains("bracket 0 has exposure 0"),
                        UserError);
   CHECK_THROWS_AS(merge_hdr(std::vector<HdrBracket>{}, {}), UserError);
+}
+
+TEST_CASE("hdr_merge reads camera RAW brackets with the white balance its params give") {
+  // Two synthetic DNG brackets (io/dng.h) of a flat scene (0.1, 0.2, 0.15) at exposures 1
+  // and 2, as-shot neutral (0.5, 1, 0.8): the merged channel ratios follow the setting
+  // (worked out by hand: sensor value = scene x neutral, then the multipliers).
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::temp_directory_path() /
+                       fs::path(temporary_path_beside("relight_hdr_wb").filename());
+  fs::create_directories(dir);
+  const std::array<double, 3> scene{0.1, 0.2, 0.15}, neutral{0.5, 1.0, 0.8};
+  std::vector<fs::path> files;
+  for (int k = 0; k < 2; ++k) {
+    Image im(24, 24, 3);
+    for (std::size_t i = 0; i < im.data.size(); ++i)
+      im.data[i] = static_cast<float>(scene[i % 3] * (k + 1));
+    io::DngOptions o;
+    o.as_shot_neutral = neutral;
+    files.push_back(dir / fmt::format("b{}.dng", k));
+    io::write_dng(files.back(), im, o);
+  }
+  auto run = [&](nlohmann::json params, const std::string& name) {
+    StageIO io;
+    io.inputs["brackets"] = files;
+    params["exposures"] = {1.0, 2.0};
+    params["response"] = "linear";
+    io.params = params;
+    io.output_dir = dir / name;
+    fs::create_directories(io.output_dir);
+    run_hdr_merge(io);
+    return io.output_dir;
+  };
+  auto ratio = [](const Image& im, int c) {
+    double a = 0, g = 0;
+    for (int y = 4; y < im.height - 4; ++y)
+      for (int x = 4; x < im.width - 4; ++x) {
+        a += im.at(x, y, c);
+        g += im.at(x, y, 1);
+      }
+    return a / g;
+  };
+  struct Case {
+    nlohmann::json params;
+    std::array<double, 3> multipliers;
+  };
+  const Case cases[] = {
+      {nlohmann::json::object(), {2.0, 1.0, 1.25}},  // default: as shot
+      {{{"white_balance", "none"}}, {1.0, 1.0, 1.0}},
+      {{{"white_balance", "daylight"}}, {1.0, 1.0, 1.0}},  // the DNG's matrix is sRGB
+      {{{"white_balance", "custom"}, {"white_balance_multipliers", {3.0, 1.5, 1.5}}},
+       {2.0, 1.0, 1.0}},
+  };
+  int n = 0;
+  for (const Case& k : cases) {
+    const std::string name = fmt::format("case{}", n++);
+    CAPTURE(name);
+    const fs::path out = run(k.params, name);
+    const Image r = io::read_image(out / "radiance.exr");
+    for (int c : {0, 2}) {
+      const auto cc = static_cast<std::size_t>(c);
+      CHECK(ratio(r, c) ==
+            doctest::Approx(scene[cc] * neutral[cc] * k.multipliers[cc] / scene[1]).epsilon(0.01));
+    }
+    const auto j = nlohmann::json::parse(read_file_text(out / "hdr_merge.json"));
+    REQUIRE(j.contains("white_balance"));
+    CHECK(j["white_balance"]["setting"] ==
+          k.params.value("white_balance", std::string("as_shot")));
+    REQUIRE(j["white_balance"]["brackets"].size() == 2);
+    CHECK(j["white_balance"]["brackets"][1]["multipliers"][0].get<double>() ==
+          doctest::Approx(k.multipliers[0]).epsilon(1e-3));
+  }
+  // Bad params are user errors naming the field.
+  CHECK_THROWS_WITH_AS(run({{"white_balance", "custom"}}, "bad1"),
+                       doctest::Contains("white_balance_multipliers"), UserError);
+  CHECK_THROWS_WITH_AS(
+      run({{"white_balance", "custom"}, {"white_balance_multipliers", {1.0, -1.0, 1.0}}}, "bad2"),
+      doctest::Contains("must be positive"), UserError);
+  CHECK_THROWS_WITH_AS(
+      run({{"white_balance", "none"}, {"white_balance_multipliers", {1.0, 1.0, 1.0}}}, "bad3"),
+      doctest::Contains("needs white_balance custom"), UserError);
+  fs::remove_all(dir);
 }
