@@ -26,12 +26,10 @@ nlohmann::json light_set_to_json(const LightSet& lights) {
   for (const auto& d : lights.directions) j["directions"].push_back({d.x, d.y, d.z});
   j["intensities"] = nlohmann::json::array();
   for (const auto& i : lights.intensities) j["intensities"].push_back({i[0], i[1], i[2]});
-<<<<<<< HEAD
   nlohmann::json skipped = nlohmann::json::array();
   for (std::size_t i = 0; i < lights.skipped.size(); ++i)
     if (lights.skipped[i]) skipped.push_back(i);
   if (!skipped.empty()) j["skipped"] = skipped;
-=======
   if (lights.near) {
     const math::NearLights& n = *lights.near;
     nlohmann::json near;
@@ -45,7 +43,6 @@ nlohmann::json light_set_to_json(const LightSet& lights) {
                           {"normal", {g.normal.x, g.normal.y, g.normal.z}}}}};
     j["near"] = near;
   }
->>>>>>> near
   return j;
 }
 
@@ -77,7 +74,6 @@ LightSet light_set_from_json(const nlohmann::json& j, const std::string& source)
     fail("{}: {} directions but {} intensities", source, out.directions.size(),
          out.intensities.size());
   if (out.directions.empty()) fail("{}: no lights", source);
-<<<<<<< HEAD
   if (j.contains("skipped")) {
     const auto& sk = j["skipped"];
     if (!sk.is_array()) fail("{}: 'skipped' must be a list of light indices", source);
@@ -90,7 +86,7 @@ LightSet light_set_from_json(const nlohmann::json& j, const std::string& source)
     }
     if (std::find(out.skipped.begin(), out.skipped.end(), false) == out.skipped.end())
       fail("{}: every light is skipped", source);
-=======
+  }
   if (j.contains("near")) {
     const nlohmann::json& n = j["near"];
     if (!n.is_object() || !n.contains("positions") || !n["positions"].is_array() ||
@@ -106,7 +102,8 @@ LightSet light_set_from_json(const nlohmann::json& j, const std::string& source)
            out.directions.size());
     const nlohmann::json& g = n["geometry"];
     auto number = [&](const nlohmann::json& v, const char* what) {
-      if (!v.is_number()) fail("{}: near.geometry.{} must be a number, found {}", source, what, v.dump());
+      if (!v.is_number())
+        fail("{}: near.geometry.{} must be a number, found {}", source, what, v.dump());
       return v.get<double>();
     };
     near.geometry.view_width = number(g.value("view_width", nlohmann::json()), "view_width");
@@ -126,7 +123,6 @@ LightSet light_set_from_json(const nlohmann::json& j, const std::string& source)
     if (why.empty()) why = math::near_reference(near);
     if (!why.empty()) fail("{}: near: {}", source, why);
     out.near = std::move(near);
->>>>>>> near
   }
   return out;
 }

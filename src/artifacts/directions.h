@@ -41,14 +41,11 @@ namespace relight::artifacts {
 struct LightSet {
   std::vector<math::Vec3> directions;
   std::vector<std::array<double, 3>> intensities;
-<<<<<<< HEAD
   /// Per light: true when its picture is skipped (see above); empty when none is.
   std::vector<bool> skipped;
   bool is_skipped(std::size_t i) const { return i < skipped.size() && skipped[i]; }
-=======
   /// Near lights: positions and geometry (reference_* filled); empty for distant lights.
   std::optional<math::NearLights> near;
->>>>>>> near
 };
 
 /// JSON form {"directions": [[x,y,z],...], "intensities": [[r,g,b],...]}.
