@@ -60,7 +60,7 @@ struct OfficeBenchOptions {
   std::string csv = "office_accuracy.csv";
   std::vector<double> angles = {0.0, 2.0, 90.0, 180.0, 270.0};
   std::vector<std::string> methods;  // empty: all
-  std::string normalise = "max_channel_sum";
+  std::string normalise = "none";  // the truth of an office room is radiometric (see --normalise)
   bool noise = true;
   int jobs = 2;
 };
@@ -478,7 +478,9 @@ int office_bench(const BenchArgs& args) {
                  "masks_original_radiance masks_original_sphere (only when named)");
   app.add_option("--csv", o.csv, "CSV file written")->capture_default_str();
   app.add_option("--normalise", o.normalise,
-                 "render.normalise of every method: max_channel_sum or none (radiometric)")
+                 "render.normalise of every method: none (radiometric, the default: the truth "
+                 "is the scene in image units) or max_channel_sum (frames divided by their "
+                 "weights' sum, which the office room's truth cannot reproduce independently)")
       ->check(CLI::IsMember({"max_channel_sum", "none"}))
       ->capture_default_str();
   app.add_option("--work", o.work, "Keep the capture, pipelines, cache and outputs here");

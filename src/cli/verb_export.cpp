@@ -273,8 +273,10 @@ void print_snakefile(std::FILE* out, const std::vector<ExportedCapture>& capture
         const std::string path =
             py(snakemake_file(core::materialised_path(c.materialise, n.id, o), "the cache folder"));
         every_output.push_back(path);
-        // A folder of frames is a directory() output; the declaration says which it is.
-        const bool folder = plan::declared_output(n, o).type == stages::ArtifactType::frames;
+        // A folder output (frames, the background table) is a directory() output; the
+        // declaration says which it is (its file name ends in '/').
+        const std::string_view file = plan::declared_output(n, o).file;
+        const bool folder = !file.empty() && file.back() == '/';
         r.outputs.push_back(folder ? "directory(" + path + ")" : path);
       }
       r.shell = run + " --node {params.node:q} --materialise {MATERIALISE_" + c.prefix + ":q}";

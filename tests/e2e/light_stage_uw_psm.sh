@@ -17,7 +17,7 @@ cd "$src"
 "$bin" run pipelines/light_stage.yaml --capture captures/uw_psm/gray.yaml --out "$tmp/out" \
   --cache "$tmp/cache" --set render.rotations=4 > "$tmp/log.txt" 2>&1 ||
   { cat "$tmp/log.txt"; exit 1; }
-tail -n 1 "$tmp/log.txt" | grep -Eq '^ran 8 of 8 nodes' || { cat "$tmp/log.txt"; exit 1; }
+tail -n 1 "$tmp/log.txt" | grep -Eq '^ran ([0-9]+) of \1 nodes' || { cat "$tmp/log.txt"; exit 1; }
 for f in 0000.exr 0003.png contact_sheet.png; do
   [ -s "$tmp/out/frames/tiny_sky/$f" ] || { echo "FAIL: missing $f"; exit 1; }
 done

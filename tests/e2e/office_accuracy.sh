@@ -67,6 +67,9 @@ for e in envs:
         assert c <= 3 * true + 0.02, f"{e}: {m} changes {c} under 2 degrees (truth {true})"
 PY
 cd "$src"
+# The office runs below are radiometric (render.normalise none): the truth of an office room is
+# the scene in image units, and max_channel_sum's per-frame factor (the weights' sum) has no
+# independent counterpart in it.
 # Units: under an env map that IS the reference condition's true probe, the probe projection
 # (optimise basis probes) must relight the reference picture: the truth chain (merged units,
 # synth's linear_scale, the normalisation) is right only if this error is small; eq. 5.9 weights
@@ -84,7 +87,8 @@ for v in probes envmap none original; do
   if [ "$v" = none ] || [ "$v" = envmap ]; then pipe="$tmp/noopt.yaml"; fi
   "$bin" run "$pipe" --capture "$cap/capture.yaml" --out "$tmp/ref_$v" \
     --cache "$tmp/work/cache" --set "render.envmaps=[$ref_env]" --set 'render.rotations=[0]' \
-    --set render.working_resolution=[64,32] --set outputs.video=no "${extra[@]}" \
+    --set render.working_resolution=[64,32] --set outputs.video=no --set render.normalise=none \
+    "${extra[@]}" \
     > "$tmp/ref_$v.txt" 2>&1 || { cat "$tmp/ref_$v.txt"; exit 1; }
 done
 /usr/bin/python3 - "$tmp" <<'PY'
@@ -112,7 +116,7 @@ for v in none original; do
   if [ "$v" = none ]; then pipe="$tmp/noopt.yaml"; fi
   "$bin" run "$pipe" --capture "$cap/capture.yaml" --out "$tmp/low_$v" \
     --cache "$tmp/work/cache" --set render.rotations=4 --set render.working_resolution=[64,32] \
-    --set stages.find_lights.mask_set=low_freq --set outputs.video=no \
+    --set stages.find_lights.mask_set=low_freq --set outputs.video=no --set render.normalise=none \
     > "$tmp/low_$v.txt" 2>&1 || { cat "$tmp/low_$v.txt"; exit 1; }
 done
 /usr/bin/python3 - "$tmp" <<'PY'

@@ -134,7 +134,7 @@ grep -q "$(basename "$good"): truncated PNG" "$tmp/log_cut.txt" ||
   { cat "$tmp/log_cut.txt"; fail "the error does not name the truncated file"; }
 cp "$tmp/good.png" "$good"
 ls_run cut "$tmp/rgb.pfm" "$tmp/cut/capture.yaml"
-tail -n 1 "$tmp/log_cut.txt" | grep -q "(8 cached)" ||
+tail -n 1 "$tmp/log_cut.txt" | grep -Eq "ran 0 of ([0-9]+) nodes \(\1 cached\)" ||
   { cat "$tmp/log_cut.txt"; fail "the repaired capture did not come from the cache"; }
 same_frames rgb cut rgb rgb
 echo "truncated image: exit 1 naming it; repaired: all from the cache"

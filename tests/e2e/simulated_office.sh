@@ -45,7 +45,7 @@ done
 "$bin" run pipelines/office_room.yaml --capture "$tmp/office/capture.yaml" --out "$tmp/real" \
   --cache "$tmp/cache" --set render.rotations=4 --set render.working_resolution=[64,32] \
   --set stages.probe_unwrap.resolution=[64,32] --set stages.optimise.basis=probes \
-  > "$tmp/real.txt" 2>&1 ||
+  --set render.normalise=none > "$tmp/real.txt" 2>&1 ||
   { cat "$tmp/real.txt"; fail "office_room run"; }
 
 /usr/bin/python3 - "$tmp/out" "$OFFICE_TOL" "$tmp/real/metrics.json" <<'PY'
