@@ -77,6 +77,11 @@ FIELDS = {
     "capture:/$defs/light_stage/properties/count": ("stage", ["light_stage", "count"]),
     "capture:/$defs/light_stage/properties/start": ("stage", ["light_stage", "start"]),
     "capture:/$defs/light_stage/properties/gamma": ("stage", ["light_stage", "gamma"]),
+    "capture:/$defs/light_stage/properties/geometry/properties/view_width": ("near", ["light_stage", "geometry", "view_width"]),
+    "capture:/$defs/light_stage/properties/geometry/properties/centre/items": ("near", ["light_stage", "geometry", "centre", 0]),
+    "capture:/$defs/light_stage/properties/geometry/properties/plane/properties/point/items": ("near", ["light_stage", "geometry", "plane", "point", 2]),
+    "capture:/$defs/light_stage/properties/geometry/properties/plane/properties/normal/items": ("near", ["light_stage", "geometry", "plane", "normal", 2]),
+    "capture:/$defs/camera/properties/white_balance/oneOf/1/items": ("wb", ["camera", "white_balance", 0]),
     "pipeline:/$defs/render/properties/working_resolution/prefixItems/0": ("render", "working_resolution.0"),
     "pipeline:/$defs/render/properties/working_resolution/prefixItems/1": ("render", "working_resolution.1"),
     "pipeline:/$defs/render/properties/rotations/oneOf/0": ("render", "rotations"),
@@ -108,16 +113,34 @@ subprocess.run([binary, "synth", "--kind", "light_stage", "--lights", "6", "--si
 stage = yaml.safe_load(open(os.path.join(stage_dir, "capture.yaml")))
 stage.pop("ground_truth", None)
 bases = {"office": (office_dir, office), "stage": (stage_dir, stage)}
+# Near lights (positions + geometry, issue 18): a synthetic near-light stage with every
+# geometry field written out.
+near_dir = os.path.join(tmp, "near")
+subprocess.run([binary, "synth", "--kind", "light_stage", "--lights", "6", "--size", "16x12",
+                "--light-distance", "4", "--out", near_dir], check=True, capture_output=True)
+near = yaml.safe_load(open(os.path.join(near_dir, "capture.yaml")))
+near.pop("ground_truth", None)
+geometry = near["light_stage"]["geometry"]
+geometry.setdefault("centre", [0.0, 0.0])
+geometry.setdefault("plane", {})
+geometry["plane"].setdefault("point", [0.0, 0.0, 0.0])
+geometry["plane"].setdefault("normal", [0.0, 0.0, 1.0])
+bases["near"] = (near_dir, near)
 calibrate = copy.deepcopy(office)
 calibrate["camera"] = {"response": "calibrate", "smoothness": 50}
 pixel = copy.deepcopy(office)
 pixel["conditions"][2]["lights"] = [{"pixel": [4, 2]}]
 ball_pixel = copy.deepcopy(office)
 ball_pixel["conditions"][2]["lights"] = [{"ball_pixel": [4, 2]}]
+# camera.white_balance is for RAW brackets only: the sample (PNG brackets) refuses it in
+# validate and run alike, whatever the multipliers.
+wb = copy.deepcopy(office)
+wb["camera"] = dict(wb.get("camera", {"response": "srgb"}), white_balance=[1.0, 1.0, 1.0])
 lens = copy.deepcopy(office)
 lens["camera"] = dict(lens.get("camera", {"response": "srgb"}), focal_mm=50, sensor_mm=36)
 bases.update({"calibrate": (office_dir, calibrate), "pixel": (office_dir, pixel),
-              "ball_pixel": (office_dir, ball_pixel), "lens": (office_dir, lens)})
+              "ball_pixel": (office_dir, ball_pixel), "lens": (office_dir, lens),
+              "wb": (office_dir, wb)})
 office["invalid_pixels"] = {"color": [0, 0, 255]}
 
 pipelines = {"office": "pipelines/sample.yaml", "stage": "pipelines/light_stage.yaml"}
@@ -171,8 +194,9 @@ for key, (where, field) in sorted(FIELDS.items()):
             with open(path, "w") as f:
                 f.write("# yaml-language-server: $schema=x\n" + yaml.safe_dump(doc, sort_keys=False))
             v_rc, v_err = run([binary, "validate", path])
-            pl = pipelines["stage" if where == "stage" else "office"]
-            extra = stage_small if where == "stage" else []
+            stage_like = where in ("stage", "near")
+            pl = pipelines["stage" if stage_like else "office"]
+            extra = stage_small if stage_like else []
             r_rc, r_err = run([binary, "run", pl, "--capture", path, "--cache",
                                os.path.join(tmp, "cache"), "--out", os.path.join(tmp, "out")]
                               + small + extra)

@@ -101,6 +101,6 @@ TEST_CASE("weights: a short, damaged or missing file gives an error naming it") 
     const std::vector<float> v(2 * 3 * 4, 1.0f);
     io::write_array(rla, {io::DType::f32, {2, 3, 4}}, v.data());
     CHECK(user_error([&] { read_weights(rla, json); }) ==
-          rla.string() + ": expected an f32 array [rotations, lights, 3]");
+          rla.string() + ": expected an f32 array [rotations, lights, 3] (or [1 + anchors, rotations, lights, 3] for near lights)");
   }
 }
