@@ -114,7 +114,7 @@ manifests.sort()
 if len(manifests) < 30:
     failures.append(f"only {len(manifests)} manifests found under {source}")
 
-counts = {"agree_valid": 0, "agree_invalid": 0, "semantic_only": 0}
+counts = {"agree_valid": 0, "agree_invalid": 0, "semantic_only": 0, "no_data": 0}
 for path in manifests:
     rel = os.path.relpath(path, source)
     with open(path, errors="replace") as f:
@@ -137,6 +137,17 @@ for path in manifests:
         failures.append(f"{rel}: validate exited {run.returncode}: {run.stderr.strip()}")
         continue
     schema_valid = not errors
+    # A bundled manifest of real data kept outside the repo (../shared on the project's machines,
+    # absent on a user's fresh clone): the C++ validator refuses it only for its missing files.
+    err_lines = run.stderr.strip().splitlines()
+    missing = [m.group(1) for m in (re.search(r"file not found(?: or unreadable)?: (.*)$", l)
+                                    for l in err_lines) if m]
+    if (schema_valid and not cxx_valid and missing and len(missing) == len(err_lines) and
+            all(not os.path.realpath(f).startswith(os.path.realpath(source) + os.sep)
+                for f in missing)):
+        counts["no_data"] += 1
+        print(f"SKIP: {rel}: its data is not on this machine ({missing[0]} not found)")
+        continue
     if semantic:
         counts["semantic_only"] += 1
         if not schema_valid:
@@ -152,7 +163,8 @@ for path in manifests:
         counts["agree_valid" if cxx_valid else "agree_invalid"] += 1
 
 print(f"{len(manifests)} manifests: {counts['agree_valid']} valid and {counts['agree_invalid']} "
-      f"invalid by both validators, {counts['semantic_only']} semantic-only")
+      f"invalid by both validators, {counts['semantic_only']} semantic-only, "
+      f"{counts['no_data']} skipped (data not here)")
 for f in failures:
     print("FAIL:", f)
 sys.exit(1 if failures else 0)
