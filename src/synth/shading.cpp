@@ -50,6 +50,32 @@ double phong_lobe(double exponent, double cos_r) {
   return (exponent + 1.0) / (2.0 * math::kPi) * std::pow(cos_r, exponent);
 }
 
+namespace {
+
+/// Pixel p (a hit) lit from unit direction l with irradiance e times gain: Lambert + the
+/// pixel's Phong lobe, 0 where the light is behind the surface. One body for the directional
+/// and the point-light shaders (gain 1 leaves the directional values bit for bit).
+void shade_lit_pixel(const SurfaceBuffer& s, std::size_t p, const math::Vec3& l, const Rgb& e,
+                     double gain, float* o) {
+  const float* nf = &s.normal[3 * p];
+  const math::Vec3 n{nf[0], nf[1], nf[2]};
+  const double cn = math::dot(n, l);
+  if (cn <= 0.0) {
+    o[0] = o[1] = o[2] = 0.0f;
+    return;
+  }
+  const math::Vec3 r = reflect(kViewDirection, n);
+  const double spec =
+      phong_lobe(s.exponents[static_cast<std::size_t>(s.lobe[p])], math::dot(r, l));
+  for (int c = 0; c < 3; ++c) {
+    const double kd = s.albedo[3 * p + c];
+    const double ks = s.specular[3 * p + c];
+    o[c] = static_cast<float>((kd * kInvPi * cn + ks * spec) * comp(e, c) * gain);
+  }
+}
+
+}  // namespace
+
 Image shade_directional(const SurfaceBuffer& s, const math::Vec3& wi, const Rgb& e,
                         const Rgb& background) {
   Image out(s.width, s.height, 3);
@@ -63,21 +89,7 @@ Image shade_directional(const SurfaceBuffer& s, const math::Vec3& wi, const Rgb&
         o[2] = static_cast<float>(background.z);
         continue;
       }
-      const float* nf = &s.normal[3 * p];
-      const math::Vec3 n{nf[0], nf[1], nf[2]};
-      const double cn = math::dot(n, l);
-      if (cn <= 0.0) {
-        o[0] = o[1] = o[2] = 0.0f;
-        continue;
-      }
-      const math::Vec3 r = reflect(kViewDirection, n);
-      const double spec =
-          phong_lobe(s.exponents[static_cast<std::size_t>(s.lobe[p])], math::dot(r, l));
-      for (int c = 0; c < 3; ++c) {
-        const double kd = s.albedo[3 * p + c];
-        const double ks = s.specular[3 * p + c];
-        o[c] = static_cast<float>((kd * kInvPi * cn + ks * spec) * comp(e, c));
-      }
+      shade_lit_pixel(s, p, l, e, 1.0, o);
     }
   });
   return out;
@@ -102,21 +114,7 @@ Image shade_point(const Scene& scene, const SurfaceBuffer& s, const math::Vec3& 
       const double r = std::max(math::length(d), 1e-6 * reference_distance);
       const math::Vec3 l = math::normalize(d);
       const double gain = (reference_distance / r) * (reference_distance / r);
-      const float* nf = &s.normal[3 * p];
-      const math::Vec3 n{nf[0], nf[1], nf[2]};
-      const double cn = math::dot(n, l);
-      if (cn <= 0.0) {
-        o[0] = o[1] = o[2] = 0.0f;
-        continue;
-      }
-      const math::Vec3 rr = reflect(kViewDirection, n);
-      const double spec =
-          phong_lobe(s.exponents[static_cast<std::size_t>(s.lobe[p])], math::dot(rr, l));
-      for (int c = 0; c < 3; ++c) {
-        const double kd = s.albedo[3 * p + c];
-        const double ks = s.specular[3 * p + c];
-        o[c] = static_cast<float>((kd * kInvPi * cn + ks * spec) * comp(e, c) * gain);
-      }
+      shade_lit_pixel(s, p, l, e, gain, o);
     }
   });
   return out;
