@@ -39,21 +39,33 @@ std::filesystem::path temporary_path_beside(const std::filesystem::path& path) {
   return path.parent_path() / name;
 }
 
+namespace {
+
+/// Writes all of `bytes` to `fd` (retrying short writes and EINTR); 0, or the errno that
+/// stopped it.
+int write_all(int fd, std::string_view bytes) {
+  std::size_t done = 0;
+  while (done < bytes.size()) {
+    const ssize_t n = ::write(fd, bytes.data() + done, bytes.size() - done);
+    if (n < 0) {
+      if (errno == EINTR) continue;
+      return errno;
+    }
+    done += static_cast<std::size_t>(n);
+  }
+  return 0;
+}
+
+}  // namespace
+
 bool is_temporary_name(const std::string& name) { return name.find(".tmp.") != std::string::npos; }
 
 void write_file_plain(const std::filesystem::path& path, std::string_view bytes) {
   int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
   if (fd < 0) fail("{}: cannot create file: {}", path.string(), std::strerror(errno));
-  std::size_t done = 0;
-  while (done < bytes.size()) {
-    ssize_t n = ::write(fd, bytes.data() + done, bytes.size() - done);
-    if (n < 0) {
-      if (errno == EINTR) continue;
-      int e = errno;
-      ::close(fd);
-      fail("{}: write failed: {}", path.string(), std::strerror(e));
-    }
-    done += static_cast<std::size_t>(n);
+  if (const int e = write_all(fd, bytes); e != 0) {
+    ::close(fd);
+    fail("{}: write failed: {}", path.string(), std::strerror(e));
   }
   if (::close(fd) != 0) fail("{}: close failed: {}", path.string(), std::strerror(errno));
 }
@@ -64,17 +76,10 @@ void write_file_atomic(const std::filesystem::path& path, std::string_view bytes
   const auto tmp = temporary_path_beside(path);
   int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
   if (fd < 0) fail("{}: cannot create file: {}", tmp.string(), std::strerror(errno));
-  std::size_t done = 0;
-  while (done < bytes.size()) {
-    ssize_t n = ::write(fd, bytes.data() + done, bytes.size() - done);
-    if (n < 0) {
-      if (errno == EINTR) continue;
-      int e = errno;
-      ::close(fd);
-      std::filesystem::remove(tmp, ec);
-      fail("{}: write failed: {}", path.string(), std::strerror(e));
-    }
-    done += static_cast<std::size_t>(n);
+  if (const int e = write_all(fd, bytes); e != 0) {
+    ::close(fd);
+    std::filesystem::remove(tmp, ec);
+    fail("{}: write failed: {}", path.string(), std::strerror(e));
   }
   if (::fsync(fd) != 0 || ::close(fd) != 0) {
     std::filesystem::remove(tmp, ec);
