@@ -718,7 +718,10 @@ class CaptureDecoder {
     r_.keys(n, f, {"view_width", "centre", "plane"}, {"view_width"});
     math::NearGeometry g;
     bool ok = true;
-    if (auto w = r_.number(at(n, "view_width"), field_key(f, "view_width"), 0, 1e12, true))
+    // A missing view_width is reported by keys() above (it is required).
+    if (!has(n, "view_width"))
+      ok = false;
+    else if (auto w = r_.number(at(n, "view_width"), field_key(f, "view_width"), 0, 1e12, true))
       g.view_width = w->value;
     else
       ok = false;

@@ -271,6 +271,8 @@ void Reader::mark_override(const YAML::Node& node, const std::string& text) {
 }
 
 Loc Reader::loc(const YAML::Node& node) const {
+  // A key looked up but absent is an invalid node, whose is() and Mark() throw: no line.
+  if (!node.IsDefined()) return Loc{file_, 0, 0};
   for (const auto& [n, text] : overrides_)
     if (n.is(node)) return Loc{"--set " + text, 0, 0};
   YAML::Mark m = node.Mark();
