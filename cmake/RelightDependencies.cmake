@@ -1,6 +1,7 @@
 # Every dependency is a Debian package (scripts/setup installs them).
 find_package(PkgConfig REQUIRED)
 find_package(Threads REQUIRED)
+find_package(ZLIB REQUIRED)  # the frames' PNG encoder (src/io/png_writer.cpp)
 find_package(yaml-cpp REQUIRED)
 find_package(OpenEXR 3 REQUIRED)
 find_package(NLopt REQUIRED)

@@ -2,7 +2,7 @@
 relight_area(base   DEPS fmt::fmt)
 relight_area(math   DEPS relight_base PkgConfig::OPENBLAS)
 find_package(exiv2 REQUIRED)  # EXIF exposure data (io/exif.cpp: manifests, and before planning)
-relight_area(io     DEPS relight_math opencv::core opencv::imgproc opencv::imgcodecs OpenEXR::OpenEXR exiv2lib PkgConfig::LIBRAW)
+relight_area(io     DEPS relight_math opencv::core opencv::imgproc opencv::imgcodecs OpenEXR::OpenEXR exiv2lib PkgConfig::LIBRAW ZLIB::ZLIB)
 relight_area(artifacts DEPS relight_io nlohmann_json::nlohmann_json)  # the files stages hand each other: types and read/write
 relight_area(core   DEPS relight_base nlohmann_json::nlohmann_json PkgConfig::XXHASH spdlog::spdlog Threads::Threads)
 relight_area(manifest DEPS relight_base relight_io yaml-cpp nlohmann_json::nlohmann_json)

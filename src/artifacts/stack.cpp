@@ -72,6 +72,14 @@ Stack Stack::map_file(const std::filesystem::path& path,
   return s;
 }
 
+void Stack::drop_resident(int i) const noexcept {
+  if (!mapped_ || i < 0 || i >= images_) return;
+  const std::size_t row_bytes = 3 * stored_ * io::dtype_size(dtype_);
+  mapped_->drop_resident(static_cast<const unsigned char*>(mapped_->data()) +
+                             static_cast<std::size_t>(i) * row_bytes,
+                         row_bytes);
+}
+
 StackView Stack::view() const {
   StackView v;
   v.images = images_;

@@ -93,6 +93,9 @@ class Stack {
   std::uint16_t* f16_row(int i);
   /// The pixel list of a compacted stack (empty for a full one).
   const std::vector<std::uint32_t>& pixel_index() const { return index_; }
+  /// A mapped stack: drops row i's pages from the resident set once a reader is done with
+  /// them (io::MappedArray::drop_resident; the values stay readable). No-op in memory.
+  void drop_resident(int i) const noexcept;
 
  private:
   int images_ = 0, width_ = 0, height_ = 0;

@@ -4,6 +4,9 @@
 #include <sys/mman.h>
 #include <sys/stat.h>
 #include <unistd.h>
+#if defined(__x86_64__)
+#include <immintrin.h>
+#endif
 
 #include <algorithm>
 #include <bit>
@@ -179,6 +182,17 @@ void MappedArray::release() noexcept {
   map_size_ = 0;
 }
 
+void MappedArray::drop_resident(const void* begin, std::size_t bytes) const noexcept {
+  if (map_ == nullptr || bytes == 0) return;
+  const auto base = reinterpret_cast<std::uintptr_t>(map_);
+  const auto page = static_cast<std::uintptr_t>(::sysconf(_SC_PAGESIZE));
+  auto lo = std::max(reinterpret_cast<std::uintptr_t>(begin), base);
+  auto hi = std::min(reinterpret_cast<std::uintptr_t>(begin) + bytes, base + map_size_);
+  lo = (lo + page - 1) / page * page;  // whole pages only: a neighbour's bytes stay mapped
+  hi = hi / page * page;
+  if (hi > lo) ::madvise(reinterpret_cast<void*>(lo), hi - lo, MADV_DONTNEED);
+}
+
 const void* MappedArray::data() const {
   return map_ ? static_cast<const unsigned char*>(map_) + kArrayPayloadOffset : nullptr;
 }
@@ -205,7 +219,40 @@ float float_from_half(std::uint16_t bits) {
   return static_cast<float>(h);
 }
 
+namespace {
+
+#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
+/// halves_from_floats with the CPU's F16C conversion (round to nearest even, as Imath), eight
+/// values at a time; a group holding a NaN, an Inf or a value beyond +-65504 goes through
+/// half_from_float, so the bits are the same as the scalar loop's for every input.
+__attribute__((target("avx,f16c"))) void halves_f16c(const float* in, std::uint16_t* out,
+                                                     std::size_t count) {
+  const __m256 limit = _mm256_set1_ps(65504.0f);
+  const __m256 sign = _mm256_set1_ps(-0.0f);
+  std::size_t i = 0;
+  for (; i + 8 <= count; i += 8) {
+    const __m256 v = _mm256_loadu_ps(in + i);
+    const __m256 outside = _mm256_cmp_ps(_mm256_andnot_ps(sign, v), limit, _CMP_NLE_UQ);
+    if (_mm256_movemask_ps(outside) != 0) {
+      for (std::size_t j = i; j < i + 8; ++j) out[j] = half_from_float(in[j]);
+      continue;
+    }
+    _mm_storeu_si128(reinterpret_cast<__m128i*>(out + i),
+                     _mm256_cvtps_ph(v, _MM_FROUND_TO_NEAREST_INT | _MM_FROUND_NO_EXC));
+  }
+  for (; i < count; ++i) out[i] = half_from_float(in[i]);
+}
+#endif
+
+}  // namespace
+
 void halves_from_floats(const float* in, std::uint16_t* out, std::size_t count) {
+#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
+  if (__builtin_cpu_supports("avx") && __builtin_cpu_supports("f16c")) {
+    halves_f16c(in, out, count);
+    return;
+  }
+#endif
   for (std::size_t i = 0; i < count; ++i) out[i] = half_from_float(in[i]);
 }
 

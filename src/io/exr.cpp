@@ -283,6 +283,7 @@ std::string encode_exr(const std::string& name, const Image& image, ExrPixelType
   return guarded(name, "write", [&] {
     Imf::Header header(image.width, image.height);
     header.compression() = codec == ExrCodec::piz ? Imf::PIZ_COMPRESSION : Imf::ZIP_COMPRESSION;
+    if (codec == ExrCodec::zip_fast) header.zipCompressionLevel() = 1;
     for (const auto& [key, value] : image.attributes) {
       if (header.find(key) != header.end())
         fail("{}: attribute '{}' clashes with a standard OpenEXR attribute", name, key);

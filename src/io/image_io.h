@@ -103,8 +103,11 @@ enum class ExrPixelType {
 
 /// Lossless EXR compression on write.
 enum class ExrCodec {
-  zip,  ///< zlib over 16 scanlines: the smallest for float data, the slowest to write
-  piz,  ///< wavelet + Huffman: about 3x faster than zip and smaller on half-float frames
+  zip,       ///< zlib (OpenEXR's default level) over 16 scanlines: small for float data
+  piz,       ///< wavelet + Huffman
+  zip_fast,  ///< zlib level 1 over 16 scanlines: the frames' codec. On 1312x864 half frames
+             ///< of a thesis-size run: 39 ms and 1.24 MB a frame, against 92 ms and 1.53 MB
+             ///< for piz and 57 ms and 1.12 MB for zip (issue 16)
 };
 
 /// How write_image() encodes. Defaults keep the most precision each format has.
@@ -245,6 +248,11 @@ class MappedArray {
   const std::uint16_t* f16() const;
   /// The mapped file's path.
   const std::filesystem::path& path() const { return path_; }
+  /// Drops the whole pages of [begin, begin + bytes) (a range of this mapping) from the
+  /// process's resident set; the file's pages stay in the page cache and fault back in on the
+  /// next read (the mapping is read-only). Memory a caller has finished reading stops counting
+  /// in its peak memory. Ranges outside the mapping are ignored.
+  void drop_resident(const void* begin, std::size_t bytes) const noexcept;
 
  private:
   void release() noexcept;
@@ -262,7 +270,8 @@ std::uint16_t half_from_float(float value);
 /// Float from IEEE half bits (exact).
 float float_from_half(std::uint16_t bits);
 
-/// Converts `count` floats to half bits with half_from_float().
+/// Converts `count` floats to half bits, the same bits as half_from_float() on each (F16C on
+/// CPUs that have it, eight at a time).
 void halves_from_floats(const float* in, std::uint16_t* out, std::size_t count);
 
 /// Converts `count` half bits to floats with float_from_half().

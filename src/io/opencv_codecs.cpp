@@ -434,21 +434,6 @@ std::string encode_png(const std::string& name, const Image& image, int bit_dept
                         {cv::IMWRITE_PNG_COMPRESSION, compression});
 }
 
-std::string encode_rgb8_png(const std::string& name, const std::uint8_t* rgb, int width,
-                            int height, int compression) {
-  const cv::Mat m(height, width, CV_8UC3, const_cast<std::uint8_t*>(rgb));
-  cv::Mat bgr;
-  cv::cvtColor(m, bgr, cv::COLOR_RGB2BGR);
-  std::vector<std::uint8_t> out;
-  try {
-    if (!cv::imencode(".png", bgr, out, {cv::IMWRITE_PNG_COMPRESSION, compression}))
-      fail("{}: OpenCV could not encode the image as .png", name);
-  } catch (const cv::Exception& e) {
-    fail("{}: cannot encode the image as .png: {}", name, e.what());
-  }
-  return {out.begin(), out.end()};
-}
-
 std::string encode_tiff16(const std::string& name, const Image& image) {
   return encode_integer(name, image, 16, ".tiff", {});
 }

@@ -257,12 +257,13 @@ void run_evaluate(const StageIO& io) {
                        {"pixels_total", draw.candidates},
                        {"seed", sampling.seed},
                        {"exhaustive", exhaustive}};
+    const LooSample sample(stack, draw);
     for (std::size_t mi = 0; mi < methods.size(); ++mi) {
       const std::string& method = methods[mi];
       const double nm = static_cast<double>(methods.size());
       StepProgress progress(io, draw.lights.size(), method + " light", mi / nm, (mi + 1) / nm);
       const LooEstimate est = estimate_left_out(
-          v, lights, draw,
+          sample.view(), lights, sample.draw(),
           method == "nearest" ? LooInterpolation::nearest : LooInterpolation::gaussian, sigma,
           [&](int, int) { progress.step(); });
       nlohmann::json per = nlohmann::json::array();

@@ -7,6 +7,8 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <memory>
+#include <mutex>
 #include <nlohmann/json.hpp>
 #include <optional>
 
@@ -201,6 +203,10 @@ void run_frames(const StageIO& io) {
   // only they, are clamped at 0, and how much is said in clamped.json. The composer may run on
   // several threads at once, one frame each: per-frame counters.
   std::vector<std::size_t> negative(static_cast<std::size_t>(n), 0);
+  // The background of the frame being composed, one buffer per composing thread (a fresh
+  // 3WH allocation per frame costs its page faults: issue 16's frames node).
+  std::mutex bg_mutex;
+  std::vector<std::unique_ptr<std::vector<float>>> bg_free;
   std::vector<double> negative_sum(static_cast<std::size_t>(n), 0.0),
       total_sum(static_cast<std::size_t>(n), 0.0);
   FrameComposer compose = [&](int k, const float* planar, float* rgb) {
@@ -222,7 +228,16 @@ void run_frames(const StageIO& io) {
     negative_sum[kk] = neg_sum;
     total_sum[kk] = sum;
     if (!bd.enabled()) return;
-    std::vector<float> bg(pixels * 3, 0.0f);
+    std::unique_ptr<std::vector<float>> buffer;
+    {
+      const std::lock_guard<std::mutex> lock(bg_mutex);
+      if (!bg_free.empty()) {
+        buffer = std::move(bg_free.back());
+        bg_free.pop_back();
+      }
+    }
+    if (!buffer) buffer = std::make_unique<std::vector<float>>(pixels * 3);
+    std::vector<float>& bg = *buffer;  // written where the mask is below 1, read only there
     background_at_rotation(bd.table, bd.env, w.angles_deg[static_cast<std::size_t>(k)],
                            static_cast<float>(fw.scale[static_cast<std::size_t>(k)]),
                            bd.mask.data.data(), bg.data());
@@ -231,6 +246,8 @@ void run_frames(const StageIO& io) {
       if (m >= 1.0f) continue;
       for (int c = 0; c < 3; ++c) rgb[q * 3 + c] = m * rgb[q * 3 + c] + (1.0f - m) * bg[q * 3 + c];
     }
+    const std::lock_guard<std::mutex> lock(bg_mutex);
+    bg_free.push_back(std::move(buffer));
   };
   FrameEncoder enc(dir, width, height, n, eo, compose);
   if (from_set) {

@@ -33,7 +33,7 @@ bool ffmpeg_available();
 /// stack's was), exr (half | float, default half), png (bool, default true), display_stops (PNG
 /// exposure, default 0), contact_sheet (bool, default true), video (auto | yes | no; auto =
 /// when ffmpeg is present and there are >= 2 frames), fps (default 30). Output: "frames/" with
-/// NNNN.exr (PIZ), NNNN.png (zlib level 1), contact_sheet.png, rotation.mp4 and frames.json.
+/// NNNN.exr (ZIP, zlib level 1), NNNN.png (Up filter, zlib level 1), contact_sheet.png, rotation.mp4 and frames.json.
 /// Throws UserError when video is yes and ffmpeg is missing.
 void run_frames(const StageIO& io);
 

@@ -162,7 +162,7 @@ void FrameEncoder::open_video() {
       "ffmpeg -nostdin -y -loglevel error -f rawvideo -pix_fmt rgb24 -s {}x{} -framerate {} -i "
       "pipe:0 -vf 'scale=trunc(iw/2)*2:trunc(ih/2)*2' -c:v {} -pix_fmt yuv420p -r {} '{}' "
       ">'{}' 2>&1",
-      width_, height_, o_.fps, x264 ? "libx264 -preset veryfast -crf 20" : "mpeg4 -q:v 3",
+      width_, height_, o_.fps, x264 ? "libx264 -preset superfast -crf 20" : "mpeg4 -q:v 3",
       o_.fps, (dir_ / "rotation.mp4").string(), video_log_.string());
   // "-nostdin" only stops ffmpeg reading keyboard commands; pipe:0 is still its input.
   std::signal(SIGPIPE, SIG_IGN);  // a dead ffmpeg is reported by pclose, not by a signal
@@ -207,7 +207,7 @@ void FrameEncoder::flush() {
   const std::size_t n = static_cast<std::size_t>(width_) * height_ * 3;
   io::WriteOptions wo;
   wo.exr_pixel = o_.exr_half ? io::ExrPixelType::half : io::ExrPixelType::float32;
-  wo.exr_codec = io::ExrCodec::piz;
+  wo.exr_codec = io::ExrCodec::zip_fast;
   wo.atomic = false;  // our own output folder: the executor flushes and commits it
   std::atomic<int> next{0};
   on_threads(std::min(threads_, count), [&](int) {
@@ -215,7 +215,10 @@ void FrameEncoder::flush() {
       const int k = batch_k_[static_cast<std::size_t>(b)];
       std::vector<float>& rgb = rgb_[static_cast<std::size_t>(b)];
       composer_(k, planar_[static_cast<std::size_t>(b)].data(), rgb.data());
-      Image img(width_, height_, 3);
+      Image img;  // takes the slot's buffer: no 3WH allocation per frame
+      img.width = width_;
+      img.height = height_;
+      img.channels = 3;
       img.data.swap(rgb);
       io::write_image(dir_ / frame_file_name(k, ".exr"), img, wo);
       std::vector<std::uint8_t>& d = display_[static_cast<std::size_t>(b)];

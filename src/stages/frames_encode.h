@@ -1,8 +1,9 @@
 #pragma once
 /// Encoding the published frames as they are made (issue 16, item 4): the `frames` stage hands
 /// each relit frame to a FrameEncoder, which composes it (background, interleaving) and encodes
-/// it on every core in batches: EXR (half or float, PIZ: lossless, about 3x faster to write
-/// than ZIP and smaller on half frames), an 8-bit sRGB PNG at zlib level 1, the video streamed
+/// it on every core in batches: EXR (half or float, ZIP at zlib level 1: lossless, faster to
+/// write and smaller than PIZ on half frames, io::ExrCodec::zip_fast), an 8-bit sRGB PNG (Up
+/// filter, zlib level 1: io/png_writer.cpp), the video streamed
 /// to one ffmpeg process through a pipe in frame order (no PNG is read back), and the contact
 /// sheet from tiles shrunk in memory. No frame is read from disk again.
 #include <cstdint>

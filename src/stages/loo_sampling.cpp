@@ -95,6 +95,36 @@ LooDraw draw_sample(const StackView& v, const Image* mask, const LooSampling& s)
   return d;
 }
 
+LooSample::LooSample(const artifacts::Stack& stack, const LooDraw& draw) : view_(stack.view()) {
+  const StackView& v = view_;
+  const std::size_t n = draw.stored.size();
+  const std::size_t copy_bytes = static_cast<std::size_t>(v.images) * 3 * n * sizeof(float);
+  if (n == 0 || copy_bytes > v.bytes() / 4) {
+    draw_ = draw;
+    return;
+  }
+  values_.resize(static_cast<std::size_t>(v.images) * 3 * n);
+  pixels_.resize(n);
+  for (std::size_t q = 0; q < n; ++q)
+    pixels_[q] = v.compacted() ? v.pixel_index[draw.stored[q]] : draw.stored[q];
+  for (int i = 0; i < v.images; ++i) {
+    for (int c = 0; c < 3; ++c) {
+      float* out = values_.data() + (static_cast<std::size_t>(i) * 3 + c) * n;
+      for (std::size_t q = 0; q < n; ++q) out[q] = element(v, i, c, draw.stored[q]);
+    }
+    stack.drop_resident(i);
+  }
+  view_.dtype = io::DType::f32;
+  view_.f32 = values_.data();
+  view_.f16 = nullptr;
+  view_.pixel_index = pixels_.data();
+  view_.stored = n;
+  draw_.lights = draw.lights;
+  draw_.candidates = draw.candidates;
+  draw_.stored.resize(n);
+  for (std::size_t q = 0; q < n; ++q) draw_.stored[q] = static_cast<std::uint32_t>(q);
+}
+
 LooEstimate estimate_left_out(const StackView& v, const LightSet& lights, const LooDraw& draw,
                               LooInterpolation interpolation, double sigma_rad,
                               const std::function<void(int, int)>& progress) {

@@ -71,6 +71,27 @@ struct LooDraw {
 };
 LooDraw draw_sample(const artifacts::StackView& stack, const Image* mask, const LooSampling& s);
 
+/// The drawn pixels of every image copied out of a stack (f32, in the draw's order), with the
+/// draw renumbered to them: leave-one-light-out then reads n pixels per image instead of
+/// faulting in the whole mapping, and the stack's pages are dropped from the resident set as
+/// each image is copied (the evaluate node runs beside the frames node, which maps the same
+/// stack: issue 16's peak memory). When the sample is more than a quarter of the stack, the
+/// stack itself is used (view() is the stack's view and draw() the draw). Same values, same
+/// order: the estimate is identical either way.
+class LooSample {
+ public:
+  LooSample(const artifacts::Stack& stack, const LooDraw& draw);
+  const artifacts::StackView& view() const { return view_; }
+  const LooDraw& draw() const { return draw_; }
+  bool copied() const { return !values_.empty(); }
+
+ private:
+  std::vector<float> values_;
+  std::vector<std::uint32_t> pixels_;
+  artifacts::StackView view_;
+  LooDraw draw_;
+};
+
 /// Leave-one-light-out of the drawn lights on the drawn pixels (see the file comment).
 /// `progress(done, total)` is called after each light (may be empty).
 LooEstimate estimate_left_out(const artifacts::StackView& stack,

@@ -202,7 +202,7 @@ void relight_frames_near(const StackView& stack, const FrameWeights& weights,
 }  // namespace
 
 std::size_t default_block_bytes(const StackView& stack) {
-  return std::max<std::size_t>(stack.bytes() * 15 / 100,
+  return std::max<std::size_t>(stack.bytes() * 25 / 100,
                                stack.stored_row_elements() * sizeof(float));
 }
 

@@ -89,8 +89,9 @@ void relight_frames(const artifacts::StackView& stack, const FrameWeights& weigh
 void relight_frames(const artifacts::StackView& stack, const FrameWeights& weights,
                     std::size_t block_bytes, const FrameSink& sink);
 
-/// The output block size relight_frames uses by default: 15% of the stack's size in its stored
-/// precision (at least one stored frame), which keeps the peak near 1.15 x the stack.
+/// The output block size relight_frames uses by default: 25% of the stack's size in its stored
+/// precision (at least one stored frame), which keeps the peak near 1.25 x the stack (fewer
+/// blocks pack the stack for the BLAS fewer times: 15% cost the thesis-size run 10 passes).
 std::size_t default_block_bytes(const artifacts::StackView& stack);
 
 /// The frames per block relight_frames computes for `frames` frames in blocks of

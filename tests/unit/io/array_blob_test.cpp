@@ -116,3 +116,29 @@ TEST_CASE("array errors: shapes, NaN, truncated and corrupt files") {
   CHECK(user_error([&] { MappedArray m(dir / "none.bin"); }) ==
         base + "none.bin: cannot open array file: No such file or directory");
 }
+
+TEST_CASE("halves_from_floats gives half_from_float's bits for every kind of float") {
+  // A sweep of bit patterns (every sign, exponent, subnormals, NaN payloads, Inf), in blocks
+  // long enough for the eight-wide conversion, with the odd values mixed into the blocks.
+  std::vector<float> in;
+  for (std::uint64_t b = 0; b <= 0xffffffffULL; b += 65537) {
+    float v = 0;
+    const auto bits = static_cast<std::uint32_t>(b);
+    std::memcpy(&v, &bits, sizeof v);
+    in.push_back(v);
+  }
+  for (float v : {0.0f, -0.0f, 65504.0f, 65519.0f, 65520.0f, -65520.0f, INFINITY, -INFINITY, NAN,
+                  5.9604645e-8f, 2.9802322e-8f, 2.9802326e-8f, 6.1035156e-5f, 1e-30f, -1e-30f})
+    for (int at = 0; at < 9; ++at) in.insert(in.begin() + at * 11, v);
+  std::vector<std::uint16_t> halves(in.size());
+  halves_from_floats(in.data(), halves.data(), in.size());
+  std::size_t differ = 0;
+  for (std::size_t i = 0; i < in.size(); ++i) differ += halves[i] != half_from_float(in[i]);
+  CHECK(differ == 0);
+  // Tails shorter than a block, and an unaligned start.
+  for (std::size_t n = 0; n < 20; ++n) {
+    std::vector<std::uint16_t> part(n);
+    halves_from_floats(in.data() + 3, part.data(), n);
+    for (std::size_t i = 0; i < n; ++i) REQUIRE(part[i] == half_from_float(in[3 + i]));
+  }
+}

@@ -3,6 +3,8 @@
 #include <doctest/doctest.h>
 
 #include <cmath>
+#include <filesystem>
+#include <random>
 
 #include "base/error.h"
 #include "math/latlong.h"
@@ -92,4 +94,38 @@ TEST_CASE("evaluate: sampled leave-one-light-out, its standard error and the exh
   }
   MESSAGE("stated 2.5-SE intervals covering the exhaustive value: " << covered << " of 10");
   CHECK(covered >= 7);
+}
+
+TEST_CASE("evaluate: a sample copied out of a mapped stack gives the same estimate") {
+  auto surfels = ls_test::random_surfels(600, 12);
+  std::vector<std::array<double, 3>> inten;
+  for (int i = 0; i < 60; ++i) inten.push_back({1.0, 1.0 + 0.02 * (i % 3), 0.9});
+  auto lights = ls_test::light_set(ls_test::fibonacci_directions(60), inten);
+  const std::filesystem::path file =
+      std::filesystem::temp_directory_path() /
+      ("relight_loo_sample_" + std::to_string(std::random_device{}()) + ".rla");
+  write_stack(file, ls_test::lambert_stack(surfels, lights));
+  {
+    const Stack mapped = Stack::map_file(file);
+    const StackView v = mapped.view();
+    const LooDraw d = draw_sample(v, nullptr, {20, 50, 3});
+    const LooEstimate direct = estimate_left_out(v, lights, d, LooInterpolation::gaussian, 0.2);
+    const LooSample sample(mapped, d);
+    REQUIRE(sample.copied());
+    CHECK(sample.view().stored_pixels() == 50);
+    CHECK(sample.draw().candidates == d.candidates);
+    const LooEstimate copied =
+        estimate_left_out(sample.view(), lights, sample.draw(), LooInterpolation::gaussian, 0.2);
+    CHECK(copied.mean_relative_rmse == direct.mean_relative_rmse);
+    CHECK(copied.standard_error == direct.standard_error);
+    CHECK(copied.pixels_total == direct.pixels_total);
+    // The mapping's pages were dropped from memory, not its values: they read back the same.
+    const LooEstimate again = estimate_left_out(v, lights, d, LooInterpolation::gaussian, 0.2);
+    CHECK(again.mean_relative_rmse == direct.mean_relative_rmse);
+    // A sample of every pixel is the stack itself (a copy would double the memory).
+    const LooSample whole(mapped, draw_sample(v, nullptr, {0, 0, 1}));
+    CHECK_FALSE(whole.copied());
+    CHECK(whole.view().f32 == v.f32);
+  }
+  std::filesystem::remove(file);
 }
