@@ -5,6 +5,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 #if defined(__x86_64__)
+#include <cpuid.h>
 #include <immintrin.h>
 #endif
 
@@ -242,13 +243,25 @@ __attribute__((target("avx,f16c"))) void halves_f16c(const float* in, std::uint1
   }
   for (; i < count; ++i) out[i] = half_from_float(in[i]);
 }
+
+/// CPUID leaf 1: AVX (ECX bit 28) and F16C (bit 29), with the OS saving the YMM registers
+/// (OSXSAVE, bit 27, and XCR0 bits 1-2). __builtin_cpu_supports("f16c") is GCC-only.
+bool cpu_has_f16c() {
+  unsigned a = 0, b = 0, c = 0, d = 0;
+  if (__get_cpuid(1, &a, &b, &c, &d) == 0) return false;
+  constexpr unsigned kOsxsave = 1u << 27, kAvx = 1u << 28, kF16c = 1u << 29;
+  if ((c & (kOsxsave | kAvx | kF16c)) != (kOsxsave | kAvx | kF16c)) return false;
+  unsigned lo = 0, hi = 0;
+  __asm__ volatile("xgetbv" : "=a"(lo), "=d"(hi) : "c"(0));
+  return (lo & 6u) == 6u;
+}
 #endif
 
 }  // namespace
 
 void halves_from_floats(const float* in, std::uint16_t* out, std::size_t count) {
 #if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
-  if (__builtin_cpu_supports("avx") && __builtin_cpu_supports("f16c")) {
+  if (cpu_has_f16c()) {
     halves_f16c(in, out, count);
     return;
   }
