@@ -19,5 +19,9 @@ function(relight_unit_tests area lib)
   target_compile_definitions(test_${area} PRIVATE
     RELIGHT_SHARED_DATA="${RELIGHT_SHARED_DATA}"
     RELIGHT_TEST_DATA="${CMAKE_SOURCE_DIR}/tests/data")
-  doctest_discover_tests(test_${area} TEST_PREFIX "unit.${area}." PROPERTIES LABELS unit)
+  # A ctest entry runs its test case through --test-case=NAME: a name that does not come
+  # through intact (a ';' splits it, as a CMake list) would run no test case and pass. Such an
+  # entry fails instead (doctest prints "test cases: 0 |" when nothing ran).
+  doctest_discover_tests(test_${area} TEST_PREFIX "unit.${area}." PROPERTIES LABELS unit
+    FAIL_REGULAR_EXPRESSION "test cases: +0 [|]")
 endfunction()

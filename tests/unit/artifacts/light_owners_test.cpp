@@ -25,7 +25,7 @@ TEST_CASE("light owners: lights.json round trip, several lights per condition") 
   CHECK(r.share == o.share);
 }
 
-TEST_CASE("light owners: only 'condition' is required; bad or short files name the file") {
+TEST_CASE("light owners: only 'condition' is required, bad or short files name the file") {
   ScratchDir dir;
   const auto p = dir / "lights.json";
   write_bytes(p, R"({"condition": [1, 0]})");

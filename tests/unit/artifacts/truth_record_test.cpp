@@ -10,7 +10,7 @@ using namespace relight;
 using namespace relight::artifacts;
 using namespace relight::artifacts::test;
 
-TEST_CASE("truth record: round trip keeps the writer's key order; linear_scale extremes") {
+TEST_CASE("truth record: round trip keeps the writer's key order, linear_scale extremes") {
   ScratchDir dir;
   const auto p = dir / "light_stage.json";
   for (double s : {1.0, std::numeric_limits<double>::min(), 1e300}) {

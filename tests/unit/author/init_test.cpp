@@ -96,7 +96,7 @@ int line_of(const std::string& text, const std::string& needle) {
 
 }  // namespace
 
-TEST_CASE("camera-numbered EXIF brackets group by exposure and time; the ball circle is a TODO") {
+TEST_CASE("camera-numbered EXIF brackets group by exposure and time, the ball circle is a TODO") {
   const fs::path dir = work_dir("relight_init_seq");
   // Two conditions of three brackets (1/250, 1/60, 1/15), a minute apart, one numbering.
   const std::uint32_t dens[] = {250, 60, 15};

@@ -280,7 +280,7 @@ TEST_CASE("executor: dry run gives the reason for each of the five causes") {
   CHECK(fx.runner.runs("indep") == 1);
 }
 
-TEST_CASE("executor: --force reruns a stage kind; identical bytes keep dependents cached") {
+TEST_CASE("executor: --force reruns a stage kind, identical bytes keep dependents cached") {
   Fixture fx;
   fx.write("a.txt", "hello\n");
   fx.run(standard_graph(fx.root));

@@ -113,7 +113,7 @@ TEST_CASE("materialise: a declaration file of another plan is refused") {
   }
 }
 
-TEST_CASE("materialise: declarations follow params, not input content; ids are checked") {
+TEST_CASE("materialise: declarations follow params, not input content, ids are checked") {
   Scratch s;
   s.write("a.txt", "x\n");
   const std::string d1 = node_declaration(lines_graph(s.root).nodes()[0]);

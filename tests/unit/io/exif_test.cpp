@@ -57,7 +57,7 @@ TEST_CASE("EXIF shutter, aperture and ISO are read back") {
   std::filesystem::remove(p);
 }
 
-TEST_CASE("a picture without EXIF gives nothing; a missing file is a user error") {
+TEST_CASE("a picture without EXIF gives nothing, a missing file is a user error") {
   const auto p = temp_png("no_exif.png");
   const ExposureSettings s = read_exif_exposure(p);
   CHECK_FALSE(s.shutter);

@@ -140,7 +140,7 @@ std::string tga_header(int type, int w, int h, int bits, int descriptor, int id_
 
 }  // namespace
 
-TEST_CASE("TGA: bottom-left origin rows are flipped, top-left kept; BGR becomes RGB") {
+TEST_CASE("TGA: bottom-left origin rows are flipped, top-left kept, BGR becomes RGB") {
   ScratchDir dir;
   // 2 x 2, 24-bit. Stored rows: first stored row is the bottom one for descriptor 0.
   const std::string stored_first = bytes({0, 0, 255, 0, 255, 0});    // red, green (B,G,R order)

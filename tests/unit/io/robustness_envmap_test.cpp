@@ -76,7 +76,7 @@ TEST_CASE("read_envmap: a grey map becomes RGB, an RGBA map loses its alpha, val
     for (int c = 0; c < 3; ++c) CHECK(r.data[q * 3 + c] == rgba.data[q * 4 + c]);
 }
 
-TEST_CASE("read_envmap: an 8-bit PNG is an sRGB picture, decoded to linear; EXR is not touched") {
+TEST_CASE("read_envmap: an 8-bit PNG is an sRGB picture, decoded to linear, EXR is not touched") {
   ScratchDir dir;
   Image img(4, 2, 3);
   const int codes[4] = {0, 10, 128, 255};

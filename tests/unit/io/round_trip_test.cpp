@@ -69,7 +69,7 @@ TEST_CASE("half EXR round trip of ordinary values is within half precision") {
     CHECK(std::abs(back.data[i] - img.data[i]) <= std::abs(img.data[i]) * (1.0f / 2048.0f));
 }
 
-TEST_CASE("EXR channel names: 1 channel is Y, RGBA has A; files with other layouts read") {
+TEST_CASE("EXR channel names: 1 channel is Y, RGBA has A, files with other layouts read") {
   ScratchDir dir;
   write_image(dir / "y.exr", pattern(3, 2, 1));
   write_image(dir / "rgba.exr", pattern(3, 2, 4));
@@ -105,7 +105,8 @@ TEST_CASE("EXR channel names: 1 channel is Y, RGBA has A; files with other layou
   CHECK(yc.channels == 3);
   CHECK(read_image_info(dir / "yc.exr").channels == 3);
   for (float v : yc.data) CHECK(v == doctest::Approx(0.5).epsilon(0.01));
-  // A data window that does not start at (0, 0) gives an image of the window's size.
+  // A data window smaller than the display window is placed in the display window, 0 around
+  // it (README, "Image files": what viewers show; io/exr.cpp place_in_display_window).
   {
     Imf::Header header(Imath::Box2i({0, 0}, {9, 9}), Imath::Box2i({4, 5}, {5, 6}));
     header.channels().insert("Y", Imf::Channel(Imf::FLOAT));
@@ -117,9 +118,16 @@ TEST_CASE("EXR channel names: 1 channel is Y, RGBA has A; files with other layou
     out.writePixels(2);
   }
   const Image w = read_image(dir / "window.exr");
-  CHECK(w.width == 2);
-  CHECK(w.height == 2);
-  CHECK(w.data == std::vector<float>{1, 2, 3, 4});
+  REQUIRE(w.width == 10);
+  REQUIRE(w.height == 10);
+  REQUIRE(w.channels == 1);
+  CHECK(w.at(4, 5) == 1.0f);
+  CHECK(w.at(5, 5) == 2.0f);
+  CHECK(w.at(4, 6) == 3.0f);
+  CHECK(w.at(5, 6) == 4.0f);
+  double sum = 0;
+  for (float v : w.data) sum += v;
+  CHECK(sum == 10.0);  // nothing but the four data pixels
 }
 
 TEST_CASE("EXR string attributes are preserved") {

@@ -105,7 +105,7 @@ TEST_CASE("a bracket with neither shutter nor EXIF is refused, naming file and f
   fs::remove_all(d);
 }
 
-TEST_CASE("both shutter and stops is still an error; stops need no EXIF") {
+TEST_CASE("both shutter and stops is still an error, stops need no EXIF") {
   const fs::path d = work_dir();
   write_picture(d / "plain.jpg", 120, 0, 0, 0, 0);
   write_file_atomic(d / "both.yaml",

@@ -40,7 +40,7 @@ TEST_CASE("Program mode: the thesis's bird shutters give its scaling factors (ta
   CHECK_THROWS_AS(exposure_scale_factor(0.0, 1.0), UserError);
 }
 
-TEST_CASE("EXIF fills what the manifest omits; the manifest wins a disagreement, with a warning") {
+TEST_CASE("EXIF fills what the manifest omits, the manifest wins a disagreement, with a warning") {
   std::vector<std::string> warnings;
   const ExposureSettings manifest{1.0 / 15, std::nullopt, 200.0};
   const ExposureSettings exif{1.0 / 30, 8.0, 200.0};

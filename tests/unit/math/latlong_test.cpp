@@ -107,7 +107,7 @@ TEST_CASE("latlong: the seam (phi = +-pi) and the poles land on edge pixels") {
   CHECK(latlong_pixel_from_direction({1e-12, 1, -1e-12}, w, h).j == 0);
 }
 
-TEST_CASE("latlong: exact pixel solid angles sum to 4 pi; the midpoint rule does not at 64x32") {
+TEST_CASE("latlong: exact pixel solid angles sum to 4 pi, the midpoint rule does not at 64x32") {
   for (auto [w, h] : {std::pair{64, 32}, std::pair{2048, 1024}, std::pair{7, 5}}) {
     double exact = 0.0, midpoint = 0.0;
     for (int j = 0; j < h; ++j) {

@@ -51,7 +51,7 @@ TEST_CASE("manual points and rectangles give the directions through their centre
                        doctest::Contains("light 1 is rectangle"), UserError);
 }
 
-TEST_CASE("energy centroid: one pixel gives its direction; pixels across the seam give -z") {
+TEST_CASE("energy centroid: one pixel gives its direction, pixels across the seam give -z") {
   const Image one = spot_map(32, 16, {{{20, 5}}}, 1e6f, 0.0f);  // a one-pixel sun
   const auto c1 = energy_centroid_direction(one);
   REQUIRE(c1);

@@ -69,7 +69,7 @@ TEST_CASE("MTB shifts match OpenCV's AlignMTB and the true shift across exposure
   }
 }
 
-TEST_CASE("aligned merge of shifted brackets is sharp; unaligned is not") {
+TEST_CASE("aligned merge of shifted brackets is sharp, unaligned is not") {
   const double ex[] = {0.5, 1.0, 2.0};
   std::vector<Image> im = {picture(160, 120, ex[0], 4, 0, 2), picture(160, 120, ex[1], 0, 0, 3),
                            picture(160, 120, ex[2], -3, 2, 4)};

@@ -57,7 +57,7 @@ Image disc(int w, int h) {
 
 }  // namespace
 
-TEST_CASE("stack at image scale 0.5: linearised, then area-reduced; pixel list of the mask") {
+TEST_CASE("stack at image scale 0.5: linearised, then area-reduced, pixel list of the mask") {
   const fs::path dir = fresh_dir("stack");
   const int w = 13, h = 9;  // odd: 7x5 at 0.5, partial footprints at every edge
   std::vector<Image> codes;

@@ -274,7 +274,7 @@ TEST_CASE("near lights: extremes stay finite in integrate, relight and every fit
   }
 }
 
-TEST_CASE("near lights: directions.json keeps positions and geometry; far sets unchanged") {
+TEST_CASE("near lights: directions.json keeps positions and geometry, far sets unchanged") {
   math::NearLights nl;
   nl.positions = {{0, 0, 3}, {1, 2, 2}};
   nl.geometry.view_width = 1.5;

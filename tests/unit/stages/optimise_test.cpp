@@ -59,7 +59,7 @@ TEST_CASE("probe basis: NNLS recovers an env map made of the probes, NLopt agree
   }
 }
 
-TEST_CASE("a box bound holds; nnls refuses an upper bound") {
+TEST_CASE("a box bound holds, nnls refuses an upper bound") {
   QuadraticProblem q{2, {1, 0, 0, 1}, {3, -1}, 10};  // unconstrained optimum (3, -1)
   OptimiseOptions o;
   o.solver = OptimiseSolver::lbfgs;
@@ -187,7 +187,7 @@ TEST_CASE("irradiance features: a map 1 + y gives E(n) = pi + 2 pi / 3 n.y at th
   CHECK_THROWS_AS(light_features(env, MaskObjective::thesis), UserError);
 }
 
-TEST_CASE("reconstruction problem: x scales the weighted probes; x = 1 when they already match") {
+TEST_CASE("reconstruction problem: x scales the weighted probes, x = 1 when they already match") {
   const int w = 64, h = 32;
   const std::vector<Image> probes = {block(w, h, 4, 6, 8, 5, {1, 1, 1}),
                                      block(w, h, 30, 10, 6, 6, {0.5f, 0.6f, 0.7f}),

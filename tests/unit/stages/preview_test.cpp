@@ -43,7 +43,7 @@ TEST_CASE("preview size: kept up to max_width, else scaled with the aspect") {
   CHECK(preview_size(10000, 1, 100) == std::pair{100, 1});  // never 0 rows
 }
 
-TEST_CASE("image statistics: per-channel min, max, mean; energy only for a lat-long map") {
+TEST_CASE("image statistics: per-channel min, max, mean, energy only for a lat-long map") {
   std::mt19937 rng(7);
   std::uniform_real_distribution<float> u(0.0f, 4.0f);
   Image im(6, 5, 3);
