@@ -9,7 +9,8 @@
 # within TOL_ABS = 0.20 relative RMSE of the truth, pooled over the 3 rotations (measured 0.133,
 # the 48-light basis's own NNLS limit being 0.071) with the right brightness (within 10%,
 # measured 1.04: a lost 1/pi or a wrong unit is a factor of 3 or more; the rotation sense is
-# pinned by cycles_mapping.sh); the limit is below the method's error.
+# pinned by cycles_mapping.sh); the limit is below the method's error. The fitted radial
+# basis (issue 18, `basis: {kind: rbf}`) meets the same two bounds (measured 0.128, 1.02).
 source "$(dirname "${BASH_SOURCE[0]}")/cycles_lib.inc"
 cat > "$tmp/light_stage.yaml" <<YAML
 kind: light_stage
@@ -21,7 +22,7 @@ truth:
   rotations_deg: [0, 120, 240]
   samples: 1024
 YAML
-bench_accuracy light_stage "$tmp/light_stage.yaml" point
+bench_accuracy light_stage "$tmp/light_stage.yaml" point rbf
 /usr/bin/python3 - "$tmp/a.json" <<'PY'
 import json, sys
 TOL_ABS = 0.20
@@ -35,4 +36,11 @@ assert m["truth_noise"] < TOL_ABS / 10, m["truth_noise"]
 assert r["absolute"] < TOL_ABS, r
 assert abs(r["brightness"] - 1.0) < 0.10, r
 assert r["limit"] <= r["absolute"] + 1e-9, r
+# The fitted radial basis (issue 18) against the same truth: as close and as bright.
+f = [x for x in m["rows"] if x["method"] == "rbf"]
+assert len(f) == 1 and not f[0]["error"], f
+f = f[0]
+print("rbf %.4f (after scale %.4f), brightness %.3f" % (f["absolute"], f["scaled"], f["brightness"]))
+assert f["absolute"] < TOL_ABS, f
+assert abs(f["brightness"] - 1.0) < 0.10, f
 PY
