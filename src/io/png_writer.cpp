@@ -86,14 +86,12 @@ std::string encode_rgb8_png(const std::string& name, const std::uint8_t* rgb, in
   if (rc != Z_STREAM_END) fail("{}: zlib could not encode the PNG (error {})", name, rc);
   std::string out(reinterpret_cast<const char*>(kSignature), sizeof kSignature);
   out.reserve(sizeof kSignature + 25 + 12 + packed_size + 12);
-  unsigned char ihdr[13] = {};
-  for (int i = 0; i < 4; ++i) {
-    ihdr[i] = static_cast<unsigned char>(static_cast<std::uint32_t>(width) >> (24 - 8 * i));
-    ihdr[4 + i] = static_cast<unsigned char>(static_cast<std::uint32_t>(height) >> (24 - 8 * i));
-  }
-  ihdr[8] = 8;  // bit depth; colour type 2 (RGB), deflate, adaptive filtering, no interlace
-  ihdr[9] = 2;
-  chunk(out, "IHDR", ihdr, sizeof ihdr);
+  std::string ihdr;
+  put32(ihdr, static_cast<std::uint32_t>(width));
+  put32(ihdr, static_cast<std::uint32_t>(height));
+  // Bit depth 8, colour type 2 (RGB), deflate, adaptive filtering, no interlace.
+  ihdr.append({'\x08', '\x02', '\0', '\0', '\0'});
+  chunk(out, "IHDR", reinterpret_cast<const unsigned char*>(ihdr.data()), ihdr.size());
   chunk(out, "IDAT", packed.data(), packed_size);
   chunk(out, "IEND", nullptr, 0);
   return out;

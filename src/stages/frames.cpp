@@ -7,8 +7,6 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
-#include <memory>
-#include <mutex>
 #include <nlohmann/json.hpp>
 #include <optional>
 
@@ -203,16 +201,21 @@ void run_frames(const StageIO& io) {
   // only they, are clamped at 0, and how much is said in clamped.json. The composer may run on
   // several threads at once, one frame each: per-frame counters.
   std::vector<std::size_t> negative(static_cast<std::size_t>(n), 0);
-  // The background of the frame being composed, one buffer per composing thread (a fresh
-  // 3WH allocation per frame costs its page faults: issue 16's frames node).
-  std::mutex bg_mutex;
-  std::vector<std::unique_ptr<std::vector<float>>> bg_free;
   std::vector<double> negative_sum(static_cast<std::size_t>(n), 0.0),
       total_sum(static_cast<std::size_t>(n), 0.0);
   FrameComposer compose = [&](int k, const float* planar, float* rgb) {
+    // The background goes straight into the frame's buffer (background_at_rotation writes
+    // only where the mask is below 1), then each pixel takes its relit value, blended over
+    // that background where the mask is below 1: no second frame-sized buffer.
+    const float* mask = bd.enabled() ? bd.mask.data.data() : nullptr;
+    if (mask != nullptr)
+      background_at_rotation(bd.table, bd.env, w.angles_deg[static_cast<std::size_t>(k)],
+                             static_cast<float>(fw.scale[static_cast<std::size_t>(k)]), mask,
+                             rgb);
     std::size_t neg = 0;
     double neg_sum = 0.0, sum = 0.0;
-    for (std::size_t q = 0; q < pixels; ++q)
+    for (std::size_t q = 0; q < pixels; ++q) {
+      const float m = mask != nullptr ? mask[q] : 1.0f;
       for (int c = 0; c < 3; ++c) {
         float value = planar[c * pixels + q];
         sum += std::abs(value);
@@ -221,33 +224,14 @@ void run_frames(const StageIO& io) {
           neg_sum -= value;
           value = 0.0f;
         }
-        rgb[q * 3 + c] = value;
+        float& out = rgb[q * 3 + c];
+        out = m >= 1.0f ? value : m * value + (1.0f - m) * out;
       }
+    }
     const auto kk = static_cast<std::size_t>(k);
     negative[kk] = neg;
     negative_sum[kk] = neg_sum;
     total_sum[kk] = sum;
-    if (!bd.enabled()) return;
-    std::unique_ptr<std::vector<float>> buffer;
-    {
-      const std::lock_guard<std::mutex> lock(bg_mutex);
-      if (!bg_free.empty()) {
-        buffer = std::move(bg_free.back());
-        bg_free.pop_back();
-      }
-    }
-    if (!buffer) buffer = std::make_unique<std::vector<float>>(pixels * 3);
-    std::vector<float>& bg = *buffer;  // written where the mask is below 1, read only there
-    background_at_rotation(bd.table, bd.env, w.angles_deg[static_cast<std::size_t>(k)],
-                           static_cast<float>(fw.scale[static_cast<std::size_t>(k)]),
-                           bd.mask.data.data(), bg.data());
-    for (std::size_t q = 0; q < pixels; ++q) {
-      const float m = bd.mask.data[q];
-      if (m >= 1.0f) continue;
-      for (int c = 0; c < 3; ++c) rgb[q * 3 + c] = m * rgb[q * 3 + c] + (1.0f - m) * bg[q * 3 + c];
-    }
-    const std::lock_guard<std::mutex> lock(bg_mutex);
-    bg_free.push_back(std::move(buffer));
   };
   FrameEncoder enc(dir, width, height, n, eo, compose);
   if (from_set) {
