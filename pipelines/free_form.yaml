@@ -17,7 +17,7 @@ pipeline: free_form
 description: Free-form relighting, light directions from the mirror ball's highlight in every picture.
 stages:
   highlight_direction: {quantile: 0.99, peak_fraction: 0.5, min_contrast: 4, min_confidence: 0.01}
-  stack: {precision: f32, linearise: auto}
+  stack: {precision: auto, linearise: auto}
   integrate: {kind: point}
   background: {enabled: true, fov_deg: 53.13}
   frames: {fps: 30}

@@ -9,7 +9,7 @@
 pipeline: light_stage
 description: Relight a light-stage capture under an env map, all rotations from one matrix product.
 stages:
-  stack: {precision: f32, linearise: auto}
+  stack: {precision: auto, linearise: auto}
   integrate: {kind: point, intensities: divide}
   background: {enabled: true, fov_deg: 53.13}
   frames: {fps: 30}

@@ -18,7 +18,7 @@ pipeline: simulated_office
 description: Light-stage relighting vs the office method on a simulated office capture of the same object.
 stages:
   simulate: {office: ../captures/sample/capture.yaml}
-  stack: {precision: f32, linearise: auto}
+  stack: {precision: auto, linearise: auto}
   integrate: {kind: point, intensities: divide}
   probe_unwrap: {resolution: [128, 64]}
   find_lights: {method: masks, mask_set: auto, direction: centroid}

@@ -4,15 +4,16 @@
 # Object images at capture resolution (image_scale 1).
 # Env maps integrated at 512x256: finer than the bundled 256x128 maps, because the Voronoi
 # cells' borders are drawn on this grid (measured: a 64x32 map integrated at 128x64 beats it
-# integrated at 64x32; cheap, as weights cost pixels x rotations), float stack, point integration,
+# integrated at 64x32; cheap, as weights cost pixels x rotations), exact stack (8-bit codes with
+# their linearisation table, or float), point integration,
 # float EXR + PNG frames, contact sheet, video when ffmpeg is installed, leave-one-light-out
 # evaluation (exhaustive: every light, every object pixel; the other presets sample 64 lights
 # and 4096 pixels and state the sampling error). Measured against draft and standard by
 # `relight-pipeline bench tradeoff` (README, "Quality presets").
 pipeline: light_stage
-description: Light-stage relighting, final quality (512x256 env map, float stack and frames).
+description: Light-stage relighting, final quality (512x256 env map, exact stack, float frames).
 stages:
-  stack: {precision: f32, linearise: auto}
+  stack: {precision: auto, linearise: auto}
   integrate: {kind: point, intensities: divide}
   background: {enabled: true, fov_deg: 53.13}
   frames: {fps: 30}

@@ -3,9 +3,9 @@
 /// relight_basis and the report):
 ///  - coefficients.rla: the coefficient planes, laid out exactly like a stack (stack.h) with
 ///    the J basis terms in place of the N images: [J, 3, H, W], or [J, 3, S] for a compacted
-///    stack (the fitted stack's pixels.rla goes with it), in the stack's precision. Term j of
-///    channel c at pixel p is coefficient c_j of that pixel's reflectance function for
-///    unit-intensity light (the lights' intensities divided out).
+///    stack (the fitted stack's pixels.rla goes with it), in the stack's precision (f32 for a
+///    u8 stack). Term j of channel c at pixel p is coefficient c_j of that pixel's reflectance
+///    function for unit-intensity light (the lights' intensities divided out).
 ///  - basis.json: {"model": "hsh", "name": "hsh2", "order": 2, "terms": 9, "lambda": 1e-3,
 ///    "sigma_rad": (rbf), "centres": [[x,y,z],...] (rbf), "lights": N, "fit_relative_rmse":
 ///    the fit's residual over the samples it used} or, when the light set cannot determine the

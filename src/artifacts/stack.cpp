@@ -2,30 +2,75 @@
 
 #include <algorithm>
 #include <cassert>
+#include <cmath>
+#include <cstring>
 
 #include "artifacts/stack_writer.h"
 #include "base/error.h"
 
 namespace relight::artifacts {
 
+void Stack::set_shape(int images, int width, int height, std::vector<std::uint32_t> index) {
+  const std::size_t p = static_cast<std::size_t>(width) * height;
+  assert(std::is_sorted(index.begin(), index.end()));
+  assert(index.empty() || index.back() < p);
+  images_ = images;
+  width_ = width;
+  height_ = height;
+  stored_ = index.empty() ? p : index.size();
+  index_ = std::move(index);
+}
+
 Stack Stack::in_memory(int images, int width, int height, io::DType dtype,
                        std::vector<std::uint32_t> pixel_index) {
+  assert(dtype != io::DType::u8);  // in_memory_codes
   Stack s;
-  s.images_ = images;
-  s.width_ = width;
-  s.height_ = height;
+  s.set_shape(images, width, height, std::move(pixel_index));
   s.dtype_ = dtype;
-  const std::size_t p = static_cast<std::size_t>(width) * height;
-  assert(std::is_sorted(pixel_index.begin(), pixel_index.end()));
-  assert(pixel_index.empty() || pixel_index.back() < p);
-  s.stored_ = pixel_index.empty() ? p : pixel_index.size();
-  s.index_ = std::move(pixel_index);
   const std::size_t n = static_cast<std::size_t>(images) * 3 * s.stored_;
   if (dtype == io::DType::f32)
     s.f32_.assign(n, 0.0f);
   else
     s.f16_.assign(n, 0);
   return s;
+}
+
+Stack Stack::in_memory_codes(int images, int width, int height, std::vector<float> code_values,
+                             std::vector<std::uint32_t> pixel_index) {
+  assert(code_values.size() == 256 &&
+         std::all_of(code_values.begin(), code_values.end(), [](float v) { return std::isfinite(v); }));
+  Stack s;
+  s.set_shape(images, width, height, std::move(pixel_index));
+  s.dtype_ = io::DType::u8;
+  s.u8_.assign(static_cast<std::size_t>(images) * 3 * s.stored_, 0);
+  s.code_values_ = std::move(code_values);
+  return s;
+}
+
+void StackView::widen(std::size_t at, std::size_t count, float* out) const {
+  switch (dtype) {
+    case io::DType::f32:
+      std::copy_n(f32 + at, count, out);
+      return;
+    case io::DType::f16:
+      io::floats_from_halves(f16 + at, out, count);
+      return;
+    case io::DType::u8:
+      io::floats_from_codes(u8 + at, code_values, out, count);
+      return;
+  }
+}
+
+float StackView::value(std::size_t at) const {
+  switch (dtype) {
+    case io::DType::f32:
+      return f32[at];
+    case io::DType::f16:
+      return io::float_from_half(f16[at]);
+    case io::DType::u8:
+      return code_values[u8[at]];
+  }
+  return 0.0f;
 }
 
 Stack Stack::map_file(const std::filesystem::path& path,
@@ -75,7 +120,8 @@ Stack Stack::map_file(const std::filesystem::path& path,
 void Stack::drop_resident(int i) const noexcept {
   if (!mapped_ || i < 0 || i >= images_) return;
   const std::size_t row_bytes = 3 * stored_ * io::dtype_size(dtype_);
-  mapped_->drop_resident(static_cast<const unsigned char*>(mapped_->data()) +
+  const std::size_t table = dtype_ == io::DType::u8 ? io::kCodeTableBytes : 0;
+  mapped_->drop_resident(static_cast<const unsigned char*>(mapped_->data()) + table +
                              static_cast<std::size_t>(i) * row_bytes,
                          row_bytes);
 }
@@ -89,13 +135,19 @@ StackView Stack::view() const {
   v.stored = stored_;
   v.pixel_index = index_.empty() ? nullptr : index_.data();
   if (mapped_) {
-    if (dtype_ == io::DType::f32)
+    if (dtype_ == io::DType::f32) {
       v.f32 = mapped_->f32();
-    else
+    } else if (dtype_ == io::DType::f16) {
       v.f16 = mapped_->f16();
+    } else {
+      v.u8 = mapped_->codes();
+      v.code_values = mapped_->code_values();
+    }
   } else {
     v.f32 = f32_.empty() ? nullptr : f32_.data();
     v.f16 = f16_.empty() ? nullptr : f16_.data();
+    v.u8 = u8_.empty() ? nullptr : u8_.data();
+    v.code_values = code_values_.empty() ? nullptr : code_values_.data();
   }
   return v;
 }
@@ -110,11 +162,17 @@ std::uint16_t* Stack::f16_row(int i) {
   return f16_.data() + static_cast<std::size_t>(i) * 3 * stored_;
 }
 
+std::uint8_t* Stack::u8_row(int i) {
+  assert(!mapped_ && dtype_ == io::DType::u8 && i >= 0 && i < images_);
+  return u8_.data() + static_cast<std::size_t>(i) * 3 * stored_;
+}
+
 void pack_image_row(const Image& linear, const std::vector<std::uint32_t>& index, io::DType dtype,
                     void* row) {
   const std::size_t p = linear.pixel_count();
   const std::size_t s = index.empty() ? p : index.size();
   const int ch = linear.channels;
+  assert(dtype != io::DType::u8);  // floats have no codes
   std::vector<float> plane(s);
   for (int c = 0; c < 3; ++c) {
     const std::size_t at = static_cast<std::size_t>(std::min(c, ch == 1 ? 0 : 2));
@@ -130,7 +188,7 @@ void pack_image_row(const Image& linear, const std::vector<std::uint32_t>& index
 }
 
 void Stack::set_planar(int i, const float* planar) {
-  assert(!mapped_);
+  assert(!mapped_ && dtype_ != io::DType::u8);
   const std::size_t p = static_cast<std::size_t>(width_) * height_;
   const float* src = planar;
   std::vector<float> compact;
@@ -189,10 +247,7 @@ Image stack_image(const StackView& stack, int i) {
   assert(i >= 0 && i < stack.images);
   const std::size_t n = stack.stored_row_elements();
   std::vector<float> row(n);
-  if (stack.dtype == io::DType::f32)
-    std::copy(stack.f32 + i * n, stack.f32 + (i + 1) * n, row.begin());
-  else
-    io::floats_from_halves(stack.f16 + i * n, row.data(), n);
+  stack.widen(static_cast<std::size_t>(i) * n, n, row.data());
   if (!stack.compacted()) return image_from_planar(row.data(), stack.width, stack.height);
   std::vector<float> full(stack.row_elements(), 0.0f);
   scatter_planar(stack, row.data(), full.data());
@@ -207,6 +262,13 @@ void write_stack(const std::filesystem::path& path, const Stack& stack) {
   else
     h.shape = {static_cast<std::uint64_t>(v.images), 3, static_cast<std::uint64_t>(v.height),
                static_cast<std::uint64_t>(v.width)};
+  if (v.dtype == io::DType::u8) {
+    std::vector<unsigned char> payload(h.payload_bytes());
+    std::memcpy(payload.data(), v.code_values, io::kCodeTableBytes);
+    std::memcpy(payload.data() + io::kCodeTableBytes, v.u8, payload.size() - io::kCodeTableBytes);
+    io::write_array(path, h, payload.data());
+    return;
+  }
   io::write_array(path, h,
                   v.dtype == io::DType::f32 ? static_cast<const void*>(v.f32)
                                             : static_cast<const void*>(v.f16));

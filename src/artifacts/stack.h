@@ -19,11 +19,13 @@
 /// pixel list pixels.rla, the [H, W] float mask (1 = stored, 0 = not).
 ///
 /// Files (written by `stack`, read by `relight`, `evaluate`, `simulate` and the benches):
-///  - stack.rla: array blob (io/image_io.h) in f32 or f16 (IEEE half), [N, 3, H, W] for a
-///    full stack or [N, 3, S] for a compacted one; N images in light order (the directions
-///    artifact's order), channels R, G, B, pixels row-major top row first. Values are linear
-///    radiance in the capture's units (display-encoded images are linearised by the stack
-///    stage), finite.
+///  - stack.rla: array blob (io/image_io.h) in f32, f16 (IEEE half) or u8 codes, [N, 3, H, W]
+///    for a full stack or [N, 3, S] for a compacted one; N images in light order (the
+///    directions artifact's order), channels R, G, B, pixels row-major top row first. Values
+///    are linear radiance in the capture's units (display-encoded images are linearised by the
+///    stack stage), finite. A u8 stack keeps an 8-bit capture's codes as decoded, with the
+///    table of the linear value of each code (the linearisation): its values are exactly those
+///    of the f32 stack of the same images, in a quarter of the bytes.
 ///  - pixels.rla (compacted stacks only): f32 array [H, W], 1 where the pixel is stored, 0
 ///    where not; its S ones in row-major order are the stored pixels j = 0 .. S-1.
 #include <cstdint>
@@ -45,6 +47,8 @@ struct StackView {
   io::DType dtype = io::DType::f32;
   const float* f32 = nullptr;          ///< when dtype == f32
   const std::uint16_t* f16 = nullptr;  ///< when dtype == f16 (IEEE half bits)
+  const std::uint8_t* u8 = nullptr;    ///< when dtype == u8: the codes
+  const float* code_values = nullptr;  ///< when dtype == u8: the value of each code (256)
   /// Compacted stacks: the image pixel (y * W + x) of each stored pixel, ascending,
   /// `stored` entries. nullptr for a full stack (every pixel stored).
   const std::uint32_t* pixel_index = nullptr;
@@ -62,6 +66,11 @@ struct StackView {
   std::size_t stored_row_elements() const { return 3 * stored; }
   /// Bytes of the whole stack in its stored precision.
   std::size_t bytes() const { return images * stored_row_elements() * io::dtype_size(dtype); }
+  /// Elements [at, at + count) of the stored matrix (element (i, c, j) at (3 i + c) S + j) as
+  /// floats, whatever the precision.
+  void widen(std::size_t at, std::size_t count, float* out) const;
+  /// Element `at` of the stored matrix as a float.
+  float value(std::size_t at) const;
 };
 
 /// A stack that owns its elements (in memory) or maps a stack file (read-only).
@@ -72,6 +81,10 @@ class Stack {
   /// stack is compacted: it stores only those pixels.
   static Stack in_memory(int images, int width, int height, io::DType dtype,
                          std::vector<std::uint32_t> pixel_index = {});
+  /// An all-zero in-memory u8 stack whose codes stand for `code_values` (256 finite values;
+  /// asserted), filled through u8_row; pixel_index as in_memory.
+  static Stack in_memory_codes(int images, int width, int height, std::vector<float> code_values,
+                               std::vector<std::uint32_t> pixel_index = {});
   /// Maps a stack file written by write_stack: a full stack [N, 3, H, W], or a compacted one
   /// [N, 3, S] with `pixels` naming its pixel list (write_pixel_list). Throws UserError naming
   /// the file when the shape is neither, when a compacted stack comes without its pixel list
@@ -91,6 +104,8 @@ class Stack {
   float* f32_row(int i);
   /// Mutable row i (3S halves) of an in-memory f16 stack (asserted).
   std::uint16_t* f16_row(int i);
+  /// Mutable row i (3S codes) of an in-memory u8 stack (asserted).
+  std::uint8_t* u8_row(int i);
   /// The pixel list of a compacted stack (empty for a full one).
   const std::vector<std::uint32_t>& pixel_index() const { return index_; }
   /// A mapped stack: drops row i's pages from the resident set once a reader is done with
@@ -98,12 +113,16 @@ class Stack {
   void drop_resident(int i) const noexcept;
 
  private:
+  /// An in-memory stack's size and pixel list (ascending, inside the image; asserted).
+  void set_shape(int images, int width, int height, std::vector<std::uint32_t> index);
   int images_ = 0, width_ = 0, height_ = 0;
   std::size_t stored_ = 0;
   std::vector<std::uint32_t> index_;
   io::DType dtype_ = io::DType::f32;
   std::vector<float> f32_;
   std::vector<std::uint16_t> f16_;
+  std::vector<std::uint8_t> u8_;
+  std::vector<float> code_values_;
   std::optional<io::MappedArray> mapped_;
 };
 
@@ -127,7 +146,7 @@ void scatter_planar(const StackView& stack, const float* compact, float* full);
 /// Interleaved RGB image from a planar 3P row (R plane, G plane, B plane).
 Image image_from_planar(const float* planar, int width, int height);
 
-/// Writes the stack as an array blob in its own precision (atomic): [N, 3, H, W], or
+/// Writes the stack as an array blob in its own precision, a u8 stack with its table (atomic): [N, 3, H, W], or
 /// [N, 3, S] for a compacted stack.
 void write_stack(const std::filesystem::path& path, const Stack& stack);
 

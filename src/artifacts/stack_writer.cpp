@@ -35,6 +35,17 @@ std::uint16_t* StackWriter::f16_row(int i) {
   return static_cast<std::uint16_t*>(file_.data()) + static_cast<std::size_t>(i) * 3 * stored_;
 }
 
+float* StackWriter::code_values() {
+  assert(dtype_ == io::DType::u8);
+  return static_cast<float*>(file_.data());
+}
+
+std::uint8_t* StackWriter::u8_row(int i) {
+  assert(dtype_ == io::DType::u8 && i >= 0 && i < images_);
+  return static_cast<std::uint8_t*>(file_.data()) + io::kCodeTableBytes +
+         static_cast<std::size_t>(i) * 3 * stored_;
+}
+
 void write_pixel_list(const std::filesystem::path& path, int width, int height,
                       const std::vector<std::uint32_t>& pixel_index) {
   std::vector<float> mask(static_cast<std::size_t>(width) * height, 0.0f);

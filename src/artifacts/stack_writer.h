@@ -20,6 +20,10 @@ class StackWriter {
   /// Row i (3 S values: R plane, G plane, B plane) of an f32 / f16 stack (asserted).
   float* f32_row(int i);
   std::uint16_t* f16_row(int i);
+  /// Row i (3 S codes) of a u8 stack, and the table of its codes' values (256 floats, to be
+  /// filled with finite values before commit) (asserted).
+  std::uint8_t* u8_row(int i);
+  float* code_values();
   io::DType dtype() const { return dtype_; }
   /// Stored pixels per plane (S; W * H for a full stack).
   std::size_t stored() const { return stored_; }

@@ -4,12 +4,14 @@
 //   - OpenCV's own cv::imread of every file, on 1 thread and on T threads (decode alone: the
 //     floor any stack builder pays),
 //   - the stack stage as it runs in a pipeline (stages::run_stack: threaded checked decode,
-//     linearisation through a table, direct writes into the mapped stack.rla),
+//     linearisation through a table, direct writes into the mapped stack.rla), in f32 and
+//     with precision auto (the default: the 8-bit codes as they are, with their table),
 //   - the stage's former path, kept here as the baseline: io::read_image (decode, convert to
 //     float), linearise_gamma (a pow per sample), Stack::set_image into memory, write_stack,
 // each best of --repeats, in images per second, with the ratio to imread. The page cache is
 // warm for all of them (the files were just written), so the figures are decode and write
-// speed, not disk speed. The stage's stack is checked equal to the baseline's, bit for bit.
+// speed, not disk speed. The stage's stacks are checked equal in value to the baseline's, bit
+// for bit.
 #include <fmt/format.h>
 #include <sys/resource.h>
 
@@ -144,21 +146,32 @@ void former_stack(const std::vector<std::filesystem::path>& paths, const std::fi
 }
 
 void stage_stack(const std::vector<std::filesystem::path>& paths, const std::filesystem::path& mask,
-                 const std::filesystem::path& out, bool masked, ProgressBar& bar) {
+                 const std::filesystem::path& out, bool masked, const std::string& precision,
+                 ProgressBar& bar) {
   stages::StageIO io;
   // The stage reports through its context, as under the executor.
-  io.progress = [&bar](double f, const std::string& what) { bar.update(0.5 + 0.15 * f, what); };
-  io.params = {{"precision", "f32"}, {"linearise", "auto"}, {"gamma", 2.2}, {"image_scale", 1}};
+  io.progress = [&bar](double f, const std::string& what) { bar.update(0.5 + 0.1 * f, what); };
+  io.params = {
+      {"precision", precision}, {"linearise", "auto"}, {"gamma", 2.2}, {"image_scale", 1}};
   io.inputs["images"] = paths;
   if (masked) io.inputs["mask"] = {mask};
   io.output_dir = out;
   stages::run_stack(io);
 }
 
-bool same_file(const std::filesystem::path& a, const std::filesystem::path& b) {
+/// True when the two arrays hold the same values, bit for bit, whatever their precisions.
+bool same_values(const std::filesystem::path& a, const std::filesystem::path& b) {
   const io::MappedArray x(a), y(b);
-  return x.header().shape == y.header().shape &&
-         std::memcmp(x.data(), y.data(), x.header().payload_bytes()) == 0;
+  if (x.header().shape != y.header().shape) return false;
+  constexpr std::size_t kChunk = 1 << 20;
+  std::vector<float> u(kChunk), v(kChunk);
+  for (std::uint64_t at = 0; at < x.element_count(); at += kChunk) {
+    const auto n = static_cast<std::size_t>(std::min<std::uint64_t>(kChunk, x.element_count() - at));
+    x.read_floats(at, n, u.data());
+    y.read_floats(at, n, v.data());
+    if (std::memcmp(u.data(), v.data(), n * sizeof(float)) != 0) return false;
+  }
+  return true;
 }
 
 double peak_rss_mb() {
@@ -199,8 +212,9 @@ int stack_bench(const BenchArgs& args) {
   for (const auto& p : paths) png_bytes += std::filesystem::file_size(p);
   fmt::print("  pictures written in {:.1f} s, {:.1f} MB of PNG\n", seconds_since(t_write),
              static_cast<double>(png_bytes) / 1e6);
-  const auto out_stage = work / "stage", out_former = work / "former";
+  const auto out_stage = work / "stage", out_codes = work / "codes", out_former = work / "former";
   std::filesystem::create_directories(out_stage);
+  std::filesystem::create_directories(out_codes);
   std::filesystem::create_directories(out_former);
   bar->update(0.2, "cv::imread, 1 thread");
   const double t_imread1 = best_of(o.repeats, [&] { imread_all(paths, 1); });
@@ -209,12 +223,18 @@ int stack_bench(const BenchArgs& args) {
   bar->update(0.5, "stack stage");
   const double t_stage = best_of(o.repeats, [&] {
     std::filesystem::remove(out_stage / "stack.rla");
-    stage_stack(paths, mask, out_stage, masked, *bar);
+    stage_stack(paths, mask, out_stage, masked, "f32", *bar);
+  });
+  bar->update(0.6, "stack stage, codes");
+  const double t_codes = best_of(o.repeats, [&] {
+    std::filesystem::remove(out_codes / "stack.rla");
+    stage_stack(paths, mask, out_codes, masked, "auto", *bar);
   });
   bar->update(0.65, "former stack path");
   const double t_former = best_of(o.repeats, [&] { former_stack(paths, mask, out_former, masked); });
   bar->finish();
-  const bool equal = same_file(out_stage / "stack.rla", out_former / "stack.rla");
+  const bool equal = same_values(out_stage / "stack.rla", out_former / "stack.rla");
+  const bool codes_equal = same_values(out_codes / "stack.rla", out_former / "stack.rla");
   const double n = o.lights;
   fmt::print("\n{:<52} {:>9} {:>9} {:>10}\n", "path", "seconds", "images/s", "vs imread");
   auto row = [&](const std::string& what, double t) {
@@ -222,13 +242,17 @@ int stack_bench(const BenchArgs& args) {
   };
   row("cv::imread, 1 thread", t_imread1);
   row(fmt::format("cv::imread, {} threads", threads), t_imread);
-  row("stack stage (table, threads, mapped stack.rla)", t_stage);
+  row("stack stage, f32 (table, threads, mapped stack.rla)", t_stage);
+  row("stack stage, auto: u8 codes + table (the default)", t_codes);
   row("former stack path (read_image, pow, set_image)", t_former);
-  fmt::print("\nstack.rla {:.1f} MB; stage result {} the former path's, bit for bit; peak RSS {:.0f} MB\n",
-             static_cast<double>(std::filesystem::file_size(out_stage / "stack.rla")) / 1e6,
-             equal ? "equals" : "DIFFERS FROM", peak_rss_mb());
+  fmt::print(
+      "\nstack.rla {:.1f} MB in f32, {:.1f} MB as u8 codes; the values of both {} the former "
+      "path's, bit for bit; peak RSS {:.0f} MB\n",
+      static_cast<double>(std::filesystem::file_size(out_stage / "stack.rla")) / 1e6,
+      static_cast<double>(std::filesystem::file_size(out_codes / "stack.rla")) / 1e6,
+      equal && codes_equal ? "equal" : "DO NOT EQUAL", peak_rss_mb());
   std::filesystem::remove_all(work);
-  return equal ? 0 : 1;
+  return equal && codes_equal ? 0 : 1;
 }
 
 }  // namespace relight::bench

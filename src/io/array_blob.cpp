@@ -10,6 +10,7 @@
 #endif
 
 #include <algorithm>
+#include <cassert>
 #include <bit>
 #include <cerrno>
 #include <cmath>
@@ -45,8 +46,8 @@ T get(const unsigned char* in, std::size_t offset) {
 }
 
 void check_shape(const std::string& name, const ArrayHeader& header) {
-  if (header.dtype != DType::f32 && header.dtype != DType::f16)
-    fail("{}: unsupported array dtype {}: expected 1 (f32) or 2 (f16)", name,
+  if (header.dtype != DType::f32 && header.dtype != DType::f16 && header.dtype != DType::u8)
+    fail("{}: unsupported array dtype {}: expected 1 (f32), 2 (f16) or 3 (u8 codes)", name,
          static_cast<std::uint32_t>(header.dtype));
   if (header.shape.empty() || header.shape.size() > kMaxDims)
     fail("{}: array must have 1 to 4 dims, got {}", name, header.shape.size());
@@ -62,7 +63,18 @@ void check_shape(const std::string& name, const ArrayHeader& header) {
 
 }  // namespace
 
-std::size_t dtype_size(DType dtype) { return dtype == DType::f16 ? 2 : 4; }
+std::size_t dtype_size(DType dtype) {
+  return dtype == DType::f16 ? 2 : dtype == DType::u8 ? 1 : 4;
+}
+
+namespace {
+/// The first NaN/Inf of `count` floats, or -1.
+std::int64_t first_non_finite(const float* values, std::uint64_t count) {
+  for (std::uint64_t i = 0; i < count; ++i)
+    if (!std::isfinite(values[i])) return static_cast<std::int64_t>(i);
+  return -1;
+}
+}  // namespace
 
 std::uint64_t ArrayHeader::element_count() const {
   if (shape.empty()) return 0;
@@ -71,7 +83,9 @@ std::uint64_t ArrayHeader::element_count() const {
   return count;
 }
 
-std::uint64_t ArrayHeader::payload_bytes() const { return element_count() * dtype_size(dtype); }
+std::uint64_t ArrayHeader::payload_bytes() const {
+  return element_count() * dtype_size(dtype) + (dtype == DType::u8 ? kCodeTableBytes : 0);
+}
 
 std::string detail::array_header_bytes(const ArrayHeader& header) {
   std::string bytes(kArrayPayloadOffset, '\0');
@@ -93,12 +107,13 @@ void write_array(const std::filesystem::path& path, const ArrayHeader& header, c
   check_shape(name, header);
   const std::uint64_t count = header.element_count();
   const std::uint64_t payload = header.payload_bytes();
-  if (header.dtype == DType::f32) {
+  if (header.dtype == DType::f32 || header.dtype == DType::u8) {
     const auto* values = static_cast<const float*>(data);
-    for (std::uint64_t i = 0; i < count; ++i)
-      if (!std::isfinite(values[i]))
-        fail("{}: refusing to write {} at array element {}", name,
-             std::isnan(values[i]) ? "NaN" : "Inf", i);
+    const std::uint64_t n = header.dtype == DType::f32 ? count : 256;
+    if (const std::int64_t i = first_non_finite(values, n); i >= 0)
+      fail("{}: refusing to write {} at array {} {}", name,
+           std::isnan(values[i]) ? "NaN" : "Inf",
+           header.dtype == DType::f32 ? "element" : "code table entry", i);
   }
   std::string bytes = detail::array_header_bytes(header);
   bytes.resize(kArrayPayloadOffset + payload, '\0');
@@ -147,6 +162,11 @@ MappedArray::MappedArray(const std::filesystem::path& path) : path_(path) {
       fail("{}: {}: header says {} payload bytes, file has {}", name,
            size - kArrayPayloadOffset < payload ? "truncated array file" : "array file too long",
            payload, size - kArrayPayloadOffset);
+    if (header_.dtype == DType::u8)
+      if (const std::int64_t i = first_non_finite(
+              reinterpret_cast<const float*>(bytes + kArrayPayloadOffset), 256);
+          i >= 0)
+        fail("{}: corrupt array file: code table entry {} is not finite", name, i);
   } catch (...) {
     release();
     throw;
@@ -199,13 +219,41 @@ const void* MappedArray::data() const {
 }
 
 const float* MappedArray::f32() const {
-  if (header_.dtype != DType::f32) fail("{}: array holds f16 values, expected f32", path_.string());
+  if (header_.dtype != DType::f32)
+    fail("{}: array holds {} values, expected f32", path_.string(),
+         header_.dtype == DType::f16 ? "f16" : "u8 code");
   return static_cast<const float*>(data());
 }
 
 const std::uint16_t* MappedArray::f16() const {
-  if (header_.dtype != DType::f16) fail("{}: array holds f32 values, expected f16", path_.string());
+  if (header_.dtype != DType::f16)
+    fail("{}: array holds {} values, expected f16", path_.string(),
+         header_.dtype == DType::f32 ? "f32" : "u8 code");
   return static_cast<const std::uint16_t*>(data());
+}
+
+const float* MappedArray::code_values() const {
+  if (header_.dtype != DType::u8) fail("{}: array holds floats, expected u8 codes", path_.string());
+  return static_cast<const float*>(data());
+}
+
+const std::uint8_t* MappedArray::codes() const {
+  return reinterpret_cast<const std::uint8_t*>(code_values()) + kCodeTableBytes;
+}
+
+void MappedArray::read_floats(std::uint64_t first, std::size_t count, float* out) const {
+  assert(first + count <= element_count());
+  switch (header_.dtype) {
+    case DType::f32:
+      std::copy_n(f32() + first, count, out);
+      return;
+    case DType::f16:
+      floats_from_halves(f16() + first, out, count);
+      return;
+    case DType::u8:
+      floats_from_codes(codes() + first, code_values(), out, count);
+      return;
+  }
 }
 
 std::uint16_t half_from_float(float value) {
@@ -246,7 +294,7 @@ __attribute__((target("avx,f16c"))) void halves_f16c(const float* in, std::uint1
 
 /// CPUID leaf 1: AVX (ECX bit 28) and F16C (bit 29), with the OS saving the YMM registers
 /// (OSXSAVE, bit 27, and XCR0 bits 1-2). __builtin_cpu_supports("f16c") is GCC-only.
-bool cpu_has_f16c() {
+bool detect_f16c() {
   unsigned a = 0, b = 0, c = 0, d = 0;
   if (__get_cpuid(1, &a, &b, &c, &d) == 0) return false;
   constexpr unsigned kOsxsave = 1u << 27, kAvx = 1u << 28, kF16c = 1u << 29;
@@ -254,6 +302,45 @@ bool cpu_has_f16c() {
   unsigned lo = 0, hi = 0;
   __asm__ volatile("xgetbv" : "=a"(lo), "=d"(hi) : "c"(0));
   return (lo & 6u) == 6u;
+}
+
+/// floats_from_halves with F16C, eight at a time (exact, as the scalar conversion).
+__attribute__((target("avx,f16c"))) void floats_f16c(const std::uint16_t* in, float* out,
+                                                     std::size_t count) {
+  std::size_t i = 0;
+  for (; i + 8 <= count; i += 8)
+    _mm256_storeu_ps(out + i,
+                     _mm256_cvtph_ps(_mm_loadu_si128(reinterpret_cast<const __m128i*>(in + i))));
+  for (; i < count; ++i) out[i] = float_from_half(in[i]);
+}
+
+/// CPUID leaf 7: AVX2 (EBX bit 5), on top of cpu_has_f16c's AVX and YMM checks.
+bool detect_avx2() {
+  unsigned a = 0, b = 0, c = 0, d = 0;
+  if (!detect_f16c() || __get_cpuid_count(7, 0, &a, &b, &c, &d) == 0) return false;
+  return (b & (1u << 5)) != 0;
+}
+
+/// The CPU's answers, asked once (CPUID traps to the hypervisor in a VM, so it is not asked
+/// per call: the conversions run per tile of the relight product).
+bool cpu_has_f16c() {
+  static const bool has = detect_f16c();
+  return has;
+}
+bool cpu_has_avx2() {
+  static const bool has = detect_avx2();
+  return has;
+}
+
+/// floats_from_codes with AVX2: eight codes widened to 32-bit indices, one gather.
+__attribute__((target("avx2"))) void floats_avx2(const std::uint8_t* in, const float* table,
+                                                 float* out, std::size_t count) {
+  std::size_t i = 0;
+  for (; i + 8 <= count; i += 8) {
+    const __m256i idx = _mm256_cvtepu8_epi32(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(in + i)));
+    _mm256_storeu_ps(out + i, _mm256_i32gather_ps(table, idx, 4));
+  }
+  for (; i < count; ++i) out[i] = table[in[i]];
 }
 #endif
 
@@ -270,7 +357,24 @@ void halves_from_floats(const float* in, std::uint16_t* out, std::size_t count) 
 }
 
 void floats_from_halves(const std::uint16_t* in, float* out, std::size_t count) {
+#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
+  if (cpu_has_f16c()) {
+    floats_f16c(in, out, count);
+    return;
+  }
+#endif
   for (std::size_t i = 0; i < count; ++i) out[i] = float_from_half(in[i]);
+}
+
+void floats_from_codes(const std::uint8_t* in, const float* table, float* out,
+                       std::size_t count) {
+#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
+  if (cpu_has_avx2()) {
+    floats_avx2(in, table, out, count);
+    return;
+  }
+#endif
+  for (std::size_t i = 0; i < count; ++i) out[i] = table[in[i]];
 }
 
 }  // namespace relight::io

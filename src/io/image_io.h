@@ -41,6 +41,9 @@ struct ImageInfo {
   int height = 0;      ///< pixels
   int channels = 0;    ///< channels read_image() would return: 1, 3 or 4
   std::string format;  ///< format_name() of the detected format
+  /// Bits per sample of read_coded_image's codes from the header: 8 or 16 for PNG, JPEG and
+  /// integer TIFF; 0 for other formats or when the header leaves it open.
+  int bits = 0;
 };
 
 /// An integer-coded image exactly as decoded (8 or 16 bits per sample, interleaved), before
@@ -157,12 +160,14 @@ float srgb_from_linear(float linear);
 // ---------------------------------------------------------------------------------------------
 // Array blobs: stacks and weights (DESIGN "Artifact"). File layout, all little-endian:
 //   bytes  0..7   magic "RLARRAY1"
-//   bytes  8..11  dtype (u32: 1 = f32, 2 = f16)
+//   bytes  8..11  dtype (u32: 1 = f32, 2 = f16, 3 = u8 codes)
 //   bytes 12..15  number of dims (u32, 1..4)
 //   bytes 16..47  dims (4 x u64; unused dims are 1)
 //   bytes 48..55  payload size in bytes (u64)
 //   bytes 56..63  reserved (0)
-//   bytes 64..    payload: row-major (last dim fastest) raw elements
+//   bytes 64..    payload: row-major (last dim fastest) raw elements; for u8 codes the
+//                 elements are led by their table, 256 f32 values (the value each code stands
+//                 for, finite), so the codes start at byte 64 + 1024
 // The payload starts at offset 64 so that a memory mapping of the file gives aligned data.
 // ---------------------------------------------------------------------------------------------
 
@@ -170,10 +175,14 @@ float srgb_from_linear(float linear);
 enum class DType : std::uint32_t {
   f32 = 1,  ///< IEEE float32
   f16 = 2,  ///< IEEE half (binary16), as produced by half_from_float()
+  u8 = 3,   ///< 8-bit codes, each standing for its entry of the 256-value table they carry
 };
 
-/// Size in bytes of one element of `dtype` (4 or 2).
+/// Size in bytes of one element of `dtype` (4, 2 or 1; a u8 array's table is not counted).
 std::size_t dtype_size(DType dtype);
+
+/// Bytes of a u8 array's table (256 f32 values), which leads its payload.
+inline constexpr std::size_t kCodeTableBytes = 256 * sizeof(float);
 
 /// Element type and shape (1 to 4 dims, each >= 1, row-major with the last dim fastest).
 struct ArrayHeader {
@@ -182,7 +191,7 @@ struct ArrayHeader {
 
   /// Product of the dims (0 for an empty shape).
   std::uint64_t element_count() const;
-  /// element_count() * dtype_size(dtype).
+  /// element_count() * dtype_size(dtype), plus kCodeTableBytes for u8 codes.
   std::uint64_t payload_bytes() const;
 };
 
@@ -190,8 +199,8 @@ struct ArrayHeader {
 inline constexpr std::size_t kArrayPayloadOffset = 64;
 
 /// Writes an array blob atomically (temporary file + rename). `data` points to
-/// header.payload_bytes() bytes in the host's (little-endian) order. For f32 data, NaN/Inf
-/// values are refused. Throws UserError naming the file for a bad shape (0 or > 4 dims, a zero
+/// header.payload_bytes() bytes in the host's (little-endian) order. For f32 data (and a u8
+/// array's table), NaN/Inf values are refused. Throws UserError naming the file for a bad shape (0 or > 4 dims, a zero
 /// dim), a NaN/Inf (f32), or an I/O failure.
 void write_array(const std::filesystem::path& path, const ArrayHeader& header, const void* data);
 
@@ -246,6 +255,12 @@ class MappedArray {
   const float* f32() const;
   /// The payload as half bits; throws UserError naming the file when dtype() is not f16.
   const std::uint16_t* f16() const;
+  /// A u8 array's codes and their table (256 values); throw UserError naming the file when
+  /// dtype() is not u8.
+  const std::uint8_t* codes() const;
+  const float* code_values() const;
+  /// Elements [first, first + count) as floats, whatever the dtype (asserted in range).
+  void read_floats(std::uint64_t first, std::size_t count, float* out) const;
   /// The mapped file's path.
   const std::filesystem::path& path() const { return path_; }
   /// Drops the whole pages of [begin, begin + bytes) (a range of this mapping) from the
@@ -274,7 +289,12 @@ float float_from_half(std::uint16_t bits);
 /// CPUs that have it, eight at a time).
 void halves_from_floats(const float* in, std::uint16_t* out, std::size_t count);
 
-/// Converts `count` half bits to floats with float_from_half().
+/// Converts `count` half bits to floats, the same values as float_from_half() on each (NaN
+/// stays NaN, its payload possibly quietened; F16C on CPUs that have it, eight at a time).
 void floats_from_halves(const std::uint16_t* in, float* out, std::size_t count);
+
+/// out[i] = table[in[i]] for `count` 8-bit codes (AVX2 gathers on CPUs that have them).
+void floats_from_codes(const std::uint8_t* in, const float* table, float* out,
+                       std::size_t count);
 
 }  // namespace relight::io

@@ -79,6 +79,7 @@ ImageInfo check_png(const std::string& name, Bytes b, bool complete) {
         fail("{}: corrupt PNG header: bit depth {}", name, depth);
       info.width = static_cast<int>(w);
       info.height = static_cast<int>(h);
+      info.bits = depth == 16 ? 16 : 8;  // 1-, 2- and 4-bit samples decode to 8 bits
       have_header = true;
     } else if (type == "tRNS") {
       transparency = true;
@@ -146,6 +147,7 @@ ImageInfo check_jpeg(const std::string& name, Bytes b, bool complete) {
       info.width = w;
       info.height = h;
       info.channels = components == 1 ? 1 : 3;
+      info.bits = b[pos + 2] == 8 ? 8 : 0;  // the sample precision (12-bit JPEGs left open)
       if (!complete) return info;
     }
     pos += length;
@@ -241,6 +243,8 @@ ImageInfo check_tiff(const std::string& name, Bytes b, bool* float_samples = nul
   // SampleFormat (tag 339): 3 is IEEE float; 1 (the default) and 2 are integers.
   if (float_samples) *float_samples = scalar(339, 1) == 3;
   ImageInfo info{static_cast<int>(width), static_cast<int>(height), 0, "tiff"};
+  const std::uint64_t bits = scalar(258, 1);
+  if (scalar(339, 1) != 3 && (bits == 8 || bits == 16)) info.bits = static_cast<int>(bits);
   if (photometric == 3)
     info.channels = 3;  // palette
   else if (samples == 1 || samples == 3 || samples == 4)

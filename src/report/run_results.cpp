@@ -35,11 +35,7 @@ std::optional<Array> read_array(const fs::path& p, std::string& why) {
     Array out;
     out.shape = a.shape();
     out.v.resize(static_cast<std::size_t>(a.element_count()));
-    if (a.dtype() == io::DType::f32) {
-      std::copy_n(a.f32(), out.v.size(), out.v.begin());
-    } else {
-      io::floats_from_halves(a.f16(), out.v.data(), out.v.size());
-    }
+    a.read_floats(0, out.v.size(), out.v.data());
     return out;
   } catch (const std::exception& e) {
     why = e.what();

@@ -31,11 +31,11 @@ void gather_samples(const StackView& stack, const LightSet& lights, std::size_t 
     for (int c = 0; c < 3; ++c) {
       const std::size_t at = (static_cast<std::size_t>(i) * 3 + c) * s + p0;
       const float* src = nullptr;
-      if (stack.dtype == io::DType::f16) {
-        widen_halves(stack.f16 + at, run.data(), count);
-        src = run.data();
-      } else {
+      if (stack.dtype == io::DType::f32) {
         src = stack.f32 + at;
+      } else {
+        stack.widen(at, count, run.data());
+        src = run.data();
       }
       const float inv = static_cast<float>(1.0 / lights.intensities[i][c]);
       for (std::size_t q = 0; q < count; ++q) out[(q * n + i) * 3 + c] = src[q] * inv;
@@ -65,10 +65,14 @@ std::string basis_degeneracy(const math::LightBasis& basis, const LightSet& ligh
 
 namespace {
 
+/// Coefficient planes laid out as the stack, in its precision (f32 for a u8 stack: fitted
+/// coefficients are not codes).
 Stack empty_like(const StackView& v, int images) {
   std::vector<std::uint32_t> idx;
   if (v.compacted()) idx.assign(v.pixel_index, v.pixel_index + v.stored);
-  return Stack::in_memory(images, v.width, v.height, v.dtype, std::move(idx));
+  return Stack::in_memory(images, v.width, v.height,
+                          v.dtype == io::DType::f16 ? io::DType::f16 : io::DType::f32,
+                          std::move(idx));
 }
 
 /// The image pixel (row-major) of stored pixel q.
@@ -229,10 +233,7 @@ Stack lambertian_relight_planes(const StackView& c) {
   std::vector<float> in(static_cast<std::size_t>(math::kLambertianTerms) * 3 * s);
   for (int t = 0; t < math::kLambertianTerms; ++t) {
     const std::size_t row = static_cast<std::size_t>(t) * 3 * s;
-    if (c.dtype == io::DType::f16)
-      widen_halves(c.f16 + row, in.data() + row, 3 * s);
-    else
-      std::copy(c.f32 + row, c.f32 + row + 3 * s, in.begin() + static_cast<std::ptrdiff_t>(row));
+    c.widen(row, 3 * s, in.data() + row);
   }
   double terms[math::kLambertianRelightTerms];
   for (int ch = 0; ch < 3; ++ch)

@@ -72,7 +72,7 @@ double sample_variance(const std::vector<double>& x) {
 /// Element (image i, channel c, stored pixel j).
 float element(const StackView& v, int i, int c, std::size_t j) {
   const std::size_t at = (static_cast<std::size_t>(i) * 3 + c) * v.stored + j;
-  return v.dtype == io::DType::f32 ? v.f32[at] : io::float_from_half(v.f16[at]);
+  return v.value(at);
 }
 
 }  // namespace
@@ -117,6 +117,8 @@ LooSample::LooSample(const artifacts::Stack& stack, const LooDraw& draw) : view_
   view_.dtype = io::DType::f32;
   view_.f32 = values_.data();
   view_.f16 = nullptr;
+  view_.u8 = nullptr;
+  view_.code_values = nullptr;
   view_.pixel_index = pixels_.data();
   view_.stored = n;
   draw_.lights = draw.lights;

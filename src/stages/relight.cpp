@@ -1,7 +1,5 @@
 #include "stages/relight.h"
 
-#include "math/near_light.h"
-
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -10,9 +8,6 @@
 #include <cmath>
 #include <nlohmann/json.hpp>
 
-#if defined(__x86_64__)
-#include <immintrin.h>
-#endif
 #if defined(__GLIBC__)
 #include <malloc.h>
 #endif
@@ -38,41 +33,6 @@ using artifacts::Stack;
 using artifacts::StackView;
 using artifacts::Weights;
 using artifacts::write_frame_set_index;
-
-namespace {
-
-#if defined(__x86_64__) && defined(__GNUC__)
-__attribute__((target("avx2,f16c"))) void widen_halves_f16c(const std::uint16_t* in, float* out,
-                                                            std::size_t count) {
-  std::size_t q = 0;
-  for (; q + 8 <= count; q += 8) {
-    __m128i h = _mm_loadu_si128(reinterpret_cast<const __m128i*>(in + q));
-    _mm256_storeu_ps(out + q, _mm256_cvtph_ps(h));
-  }
-  if (q < count) io::floats_from_halves(in + q, out + q, count - q);
-}
-
-__attribute__((target("avx512f"))) void widen_halves_avx512(const std::uint16_t* in, float* out,
-                                                            std::size_t count) {
-  std::size_t q = 0;
-  for (; q + 16 <= count; q += 16) {
-    __m256i h = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(in + q));
-    _mm512_storeu_ps(out + q, _mm512_mask_cvtph_ps(_mm512_setzero_ps(), 0xFFFF, h));
-  }
-  if (q < count) widen_halves_f16c(in + q, out + q, count - q);
-}
-#endif
-
-}  // namespace
-
-void widen_halves(const std::uint16_t* in, float* out, std::size_t count) {
-#if defined(__x86_64__) && defined(__GNUC__)
-  if (__builtin_cpu_supports("avx512f")) return widen_halves_avx512(in, out, count);
-  if (__builtin_cpu_supports("f16c") && __builtin_cpu_supports("avx2"))
-    return widen_halves_f16c(in, out, count);
-#endif
-  io::floats_from_halves(in, out, count);
-}
 
 FrameWeights frame_weights(const Weights& weights, const RelightOptions& options) {
   FrameWeights fw;
@@ -202,8 +162,11 @@ void relight_frames_near(const StackView& stack, const FrameWeights& weights,
 }  // namespace
 
 std::size_t default_block_bytes(const StackView& stack) {
-  return std::max<std::size_t>(stack.bytes() * 25 / 100,
-                               stack.stored_row_elements() * sizeof(float));
+  // A u8 stack is widened again for every block, so its blocks are sized as for the f32
+  // stack of the same values (a quarter of it; about 6 blocks for 360 frames).
+  const std::size_t bytes =
+      stack.dtype == io::DType::u8 ? stack.bytes() * sizeof(float) : stack.bytes();
+  return std::max<std::size_t>(bytes * 25 / 100, stack.stored_row_elements() * sizeof(float));
 }
 
 int frames_per_block(const StackView& stack, int frames, std::size_t block_bytes) {
@@ -226,12 +189,13 @@ void relight_frames(const StackView& stack, const FrameWeights& weights,
   const int n = stack.images;
   const std::size_t s = stack.stored_pixels();
   const std::size_t row = stack.stored_row_elements();
-  const bool half = stack.dtype == io::DType::f16;
+  // Half and u8 stacks are widened to float tile by tile; f32 stacks are read in place.
+  const bool widen = stack.dtype != io::DType::f32;
   const int per_block =
       frames_per_block(stack, weights.frames,
                        tiling.block_bytes > 0 ? tiling.block_bytes : default_block_bytes(stack));
   const std::size_t tile =
-      std::clamp<std::size_t>(tiling.tile_pixels > 0 ? tiling.tile_pixels : (half ? 96 : 1024), 1,
+      std::clamp<std::size_t>(tiling.tile_pixels > 0 ? tiling.tile_pixels : (stack.dtype == io::DType::f16 ? 96 : 1024), 1,
                               std::max<std::size_t>(s, 1));
   const std::size_t tiles = (s + tile - 1) / tile;
   const math::BlasSingleThreadScope single_threaded_blas;
@@ -241,8 +205,8 @@ void relight_frames(const StackView& stack, const FrameWeights& weights,
       std::min<std::size_t>(static_cast<std::size_t>(threads), std::max<std::size_t>(tiles, 1)));
   // The block of frames: per_block rows of 3S (the stored pixels), written tile by tile.
   std::vector<float> out(static_cast<std::size_t>(per_block) * row);
-  // Half stacks: per worker, one plane's tile of every image widened to float (N x tile).
-  std::vector<float> widened(half ? static_cast<std::size_t>(tile_threads) * n * tile : 0);
+  // Half and u8 stacks: per worker, one plane's tile of every image widened (N x tile).
+  std::vector<float> widened(widen ? static_cast<std::size_t>(tile_threads) * n * tile : 0);
   // Compacted stacks: each frame of the block is scattered into one full frame (0 outside the
   // stored pixels, written once) and handed over alone.
   std::vector<float> full(stack.compacted() ? stack.row_elements() : 0, 0.0f);
@@ -254,17 +218,17 @@ void relight_frames(const StackView& stack, const FrameWeights& weights,
     const int kb = std::min(per_block, weights.frames - k0);
     std::atomic<std::size_t> next_tile{0};
     on_threads(tile_threads, [&](int worker) {
-      float* buf = half ? widened.data() + static_cast<std::size_t>(worker) * n * tile : nullptr;
+      float* buf = widen ? widened.data() + static_cast<std::size_t>(worker) * n * tile : nullptr;
       for (std::size_t j = next_tile++; j < tiles; j = next_tile++) {
         const std::size_t p0 = j * tile;
         const std::size_t t = std::min(tile, s - p0);
         for (int c = 0; c < 3; ++c) {
           const float* b = nullptr;
           std::ptrdiff_t ldb = 0;
-          if (half) {
+          if (widen) {
             for (int i = 0; i < n; ++i)
-              widen_halves(stack.f16 + static_cast<std::size_t>(i) * row + c * s + p0,
-                           buf + static_cast<std::size_t>(i) * t, t);
+              stack.widen(static_cast<std::size_t>(i) * row + c * s + p0, t,
+                          buf + static_cast<std::size_t>(i) * t);
             b = buf;
             ldb = static_cast<std::ptrdiff_t>(t);
           } else {
@@ -317,13 +281,13 @@ void relight_frame_loop(const StackView& stack, const FrameWeights& weights, int
     std::fill(out, out + stack.row_elements(), 0.0f);
   else
     std::fill(out, out + row, 0.0f);
-  std::vector<float> conv(stack.dtype == io::DType::f16 ? row : 0);
+  std::vector<float> conv(stack.dtype != io::DType::f32 ? row : 0);
   for (int i = 0; i < stack.images; ++i) {
     const float* src = nullptr;
     if (stack.dtype == io::DType::f32) {
       src = stack.f32 + static_cast<std::size_t>(i) * row;
     } else {
-      widen_halves(stack.f16 + static_cast<std::size_t>(i) * row, conv.data(), row);
+      stack.widen(static_cast<std::size_t>(i) * row, row, conv.data());
       src = conv.data();
     }
     for (int c = 0; c < 3; ++c) {

@@ -3,8 +3,8 @@
 /// channel. All K frames come from ONE matrix product per colour plane,
 /// (K x N weights) x (N x P plane of the stack), on the BLAS (stack.h says why the stack is
 /// planar), computed tile by tile of pixels (relight_frames). Frames are produced in blocks of
-/// frames so the output buffer stays a bounded fraction of the stack; a half-precision stack
-/// is converted to float tile by tile, so memory stays near the half-size stack.
+/// frames so the output buffer stays a bounded fraction of the stack; a half-precision or u8
+/// stack is converted to float tile by tile, so memory stays near the smaller stack.
 #include <array>
 #include <cstddef>
 #include <cstdint>
@@ -65,7 +65,8 @@ struct RelightTiling {
   /// stored pixels); 0: default_block_bytes.
   std::size_t block_bytes = 0;
   /// Stored pixels per tile; 0: 96 for a half stack (every image's tile of one plane, widened
-  /// to float, stays in L2), 1024 for a float stack (multiplied in place).
+  /// to float, stays in L2), 1024 for a float stack (multiplied in place) and for a u8 stack
+  /// (widened: the float stack's tiling, so its frames are the float stack's bit for bit).
   std::size_t tile_pixels = 0;
   /// Worker threads; 0: the BLAS's thread count (OpenBLAS: the CPUs, or OPENBLAS_NUM_THREADS).
   int threads = 0;
@@ -91,7 +92,8 @@ void relight_frames(const artifacts::StackView& stack, const FrameWeights& weigh
 
 /// The output block size relight_frames uses by default: 25% of the stack's size in its stored
 /// precision (at least one stored frame), which keeps the peak near 1.25 x the stack (fewer
-/// blocks pack the stack for the BLAS fewer times: 15% cost the thesis-size run 10 passes).
+/// blocks pack the stack for the BLAS fewer times: 15% cost the thesis-size run 10 passes). A
+/// u8 stack, widened once per block, counts as the f32 stack of its values.
 std::size_t default_block_bytes(const artifacts::StackView& stack);
 
 /// The frames per block relight_frames computes for `frames` frames in blocks of
@@ -104,13 +106,6 @@ int frames_per_block(const artifacts::StackView& stack, int frames, std::size_t 
 /// compacted stack the loop runs over the stored pixels and scatters, 0 elsewhere).
 void relight_frame_loop(const artifacts::StackView& stack, const FrameWeights& weights, int k,
                         float* out);
-
-/// Widens `count` IEEE half values to float: the same values as io::floats_from_halves for
-/// every bit pattern (Inf included; NaN payloads may be quietened, NaN stays NaN), but with
-/// the CPU's F16C instructions when it has them (about 25x faster than the per-element
-/// library call, which would otherwise dominate relighting a half stack). Falls back to
-/// io::floats_from_halves on other CPUs.
-void widen_halves(const std::uint16_t* in, float* out, std::size_t count);
 
 /// Returns the heap's free memory to the system (glibc malloc_trim; nothing elsewhere). The
 /// relight stage calls it before mapping the stack, so memory freed by earlier work in the

@@ -1,6 +1,9 @@
 #include "stages/stack.h"
 
+#include <fmt/format.h>
+
 #include <algorithm>
+#include <numeric>
 #include <optional>
 #include <cassert>
 #include <cmath>
@@ -51,10 +54,12 @@ constexpr OutputDecl kStackOutputs[] = {
 constexpr ParamDecl kStackParams[] = {
     {.name = "precision",
      .type = ParamType::choice,
-     .default_json = R"("f32")",
-     .choices = "f32|f16",
+     .default_json = R"("auto")",
+     .choices = "auto|f32|f16",
      .user = true,
-     .doc = "Storage of the stack."},
+     .doc = "Storage of the stack: auto keeps 8-bit images as their codes with the table of "
+            "their linear values (u8, the f32 values in a quarter of the bytes), anything else "
+            "as f32."},
     {.name = "linearise",
      .type = ParamType::choice,
      .default_json = R"("auto")",
@@ -149,7 +154,17 @@ void run_stack(const StageIO& io) {
   p.finish();
   const auto& paths = io.input_list("images");
   if (paths.empty()) fail("stack: no images given");
-  const io::ImageInfo first = io::read_image_info(paths.front());
+  // The headers first: one size for all, and whether every image is 8-bit codes.
+  std::vector<io::ImageInfo> infos(paths.size());
+  for_each_index(paths.size(), 0, [&](std::size_t i, int) { infos[i] = io::read_image_info(paths[i]); });
+  const io::ImageInfo& first = infos.front();
+  for (std::size_t i = 1; i < paths.size(); ++i)
+    if (infos[i].width != first.width || infos[i].height != first.height)
+      fail(
+          "{}: image is {}x{}, but {} (the first light's) is {}x{}; all images of a light "
+          "stage must have one size",
+          paths[i].string(), infos[i].width, infos[i].height, paths.front().string(),
+          first.width, first.height);
   const int width = math::scaled_extent(first.width, scale);
   const int height = math::scaled_extent(first.height, scale);
   std::vector<std::uint32_t> index;
@@ -159,31 +174,49 @@ void run_stack(const StageIO& io) {
                                               mask_path.string());
     index = object_pixels(math::scale_area(mask, scale), mask_path.string());
   }
-  const io::DType dtype = precision == "f16" ? io::DType::f16 : io::DType::f32;
-  // The stack file is made at its size and mapped: each image is decoded by one of the
-  // threads and its codes go through the linearisation table straight into its rows.
-  StackWriter stack(io.output("stack.rla"), static_cast<int>(paths.size()), width, height, dtype,
-                    index);
   auto integer_format = [](const std::string& f) {
     return f == "png" || f == "tga" || f == "jpeg" || f == "tiff";
   };
+  auto gamma_of = [&](const io::ImageInfo& info) {
+    return linearise == "gamma" || (linearise == "auto" && integer_format(info.format)) ? 1 : 0;
+  };
+  // u8 codes are exact (each code's value is its table entry, the f32 stack's value) when
+  // every image is 8-bit, decoded alike and not rescaled.
+  const bool codes =
+      precision == "auto" && scale == 1.0 && std::all_of(infos.begin(), infos.end(), [&](const auto& f) {
+        return f.bits == 8 && gamma_of(f) == gamma_of(first);
+      });
+  const io::DType dtype = codes                ? io::DType::u8
+                          : precision == "f16" ? io::DType::f16
+                                               : io::DType::f32;
+  // The stack file is made at its size and mapped: each image is decoded by one of the
+  // threads and its codes go (through the linearisation table, or as they are for u8)
+  // straight into its rows.
+  StackWriter stack(io.output("stack.rla"), static_cast<int>(paths.size()), width, height, dtype,
+                    index);
   const CodeTables tables(gamma, dtype == io::DType::f16);
+  std::vector<std::uint8_t> identity(256);
+  if (codes) {
+    std::iota(identity.begin(), identity.end(), std::uint8_t{0});
+    const std::vector<float>& values = tables.f32[gamma_of(first)][0];
+    std::copy(values.begin(), values.end(), stack.code_values());
+  }
   StepProgress progress(io, paths.size(), "image");
   for_each_index(paths.size(), 0, [&](std::size_t i, int) {
-    const io::ImageInfo info = io::read_image_info(paths[i]);
-    if (info.width != first.width || info.height != first.height)
-      fail(
-          "{}: image is {}x{}, but {} (the first light's) is {}x{}; all images of a light "
-          "stage must have one size",
-          paths[i].string(), info.width, info.height, paths.front().string(), first.width,
-          first.height);
-    const int g =
-        linearise == "gamma" || (linearise == "auto" && integer_format(info.format)) ? 1 : 0;
-    void* row = dtype == io::DType::f32 ? static_cast<void*>(stack.f32_row(static_cast<int>(i)))
-                                        : static_cast<void*>(stack.f16_row(static_cast<int>(i)));
+    const int g = gamma_of(infos[i]);
     // 8/16-bit PNG, JPEG, TIFF: codes through the table (the same floats as read_image and
     // linearise_gamma give); other formats through read_image.
     const std::optional<io::CodedImage> coded = io::read_coded_image(paths[i]);
+    if (codes) {
+      if (!coded || coded->bits != 8)
+        fail("{}: its header gives 8-bit samples, but it decodes to {}", paths[i].string(),
+             coded ? fmt::format("{}-bit ones", coded->bits) : std::string("floats"));
+      codes_into_row(*coded, identity, stack.pixel_index(), stack.u8_row(static_cast<int>(i)));
+      progress.step();
+      return;
+    }
+    void* row = dtype == io::DType::f32 ? static_cast<void*>(stack.f32_row(static_cast<int>(i)))
+                                        : static_cast<void*>(stack.f16_row(static_cast<int>(i)));
     const int b = coded && coded->bits == 16 ? 1 : 0;
     if (coded && scale == 1.0) {
       if (dtype == io::DType::f32)

@@ -67,6 +67,65 @@ TEST_CASE("f16 arrays, half conversion round trips and saturation") {
   CHECK(user_error([&] { a.f32(); }) == path.string() + ": array holds f16 values, expected f32");
 }
 
+TEST_CASE("u8 arrays: codes with their table through a mapping, and a bad table refused") {
+  ScratchDir dir;
+  std::vector<unsigned char> payload(kCodeTableBytes + 2 * 3 * 5);
+  std::vector<float> table(256);
+  for (int c = 0; c < 256; ++c) table[c] = std::pow(c / 255.0f, 2.2f) * 1e30f;  // huge values
+  std::memcpy(payload.data(), table.data(), kCodeTableBytes);
+  for (std::size_t i = kCodeTableBytes; i < payload.size(); ++i)
+    payload[i] = static_cast<unsigned char>((i * 37) % 256);
+  const auto path = dir / "codes.rla";
+  write_array(path, {DType::u8, {2, 3, 5}}, payload.data());
+  CHECK(std::filesystem::file_size(path) == 64 + 1024 + 30);
+  MappedArray a(path);
+  CHECK(a.dtype() == DType::u8);
+  CHECK(a.element_count() == 30);
+  CHECK(reinterpret_cast<std::uintptr_t>(a.codes()) % 64 == 0);
+  std::vector<float> out(30);
+  a.read_floats(0, 30, out.data());
+  for (std::size_t i = 0; i < 30; ++i) CHECK(out[i] == table[payload[kCodeTableBytes + i]]);
+  CHECK(user_error([&] { a.f32(); }) == path.string() + ": array holds u8 code values, expected f32");
+  // A NaN in the table: refused on writing, and on reading a file that holds one.
+  table[7] = std::numeric_limits<float>::quiet_NaN();
+  std::memcpy(payload.data(), table.data(), kCodeTableBytes);
+  CHECK(user_error([&] { write_array(dir / "nan.rla", {DType::u8, {30}}, payload.data()); }) ==
+        (dir / "nan.rla").string() + ": refusing to write NaN at array code table entry 7");
+  std::string raw = read_bytes(path);
+  std::memcpy(raw.data() + 64 + 7 * 4, &table[7], 4);
+  write_bytes(dir / "bad.rla", raw);
+  CHECK(user_error([&] { MappedArray b(dir / "bad.rla"); }) ==
+        (dir / "bad.rla").string() + ": corrupt array file: code table entry 7 is not finite");
+}
+
+TEST_CASE("floats_from_codes and floats_from_halves give the scalar values at every length") {
+  std::vector<float> table(256);
+  for (int c = 0; c < 256; ++c) table[c] = static_cast<float>(c * c) - 3.0f;
+  std::vector<std::uint8_t> codes(1000);
+  for (std::size_t i = 0; i < codes.size(); ++i) codes[i] = static_cast<std::uint8_t>((i * 91 + 5) % 256);
+  for (std::size_t count : {std::size_t{0}, std::size_t{1}, std::size_t{7}, std::size_t{8},
+                            std::size_t{9}, std::size_t{999}}) {
+    std::vector<float> out(count + 1, -1.0f);
+    floats_from_codes(codes.data() + 1, table.data(), out.data(), count);  // unaligned start
+    int bad = 0;
+    for (std::size_t i = 0; i < count; ++i) bad += out[i] != table[codes[i + 1]];
+    CHECK(bad == 0);
+    CHECK(out[count] == -1.0f);  // nothing written past the end
+  }
+  std::vector<std::uint16_t> bits(65536 + 5);  // 65541: exercises the scalar tail
+  for (std::size_t q = 0; q < bits.size(); ++q) bits[q] = static_cast<std::uint16_t>(q);
+  std::vector<float> fast(bits.size());
+  floats_from_halves(bits.data(), fast.data(), bits.size());
+  int mismatches = 0;
+  for (std::size_t q = 0; q < bits.size(); ++q) {
+    const float ref = float_from_half(bits[q]);
+    const bool same = std::isnan(ref) ? std::isnan(fast[q])
+                                      : (fast[q] == ref && std::signbit(fast[q]) == std::signbit(ref));
+    if (!same) ++mismatches;
+  }
+  CHECK(mismatches == 0);
+}
+
 TEST_CASE("array errors: shapes, NaN, truncated and corrupt files") {
   ScratchDir dir;
   const std::string base = dir.path().string() + "/";
@@ -107,7 +166,7 @@ TEST_CASE("array errors: shapes, NaN, truncated and corrupt files") {
   bad[8] = 9;
   write_bytes(dir / "dtype.bin", bad);
   CHECK(user_error([&] { MappedArray m(dir / "dtype.bin"); }) ==
-        base + "dtype.bin: unsupported array dtype 9: expected 1 (f32) or 2 (f16)");
+        base + "dtype.bin: unsupported array dtype 9: expected 1 (f32), 2 (f16) or 3 (u8 codes)");
   bad = good;
   bad[12] = 7;
   write_bytes(dir / "dims.bin", bad);

@@ -3,6 +3,7 @@
 #include <doctest/doctest.h>
 
 #include <cmath>
+#include <cstring>
 #include <random>
 #include <vector>
 
@@ -170,22 +171,6 @@ TEST_CASE("relight: a single light along the map's only bright pixel relights ex
             doctest::Approx(x.data[q * 3 + c] * v[c] * sr / inten[chosen][c]).epsilon(1e-6));
 }
 
-TEST_CASE("relight: widen_halves gives io's values for every half bit pattern") {
-  std::vector<std::uint16_t> bits(65536 + 5);
-  for (std::size_t q = 0; q < bits.size(); ++q) bits[q] = static_cast<std::uint16_t>(q);
-  std::vector<float> fast(bits.size()), ref(bits.size());
-  widen_halves(bits.data(), fast.data(), bits.size());  // 65541: exercises the scalar tail
-  io::floats_from_halves(bits.data(), ref.data(), bits.size());
-  int mismatches = 0;
-  for (std::size_t q = 0; q < bits.size(); ++q) {
-    const bool same = std::isnan(ref[q])
-                          ? std::isnan(fast[q])
-                          : (fast[q] == ref[q] && std::signbit(fast[q]) == std::signbit(ref[q]));
-    if (!same) ++mismatches;
-  }
-  CHECK(mismatches == 0);
-}
-
 // The tiled matrix-product path of relight_frames (pixel tiles shared out to worker threads,
 // half tiles widened per worker) against the straightforward per-frame loop.
 namespace tiled_cases {
@@ -196,6 +181,18 @@ Stack random_stack(int n, int w, int h, io::DType dtype, std::vector<std::uint32
                    unsigned seed) {
   std::mt19937 rng(seed);
   std::uniform_real_distribution<float> u(0.0f, 1.0f);
+  if (dtype == io::DType::u8) {  // random codes of a gamma 2.2 table
+    std::vector<float> table(256);
+    for (int c = 0; c < 256; ++c) table[c] = std::pow(c / 255.0f, 2.2f);
+    Stack s = Stack::in_memory_codes(n, w, h, table, std::move(index));
+    std::uniform_int_distribution<int> code(0, 255);
+    for (int i = 0; i < n; ++i) {
+      std::uint8_t* row = s.u8_row(i);
+      for (std::size_t q = 0; q < s.view().stored_row_elements(); ++q)
+        row[q] = static_cast<std::uint8_t>(code(rng));
+    }
+    return s;
+  }
   Stack s = Stack::in_memory(n, w, h, dtype, std::move(index));
   for (int i = 0; i < n; ++i) {
     Image img(w, h, 3);
@@ -249,11 +246,11 @@ int mismatches(const StackView& s, const FrameWeights& fw, const RelightTiling& 
 
 }  // namespace
 
-TEST_CASE("relight tiled: equals the loop for f32/f16, compacted/full, odd tiles, K = 1") {
+TEST_CASE("relight tiled: equals the loop for f32/f16/u8, compacted/full, odd tiles, K = 1") {
   const int n = 13, w = 19, h = 11;  // 209 pixels; the sparse mask keeps 111 (prime-ish)
   const auto index = sparse_pixels(w, h);
   REQUIRE(index.size() == 111);
-  for (io::DType dtype : {io::DType::f32, io::DType::f16})
+  for (io::DType dtype : {io::DType::f32, io::DType::f16, io::DType::u8})
     for (bool compacted : {false, true}) {
       CAPTURE(static_cast<int>(dtype));
       CAPTURE(compacted);
@@ -282,6 +279,35 @@ TEST_CASE("relight tiled: equals the loop for f32/f16, compacted/full, odd tiles
         CHECK(mismatches(v, fw, RelightTiling{}) == 0);
       }
     }
+}
+
+TEST_CASE("relight: a u8 stack's frames are those of the f32 stack of its values") {
+  const int n = 17, w = 31, h = 9;
+  for (bool compacted : {false, true}) {
+    CAPTURE(compacted);
+    const auto index = compacted ? sparse_pixels(w, h) : std::vector<std::uint32_t>{};
+    const Stack codes = random_stack(n, w, h, io::DType::u8, index, 41);
+    Stack floats = Stack::in_memory(n, w, h, io::DType::f32, index);
+    const StackView c = codes.view();
+    c.widen(0, static_cast<std::size_t>(n) * c.stored_row_elements(), floats.f32_row(0));
+    const FrameWeights fw = random_frame_weights(6, n, 42);
+    // The default tiling (the pipeline's), and odd tiles.
+    for (std::size_t tile : {std::size_t{0}, std::size_t{7}}) {
+      RelightTiling t;
+      t.tile_pixels = tile;
+      std::vector<float> a, b;
+      auto keep = [](std::vector<float>& into, std::size_t row) {
+        return [&into, row](int, int count, const float* f) {
+          into.insert(into.end(), f, f + static_cast<std::size_t>(count) * row);
+        };
+      };
+      relight_frames(c, fw, t, keep(a, c.row_elements()));
+      relight_frames(floats.view(), fw, t, keep(b, c.row_elements()));
+      REQUIRE(a.size() == b.size());
+      CHECK(std::memcmp(a.data(), b.data(), a.size() * sizeof(float)) == 0);
+    }
+    CHECK(mismatches(c, fw, RelightTiling{}) == 0);
+  }
 }
 
 TEST_CASE("relight tiled: a wrong weight is caught (the comparison can fail)") {
