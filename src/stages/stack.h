@@ -17,7 +17,8 @@ artifacts::Stack map_stack_input(const StageIO& io);
 
 /// Stage `stack`. Inputs: "images" (one image per light, in light order) and optionally
 /// "mask" (the capture's object mask: the stack then stores only its non-zero pixels).
-/// Params: precision (f32 | f16, default f32), linearise (auto | gamma | none; auto applies the
+/// Params: precision (auto | f32 | f16, default auto: u8 codes with their table when every
+/// image is 8-bit by its header, decoded alike and not rescaled, else f32), linearise (auto | gamma | none; auto applies the
 /// gamma to 8/16-bit integer formats such as PNG, TGA, JPEG, TIFF and not to EXR/HDR/PFM),
 /// gamma (default 2.2), image_scale (in (0, 1], default 1: images, after linearisation, and the
 /// mask reduced by math::scale_area; the stack and its pixel list are then that size).
