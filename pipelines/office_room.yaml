@@ -10,7 +10,7 @@
 pipeline: office_room
 description: Office-room relighting with masks (auto mask set) and original-space optimisation.
 stages:
-  hdr_merge: {weighting: hat, domain: log}
+  hdr_merge: {weighting: hat, domain: linear}
   probe_unwrap: {resolution: [128, 64]}
   find_lights: {method: masks, mask_set: auto, direction: centroid, samples: 4096, clusters: 1}
   lighting_basis: {threshold: 0.5, residual: true}

@@ -9,7 +9,7 @@
 pipeline: office_room
 description: Office-room relighting, draft quality (64x32 probes, 32x16 env map, no optimisation).
 stages:
-  hdr_merge: {weighting: hat, domain: log}
+  hdr_merge: {weighting: hat, domain: linear}
   probe_unwrap: {resolution: [64, 32]}
   find_lights: {method: masks, mask_set: auto, direction: centroid, samples: 4096, clusters: 1}
   lighting_basis: {threshold: 0.5, residual: true}

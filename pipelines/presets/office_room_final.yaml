@@ -9,7 +9,7 @@
 pipeline: office_room
 description: Office-room relighting, final quality (256x128 probes and env map, optimised).
 stages:
-  hdr_merge: {weighting: hat, domain: log}
+  hdr_merge: {weighting: hat, domain: linear}
   probe_unwrap: {resolution: [256, 128]}
   find_lights: {method: masks, mask_set: auto, direction: centroid, samples: 4096, clusters: 1}
   lighting_basis: {threshold: 0.5, residual: true}

@@ -9,7 +9,7 @@
 pipeline: office_room
 description: Office-room relighting, standard quality (128x64 probes and env map, optimised).
 stages:
-  hdr_merge: {weighting: hat, domain: log}
+  hdr_merge: {weighting: hat, domain: linear}
   probe_unwrap: {resolution: [128, 64]}
   find_lights: {method: masks, mask_set: auto, direction: centroid, samples: 4096, clusters: 1}
   lighting_basis: {threshold: 0.5, residual: true}

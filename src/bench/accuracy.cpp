@@ -59,7 +59,7 @@ struct Method {
 };
 
 constexpr const char* kOfficeCommon =
-    "  hdr_merge: {weighting: hat, domain: log}\n";
+    "  hdr_merge: {weighting: hat, domain: linear}\n";
 
 constexpr Method kMethods[] = {
     {"light_stage", "point", "Voronoi, point integration",

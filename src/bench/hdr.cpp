@@ -53,6 +53,8 @@ struct HdrBenchOptions {
   int repeats = 3;
   double noise = 1.0;  // scale of the shot and read noise
   double noise_power = stages::HdrMergeOptions{}.noise_power;  // our merge weights' noise power
+  double exposure_power = stages::HdrMergeOptions{}.exposure_power;
+  std::string domain = "linear";
   std::string data, work, only;
   bool pfstools = true, speed = true, accuracy = true, slow_peers = false, detail = false;
 };
@@ -189,7 +191,9 @@ std::vector<char> band(const std::vector<Image>& images, const std::vector<char>
 Result ours(const std::vector<Image>& images, const std::vector<double>& times,
             const math::CameraResponse* known, int repeats,
             const std::optional<std::array<float, 3>>& invalid = std::nullopt,
-            double noise_power = stages::HdrMergeOptions{}.noise_power) {
+            double noise_power = stages::HdrMergeOptions{}.noise_power,
+            double exposure_power = stages::HdrMergeOptions{}.exposure_power,
+            stages::HdrDomain domain = stages::HdrMergeOptions{}.domain) {
   Result r{known ? "ours merge, same response" : "ours calibrate+merge", {}, 0, true, ""};
   std::vector<stages::HdrBracket> br;
   math::BracketSet set;
@@ -204,6 +208,8 @@ Result ours(const std::vector<Image>& images, const std::vector<double>& times,
     stages::HdrMergeOptions opt;
     opt.invalid_colour = invalid;
     opt.noise_power = noise_power;
+    opt.exposure_power = exposure_power;
+    opt.domain = domain;
     if (known) {
       opt.response = *known;
     } else {
@@ -249,7 +255,10 @@ void accuracy_part(const HdrBenchOptions& o) {
       const std::vector<double> times = exposure_times(o.brackets, stops);
       const std::vector<Image> images = render_brackets(truth, times, cam, o.noise);
       const std::vector<char> use = recoverable(images);
-      const Result a = ours(images, times, nullptr, 1, std::nullopt, o.noise_power);
+      const stages::HdrDomain dom =
+          o.domain == "linear" ? stages::HdrDomain::linear : stages::HdrDomain::log;
+      const Result a =
+          ours(images, times, nullptr, 1, std::nullopt, o.noise_power, o.exposure_power, dom);
       const Result b = hdr::opencv_debevec(images, times, nullptr, 1);
       const Result c = hdr::opencv_robertson(images, times, 1);
       Result d{"pfstools", {}, 0, false, ""};
@@ -261,7 +270,8 @@ void accuracy_part(const HdrBenchOptions& o) {
         return r.ok ? hdr::log_error(r.radiance, truth, use) : LogError{};
       };
       const math::CameraResponse known = true_response(cam, nullptr);
-      const Result t = ours(images, times, &known, 1, std::nullopt, o.noise_power);
+      const Result t =
+          ours(images, times, &known, 1, std::nullopt, o.noise_power, o.exposure_power, dom);
       std::printf("  %-48s %5.0f  %-15s %-15s %-15s %-15s %-15s %s\n", camera_name(cam), stops,
                   cell(a, err(a)).c_str(), cell(b, err(b)).c_str(), cell(c, err(c)).c_str(),
                   cell(d, err(d)).c_str(), cell(t, err(t)).c_str(), a.note.c_str());
@@ -401,6 +411,11 @@ int hdr_bench(const BenchArgs& args) {
       ->check(CLI::Range(2, 16));
   app.add_option("--repeats", o.repeats, "timing repeats (best of)")->check(CLI::Range(1, 100));
   app.add_option("--noise", o.noise, "scale of the camera noise")->check(CLI::Range(0.0, 50.0));
+  app.add_option("--exposure-power", o.exposure_power,
+                 "accuracy: our merge weights' exposure power, (t / t_max)^q")
+      ->check(CLI::Range(0.0, 8.0));
+  app.add_option("--domain", o.domain, "accuracy: our merge's domain")
+      ->check(CLI::IsMember({"log", "linear"}));
   app.add_option("--noise-power", o.noise_power,
                  "accuracy: our merge weights' noise power (0: the hat weight alone)")
       ->check(CLI::Range(0.0, 8.0));

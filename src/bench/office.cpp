@@ -295,7 +295,7 @@ std::vector<Row> run_method(const BenchArgs& args, const OfficeBenchOptions& o, 
   const fs::path pipe = st.work / fmt::format("pipeline_{}.yaml", m.name);
   std::string y = fmt::format(
       "pipeline: office_room\ndescription: bench office variant {}\nstages:\n"
-      "  hdr_merge: {{weighting: hat, domain: log}}\n  probe_unwrap: {{resolution: [{}, {}]}}\n"
+      "  hdr_merge: {{weighting: hat, domain: linear}}\n  probe_unwrap: {{resolution: [{}, {}]}}\n"
       "{}  background: {{enabled: false}}\nrender:\n  envmaps: [{}]\n"
       "  working_resolution: [{}, {}]\n  rotations: [{}]\n  exposure_stops: 0\n"
       "  normalise: {}\noutputs: {{exr: float, png: false, video: no, "

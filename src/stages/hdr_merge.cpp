@@ -94,10 +94,12 @@ constexpr ParamDecl kHdrMergeParams[] = {
      .planner = true},
     {.name = "domain",
      .type = ParamType::choice,
-     .default_json = R"("log")",
+     .default_json = R"("linear")",
      .choices = "log|linear",
      .user = true,
-     .doc = "Whether the weighted mean is over log radiances or radiances."},
+     .doc = "linear: the mean of radiances weighted by hat x t^2 (maximum likelihood for noise "
+            "constant in linear units, as Robertson's); log: eq. 2.1, the mean of log radiances "
+            "weighted by hat x noise factor."},
     kHdrInvalidColourParam,
     {.name = "align",
      .type = ParamType::choice,
@@ -227,6 +229,8 @@ void run_hdr_merge(const StageIO& io) {
   options.low = cal.low = p.number("darkness");
   options.high = cal.high = p.number("saturation");
   options.domain = p.choice("domain") == "log" ? HdrDomain::log : HdrDomain::linear;
+  options.noise_power = options.domain == HdrDomain::log ? 2.0 : 0.0;
+  options.exposure_power = options.domain == HdrDomain::log ? 0.0 : 2.0;
   options.invalid_colour = cal.invalid_colour = read_invalid_colour(p, "hdr_merge");
   const bool align = p.choice("align") == "mtb";
   const bool deghost = p.boolean("deghost");

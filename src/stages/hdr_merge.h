@@ -32,16 +32,22 @@ struct HdrBracket {
 /// Whether eq. 2.1 averages logarithms (the thesis) or linear values (lower noise).
 enum class HdrDomain { log, linear };
 
-/// Options of merge_hdr. Defaults follow eq. 2.1 for 8-bit pictures.
+/// Options of merge_hdr. Defaults: the linear-domain maximum-likelihood merge (below).
 struct HdrMergeOptions {
   math::CameraResponse response;  ///< inverse response applied to stored values
   double low = 0.5 / 255.0;       ///< values <= low are dark: weight 0
   double high = 254.5 / 255.0;    ///< values >= high are saturated: weight 0
-  HdrDomain domain = HdrDomain::log;
+  /// linear (default): X = sum_k w_k t_k^q X_k / sum_k w_k t_k^q with X_k = f^-1(z_k) / t_k and
+  /// q = exposure_power = 2, i.e. sum w t f^-1(z) / sum w t^2, the maximum-likelihood estimate
+  /// for noise constant in linear units (Robertson et al.'s); log: eq. 2.1, the mean of
+  /// ln X_k weighted by the hat and the noise factor (noise_power 2).
+  HdrDomain domain = HdrDomain::linear;
   /// Power p of the noise factor min(1, (s_ref / s(z))^p) that scales the hat weight, s the
   /// response's log slope d ln X / dz and s_ref its median over the unclipped codes (where a
   /// code step is a large step in log radiance an observation is noisier); 0: the hat alone.
-  double noise_power = 2.0;
+  double noise_power = 0.0;
+  /// Power q of each bracket's exposure in its weights, (t / t_max)^q (0: none).
+  double exposure_power = 2.0;
   /// Stored RGB value (in [0, 1]) that marks an invalid pixel in a bracket (e.g. Debevec's
   /// pure blue (0, 0, 1)); matched within half a code of 8 bits.
   std::optional<std::array<float, 3>> invalid_colour;
@@ -67,7 +73,9 @@ enum HdrFlag : int {
 /// What merge_hdr produces.
 struct HdrMergeResult {
   Image radiance;    ///< linear radiance per unit relative exposure; 1 or 3 channels
-  Image confidence;  ///< 1 channel in [0, 1]: min over channels of min(1, sum of hat weights)
+  /// 1 channel in [0, 1]: min(1, the sum over brackets of the least channel's weight, the
+  /// exposure factor left out).
+  Image confidence;
   Image flags;       ///< 1 channel: OR of HdrFlag bits
   std::size_t saturated = 0, dark = 0, excluded = 0, invalid = 0, ghost = 0;  ///< pixel counts
 

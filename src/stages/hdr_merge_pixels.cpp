@@ -140,8 +140,9 @@ struct Accumulator {
   HdrMergeResult r;               // radiance holds the weighted sums (or the fallback value)
 };
 
-void add_bracket(Accumulator& acc, const Image& im, double exposure, int k, const Tables& t,
-                 const HdrMergeOptions& o) {
+void add_bracket(Accumulator& acc, const Image& im, double exposure, double exposure_factor,
+                 int k, const Tables& t, const HdrMergeOptions& o) {
+  const auto tf = static_cast<float>(exposure_factor);
   const int dx = o.shifts.empty() ? 0 : o.shifts[static_cast<std::size_t>(k)][0];
   const int dy = o.shifts.empty() ? 0 : o.shifts[static_cast<std::size_t>(k)][1];
   const float shift = static_cast<float>(o.domain == HdrDomain::log ? std::log(exposure) : 0.0);
@@ -177,10 +178,12 @@ void add_bracket(Accumulator& acc, const Image& im, double exposure, int k, cons
         st |= kSeen;
         float* sum = acc.r.radiance.data.data() + p * static_cast<std::size_t>(ch);
         float* sw = acc.sum_w.data() + p * static_cast<std::size_t>(ch);
+        float least = FLT_MAX;  // this bracket's least channel weight (before the exposure)
         for (int c = 0; c < ch; ++c) {
           const std::size_t li = static_cast<std::size_t>(c) * kLut +
                                  static_cast<std::size_t>(lut_index(px[c]));
-          const float wt = t.wv[2 * li];
+          least = std::min(least, t.wv[2 * li]);
+          const float wt = t.wv[2 * li] * tf;
           if (wt > 0.0f) {
             if (sw[c] == 0.0f) sum[c] = 0.0f;  // drop the fallback held so far
             sum[c] += wt * (t.wv[2 * li + 1] - shift) * scale;
@@ -197,6 +200,7 @@ void add_bracket(Accumulator& acc, const Image& im, double exposure, int k, cons
             }
           }
         }
+        acc.r.confidence.data[p] += least;
       }
     }
   });
@@ -216,7 +220,6 @@ int finish_pixel(Accumulator& acc, std::size_t p, bool log_domain) {
     for (int c = 0; c < ch; ++c) v[c] = 0.0f;
     r.confidence.data[p] = 0.0f;
   } else {
-    float confidence = 1.0f;
     for (int c = 0; c < ch; ++c) {
       const float sw = acc.sum_w[p * static_cast<std::size_t>(ch) + static_cast<std::size_t>(c)];
       float value = v[c];
@@ -226,9 +229,8 @@ int finish_pixel(Accumulator& acc, std::size_t p, bool log_domain) {
         flags |= (st & (1u << c)) ? kHdrSaturated : kHdrDark;
       }
       v[c] = std::isfinite(value) ? std::max(value, 0.0f) : (value > 0 ? FLT_MAX : 0.0f);
-      confidence = std::min(confidence, std::min(1.0f, sw));
     }
-    r.confidence.data[p] = confidence;
+    r.confidence.data[p] = std::min(1.0f, r.confidence.data[p]);
   }
   r.flags.data[p] = static_cast<float>(flags);
   return flags;
@@ -291,9 +293,13 @@ HdrMergeResult merge_hdr(std::span<const HdrBracket> brackets, const HdrMergeOpt
   std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
     return brackets[a].exposure < brackets[b].exposure;
   });
+  const double t_max = brackets[order.back()].exposure;
   for (std::size_t k : order)
-    add_bracket(acc, *brackets[k].image, brackets[k].exposure, static_cast<int>(k), tables,
-                options);
+    add_bracket(acc, *brackets[k].image, brackets[k].exposure,
+                options.exposure_power > 0.0
+                    ? std::pow(brackets[k].exposure / t_max, options.exposure_power)
+                    : 1.0,
+                static_cast<int>(k), tables, options);
   finish(acc, options);
   return std::move(acc.r);
 }
