@@ -5,7 +5,8 @@
 //    "summary": "hsh2 chosen: LOLO 0.118 vs lambertian 0.121, ptm 0.139, voronoi 0.158"}
 // The chosen model is the candidate with the lowest error (ties: the earlier in the list,
 // voronoi first). Its params are the keys of stages.basis; kind, order and outside are read
-// by the planner.
+// by the planner. Near lights (directions.json "near"): each sampled pixel is scored with its
+// own light directions and gains (basis_cv.h), on at most kNearSamplePixels pixels.
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -14,6 +15,7 @@
 #include "artifacts/directions.h"
 #include "base/error.h"
 #include "base/files.h"
+#include "math/near_light.h"
 #include "math/sphere.h"
 #include "stages/basis_cv.h"
 #include "stages/basis_fit.h"
@@ -25,6 +27,9 @@
 namespace relight::stages {
 
 namespace {
+/// Near lights: the most pixels the cross-validation scores (each is fitted per fold).
+constexpr std::size_t kNearSamplePixels = 512;
+
 constexpr ParamDecl planner_param(ParamDecl decl) {
   decl.user = true;
   decl.planner = true;
@@ -81,7 +86,7 @@ constexpr ParamDecl kParams[] = {
 void run(const StageIO& io);
 }  // namespace
 
-RELIGHT_STAGE_KIND(basis) = {"basis", 1, kInputs, kOutputs, kParams, run};
+RELIGHT_STAGE_KIND(basis) = {"basis", 2, kInputs, kOutputs, kParams, run};
 
 namespace {
 
@@ -103,24 +108,39 @@ void run(const StageIO& io) {
     fail("{}: {} lights for a stack of {} images", io.input("lights").string(),
          lights.directions.size(), v.images);
   const int n = v.images;
-  // Evenly spaced stored pixels (object pixels for a compacted stack).
+  // Evenly spaced stored pixels (object pixels for a compacted stack). Near lights fit every
+  // candidate anew per pixel and fold, so they score at most kNearSamplePixels.
   const std::size_t s = v.stored_pixels();
-  const std::size_t count = std::min(sample, s);
+  const std::size_t count = std::min(lights.near ? std::min(sample, kNearSamplePixels) : sample, s);
   std::vector<float> samples(count * n * 3), one(static_cast<std::size_t>(n) * 3);
+  PixelLights near;
+  std::vector<math::Vec3> dirs;
+  std::vector<double> gains;
   for (std::size_t q = 0; q < count; ++q) {
-    gather_samples(v, lights, q * s / count, 1, one.data());
+    const std::size_t stored = q * s / count;
+    gather_samples(v, lights, stored, 1, one.data());
     std::copy(one.begin(), one.end(), samples.begin() + static_cast<std::ptrdiff_t>(q * n * 3));
+    if (lights.near) {
+      const std::size_t pix = v.compacted() ? v.pixel_index[stored] : stored;
+      const auto w = static_cast<std::size_t>(v.width);
+      math::near_samples_at_pixel(*lights.near, v.width, v.height, static_cast<int>(pix % w),
+                                  static_cast<int>(pix / w), dirs, gains);
+      near.directions.insert(near.directions.end(), dirs.begin(), dirs.end());
+      near.gains.insert(near.gains.end(), gains.begin(), gains.end());
+    }
   }
   nlohmann::json out;
   const int folds = fold_count(n, o);
   out["method"] = folds == n ? "leave-one-light-out" : fmt::format("{}-fold", folds);
   out["sample_pixels"] = count;
   out["lights"] = n;
+  if (lights.near) out["near_lights"] = "per-pixel directions and inverse-square gains";
   out["candidates"] = nlohmann::json::array();
   std::vector<CvScore> scores;
   const auto candidates = all_candidates();
   for (std::size_t c = 0; c < candidates.size(); ++c) {
-    scores.push_back(cross_validate(candidates[c], lights, samples, o));
+    scores.push_back(
+        cross_validate(candidates[c], lights, samples, o, lights.near ? &near : nullptr));
     const CvScore& sc = scores.back();
     out["candidates"].push_back(sc.ok ? nlohmann::json{{"name", sc.name}, {"error", sc.error}}
                                       : nlohmann::json{{"name", sc.name}, {"skipped", sc.skipped}});

@@ -12,6 +12,13 @@
 ///    at 0 (no negative light).
 /// A candidate the training lights cannot determine (too few or degenerate directions in
 /// some fold) is skipped with the reason, never scored with NaN.
+///
+/// Near lights (math/near_light.h): every sampled pixel has its own light directions and
+/// inverse-square gains (PixelLights). Each pixel is then scored as the fit stages model it:
+/// its samples divided by the gains, the candidate fitted or the nearest light found in its
+/// own directions (rbf centred on the training lights' reference directions), the prediction
+/// multiplied by the held-out light's gain there. A pixel whose own directions do not
+/// determine a basis in a fold uses the reference directions' fit, as fit_linear_basis_near.
 #include <string>
 #include <vector>
 
@@ -37,6 +44,13 @@ struct CvOptions {
   int folds = 8;           ///< for N > 64
 };
 
+/// Near lights: every sampled pixel's light directions (unit, toward the light) and gains,
+/// directions[q * N + i] and gains[q * N + i] for pixel q, light i (math::near_samples_at_pixel).
+struct PixelLights {
+  std::vector<math::Vec3> directions;
+  std::vector<double> gains;
+};
+
 /// The outcome of one candidate.
 struct CvScore {
   std::string name;
@@ -53,8 +67,10 @@ std::vector<Candidate> all_candidates();
 int fold_count(int n, const CvOptions& options);
 
 /// Scores `candidate` on `samples` (pixels x N x 3, intensities divided out, as
-/// gather_samples) under `lights`.
+/// gather_samples) under `lights`; with `near` (near lights) each pixel with its own
+/// directions and gains (file comment).
 CvScore cross_validate(const Candidate& candidate, const artifacts::LightSet& lights,
-                       const std::vector<float>& samples, const CvOptions& options);
+                       const std::vector<float>& samples, const CvOptions& options,
+                       const PixelLights* near = nullptr);
 
 }  // namespace relight::stages
