@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "artifacts/near_geometry_json.h"
 #include "base/error.h"
 #include "base/files.h"
 
@@ -35,12 +36,7 @@ nlohmann::json light_set_to_json(const LightSet& lights) {
     nlohmann::json near;
     near["positions"] = nlohmann::json::array();
     for (const auto& q : n.positions) near["positions"].push_back({q.x, q.y, q.z});
-    const math::NearGeometry& g = n.geometry;
-    near["geometry"] = {{"view_width", g.view_width},
-                        {"centre", {g.centre_x, g.centre_y}},
-                        {"plane",
-                         {{"point", {g.point.x, g.point.y, g.point.z}},
-                          {"normal", {g.normal.x, g.normal.y, g.normal.z}}}}};
+    near["geometry"] = near_geometry_to_json(n.geometry);
     j["near"] = near;
   }
   return j;
@@ -100,27 +96,8 @@ LightSet light_set_from_json(const nlohmann::json& j, const std::string& source)
     if (near.positions.size() != out.directions.size())
       fail("{}: {} near.positions for {} lights", source, near.positions.size(),
            out.directions.size());
-    const nlohmann::json& g = n["geometry"];
-    auto number = [&](const nlohmann::json& v, const char* what) {
-      if (!v.is_number())
-        fail("{}: near.geometry.{} must be a number, found {}", source, what, v.dump());
-      return v.get<double>();
-    };
-    near.geometry.view_width = number(g.value("view_width", nlohmann::json()), "view_width");
-    const nlohmann::json c = g.value("centre", nlohmann::json());
-    if (!c.is_array() || c.size() != 2)
-      fail("{}: near.geometry.centre must be [x, y], found {}", source, c.dump());
-    near.geometry.centre_x = number(c[0], "centre[0]");
-    near.geometry.centre_y = number(c[1], "centre[1]");
-    const nlohmann::json pl = g.value("plane", nlohmann::json());
-    if (!pl.is_object() || !pl.contains("point") || !pl.contains("normal"))
-      fail("{}: near.geometry.plane must hold 'point' and 'normal'", source);
-    auto pt = triple(pl["point"], "near.geometry.plane.point", 0);
-    auto nm = triple(pl["normal"], "near.geometry.plane.normal", 0);
-    near.geometry.point = {pt[0], pt[1], pt[2]};
-    near.geometry.normal = math::normalize({nm[0], nm[1], nm[2]});
-    std::string why = math::near_geometry_problem(near.geometry);
-    if (why.empty()) why = math::near_reference(near);
+    near.geometry = near_geometry_from_json(n["geometry"], source, "near.geometry");
+    const std::string why = math::near_reference(near);
     if (!why.empty()) fail("{}: near: {}", source, why);
     out.near = std::move(near);
   }

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <nlohmann/json.hpp>
 
+#include "artifacts/near_geometry_json.h"
 #include "base/error.h"
 #include "base/files.h"
 #include "io/image_io.h"
@@ -29,16 +30,10 @@ void write_weights(const std::filesystem::path& dir, const Weights& weights) {
         fail("{}: an anchor weight is not finite ({})", (dir / "weights.rla").string(), x);
     }
     h.shape.insert(h.shape.begin(), static_cast<std::uint64_t>(1 + a.count()));
-    const math::NearGeometry& g = a.geometry;
     j["near"] = {{"grid", {a.grid_x, a.grid_y}},
                  {"x", {a.x0, a.x1}},
                  {"y", {a.y0, a.y1}},
-                 {"geometry",
-                  {{"view_width", g.view_width},
-                   {"centre", {g.centre_x, g.centre_y}},
-                   {"plane",
-                    {{"point", {g.point.x, g.point.y, g.point.z}},
-                     {"normal", {g.normal.x, g.normal.y, g.normal.z}}}}}}};
+                 {"geometry", near_geometry_to_json(a.geometry)}};
   }
   io::write_array(dir / "weights.rla", h, v.data());
   write_file_atomic(dir / "weights.json", j.dump(1));
@@ -78,17 +73,7 @@ Weights read_weights(const std::filesystem::path& rla, const std::filesystem::pa
       an.x1 = n.at("x").at(1).get<double>();
       an.y0 = n.at("y").at(0).get<double>();
       an.y1 = n.at("y").at(1).get<double>();
-      const nlohmann::json& g = n.at("geometry");
-      an.geometry.view_width = g.at("view_width").get<double>();
-      an.geometry.centre_x = g.at("centre").at(0).get<double>();
-      an.geometry.centre_y = g.at("centre").at(1).get<double>();
-      const auto pt = g.at("plane").at("point").get<std::vector<double>>();
-      const auto nm = g.at("plane").at("normal").get<std::vector<double>>();
-      if (pt.size() != 3 || nm.size() != 3) fail("{}: near.geometry.plane: expected [x, y, z]", json.string());
-      an.geometry.point = {pt[0], pt[1], pt[2]};
-      an.geometry.normal = {nm[0], nm[1], nm[2]};
-      const std::string why = math::near_geometry_problem(an.geometry);
-      if (!why.empty()) fail("{}: near.geometry: {}", json.string(), why);
+      an.geometry = near_geometry_from_json(n.at("geometry"), json.string(), "near.geometry");
       if (an.grid_x < 2 || an.grid_y < 2 || static_cast<std::size_t>(an.count()) + 1 != shape[0])
         fail("{}: near.grid {}x{} does not match the {} anchor slabs of {}", json.string(),
              an.grid_x, an.grid_y, shape[0] - 1, rla.string());

@@ -18,6 +18,15 @@ std::string near_geometry_problem(const NearGeometry& g) {
   if (!std::isfinite(g.centre_x) || !std::isfinite(g.centre_y) || !finite(g.point) ||
       !finite(g.normal))
     return "every value must be finite";
+  if (g.box) {
+    const Box& b = *g.box;
+    if (!finite(b.min) || !finite(b.max)) return "every value must be finite";
+    if (!(b.min.x < b.max.x && b.min.y < b.max.y && b.min.z < b.max.z))
+      return fmt::format(
+          "box.min must be below box.max on every axis, found min [{}, {}, {}], max [{}, {}, {}]",
+          b.min.x, b.min.y, b.min.z, b.max.x, b.max.y, b.max.z);
+    return "";
+  }
   const double l = length(g.normal);
   if (!(l > 0.0)) return "plane.normal must not be the zero vector";
   if (std::abs(g.normal.z / l) < 1e-6)
@@ -32,13 +41,22 @@ Vec3 plane_point(const NearGeometry& g, double x, double y) {
   return {x, y, z};
 }
 
-Vec3 surface_point(const NearGeometry& g, int width, int height, double i, double j) {
-  const double s = g.view_width / width;
-  return plane_point(g, g.centre_x + (i + 0.5 - 0.5 * width) * s,
-                     g.centre_y + (0.5 * height - j - 0.5) * s);
+Vec3 object_point(const NearGeometry& g, double x, double y) {
+  if (!g.box) return plane_point(g, x, y);
+  const Box& b = *g.box;
+  // The camera is at +z: start the ray above the box, travelling along -z.
+  const double top = b.max.z + 1.0 + std::abs(b.max.z);
+  if (const auto t = ray_box_entry({x, y, top}, {0.0, 0.0, -1.0}, b)) return {x, y, top - *t};
+  return {x, y, 0.5 * (b.min.z + b.max.z)};
 }
 
-Vec3 reference_point(const NearGeometry& g) { return plane_point(g, g.centre_x, g.centre_y); }
+Vec3 surface_point(const NearGeometry& g, int width, int height, double i, double j) {
+  const double s = g.view_width / width;
+  return object_point(g, g.centre_x + (i + 0.5 - 0.5 * width) * s,
+                      g.centre_y + (0.5 * height - j - 0.5) * s);
+}
+
+Vec3 reference_point(const NearGeometry& g) { return object_point(g, g.centre_x, g.centre_y); }
 
 NearSample near_sample(const Vec3& light, double reference_distance, const Vec3& fallback,
                        const Vec3& x) {

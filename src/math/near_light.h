@@ -11,6 +11,11 @@
 ///    z = point.z - (n.x (x - point.x) + n.y (y - point.y)) / n.z. That is the pixel's
 ///    position x_p. The size of the stack does not matter (a half-size stack has s twice as
 ///    large), so geometry is given in world units, never in pixels.
+///  - Or a bounding box instead of the plane (NearGeometry::box, object-space axis-aligned):
+///    x_p is the ray's first hit on the box (for a ray along -z: its top face z = max.z
+///    wherever min.x <= x <= max.x and min.y <= y <= max.y, edges included); a ray that
+///    misses the box falls back to the plane through the box centre facing the camera
+///    (z = (min.z + max.z) / 2).
 ///  - The reference point x_ref is the surface point at the image centre; light i's
 ///    reference direction is d_i = (L_i - x_ref) / |L_i - x_ref| and its reference distance
 ///    r_i = |L_i - x_ref|. A capture's intensities are the lights' irradiance at x_ref.
@@ -26,6 +31,7 @@
 #include <string>
 #include <vector>
 
+#include "math/ray_box.h"
 #include "math/vec.h"
 
 namespace relight::math {
@@ -40,10 +46,13 @@ struct NearGeometry {
   double centre_y = 0.0;    ///< world y of the image centre
   Vec3 point{0.0, 0.0, 0.0};
   Vec3 normal{0.0, 0.0, 1.0};  ///< unit, normal.z != 0
+  /// When set, the box replaces the plane (point and normal are unused).
+  std::optional<Box> box;
 };
 
 /// "" when `g` is usable, else why not (view_width <= 0 or not finite, a normal of length 0
-/// or parallel to the image plane, a non-finite value).
+/// or parallel to the image plane, a box whose min is not below its max on every axis, a
+/// non-finite value).
 std::string near_geometry_problem(const NearGeometry& g);
 
 /// The position x_p of the centre of pixel (i, j) of a width x height image (file comment).
@@ -52,7 +61,11 @@ Vec3 surface_point(const NearGeometry& g, int width, int height, double i, doubl
 /// The point of the plane at world (x, y) (the ray along -z through it meets the plane there).
 Vec3 plane_point(const NearGeometry& g, double x, double y);
 
-/// The reference point x_ref: the surface point at the image centre.
+/// The object point the ray along -z through world (x, y) gives: plane_point, or with a box
+/// its first hit on the box, else the plane through the box centre facing the camera.
+Vec3 object_point(const NearGeometry& g, double x, double y);
+
+/// The reference point x_ref: the surface point at the image centre (object_point).
 Vec3 reference_point(const NearGeometry& g);
 
 /// One light seen from one surface point.

@@ -20,6 +20,7 @@
 #include <string>
 #include <vector>
 
+#include "artifacts/near_geometry_json.h"
 #include "base/error.h"
 #include "plan/builder.h"
 #include "plan/common.h"
@@ -50,12 +51,7 @@ Plan plan_light_stage(const manifest::PipelineManifest& pipeline,
                                         : "toward_object"},
                      {"count", static_cast<int>(ls.images.size())}};
   if (ls.positions && ls.geometry) {  // near lights (math/near_light.h)
-    const math::NearGeometry& g = ls.geometry->value;
-    dir_params["geometry"] = {{"view_width", g.view_width},
-                              {"centre", {g.centre_x, g.centre_y}},
-                              {"plane",
-                               {{"point", {g.point.x, g.point.y, g.point.z}},
-                                {"normal", {g.normal.x, g.normal.y, g.normal.z}}}}};
+    dir_params["geometry"] = artifacts::near_geometry_to_json(ls.geometry->value);
   }
   const NodeHandle directions =
       b.add("light_directions", "directions", dir_params, std::move(dir_slots), ls_loc);

@@ -191,7 +191,7 @@ Weights integrate_weights_near(const Image& envmap, const LightSet& lights,
     for (int ax = 0; ax < grid; ++ax) {
       const double x = an.x0 + (an.x1 - an.x0) * ax / (grid - 1);
       const double y = an.y1 - (an.y1 - an.y0) * ay / (grid - 1);
-      const math::Vec3 at = math::plane_point(g, x, y);
+      const math::Vec3 at = math::object_point(g, x, y);
       LightSet la;
       la.intensities = lights.intensities;
       std::vector<double> gain(n);

@@ -5,6 +5,7 @@
 #include <cstdlib>
 #include <sstream>
 
+#include "artifacts/near_geometry_json.h"
 #include "base/error.h"
 #include "base/files.h"
 #include "io/number_table.h"
@@ -91,38 +92,8 @@ math::NearLights near_lights_from(std::string_view text, const std::string& sour
   if (expected_count && static_cast<int>(near.positions.size()) != *expected_count)
     fail("{}: expected {} light positions (one per image), found {}", source, *expected_count,
          near.positions.size());
-  auto number = [&](const nlohmann::json& v, const char* what, double fallback) {
-    if (v.is_null()) return fallback;
-    if (!v.is_number()) fail("light_directions: geometry.{} must be a number, found {}", what, v.dump());
-    return v.get<double>();
-  };
-  auto list = [&](const nlohmann::json& v, std::size_t n, const char* what) {
-    if (!v.is_array() || v.size() != n)
-      fail("light_directions: geometry.{} must be a list of {} numbers, found {}", what, n, v.dump());
-    return v;
-  };
-  math::NearGeometry& g = near.geometry;
-  g.view_width = number(geometry.value("view_width", nlohmann::json()), "view_width", 0.0);
-  if (geometry.contains("centre")) {
-    const auto c = list(geometry["centre"], 2, "centre");
-    g.centre_x = number(c[0], "centre", 0.0);
-    g.centre_y = number(c[1], "centre", 0.0);
-  }
-  if (geometry.contains("plane")) {
-    const nlohmann::json& pl = geometry["plane"];
-    if (pl.contains("point")) {
-      const auto v = list(pl["point"], 3, "plane.point");
-      g.point = {number(v[0], "plane.point", 0), number(v[1], "plane.point", 0),
-                 number(v[2], "plane.point", 0)};
-    }
-    if (pl.contains("normal")) {
-      const auto v = list(pl["normal"], 3, "plane.normal");
-      g.normal = math::normalize({number(v[0], "plane.normal", 0), number(v[1], "plane.normal", 0),
-                                  number(v[2], "plane.normal", 0)});
-    }
-  }
-  std::string why = math::near_geometry_problem(g);
-  if (why.empty()) why = math::near_reference(near);
+  near.geometry = artifacts::near_geometry_from_json(geometry, "light_directions", "geometry");
+  const std::string why = math::near_reference(near);
   if (!why.empty()) fail("{}: {}", source, why);
   return near;
 }

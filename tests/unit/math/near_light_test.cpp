@@ -101,3 +101,42 @@ TEST_CASE("near_light: reference directions, one light, a light at the reference
   const std::string why = near_reference(bad);
   CHECK(why.find("light 1 is at the reference point") != std::string::npos);
 }
+
+TEST_CASE("near_light: a bounding box: the top face where the ray hits, else the centre plane") {
+  NearGeometry g;
+  g.view_width = 4.0;  // 8 x 8 image: s = 0.5, pixel centres at +-0.25, +-0.75, ..., +-1.75
+  g.box = Box{{-1.0, -0.5, -0.2}, {1.0, 0.75, 0.3}};
+  CHECK(near_geometry_problem(g).empty());
+  // Pixel (4, 4): x = 0.25, y = -0.25: on the box, its top face z = 0.3.
+  Vec3 p = surface_point(g, 8, 8, 4, 4);
+  CHECK(p.x == doctest::Approx(0.25));
+  CHECK(p.y == doctest::Approx(-0.25));
+  CHECK(p.z == doctest::Approx(0.3));
+  // Pixel (0, 0): x = -1.75, y = 1.75: misses, the plane through the centre z = 0.05.
+  p = surface_point(g, 8, 8, 0, 0);
+  CHECK(p.x == doctest::Approx(-1.75));
+  CHECK(p.z == doctest::Approx(0.05));
+  // On the box's edge x = 1 exactly (object_point at world x, y): the box is closed, a hit.
+  CHECK(object_point(g, 1.0, 0.0).z == doctest::Approx(0.3));
+  CHECK(object_point(g, 1.0 + 1e-9, 0.0).z == doctest::Approx(0.05));
+  CHECK(object_point(g, -1.0, -0.5).z == doctest::Approx(0.3));  // a corner
+  // The reference point: the image centre, on the top face.
+  CHECK(reference_point(g).z == doctest::Approx(0.3));
+  // A far box (z around 100): still the top face, the ray starts above it.
+  NearGeometry far = g;
+  far.box = Box{{-1, -1, 99.0}, {1, 1, 101.0}};
+  CHECK(object_point(far, 0.0, 0.0).z == doctest::Approx(101.0));
+  NearGeometry below = g;
+  below.box = Box{{-1, -1, -101.0}, {1, 1, -99.0}};
+  CHECK(object_point(below, 0.0, 0.0).z == doctest::Approx(-99.0));
+  // A box whose min is not below its max on every axis, and a non-finite corner.
+  NearGeometry flat = g;
+  flat.box = Box{{-1, -1, 0.3}, {1, 1, 0.3}};
+  CHECK(near_geometry_problem(flat).find("box.min must be below box.max") != std::string::npos);
+  NearGeometry inf = g;
+  inf.box = Box{{-1, -1, 0}, {1, 1, INFINITY}};
+  CHECK(near_geometry_problem(inf) == "every value must be finite");
+  // The box replaces the plane: an edge-on normal does not matter then.
+  g.normal = {1, 0, 0};
+  CHECK(near_geometry_problem(g).empty());
+}
