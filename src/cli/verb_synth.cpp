@@ -75,8 +75,8 @@ void add_synth_verb(CLI::App& app, int& exit_code) {
   verb->add_option("--lights", o->capture.lights, "light_stage: number of lights")
       ->capture_default_str();
   verb->add_option("--light-distance", o->capture.light_distance,
-                   "light_stage: near lights, point lights at this distance (world units) from "
-                   "the origin instead of directional lights")
+                   "light_stage, free_form: near lights, point lights at this distance (world "
+                   "units) from the origin instead of directional lights")
       ->check(CLI::NonNegativeNumber);
   verb->add_option("--conditions", o->capture.conditions, "free_form: number of light positions")
       ->capture_default_str();

@@ -166,6 +166,7 @@ function describe(l) {
   if (l.kind === 'direction') return name + 'theta ' + f(l.theta) + ', phi ' + f(l.phi);
   if (l.kind === 'pixel') return name + 'pixel (' + l.x + ', ' + l.y + ')';
   if (l.kind === 'rect') return name + 'rectangle [' + [l.x, l.y, l.w, l.h].join(', ') + ']';
+  if (l.kind === 'position') return name + 'position [' + l.position.join(', ') + '] (kept as written)';
   return name + 'ball pixel (' + l.x + ', ' + l.y + ') (kept as written)';
 }
 function listLights(k) {
@@ -192,7 +193,7 @@ function hit(k, g) {  // the light under grid point g (within 8 CSS pixels of a 
   const lights = state.conds[k].lights;
   for (let n = lights.length - 1; n >= 0; --n) {
     const l = lights[n];
-    if (l.kind === 'ball_pixel') continue;
+    if (l.kind === 'ball_pixel' || l.kind === 'position') continue;
     if (l.kind === 'rect') {
       if (g.u >= l.x && g.u <= l.x + l.w && g.v >= l.y && g.v <= l.y + l.h) return n;
       continue;

@@ -98,7 +98,7 @@ class CaptureDecoder {
     if (!r_.mapping(root, "", "a capture manifest")) return;
     r_.keys(root, "",
             {"capture", "description", "camera", "invalid_pixels", "object_mask", "conditions",
-             "colour_patches", "mask_sets", "light_stage", "ground_truth"},
+             "colour_patches", "mask_sets", "light_stage", "ground_truth", "geometry"},
             {"capture"});
     if (has(root, "capture")) {
       if (auto s = r_.string(at(root, "capture"), "capture")) m_.name = *s;
@@ -120,6 +120,15 @@ class CaptureDecoder {
     if (has(root, "mask_sets")) mask_sets(at(root, "mask_sets"));
     if (stage) light_stage(at(root, "light_stage"));
     if (has(root, "ground_truth")) ground_truth(at(root, "ground_truth"));
+    if (has(root, "geometry")) {
+      if (stage)
+        r_.problem(at(root, "geometry"), "geometry",
+                   "a light stage gives its geometry under 'light_stage' (light_stage.geometry, "
+                   "with positions)");
+      else
+        m_.geometry = near_geometry(at(root, "geometry"), "geometry");
+    }
+    if (conds) position_lights(root);
   }
 
  private:
@@ -415,15 +424,58 @@ class CaptureDecoder {
     if (has(n, "tinted")) {
       if (auto b = r_.boolean(at(n, "tinted"), field_key(field, "tinted"))) c.tinted = *b;
     }
+    bool by_position = false;  // as written, even when the position itself is malformed
     if (has(n, "lights")) {
       const YAML::Node list = at(n, "lights");
       std::string f = field_key(field, "lights");
       if (r_.sequence(list, f, "manual light selections")) {
-        for (std::size_t i = 0; i < list.size(); ++i)
+        for (std::size_t i = 0; i < list.size(); ++i) {
+          by_position = by_position || (list[i].IsMap() && has(list[i], "position"));
           if (auto l = light(list[i], field_index(f, i))) c.lights.push_back(*l);
+        }
       }
     }
+    position_written_.push_back({by_position, r_.loc(n)});
     m_.conditions.push_back(std::move(c));
+  }
+
+  // Lights given by position (near lights): every condition's or none, with `geometry`.
+  void position_lights(const YAML::Node& root) {
+    const Loc* first = nullptr;
+    const Condition* without = nullptr;
+    for (std::size_t k = 0; k < position_written_.size() && k < m_.conditions.size(); ++k) {
+      const Condition& c = m_.conditions[k];
+      if (!position_written_[k].first) {
+        if (without == nullptr) without = &c;
+        continue;
+      }
+      if (first != nullptr) continue;
+      first = &position_written_[k].second;
+      for (const auto& l : c.lights)
+        if (l.kind == LightSelection::Kind::position) {
+          first = &l.loc;
+          break;
+        }
+    }
+    if (first == nullptr) {
+      if (has(root, "geometry"))
+        r_.problem(at(root, "geometry"), "geometry",
+                   "'geometry' goes with lights given by position (conditions: lights: "
+                   "[{position: [x, y, z]}]), found none");
+      return;
+    }
+    if (!has(root, "geometry"))
+      r_.problem(*first, "geometry",
+                    "a light given by 'position' needs the capture's 'geometry' (where the "
+                    "pixels lie: {view_width, centre, plane: {point, normal} or box: {min, "
+                    "max}}), found none");
+    if (without != nullptr)
+      r_.problem(without->loc,
+                 field_index("conditions", static_cast<std::size_t>(without - m_.conditions.data())),
+                    fmt::format("condition '{}' has no light given by 'position': when one "
+                                "condition's light is given by position, every condition's must "
+                                "be (near lights)",
+                                without->id.value));
   }
 
   // `images:` with `shutters:` or `stops:` of the same length.
@@ -515,17 +567,19 @@ class CaptureDecoder {
   }
 
   std::optional<LightSelection> light(const YAML::Node& n, const std::string& field) {
-    if (!r_.mapping(n, field, "{theta, phi}, {pixel}, {rect} or {ball_pixel}")) return std::nullopt;
-    r_.keys(n, field, {"name", "theta", "phi", "pixel", "rect", "ball_pixel"}, {});
+    if (!r_.mapping(n, field, "{theta, phi}, {pixel}, {rect}, {ball_pixel} or {position}"))
+      return std::nullopt;
+    r_.keys(n, field, {"name", "theta", "phi", "pixel", "rect", "ball_pixel", "position"}, {});
     LightSelection l;
     l.loc = r_.loc(n);
     if (has(n, "name")) r_.string(at(n, "name"), field_key(field, "name"), false);
     bool dir = has(n, "theta") || has(n, "phi");
-    int forms = int(dir) + int(has(n, "pixel")) + int(has(n, "rect")) + int(has(n, "ball_pixel"));
+    int forms = int(dir) + int(has(n, "pixel")) + int(has(n, "rect")) + int(has(n, "ball_pixel")) +
+                int(has(n, "position"));
     if (forms != 1) {
       r_.problem(n, field,
-                 fmt::format("expected exactly one of theta/phi (degrees), 'pixel', 'rect' or "
-                             "'ball_pixel', found {}",
+                 fmt::format("expected exactly one of theta/phi (degrees), 'pixel', 'rect', "
+                             "'ball_pixel' or 'position', found {}",
                              forms == 0 ? "none" : "several"));
       return std::nullopt;
     }
@@ -552,6 +606,17 @@ class CaptureDecoder {
       if (!x || !y) return std::nullopt;
       l.kind = LightSelection::Kind::ball_pixel;
       l.pixel = {x->value, y->value};
+    } else if (has(n, "position")) {
+      const YAML::Node pos = at(n, "position");
+      std::string f = field_key(field, "position");
+      if (!fixed_list(pos, f, 3, "the light's position [x, y, z] in world units"))
+        return std::nullopt;
+      for (std::size_t k = 0; k < 3; ++k) {
+        auto v = r_.number(pos[k], field_index(f, k), -1e12, 1e12);
+        if (!v) return std::nullopt;
+        l.position[k] = v->value;
+      }
+      l.kind = LightSelection::Kind::position;
     } else if (has(n, "pixel")) {
       const YAML::Node px = at(n, "pixel");
       std::string f = field_key(field, "pixel");
@@ -647,14 +712,14 @@ class CaptureDecoder {
       if (!has(n, "geometry"))
         r_.problem(n, "light_stage",
                    "'positions' needs 'geometry' (where the pixels lie: {view_width, centre, "
-                   "plane: {point, normal}}), found none");
+                   "plane: {point, normal} or box: {min, max}}), found none");
     }
     if (has(n, "geometry")) {
       if (!has(n, "positions"))
         r_.problem(at(n, "geometry"), "light_stage.geometry",
                    "'geometry' goes with 'positions' (near lights)");
       else
-        ls.geometry = near_geometry(at(n, "geometry"));
+        ls.geometry = near_geometry(at(n, "geometry"), "light_stage.geometry");
     }
     if (has(n, "intensities"))
       ls.intensities = r_.path(at(n, "intensities"), "light_stage.intensities");
@@ -711,11 +776,14 @@ class CaptureDecoder {
     m_.light_stage = std::move(ls);
   }
 
-  /// light_stage.geometry: {view_width, centre: [x, y], plane: {point: [x, y, z], normal}}.
-  std::optional<Located<math::NearGeometry>> near_geometry(const YAML::Node& n) {
-    const std::string f = "light_stage.geometry";
-    if (!r_.mapping(n, f, "{view_width, centre, plane: {point, normal}}")) return std::nullopt;
-    r_.keys(n, f, {"view_width", "centre", "plane"}, {"view_width"});
+  /// A near-light geometry at field `f` (light_stage.geometry, or the free-form capture's
+  /// geometry): {view_width, centre: [x, y], plane: {point: [x, y, z], normal} or
+  /// box: {min: [x, y, z], max: [x, y, z]}}.
+  std::optional<Located<math::NearGeometry>> near_geometry(const YAML::Node& n,
+                                                           const std::string& f) {
+    if (!r_.mapping(n, f, "{view_width, centre, plane: {point, normal} or box: {min, max}}"))
+      return std::nullopt;
+    r_.keys(n, f, {"view_width", "centre", "plane", "box"}, {"view_width"});
     math::NearGeometry g;
     bool ok = true;
     // A missing view_width is reported by keys() above (it is required).
@@ -763,10 +831,37 @@ class CaptureDecoder {
         ok = false;
       }
     }
+    if (has(n, "plane") && has(n, "box")) {
+      r_.problem(at(n, "box"), field_key(f, "box"),
+                 "expected either 'plane' or 'box' (where the pixels lie), found both");
+      ok = false;
+    }
+    if (has(n, "box")) {
+      const YAML::Node bx = at(n, "box");
+      const std::string bf = field_key(f, "box");
+      if (r_.mapping(bx, bf, "{min: [x, y, z], max: [x, y, z]}")) {
+        r_.keys(bx, bf, {"min", "max"}, {"min", "max"});
+        double lo[3] = {0, 0, 0}, hi[3] = {0, 0, 0};
+        // A missing min or max is reported by keys() above (both are required).
+        const bool got_lo =
+            has(bx, "min") &&
+            numbers(at(bx, "min"), field_key(bf, "min"), 3, "the box's corner [x, y, z]", lo);
+        const bool got_hi =
+            has(bx, "max") &&
+            numbers(at(bx, "max"), field_key(bf, "max"), 3, "the box's corner [x, y, z]", hi);
+        ok = got_lo && got_hi && ok;
+        g.box = math::Box{{lo[0], lo[1], lo[2]}, {hi[0], hi[1], hi[2]}};
+      } else {
+        ok = false;
+      }
+    }
     if (!ok) return std::nullopt;
     const std::string why = math::near_geometry_problem(g);
     if (!why.empty()) {
-      r_.problem(n, f, why);
+      if (g.box)
+        r_.problem(at(n, "box"), field_key(f, "box"), why);
+      else
+        r_.problem(n, f, why);
       return std::nullopt;
     }
     return Located<math::NearGeometry>{g, r_.loc(n)};
@@ -787,6 +882,8 @@ class CaptureDecoder {
 
   Reader& r_;
   CaptureManifest& m_;
+  /// Per decoded condition: whether its lights give a `position` key, and where it is.
+  std::vector<std::pair<bool, Loc>> position_written_;
 };
 
 }  // namespace

@@ -118,12 +118,16 @@ struct LightSelection {
     /// a pixel (x, y) of the mirror-ball probe IMAGE (integer = pixel centre, top row 0): the
     /// highlight of a free-form condition (thesis 6.1.2); the probe needs a circle
     ball_pixel,
+    /// the light's position [x, y, z] in world units (a free-form torch given by position:
+    /// near lights, math/near_light.h); the capture then needs its top-level `geometry`
+    position,
   };
   Kind kind = Kind::direction;
   double theta = 0;               ///< radians from +y, in [0, pi]   (Kind::direction)
   double phi = 0;                 ///< radians, atan2(x, z), in [-pi, pi] (Kind::direction)
   std::array<double, 2> pixel{};  ///< (x, y) pixels (Kind::pixel, Kind::ball_pixel)
   Rect rect;                      ///< (Kind::rect)
+  std::array<double, 3> position{};  ///< world units (Kind::position)
   Loc loc;
 };
 
@@ -230,6 +234,10 @@ struct CaptureManifest {
   std::vector<ColourPatch> colour_patches;
   std::vector<MaskSet> mask_sets;
   std::optional<LightStage> light_stage;
+  /// Free-form near lights: where the pixels lie (math/near_light.h), for conditions whose
+  /// light is given by `position` (then every condition's is). A light stage gives its own
+  /// under light_stage.geometry.
+  std::optional<Located<math::NearGeometry>> geometry;
   std::optional<GroundTruth> ground_truth;
   /// Warnings found while checking (e.g. HDR pixels beyond the half-float range); `run` logs
   /// them.

@@ -22,10 +22,13 @@
 // The hdr_merge nodes get stages.hdr_merge, as the office planner's do.
 // With an object mask (and the background on) the stack holds only the object's pixels.
 #include <cmath>
+#include <optional>
 #include <string>
 #include <vector>
 
+#include "artifacts/near_geometry_json.h"
 #include "base/error.h"
+#include "math/near_light.h"
 #include "math/sphere.h"
 #include "plan/builder.h"
 #include "plan/common.h"
@@ -45,13 +48,17 @@ using manifest::PipelineManifest;
 using nlohmann::json;
 
 /// The highlight_direction node of condition `c` given by hand (exactly one manual light).
-NodeHandle manual_light_node(NodeBuilder& b, const Condition& c, const json& circle, bool ball) {
+/// A light given by position takes `reference_direction`, its direction from the reference
+/// point (collect_directions gets the positions themselves).
+NodeHandle manual_light_node(NodeBuilder& b, const Condition& c, const json& circle, bool ball,
+                             const math::Vec3& reference_direction) {
   const std::string id = c.id.value;
   const std::string node = "light/" + id;
   using K = manifest::LightSelection::Kind;
   const manifest::LightSelection& l = c.lights.front();
-  if (l.kind == K::direction) {
-    const math::Vec3 d = math::direction_from_angles(l.theta, l.phi);
+  if (l.kind == K::direction || l.kind == K::position) {
+    const math::Vec3 d = l.kind == K::position ? reference_direction
+                                               : math::direction_from_angles(l.theta, l.phi);
     return b.add("highlight_direction", node,
                  {{"condition", id}, {"mode", "direction"}, {"direction", {d.x, d.y, d.z}}}, {},
                  l.loc.str());
@@ -71,8 +78,9 @@ NodeHandle manual_light_node(NodeBuilder& b, const Condition& c, const json& cir
                  {}, l.loc.str());
   }
   fail(
-      "{}: condition '{}': a free-form light is given as theta/phi (degrees) or as the "
-      "highlight's ball_pixel on the mirror-ball image, not as a {} of a lat-long probe",
+      "{}: condition '{}': a free-form light is given as theta/phi (degrees), as the "
+      "highlight's ball_pixel on the mirror-ball image or as a position, not as a {} of a "
+      "lat-long probe",
       l.loc.str(), id, l.kind == K::pixel ? "pixel" : "rect");
 }
 
@@ -80,7 +88,8 @@ NodeHandle manual_light_node(NodeBuilder& b, const Condition& c, const json& cir
 /// has several exposures or a curve to calibrate).
 NodeHandle light_node(NodeBuilder& b, const PipelineManifest& pipeline,
                       const CaptureManifest& capture, const Condition& c,
-                      const math::ExposureSettings& s, const PlanInputs& inputs) {
+                      const math::ExposureSettings& s, const PlanInputs& inputs,
+                      const math::Vec3& reference_direction) {
   const std::string id = c.id.value;
   const manifest::Probe* probe = c.probe ? &*c.probe : nullptr;
   const bool ball = probe && probe->format.value == manifest::ProbeFormat::mirror_ball &&
@@ -90,9 +99,9 @@ NodeHandle light_node(NodeBuilder& b, const PipelineManifest& pipeline,
   if (c.lights.size() > 1)
     fail(
         "{}: condition '{}' has {} manual lights; a free-form condition is lit by one hand-held "
-        "light: give exactly one (theta/phi or ball_pixel)",
+        "light: give exactly one (theta/phi, ball_pixel or position)",
         c.lights[1].loc.str(), id, c.lights.size());
-  if (c.lights.size() == 1) return manual_light_node(b, c, circle, ball);
+  if (c.lights.size() == 1) return manual_light_node(b, c, circle, ball, reference_direction);
   if (!probe)
     fail(
         "{}: condition '{}' has neither a probe nor a manual light: the free-form pipeline needs "
@@ -130,6 +139,25 @@ NodeHandle light_node(NodeBuilder& b, const PipelineManifest& pipeline,
   if (!single || capture.camera.response.value == manifest::Response::calibrate)
     if (!p.contains("fov_deg")) slots.push_back({"exif", {camera_picture}});
   return b.add("highlight_direction", "light/" + id, p, slots, probe->loc.str());
+}
+
+/// The torch's positions (condition order) and the capture's geometry when every condition's
+/// light is given by position (the manifest checks that it is all or none); none otherwise.
+std::optional<math::NearLights> near_torch(const CaptureManifest& capture) {
+  if (!capture.geometry) return std::nullopt;
+  math::NearLights near;
+  near.geometry = capture.geometry->value;
+  for (const Condition& c : capture.conditions) {
+    if (c.lights.size() != 1 || c.lights.front().kind != manifest::LightSelection::Kind::position)
+      fail("{}: condition '{}': the capture has a geometry (near lights), so its light must be "
+           "given by position (lights: [{{position: [x, y, z]}}])",
+           c.loc.str(), c.id.value);
+    const auto& p = c.lights.front().position;
+    near.positions.push_back({p[0], p[1], p[2]});
+  }
+  const std::string why = math::near_reference(near);
+  if (!why.empty()) fail("{}: {}", capture.geometry->loc.str(), why);
+  return near;
 }
 
 /// Refuses conditions the free-form pipeline cannot use; returns the reference condition.
@@ -236,12 +264,30 @@ Plan plan_free_form(const PipelineManifest& pipeline, const CaptureManifest& cap
         "wrong light; give their lights by hand instead",
         where(pipeline, "highlight_direction"));
 
-  // 1. One light direction per condition, then the light set voronoi/integrate take.
+  // 1. One light direction per condition, then the light set voronoi/integrate take. Lights
+  // given by position (near lights): their directions from the reference point, and the
+  // positions and geometry for collect_directions.
+  const std::optional<math::NearLights> near = near_torch(capture);
+  json collect = json::object();
+  if (near) {
+    json positions = json::array();
+    for (const math::Vec3& q : near->positions) positions.push_back({q.x, q.y, q.z});
+    collect["near"] = {{"positions", positions},
+                       {"geometry", artifacts::near_geometry_to_json(near->geometry)},
+                       {"reference", static_cast<int>(&ref - capture.conditions.data())}};
+    plan.decisions["near_lights"] = {
+        {"value", "positions"},
+        {"reason",
+         "every condition's light is given by position: per-pixel directions and "
+         "inverse-square gains, the torch's irradiance 1 at the reference point in the "
+         "reference picture"}};
+  }
   std::vector<core::InputRef> lights;
   for (std::size_t k = 0; k < capture.conditions.size(); ++k)
-    lights.push_back(
-        light_node(b, pipeline, capture, capture.conditions[k], settings[k], inputs).out("light"));
-  const NodeHandle directions = b.add("collect_directions", "directions", json::object(),
+    lights.push_back(light_node(b, pipeline, capture, capture.conditions[k], settings[k], inputs,
+                                near ? near->reference_directions[k] : math::Vec3{0, 0, 1})
+                         .out("light"));
+  const NodeHandle directions = b.add("collect_directions", "directions", collect,
                                       {{"lights", std::move(lights)}},
                                       capture.conditions.front().loc.str());
   b.publish(directions, "directions", "directions.json");

@@ -66,6 +66,12 @@ NodeHandle add_find_lights(NodeBuilder& b, Plan& plan, const PipelineManifest& p
       if (l.kind == K::pixel) lights.push_back({{"pixel", {l.pixel[0], l.pixel[1]}}});
       if (l.kind == K::rect) lights.push_back({{"rect", {l.rect.x, l.rect.y, l.rect.w, l.rect.h}}});
       if (l.kind == K::ball_pixel) lights.push_back(ball_pixel_light(plan, *cond, l));
+      if (l.kind == K::position)
+        fail(
+            "{}: condition '{}': a light given by position (near lights) is for the free-form "
+            "pipeline; an office room's manual lights are theta/phi, pixel, rect or ball_pixel "
+            "on its probe",
+            l.loc.str(), cond->id.value);
     }
     conditions.push_back({{"id", cond->id.value}, {"lights", lights}});
   }

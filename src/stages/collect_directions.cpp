@@ -11,8 +11,10 @@
 #include <vector>
 
 #include "artifacts/directions.h"
+#include "artifacts/near_geometry_json.h"
 #include "base/error.h"
 #include "base/files.h"
+#include "math/near_light.h"
 #include "stages/params.h"
 #include "stages/voronoi.h"
 
@@ -30,13 +32,59 @@ constexpr OutputDecl kCollectDirectionsOutputs[] = {
     {"directions", "directions.json", ArtifactType::directions},
     {"highlights", "highlights.json", ArtifactType::table},
 };
+constexpr ParamDecl kCollectDirectionsParams[] = {
+    {.name = "near",
+     .type = ParamType::object,
+     .doc = "Near lights (planner): {positions: [[x, y, z], ...] in light order, geometry "
+            "(artifacts/near_geometry_json.h), reference: the reference condition's index}."},
+};
 }  // namespace
 
-RELIGHT_STAGE_KIND(collect_directions) = {"collect_directions",      2,  kCollectDirectionsInputs,
-                                          kCollectDirectionsOutputs, {}, run_collect_directions};
+RELIGHT_STAGE_KIND(collect_directions) = {"collect_directions",      2,
+                                          kCollectDirectionsInputs,  kCollectDirectionsOutputs,
+                                          kCollectDirectionsParams,  run_collect_directions};
+
+namespace {
+/// Near lights (every condition's light given by position): the light set's near block, its
+/// directions those from the reference point, its intensities the torch's inverse-square
+/// falloff relative to the reference condition's, (r_ref / r_i)^2 at the reference point.
+void make_near(const nlohmann::json& n, LightSet& set, nlohmann::json& table) {
+  const std::string what = "collect_directions: near";
+  if (!n.is_object() || !n.contains("positions") || !n["positions"].is_array() ||
+      !n.contains("geometry") || !n.contains("reference") || !n["reference"].is_number_integer() ||
+      n["reference"].get<long long>() < 0)
+    fail("{} must hold 'positions', 'geometry' and 'reference'", what);
+  math::NearLights near;
+  for (const auto& q : n["positions"]) {
+    if (!q.is_array() || q.size() != 3 || !q[0].is_number() || !q[1].is_number() ||
+        !q[2].is_number())
+      fail("{}.positions: expected [x, y, z], found {}", what, q.dump());
+    near.positions.push_back({q[0].get<double>(), q[1].get<double>(), q[2].get<double>()});
+  }
+  if (near.positions.size() != set.directions.size())
+    fail("{}: {} positions for {} lights", what, near.positions.size(), set.directions.size());
+  const auto ref = static_cast<std::size_t>(n["reference"].get<long long>());
+  if (ref >= near.positions.size()) fail("{}.reference: no light {}", what, ref);
+  near.geometry = artifacts::near_geometry_from_json(n["geometry"], what, "geometry");
+  const std::string why = math::near_reference(near);
+  if (!why.empty()) fail("{}: {}", what, why);
+  set.directions = near.reference_directions;
+  for (std::size_t i = 0; i < near.positions.size(); ++i) {
+    const double q = near.reference_distances[ref] / near.reference_distances[i];
+    set.intensities[i] = {q * q, q * q, q * q};
+    const math::Vec3& x = near.positions[i];
+    table[i]["source"] = "manual position";
+    table[i]["position"] = {x.x, x.y, x.z};
+    table[i]["direction"] = {set.directions[i].x, set.directions[i].y, set.directions[i].z};
+    table[i]["intensity"] = q * q;
+  }
+  set.near = std::move(near);
+}
+}  // namespace
 
 void run_collect_directions(const StageIO& io) {
   ParamReader p(relight_stage_kind_collect_directions, io.params);
+  const nlohmann::json near = p.has("near") ? p.raw("near") : nlohmann::json();
   p.finish();
   const auto& files = io.input_list("lights");
   if (files.empty()) fail("collect_directions: no light.json inputs");
@@ -85,6 +133,7 @@ void run_collect_directions(const StageIO& io) {
         "collect_directions: every picture was skipped (on_uncertain: skip), first '{}': {}; "
         "give some lights by hand or check the mirror ball",
         skipped[0]["condition"].get<std::string>(), skipped[0]["reason"].get<std::string>());
+  if (!near.is_null()) make_near(near, set, table);
   // Pictures whose lights show one direction: kept, their cell shared (merged, voronoi.h).
   nlohmann::json merged = nlohmann::json::array();
   for (const auto& g : stages::same_direction_groups(set)) {

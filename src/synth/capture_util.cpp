@@ -73,4 +73,22 @@ std::string yaml_quote(const std::string& text) {
 
 std::string num(double v) { return fmt::format("{}", v); }
 
+double mean_object_depth(const SurfaceBuffer& surface) {
+  double sum = 0.0;
+  std::size_t hits = 0;
+  for (std::size_t p = 0; p < surface.pixel_count(); ++p)
+    if (surface.hit(p)) {
+      sum += surface.depth[p];
+      ++hits;
+    }
+  return hits > 0 ? sum / static_cast<double>(hits) : 0.0;
+}
+
+std::string near_plane_geometry_yaml(const Scene& scene, double plane_z) {
+  return fmt::format(
+      "{{view_width: {}, centre: [{}, {}], plane: {{point: [{}, {}, {:.6f}], normal: [0, 0, 1]}}}}",
+      scene.camera.width, scene.camera.centre_x, scene.camera.centre_y, scene.camera.centre_x,
+      scene.camera.centre_y, plane_z);
+}
+
 }  // namespace relight::synth::detail

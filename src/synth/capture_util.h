@@ -34,6 +34,14 @@ struct PixelRect {
 std::optional<PixelRect> free_corner(const SurfaceBuffer& surface, int side, int margin,
                                      bool bottom_right_first);
 
+/// Near lights: the mean depth (world z) of the object's pixels, where synth puts the geometry
+/// plane (0 when no pixel sees the object).
+double mean_object_depth(const SurfaceBuffer& surface);
+
+/// The manifest's near-light geometry block, flow style: {view_width, centre, plane: {point,
+/// normal: [0, 0, 1]}} for the scene's camera and a plane at z = `plane_z`.
+std::string near_plane_geometry_yaml(const Scene& scene, double plane_z);
+
 /// `text` as a single-quoted YAML scalar ('' escapes a quote).
 std::string yaml_quote(const std::string& text);
 

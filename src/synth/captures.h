@@ -33,9 +33,11 @@ struct CaptureOptions {
   /// office_room: brackets as camera RAW files (12-bit Bayer DNGs, io/dng.h) instead of sRGB
   /// PNGs, their exposure in the DNG's metadata only (the manifest gives no shutter).
   bool raw = false;
-  /// light_stage: 0 for directional lights; else near lights, point lights at this distance
-  /// (world units) from the origin in the directions of the directional set, written as
-  /// `positions` with a `geometry` plane (math/near_light.h).
+  /// light_stage, free_form: 0 for directional lights (free_form: a small disc); else near
+  /// lights, point lights at this distance (world units) from the origin in the directions of
+  /// the directional set, written as `positions` with a `geometry` plane (light_stage) or as
+  /// each condition's `lights: [{position}]` with the capture's `geometry` (free_form;
+  /// math/near_light.h).
   double light_distance = 0.0;
 };
 

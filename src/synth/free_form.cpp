@@ -176,15 +176,31 @@ CaptureSummary write_free_form(const Scene& scene, const CaptureOptions& o,
   const std::string label =
       shutter_ladder()[static_cast<std::size_t>(nearest_shutter_index(settings.shutter))].label;
 
+  // Near lights (light_distance > 0): the torch is a point light at light_distance from the
+  // origin in each direction, of irradiance kTorchIrradiance at that distance, given to the
+  // pipeline by position with a geometry plane at the object's mean depth (the ball still shows
+  // the light's direction; the pipeline does not read it then).
+  const bool near = o.light_distance > 0.0;
+  if (near && !(o.light_distance < 1e9))
+    fail("synth --light-distance: expected a distance in world units, found {}", o.light_distance);
+  const double plane_z = near ? detail::mean_object_depth(surface) : 0.0;
+  const math::Vec3 reference{scene.camera.centre_x, scene.camera.centre_y, plane_z};
   std::string conds;
   std::string truth_dirs;
   for (std::size_t c = 0; c < dirs.size(); ++c) {
     const Image map = torch_map(dirs[c]);
-    const EnvLighting env(map, 0.0, "free-form light");
-    EnvShadeOptions so;
-    so.background = scene.background;
-    so.method = EnvMethod::exact;  // the light covers a few dozen pixels: exact is cheap
-    Image frame = shade_env(surface, env, so);
+    const math::Vec3 position = o.light_distance * dirs[c];
+    Image frame;
+    if (near) {
+      frame = shade_point(scene, surface, position, o.light_distance,
+                          {kTorchIrradiance, kTorchIrradiance, kTorchIrradiance}, scene.background);
+    } else {
+      const EnvLighting env(map, 0.0, "free-form light");
+      EnvShadeOptions so;
+      so.background = scene.background;
+      so.method = EnvMethod::exact;  // the light covers a few dozen pixels: exact is cheap
+      frame = shade_env(surface, env, so);
+    }
     draw_ball(frame, circle, map, dirs[c]);
     const Image ldr = expose_ldr(frame, settings, scene.seed, 500000 + c);
     const std::string id = fmt::format("light_{:03}", c);
@@ -196,6 +212,9 @@ CaptureSummary write_free_form(const Scene& scene, const CaptureOptions& o,
     conds += "    aperture: f/8\n    iso: 100\n";
     conds += fmt::format("    probe: {{image: images/{}.png, circle: [{}, {}, {}]}}\n", id,
                          detail::num(circle.cx), detail::num(circle.cy), detail::num(circle.r));
+    if (near)
+      conds += fmt::format("    lights: [{{position: [{:.9f}, {:.9f}, {:.9f}]}}]\n", position.x,
+                           position.y, position.z);
     truth_dirs += fmt::format("{:.9f} {:.9f} {:.9f}\n", dirs[c].x, dirs[c].y, dirs[c].z);
   }
   detail::write_text(out / "truth" / "directions.txt", truth_dirs);
@@ -214,7 +233,17 @@ CaptureSummary write_free_form(const Scene& scene, const CaptureOptions& o,
   // Relit frames are sums of images in linear code units (p/255)^2.2 with all lights of
   // intensity 1: the truth renderer's radiance times the exposure gain times the light's
   // irradiance is in those units.
-  truth["linear_scale"] = exposure_gain(settings) * kTorchIrradiance;
+  // Near lights: the pipeline takes the reference picture's torch as irradiance 1 at the
+  // reference point (the plane at the image centre), kTorchIrradiance (D / r_ref)^2 here.
+  const double r_ref = math::length(o.light_distance * dirs.front() - reference);
+  const double ref_falloff = near ? (o.light_distance / r_ref) * (o.light_distance / r_ref) : 1.0;
+  truth["linear_scale"] = exposure_gain(settings) * kTorchIrradiance * ref_falloff;
+  if (near) {
+    truth["light_distance"] = o.light_distance;
+    truth["note"] =
+        "near lights: condition c's torch is a point light at light_distance * directions[c] "
+        "of irradiance light_irradiance at that distance";
+  }
   artifacts::write_truth_record(out / "truth" / "free_form.json", truth);
   const std::string scene_path = detail::write_truth_scene(scene, out);
 
@@ -228,6 +257,7 @@ CaptureSummary write_free_form(const Scene& scene, const CaptureOptions& o,
       scene.name, dirs.size(), scene.width, scene.height);
   y += "camera:\n  response: gamma\n  gamma: 2.2\n";
   y += "object_mask: masks/object.png\n";
+  if (near) y += "geometry: " + detail::near_plane_geometry_yaml(scene, plane_z) + "\n";
   y += "conditions:\n" + conds;
   y += fmt::format("ground_truth:\n  scene: {}\n", scene_path);
   detail::write_text(out / "capture.yaml", y);

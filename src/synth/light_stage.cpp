@@ -83,16 +83,7 @@ CaptureSummary write_light_stage(const Scene& scene, const CaptureOptions& o,
   // irradiance at the origin's distance. The geometry plane (math/near_light.h) is z = the
   // mean depth of the object's pixels; the intensities file holds the irradiance at its
   // reference point (the plane at the image centre), as the pipeline reads it.
-  double plane_z = 0.0;
-  if (near) {
-    std::size_t hits = 0;
-    for (std::size_t p = 0; p < surface.pixel_count(); ++p)
-      if (surface.hit(p)) {
-        plane_z += surface.depth[p];
-        ++hits;
-      }
-    if (hits > 0) plane_z /= static_cast<double>(hits);
-  }
+  const double plane_z = near ? detail::mean_object_depth(surface) : 0.0;
   const math::Vec3 reference{scene.camera.centre_x, scene.camera.centre_y, plane_z};
   std::vector<math::Vec3> positions;
   for (int i = 0; i < n; ++i) positions.push_back(o.light_distance * dirs[i]);
@@ -163,11 +154,7 @@ CaptureSummary write_light_stage(const Scene& scene, const CaptureOptions& o,
   y += "light_stage:\n";
   if (near) {
     y += "  positions: light_positions.txt    # near lights, world units\n";
-    y += fmt::format(
-        "  geometry: {{view_width: {}, centre: [{}, {}], plane: {{point: [{}, {}, {:.6f}], "
-        "normal: [0, 0, 1]}}}}\n",
-        scene.camera.width, scene.camera.centre_x, scene.camera.centre_y, scene.camera.centre_x,
-        scene.camera.centre_y, plane_z);
+    y += "  geometry: " + detail::near_plane_geometry_yaml(scene, plane_z) + "\n";
   } else {
     y += "  directions: light_directions.txt\n";
   }

@@ -6,7 +6,8 @@
 # (directions from the reference point, no falloff). Near handling must be within its
 # tolerance and clearly better, for the Voronoi path (integrate) and a fitted basis
 # (fit_rbf; fit_lambertian is printed). Then basis: {kind: auto} on it: every candidate's cross-validation error
-# is in basis_choice.json, metrics.json and run.json (issue 18 item 3).
+# is in basis_choice.json, metrics.json and run.json (issue 18 item 3), scored with each pixel's
+# own directions and gains. The same capture with a bounding-box geometry instead of the plane.
 set -euo pipefail
 src="${RELIGHT_SOURCE_DIR:?}"
 bin="${RELIGHT_BIN:?}"
@@ -15,21 +16,7 @@ trap 'rm -rf "$tmp"' EXIT
 cd "$src"
 fail() { echo "FAIL: $*" >&2; exit 1; }
 
-cat > "$tmp/disk.yaml" <<'YAML'
-scene: disk
-seed: 3
-image: {width: 48, height: 48}
-camera: {centre: [0, 0], width: 2.4}
-background: [0.0, 0.0, 0.0]
-objects:
-  - id: disk
-    shape: ellipsoid
-    centre: [0.0, 0.0, 0.0]
-    radii: [0.9, 0.9, 0.06]
-    albedo: {pattern: checker, colours: [[0.8, 0.6, 0.4], [0.3, 0.4, 0.5]], frequency: 2.0}
-    specular: {colour: [0.0, 0.0, 0.0], roughness: 0.5}
-YAML
-"$bin" synth --kind light_stage --scene "$tmp/disk.yaml" --lights 96 --light-distance 4 \
+"$bin" synth --kind light_stage --scene captures/scenes/disk.yaml --lights 96 --light-distance 4 \
   --out "$tmp/near" > /dev/null
 grep -q '^  positions: light_positions.txt' "$tmp/near/capture.yaml" || fail "no positions"
 "$bin" validate "$tmp/near/capture.yaml" > /dev/null || fail "the near capture does not validate"
@@ -77,6 +64,28 @@ for kind, tol in (("voronoi", 0.03), ("rbf", 0.03), ("lambertian", None)):
         assert near < far, (kind, near, far)
 PY
 
+# The same capture with a bounding box instead of the plane (the disk's own box: each
+# pixel's ray meets its top face z = 0.06, pixels beside it the plane z = 0): as good as
+# the plane at the disk's mean depth.
+cp -r "$tmp/near" "$tmp/box"
+sed -i 's|^  geometry: .*|  geometry: {view_width: 2.4, centre: [0, 0], box: {min: [-0.9, -0.9, -0.06], max: [0.9, 0.9, 0.06]}}|' \
+  "$tmp/box/capture.yaml"
+grep -q 'box: {min' "$tmp/box/capture.yaml" || fail "box manifest"
+"$bin" validate "$tmp/box/capture.yaml" > /dev/null || fail "the box capture does not validate"
+for kind in voronoi rbf; do run "$tmp/box" "$tmp/out_box_$kind" "$kind"; done
+/usr/bin/python3 - "$tmp" <<'PY'
+import json, sys
+t = sys.argv[1]
+def err(side, kind):
+    return json.load(open(f"{t}/out_{side}_{kind}/metrics.json"))["summary"]["mean_relative_rmse"]
+for kind in ("voronoi", "rbf"):
+    box, plane, far = err("box", kind), err("near", kind), err("far", kind)
+    print(f"near lights, box geometry, {kind}: mean relative RMSE against truth {box:.4f} "
+          f"(plane {plane:.4f}, as far {far:.4f})")
+    assert box < 0.03, (kind, box)
+    assert far > 3.0 * box, (kind, box, far)
+PY
+
 # basis: auto records every candidate in basis_choice.json, metrics.json and run.json.
 "$bin" run pipelines/light_stage.yaml --capture "$tmp/near/capture.yaml" --out "$tmp/auto" \
   --cache "$tmp/cache" --set stages.basis.kind=auto --set render.rotations=2 \
@@ -89,6 +98,7 @@ c = json.load(open(f"{o}/basis_choice.json"))
 m = json.load(open(f"{o}/metrics.json"))["basis_choice"]
 r = json.load(open(f"{o}/run.json"))["basis_choice"]
 assert len(c["candidates"]) == 7, c
+assert c.get("near_lights"), c  # scored with the pixels' own directions and gains
 for x in (m, r):
     assert x["candidates"] == c["candidates"], (x, c)
     assert x["chosen"] == c["chosen"] and x["summary"] == c["summary"], x

@@ -1,0 +1,14 @@
+# yaml-language-server: $schema=../../../schemas/capture.schema.json
+# semantic-only: the schema cannot say that every condition's light is given by position
+capture: x
+geometry: {view_width: 2, plane: {point: [0, 0, 0.1]}}
+conditions:
+  - id: one
+    role: reference
+    brackets:
+      - {image: ../../../captures/sample/images/window_full_0.png, shutter: 1/60}
+    lights: [{position: [0, 1, 3]}]
+  - id: two
+    brackets:
+      - {image: ../../../captures/sample/images/window_full_0.png, shutter: 1/60}
+    lights: [{theta: 30, phi: 10}]
