@@ -130,8 +130,7 @@ json light_json(const LightSelection& l, const YAML::Node& item,
       out = {{"kind", "rect"}, {"x", l.rect.x}, {"y", l.rect.y}, {"w", l.rect.w}, {"h", l.rect.h}};
       break;
     case LightSelection::Kind::position:
-      out = {{"kind", "position"},
-             {"position", {l.position[0], l.position[1], l.position[2]}}};
+      out = {{"kind", "position"}, {"position", {l.position[0], l.position[1], l.position[2]}}};
       break;
     case LightSelection::Kind::ball_pixel: {
       out = {{"kind", "ball_pixel"}, {"x", l.pixel[0]}, {"y", l.pixel[1]}};

@@ -466,16 +466,17 @@ class CaptureDecoder {
     }
     if (!has(root, "geometry"))
       r_.problem(*first, "geometry",
-                    "a light given by 'position' needs the capture's 'geometry' (where the "
-                    "pixels lie: {view_width, centre, plane: {point, normal} or box: {min, "
-                    "max}}), found none");
+                 "a light given by 'position' needs the capture's 'geometry' (where the "
+                 "pixels lie: {view_width, centre, plane: {point, normal} or box: {min, "
+                 "max}}), found none");
     if (without != nullptr)
-      r_.problem(without->loc,
-                 field_index("conditions", static_cast<std::size_t>(without - m_.conditions.data())),
-                    fmt::format("condition '{}' has no light given by 'position': when one "
-                                "condition's light is given by position, every condition's must "
-                                "be (near lights)",
-                                without->id.value));
+      r_.problem(
+          without->loc,
+          field_index("conditions", static_cast<std::size_t>(without - m_.conditions.data())),
+          fmt::format("condition '{}' has no light given by 'position': when one "
+                      "condition's light is given by position, every condition's must "
+                      "be (near lights)",
+                      without->id.value));
   }
 
   // `images:` with `shutters:` or `stops:` of the same length.
@@ -843,12 +844,10 @@ class CaptureDecoder {
         r_.keys(bx, bf, {"min", "max"}, {"min", "max"});
         double lo[3] = {0, 0, 0}, hi[3] = {0, 0, 0};
         // A missing min or max is reported by keys() above (both are required).
-        const bool got_lo =
-            has(bx, "min") &&
-            numbers(at(bx, "min"), field_key(bf, "min"), 3, "the box's corner [x, y, z]", lo);
-        const bool got_hi =
-            has(bx, "max") &&
-            numbers(at(bx, "max"), field_key(bf, "max"), 3, "the box's corner [x, y, z]", hi);
+        const bool got_lo = has(bx, "min") && numbers(at(bx, "min"), field_key(bf, "min"), 3,
+                                                      "the box's corner [x, y, z]", lo);
+        const bool got_hi = has(bx, "max") && numbers(at(bx, "max"), field_key(bf, "max"), 3,
+                                                      "the box's corner [x, y, z]", hi);
         ok = got_lo && got_hi && ok;
         g.box = math::Box{{lo[0], lo[1], lo[2]}, {hi[0], hi[1], hi[2]}};
       } else {

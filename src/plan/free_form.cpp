@@ -30,13 +30,13 @@
 #include "base/error.h"
 #include "math/near_light.h"
 #include "math/sphere.h"
+#include "plan/basis_relight.h"
 #include "plan/builder.h"
 #include "plan/common.h"
 #include "plan/exposure.h"
 #include "plan/hdr.h"
 #include "plan/plan.h"
 #include "plan/stack.h"
-#include "plan/basis_relight.h"
 #include "plan/voronoi_relight.h"
 
 namespace relight::plan {
@@ -57,8 +57,8 @@ NodeHandle manual_light_node(NodeBuilder& b, const Condition& c, const json& cir
   using K = manifest::LightSelection::Kind;
   const manifest::LightSelection& l = c.lights.front();
   if (l.kind == K::direction || l.kind == K::position) {
-    const math::Vec3 d = l.kind == K::position ? reference_direction
-                                               : math::direction_from_angles(l.theta, l.phi);
+    const math::Vec3 d =
+        l.kind == K::position ? reference_direction : math::direction_from_angles(l.theta, l.phi);
     return b.add("highlight_direction", node,
                  {{"condition", id}, {"mode", "direction"}, {"direction", {d.x, d.y, d.z}}}, {},
                  l.loc.str());
@@ -149,9 +149,10 @@ std::optional<math::NearLights> near_torch(const CaptureManifest& capture) {
   near.geometry = capture.geometry->value;
   for (const Condition& c : capture.conditions) {
     if (c.lights.size() != 1 || c.lights.front().kind != manifest::LightSelection::Kind::position)
-      fail("{}: condition '{}': the capture has a geometry (near lights), so its light must be "
-           "given by position (lights: [{{position: [x, y, z]}}])",
-           c.loc.str(), c.id.value);
+      fail(
+          "{}: condition '{}': the capture has a geometry (near lights), so its light must be "
+          "given by position (lights: [{{position: [x, y, z]}}])",
+          c.loc.str(), c.id.value);
     const auto& p = c.lights.front().position;
     near.positions.push_back({p[0], p[1], p[2]});
   }
@@ -287,9 +288,9 @@ Plan plan_free_form(const PipelineManifest& pipeline, const CaptureManifest& cap
     lights.push_back(light_node(b, pipeline, capture, capture.conditions[k], settings[k], inputs,
                                 near ? near->reference_directions[k] : math::Vec3{0, 0, 1})
                          .out("light"));
-  const NodeHandle directions = b.add("collect_directions", "directions", collect,
-                                      {{"lights", std::move(lights)}},
-                                      capture.conditions.front().loc.str());
+  const NodeHandle directions =
+      b.add("collect_directions", "directions", collect, {{"lights", std::move(lights)}},
+            capture.conditions.front().loc.str());
   b.publish(directions, "directions", "directions.json");
   b.publish(directions, "highlights", "highlights.json");
 

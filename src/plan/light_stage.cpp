@@ -22,11 +22,11 @@
 
 #include "artifacts/near_geometry_json.h"
 #include "base/error.h"
+#include "plan/basis_relight.h"
 #include "plan/builder.h"
 #include "plan/common.h"
 #include "plan/plan.h"
 #include "plan/stack.h"
-#include "plan/basis_relight.h"
 #include "plan/voronoi_relight.h"
 
 namespace relight::plan {

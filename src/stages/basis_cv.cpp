@@ -110,7 +110,8 @@ CvScore cross_validate_near(const Candidate& candidate, const LightSet& lights,
       const int j = fold.basis.terms();
       std::vector<double> a(static_cast<std::size_t>(m) * j);
       for (int s = 0; s < m; ++s)
-        fold.basis.eval(lights.directions[fold.split.train[s]], &a[static_cast<std::size_t>(s) * j]);
+        fold.basis.eval(lights.directions[fold.split.train[s]],
+                        &a[static_cast<std::size_t>(s) * j]);
       std::string why;
       fold.reference = math::ridge_pseudo_inverse(a, m, j, options.lambda, &why);
       if (fold.reference.empty()) {
@@ -213,7 +214,8 @@ CvScore cross_validate(const Candidate& candidate, const LightSet& lights,
   }
   const double sigma =
       options.rbf_sigma > 0 ? options.rbf_sigma : math::rbf_default_sigma(lights.directions);
-  if (near != nullptr) return cross_validate_near(candidate, lights, samples, options, *near, sigma);
+  if (near != nullptr)
+    return cross_validate_near(candidate, lights, samples, options, *near, sigma);
   std::vector<double> se(static_cast<std::size_t>(n), 0.0), ref(static_cast<std::size_t>(n), 0.0);
   std::vector<float> train_y;
   std::vector<int> order;

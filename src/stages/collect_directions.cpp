@@ -40,9 +40,9 @@ constexpr ParamDecl kCollectDirectionsParams[] = {
 };
 }  // namespace
 
-RELIGHT_STAGE_KIND(collect_directions) = {"collect_directions",      2,
-                                          kCollectDirectionsInputs,  kCollectDirectionsOutputs,
-                                          kCollectDirectionsParams,  run_collect_directions};
+RELIGHT_STAGE_KIND(collect_directions) = {"collect_directions",     2,
+                                          kCollectDirectionsInputs, kCollectDirectionsOutputs,
+                                          kCollectDirectionsParams, run_collect_directions};
 
 namespace {
 /// Near lights (every condition's light given by position): the light set's near block, its

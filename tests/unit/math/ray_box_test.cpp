@@ -1,12 +1,12 @@
 // math/ray_box.h against closed form: entry distances of axis rays and oblique rays, rays that
 // graze an edge or a face (the box is closed), rays parallel to a pair of faces inside and
 // outside their slab (no 0 * inf), an origin inside, misses, and a box behind the ray.
+#include "math/ray_box.h"
+
 #include <doctest/doctest.h>
 
 #include <cmath>
 #include <optional>
-
-#include "math/ray_box.h"
 
 using namespace relight::math;
 
@@ -76,7 +76,7 @@ TEST_CASE("ray_box: rays parallel to a pair of faces (a direction component of 0
   CHECK_FALSE(ray_box_entry({1.5, 0.0, 3.0}, {0, 0, -1}, kBox));
 }
 
-TEST_CASE("ray_box: origin inside gives 0; a box behind the ray or off to the side is a miss") {
+TEST_CASE("ray_box: origin inside gives 0, a box behind the ray or off to the side is a miss") {
   auto t = ray_box_entry({0.0, 0.0, 0.25}, {0, 0, -1}, kBox);
   REQUIRE(t);
   CHECK(*t == 0.0);
@@ -84,6 +84,6 @@ TEST_CASE("ray_box: origin inside gives 0; a box behind the ray or off to the si
   REQUIRE(t);
   CHECK(*t == 0.0);
   CHECK_FALSE(ray_box_entry({0.0, 0.0, 3.0}, {0, 0, 0}, kBox));
-  CHECK_FALSE(ray_box_entry({0.0, 0.0, 3.0}, {0, 0, 1}, kBox));   // pointing away
+  CHECK_FALSE(ray_box_entry({0.0, 0.0, 3.0}, {0, 0, 1}, kBox));      // pointing away
   CHECK_FALSE(ray_box_entry({-3.0, 0.0, 3.0}, {1, 0, -0.1}, kBox));  // passes over it
 }

@@ -27,7 +27,7 @@ using math::Vec3;
 
 namespace {
 
-constexpr int kSize = 12;          // image kSize x kSize
+constexpr int kSize = 12;           // image kSize x kSize
 constexpr double kViewWidth = 2.0;  // world units across the image
 constexpr int kLights = 30;
 
@@ -54,9 +54,9 @@ std::vector<Vec3> light_positions() {
 using Reflectance = std::function<double(int, int, int, const Vec3&)>;
 
 struct Capture {
-  artifacts::LightSet lights;   ///< near: reference directions + positions
-  stages::PixelLights pixels;   ///< every pixel's directions and gains (closed form)
-  std::vector<float> samples;   ///< pixels x N x 3, intensities divided out
+  artifacts::LightSet lights;  ///< near: reference directions + positions
+  stages::PixelLights pixels;  ///< every pixel's directions and gains (closed form)
+  std::vector<float> samples;  ///< pixels x N x 3, intensities divided out
 };
 
 Capture make_capture(const Reflectance& f) {
@@ -139,8 +139,8 @@ double fit_stage_lolo(const Capture& cap, const math::LightBasis& basis) {
       if (i == t) continue;
       for (std::size_t q = 0; q < p; ++q)
         for (int c = 0; c < 3; ++c)
-          planar[c * p + q] = static_cast<float>(
-              cap.samples[(q * kLights + i) * 3 + c] * cap.lights.intensities[i][c]);
+          planar[c * p + q] = static_cast<float>(cap.samples[(q * kLights + i) * 3 + c] *
+                                                 cap.lights.intensities[i][c]);
       stack.set_planar(row++, planar.data());
     }
     math::LightBasis b = basis;
@@ -161,7 +161,8 @@ double fit_stage_lolo(const Capture& cap, const math::LightBasis& basis) {
       const Vec3 l = cap.pixels.directions[q * kLights + t];
       const double gain = cap.pixels.gains[q * kLights + t];
       for (int m = 0; m < terms; ++m)
-        for (int c = 0; c < 3; ++c) k[m * 3 + c] = cv.f32[(static_cast<std::size_t>(m) * 3 + c) * p + q];
+        for (int c = 0; c < 3; ++c)
+          k[m * 3 + c] = cv.f32[(static_cast<std::size_t>(m) * 3 + c) * p + q];
       if (!lambertian) b.eval(l, e.data());
       for (int c = 0; c < 3; ++c) {
         double pred = 0;
@@ -184,7 +185,8 @@ double fit_stage_lolo(const Capture& cap, const math::LightBasis& basis) {
 
 }  // namespace
 
-TEST_CASE("basis cv, near lights: a model the pixels hold exactly scores ~0, as distant it does not") {
+TEST_CASE(
+    "basis cv, near lights: a model the pixels hold exactly scores ~0, as distant it does not") {
   const Capture flat = make_capture([](int i, int j, int c, const Vec3&) {
     return 0.2 + 0.01 * i + 0.02 * j + 0.1 * c;  // constant in direction: what voronoi holds
   });
@@ -218,7 +220,7 @@ TEST_CASE("basis cv, near lights: the score is the fit stages' own leave-one-lig
     const double cv = score(cap, name, true);
     const double by_hand = fit_stage_lolo(cap, c.basis);
     MESSAGE(std::string(name) << ": cross-validation " << cv << ", fit stages by hand " << by_hand
-                 << ", as distant " << score(cap, name, false));
+                              << ", as distant " << score(cap, name, false));
     CHECK(cv > 1e-3);
     CHECK(std::abs(cv - by_hand) < 1e-4 * by_hand);
   }
