@@ -77,10 +77,13 @@ FIELDS = {
     "capture:/$defs/light_stage/properties/count": ("stage", ["light_stage", "count"]),
     "capture:/$defs/light_stage/properties/start": ("stage", ["light_stage", "start"]),
     "capture:/$defs/light_stage/properties/gamma": ("stage", ["light_stage", "gamma"]),
-    "capture:/$defs/light_stage/properties/geometry/properties/view_width": ("near", ["light_stage", "geometry", "view_width"]),
-    "capture:/$defs/light_stage/properties/geometry/properties/centre/items": ("near", ["light_stage", "geometry", "centre", 0]),
-    "capture:/$defs/light_stage/properties/geometry/properties/plane/properties/point/items": ("near", ["light_stage", "geometry", "plane", "point", 2]),
-    "capture:/$defs/light_stage/properties/geometry/properties/plane/properties/normal/items": ("near", ["light_stage", "geometry", "plane", "normal", 2]),
+    "capture:/$defs/near_geometry/properties/view_width": ("near", ["light_stage", "geometry", "view_width"]),
+    "capture:/$defs/near_geometry/properties/centre/items": ("near", ["light_stage", "geometry", "centre", 0]),
+    "capture:/$defs/near_geometry/properties/plane/properties/point/items": ("near", ["light_stage", "geometry", "plane", "point", 2]),
+    "capture:/$defs/near_geometry/properties/plane/properties/normal/items": ("near", ["light_stage", "geometry", "plane", "normal", 2]),
+    "capture:/$defs/near_geometry/properties/box/properties/min/items": ("near_box", ["light_stage", "geometry", "box", "min", 0]),
+    "capture:/$defs/near_geometry/properties/box/properties/max/items": ("near_box", ["light_stage", "geometry", "box", "max", 2]),
+    "capture:/$defs/light_selection/properties/position/items": ("torch", ["conditions", 1, "lights", 0, "position", 1]),
     "capture:/$defs/camera/properties/white_balance/oneOf/1/items": ("wb", ["camera", "white_balance", 0]),
     "pipeline:/$defs/render/properties/working_resolution/prefixItems/0": ("render", "working_resolution.0"),
     "pipeline:/$defs/render/properties/working_resolution/prefixItems/1": ("render", "working_resolution.1"),
@@ -126,6 +129,18 @@ geometry.setdefault("plane", {})
 geometry["plane"].setdefault("point", [0.0, 0.0, 0.0])
 geometry["plane"].setdefault("normal", [0.0, 0.0, 1.0])
 bases["near"] = (near_dir, near)
+near_box = copy.deepcopy(near)
+del near_box["light_stage"]["geometry"]["plane"]
+near_box["light_stage"]["geometry"]["box"] = {"min": [-1.0, -1.0, -0.5], "max": [1.0, 1.0, 0.5]}
+bases["near_box"] = (near_dir, near_box)
+# A free-form torch given by position (issue 18): every condition's light, with the geometry.
+torch_dir = os.path.join(tmp, "torch")
+subprocess.run([binary, "synth", "--kind", "free_form", "--conditions", "6", "--scene",
+                os.path.join(source, "captures", "scenes", "disk.yaml"),
+                "--light-distance", "4", "--out", torch_dir], check=True, capture_output=True)
+torch = yaml.safe_load(open(os.path.join(torch_dir, "capture.yaml")))
+torch.pop("ground_truth", None)
+bases["torch"] = (torch_dir, torch)
 calibrate = copy.deepcopy(office)
 calibrate["camera"] = {"response": "calibrate", "smoothness": 50}
 pixel = copy.deepcopy(office)
@@ -143,7 +158,8 @@ bases.update({"calibrate": (office_dir, calibrate), "pixel": (office_dir, pixel)
               "wb": (office_dir, wb)})
 office["invalid_pixels"] = {"color": [0, 0, 255]}
 
-pipelines = {"office": "pipelines/sample.yaml", "stage": "pipelines/light_stage.yaml"}
+pipelines = {"office": "pipelines/sample.yaml", "stage": "pipelines/light_stage.yaml",
+             "torch": "pipelines/free_form.yaml"}
 small = ["--set", "outputs.video=false", "--no-report"]
 stage_small = ["--set", "render.rotations=2", "--set", "render.working_resolution=[32,16]",
                "--set", f"render.envmaps=[{source}/pipelines/envmaps/tiny_sky.hdr]"]
@@ -194,8 +210,8 @@ for key, (where, field) in sorted(FIELDS.items()):
             with open(path, "w") as f:
                 f.write("# yaml-language-server: $schema=x\n" + yaml.safe_dump(doc, sort_keys=False))
             v_rc, v_err = run([binary, "validate", path])
-            stage_like = where in ("stage", "near")
-            pl = pipelines["stage" if stage_like else "office"]
+            stage_like = where in ("stage", "near", "near_box", "torch")
+            pl = pipelines["torch" if where == "torch" else "stage" if stage_like else "office"]
             extra = stage_small if stage_like else []
             r_rc, r_err = run([binary, "run", pl, "--capture", path, "--cache",
                                os.path.join(tmp, "cache"), "--out", os.path.join(tmp, "out")]
