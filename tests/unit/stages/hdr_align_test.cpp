@@ -120,10 +120,13 @@ TEST_CASE("a moving patch is taken from the reference exposure when deghosting")
   const auto r = stages::merge_hdr(br, opt);
   stages::HdrMergeOptions no_ghosts;
   no_ghosts.response = opt.response;
-  // The control merges with the hat weight alone: the noise factor already trusts the dark
-  // patch's codes less than the bright background's (1.2% off instead of over 8%), which
-  // would hide that the brackets hold a ghost at all.
+  // The control merges log radiances with the hat weight alone: the default merge's t^2
+  // weights already trust the shortest bracket (where the patch is at x = 25) 16x less than
+  // the longest (0.7% off instead of over 8%), which would hide that the brackets hold a
+  // ghost at all.
+  no_ghosts.domain = stages::HdrDomain::log;
   no_ghosts.noise_power = 0.0;
+  no_ghosts.exposure_power = 0.0;
   const auto plain = stages::merge_hdr(br, no_ghosts);
   // Where the patch was in brackets 0 and 2 (not the reference) the background comes back.
   for (int x : {25, 85}) {
