@@ -37,8 +37,8 @@ Stack Stack::in_memory(int images, int width, int height, io::DType dtype,
 
 Stack Stack::in_memory_codes(int images, int width, int height, std::vector<float> code_values,
                              std::vector<std::uint32_t> pixel_index) {
-  assert(code_values.size() == 256 &&
-         std::all_of(code_values.begin(), code_values.end(), [](float v) { return std::isfinite(v); }));
+  assert(code_values.size() == 256 && std::all_of(code_values.begin(), code_values.end(),
+                                                  [](float v) { return std::isfinite(v); }));
   Stack s;
   s.set_shape(images, width, height, std::move(pixel_index));
   s.dtype_ = io::DType::u8;

@@ -146,8 +146,8 @@ void scatter_planar(const StackView& stack, const float* compact, float* full);
 /// Interleaved RGB image from a planar 3P row (R plane, G plane, B plane).
 Image image_from_planar(const float* planar, int width, int height);
 
-/// Writes the stack as an array blob in its own precision, a u8 stack with its table (atomic): [N, 3, H, W], or
-/// [N, 3, S] for a compacted stack.
+/// Writes the stack as an array blob in its own precision, a u8 stack with its table
+/// (atomic): [N, 3, H, W], or [N, 3, S] for a compacted stack.
 void write_stack(const std::filesystem::path& path, const Stack& stack);
 
 /// Writes a compacted stack's pixel list as an [H, W] float mask (1 = stored) (atomic).

@@ -151,8 +151,7 @@ void stage_stack(const std::vector<std::filesystem::path>& paths, const std::fil
   stages::StageIO io;
   // The stage reports through its context, as under the executor.
   io.progress = [&bar](double f, const std::string& what) { bar.update(0.5 + 0.1 * f, what); };
-  io.params = {
-      {"precision", precision}, {"linearise", "auto"}, {"gamma", 2.2}, {"image_scale", 1}};
+  io.params = {{"precision", precision}, {"linearise", "auto"}, {"gamma", 2.2}, {"image_scale", 1}};
   io.inputs["images"] = paths;
   if (masked) io.inputs["mask"] = {mask};
   io.output_dir = out;
@@ -166,7 +165,8 @@ bool same_values(const std::filesystem::path& a, const std::filesystem::path& b)
   constexpr std::size_t kChunk = 1 << 20;
   std::vector<float> u(kChunk), v(kChunk);
   for (std::uint64_t at = 0; at < x.element_count(); at += kChunk) {
-    const auto n = static_cast<std::size_t>(std::min<std::uint64_t>(kChunk, x.element_count() - at));
+    const auto n =
+        static_cast<std::size_t>(std::min<std::uint64_t>(kChunk, x.element_count() - at));
     x.read_floats(at, n, u.data());
     y.read_floats(at, n, v.data());
     if (std::memcmp(u.data(), v.data(), n * sizeof(float)) != 0) return false;

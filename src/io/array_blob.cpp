@@ -10,8 +10,8 @@
 #endif
 
 #include <algorithm>
-#include <cassert>
 #include <bit>
+#include <cassert>
 #include <cerrno>
 #include <cmath>
 #include <cstring>
@@ -63,9 +63,7 @@ void check_shape(const std::string& name, const ArrayHeader& header) {
 
 }  // namespace
 
-std::size_t dtype_size(DType dtype) {
-  return dtype == DType::f16 ? 2 : dtype == DType::u8 ? 1 : 4;
-}
+std::size_t dtype_size(DType dtype) { return dtype == DType::f16 ? 2 : dtype == DType::u8 ? 1 : 4; }
 
 namespace {
 /// The first NaN/Inf of `count` floats, or -1.
@@ -111,8 +109,7 @@ void write_array(const std::filesystem::path& path, const ArrayHeader& header, c
     const auto* values = static_cast<const float*>(data);
     const std::uint64_t n = header.dtype == DType::f32 ? count : 256;
     if (const std::int64_t i = first_non_finite(values, n); i >= 0)
-      fail("{}: refusing to write {} at array {} {}", name,
-           std::isnan(values[i]) ? "NaN" : "Inf",
+      fail("{}: refusing to write {} at array {} {}", name, std::isnan(values[i]) ? "NaN" : "Inf",
            header.dtype == DType::f32 ? "element" : "code table entry", i);
   }
   std::string bytes = detail::array_header_bytes(header);
@@ -163,8 +160,8 @@ MappedArray::MappedArray(const std::filesystem::path& path) : path_(path) {
            size - kArrayPayloadOffset < payload ? "truncated array file" : "array file too long",
            payload, size - kArrayPayloadOffset);
     if (header_.dtype == DType::u8)
-      if (const std::int64_t i = first_non_finite(
-              reinterpret_cast<const float*>(bytes + kArrayPayloadOffset), 256);
+      if (const std::int64_t i =
+              first_non_finite(reinterpret_cast<const float*>(bytes + kArrayPayloadOffset), 256);
           i >= 0)
         fail("{}: corrupt array file: code table entry {} is not finite", name, i);
   } catch (...) {
@@ -337,7 +334,8 @@ __attribute__((target("avx2"))) void floats_avx2(const std::uint8_t* in, const f
                                                  float* out, std::size_t count) {
   std::size_t i = 0;
   for (; i + 8 <= count; i += 8) {
-    const __m256i idx = _mm256_cvtepu8_epi32(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(in + i)));
+    const __m256i idx =
+        _mm256_cvtepu8_epi32(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(in + i)));
     _mm256_storeu_ps(out + i, _mm256_i32gather_ps(table, idx, 4));
   }
   for (; i < count; ++i) out[i] = table[in[i]];
@@ -366,8 +364,7 @@ void floats_from_halves(const std::uint16_t* in, float* out, std::size_t count) 
   for (std::size_t i = 0; i < count; ++i) out[i] = float_from_half(in[i]);
 }
 
-void floats_from_codes(const std::uint8_t* in, const float* table, float* out,
-                       std::size_t count) {
+void floats_from_codes(const std::uint8_t* in, const float* table, float* out, std::size_t count) {
 #if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
   if (cpu_has_avx2()) {
     floats_avx2(in, table, out, count);

@@ -200,8 +200,8 @@ inline constexpr std::size_t kArrayPayloadOffset = 64;
 
 /// Writes an array blob atomically (temporary file + rename). `data` points to
 /// header.payload_bytes() bytes in the host's (little-endian) order. For f32 data (and a u8
-/// array's table), NaN/Inf values are refused. Throws UserError naming the file for a bad shape (0 or > 4 dims, a zero
-/// dim), a NaN/Inf (f32), or an I/O failure.
+/// array's table), NaN/Inf values are refused. Throws UserError naming the file for a bad
+/// shape (0 or > 4 dims, a zero dim), a NaN/Inf, or an I/O failure.
 void write_array(const std::filesystem::path& path, const ArrayHeader& header, const void* data);
 
 /// An array blob written in place (a stack decoded straight into its file): the file is made
@@ -294,7 +294,6 @@ void halves_from_floats(const float* in, std::uint16_t* out, std::size_t count);
 void floats_from_halves(const std::uint16_t* in, float* out, std::size_t count);
 
 /// out[i] = table[in[i]] for `count` 8-bit codes (AVX2 gathers on CPUs that have them).
-void floats_from_codes(const std::uint8_t* in, const float* table, float* out,
-                       std::size_t count);
+void floats_from_codes(const std::uint8_t* in, const float* table, float* out, std::size_t count);
 
 }  // namespace relight::io

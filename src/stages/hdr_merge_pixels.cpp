@@ -140,8 +140,8 @@ struct Accumulator {
   HdrMergeResult r;               // radiance holds the weighted sums (or the fallback value)
 };
 
-void add_bracket(Accumulator& acc, const Image& im, double exposure, double exposure_factor,
-                 int k, const Tables& t, const HdrMergeOptions& o) {
+void add_bracket(Accumulator& acc, const Image& im, double exposure, double exposure_factor, int k,
+                 const Tables& t, const HdrMergeOptions& o) {
   const auto tf = static_cast<float>(exposure_factor);
   const int dx = o.shifts.empty() ? 0 : o.shifts[static_cast<std::size_t>(k)][0];
   const int dy = o.shifts.empty() ? 0 : o.shifts[static_cast<std::size_t>(k)][1];

@@ -194,9 +194,9 @@ void relight_frames(const StackView& stack, const FrameWeights& weights,
   const int per_block =
       frames_per_block(stack, weights.frames,
                        tiling.block_bytes > 0 ? tiling.block_bytes : default_block_bytes(stack));
-  const std::size_t tile =
-      std::clamp<std::size_t>(tiling.tile_pixels > 0 ? tiling.tile_pixels : (stack.dtype == io::DType::f16 ? 96 : 1024), 1,
-                              std::max<std::size_t>(s, 1));
+  const std::size_t tile = std::clamp<std::size_t>(
+      tiling.tile_pixels > 0 ? tiling.tile_pixels : (stack.dtype == io::DType::f16 ? 96 : 1024), 1,
+      std::max<std::size_t>(s, 1));
   const std::size_t tiles = (s + tile - 1) / tile;
   const math::BlasSingleThreadScope single_threaded_blas;
   const int threads =

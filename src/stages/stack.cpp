@@ -3,10 +3,10 @@
 #include <fmt/format.h>
 
 #include <algorithm>
-#include <numeric>
-#include <optional>
 #include <cassert>
 #include <cmath>
+#include <numeric>
+#include <optional>
 
 #include "artifacts/stack_writer.h"
 #include "base/error.h"
@@ -156,15 +156,16 @@ void run_stack(const StageIO& io) {
   if (paths.empty()) fail("stack: no images given");
   // The headers first: one size for all, and whether every image is 8-bit codes.
   std::vector<io::ImageInfo> infos(paths.size());
-  for_each_index(paths.size(), 0, [&](std::size_t i, int) { infos[i] = io::read_image_info(paths[i]); });
+  for_each_index(paths.size(), 0,
+                 [&](std::size_t i, int) { infos[i] = io::read_image_info(paths[i]); });
   const io::ImageInfo& first = infos.front();
   for (std::size_t i = 1; i < paths.size(); ++i)
     if (infos[i].width != first.width || infos[i].height != first.height)
       fail(
           "{}: image is {}x{}, but {} (the first light's) is {}x{}; all images of a light "
           "stage must have one size",
-          paths[i].string(), infos[i].width, infos[i].height, paths.front().string(),
-          first.width, first.height);
+          paths[i].string(), infos[i].width, infos[i].height, paths.front().string(), first.width,
+          first.height);
   const int width = math::scaled_extent(first.width, scale);
   const int height = math::scaled_extent(first.height, scale);
   std::vector<std::uint32_t> index;
@@ -182,10 +183,10 @@ void run_stack(const StageIO& io) {
   };
   // u8 codes are exact (each code's value is its table entry, the f32 stack's value) when
   // every image is 8-bit, decoded alike and not rescaled.
-  const bool codes =
-      precision == "auto" && scale == 1.0 && std::all_of(infos.begin(), infos.end(), [&](const auto& f) {
-        return f.bits == 8 && gamma_of(f) == gamma_of(first);
-      });
+  const bool codes = precision == "auto" && scale == 1.0 &&
+                     std::all_of(infos.begin(), infos.end(), [&](const auto& f) {
+                       return f.bits == 8 && gamma_of(f) == gamma_of(first);
+                     });
   const io::DType dtype = codes                ? io::DType::u8
                           : precision == "f16" ? io::DType::f16
                                                : io::DType::f32;

@@ -85,12 +85,14 @@ TEST_CASE("u8 arrays: codes with their table through a mapping, and a bad table 
   std::vector<float> out(30);
   a.read_floats(0, 30, out.data());
   for (std::size_t i = 0; i < 30; ++i) CHECK(out[i] == table[payload[kCodeTableBytes + i]]);
-  CHECK(user_error([&] { a.f32(); }) == path.string() + ": array holds u8 code values, expected f32");
+  CHECK(user_error([&] { a.f32(); }) ==
+        path.string() + ": array holds u8 code values, expected f32");
   // A NaN in the table: refused on writing, and on reading a file that holds one.
   table[7] = std::numeric_limits<float>::quiet_NaN();
   std::memcpy(payload.data(), table.data(), kCodeTableBytes);
-  CHECK(user_error([&] { write_array(dir / "nan.rla", {DType::u8, {30}}, payload.data()); }) ==
-        (dir / "nan.rla").string() + ": refusing to write NaN at array code table entry 7");
+  CHECK(user_error([&] {
+          write_array(dir / "nan.rla", {DType::u8, {30}}, payload.data());
+        }) == (dir / "nan.rla").string() + ": refusing to write NaN at array code table entry 7");
   std::string raw = read_bytes(path);
   std::memcpy(raw.data() + 64 + 7 * 4, &table[7], 4);
   write_bytes(dir / "bad.rla", raw);
@@ -102,7 +104,8 @@ TEST_CASE("floats_from_codes and floats_from_halves give the scalar values at ev
   std::vector<float> table(256);
   for (int c = 0; c < 256; ++c) table[c] = static_cast<float>(c * c) - 3.0f;
   std::vector<std::uint8_t> codes(1000);
-  for (std::size_t i = 0; i < codes.size(); ++i) codes[i] = static_cast<std::uint8_t>((i * 91 + 5) % 256);
+  for (std::size_t i = 0; i < codes.size(); ++i)
+    codes[i] = static_cast<std::uint8_t>((i * 91 + 5) % 256);
   for (std::size_t count : {std::size_t{0}, std::size_t{1}, std::size_t{7}, std::size_t{8},
                             std::size_t{9}, std::size_t{999}}) {
     std::vector<float> out(count + 1, -1.0f);
@@ -119,8 +122,9 @@ TEST_CASE("floats_from_codes and floats_from_halves give the scalar values at ev
   int mismatches = 0;
   for (std::size_t q = 0; q < bits.size(); ++q) {
     const float ref = float_from_half(bits[q]);
-    const bool same = std::isnan(ref) ? std::isnan(fast[q])
-                                      : (fast[q] == ref && std::signbit(fast[q]) == std::signbit(ref));
+    const bool same = std::isnan(ref)
+                          ? std::isnan(fast[q])
+                          : (fast[q] == ref && std::signbit(fast[q]) == std::signbit(ref));
     if (!same) ++mismatches;
   }
   CHECK(mismatches == 0);

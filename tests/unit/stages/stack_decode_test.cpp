@@ -9,9 +9,9 @@
 #include <fmt/format.h>
 
 #include <cstring>
+#include <filesystem>
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
-#include <filesystem>
 #include <random>
 
 #include "artifacts/stack.h"
@@ -159,7 +159,9 @@ TEST_CASE("stack stage: 8-bit images under precision auto are a u8 stack of the 
     for (const bool masked : {false, true})
       for (const double scale : {1.0, 0.5}) {
         StageIO io;
-        io.params = {{"precision", "auto"}, {"linearise", linearise}, {"gamma", 2.2},
+        io.params = {{"precision", "auto"},
+                     {"linearise", linearise},
+                     {"gamma", 2.2},
                      {"image_scale", scale}};
         io.inputs["images"] = paths;
         if (masked) io.inputs["mask"] = {mask_path};
@@ -168,9 +170,9 @@ TEST_CASE("stack stage: 8-bit images under precision auto are a u8 stack of the 
         run_stack(io);
         const Stack want =
             former(paths, masked ? &mask_path : nullptr, linearise, 2.2, scale, io::DType::f32);
-        const auto got = masked ? Stack::map_file(io.output_dir / "stack.rla",
-                                                  io.output_dir / "pixels.rla")
-                                : Stack::map_file(io.output_dir / "stack.rla");
+        const auto got =
+            masked ? Stack::map_file(io.output_dir / "stack.rla", io.output_dir / "pixels.rla")
+                   : Stack::map_file(io.output_dir / "stack.rla");
         const StackView a = got.view(), b = want.view();
         CAPTURE(linearise);
         CAPTURE(masked);
