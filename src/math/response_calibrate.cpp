@@ -172,6 +172,28 @@ double held_out(const std::string& solver, int degree, const std::array<Response
   return total / (2.0 * ch);
 }
 
+// The step (in stops) when every set's exposures lie on one lattice of equal steps (each gap
+// between its sorted exposures an integer multiple of the smallest gap of all sets, within 2%
+// of it), or 0. On such a lattice a curve g + p(g), p periodic in ln of the step, fits every
+// point exactly as well as g: the data leave that part of the curve free and no held-out
+// residual can tell the curves apart.
+double lattice_step_stops(std::span<const BracketSet> sets) {
+  std::vector<double> gaps;
+  for (const BracketSet& s : sets) {
+    if (s.images.size() < 2) continue;
+    std::vector<double> l;
+    for (double e : s.exposures) l.push_back(std::log2(e));
+    std::sort(l.begin(), l.end());
+    for (std::size_t i = 1; i < l.size(); ++i)
+      if (l[i] - l[i - 1] > 1e-9) gaps.push_back(l[i] - l[i - 1]);
+  }
+  if (gaps.empty()) return 0.0;
+  const double step = *std::min_element(gaps.begin(), gaps.end());
+  for (double g : gaps)
+    if (std::abs(g / step - std::round(g / step)) > 0.02) return 0.0;
+  return step;
+}
+
 }  // namespace
 
 Calibration calibrate_camera_response(std::span<const BracketSet> sets,
@@ -209,21 +231,32 @@ Calibration calibrate_camera_response(std::span<const BracketSet> sets,
     if (e < mn.held_out) mn = {"mitsunaga_nayar", d, e};
   }
   cal.scores.push_back(mn);
+  // Exposures on a lattice of equal steps leave a curve periodic in the step free: only
+  // Debevec-Malik's smoothness term settles it, so auto takes it there.
+  const double step = lattice_step_stops(sets);
+  const std::string wanted = o.solver != "auto" ? o.solver : step > 0.0 ? "debevec_malik" : "";
   const SolverScore* pick = nullptr;
   std::string scores;
   for (const SolverScore& s : cal.scores) {
     scores += fmt::format("{}{}{} {:.4f}", scores.empty() ? "" : ", ", s.solver,
                           s.degree ? fmt::format(" (degree {})", s.degree) : "", s.held_out);
-    if (o.solver == "auto" ? (pick == nullptr || s.held_out < pick->held_out) : s.solver == o.solver)
+    if (wanted.empty() ? (pick == nullptr || s.held_out < pick->held_out) : s.solver == wanted)
       pick = &s;
   }
   if (pick == nullptr) fail("response: unknown solver '{}'", o.solver);
   cal.solver = pick->solver;
   cal.degree = pick->degree;
-  cal.reason = fmt::format(
-      "{}: {}; held-out RMS residual in stops over {} points: {}",
-      o.solver == "auto" ? "chosen by the data" : "named by camera.solver",
-      o.solver == "auto" ? "the lowest residual" : "as asked", cal.points, scores);
+  const std::string why =
+      o.solver != "auto" ? "named by camera.solver: as asked"
+      : step > 0.0
+          ? fmt::format(
+                "chosen by the exposures: they are {:.3g}-stop steps, which leave a curve "
+                "periodic in that step free of the data (no residual can see it), so the "
+                "smooth solver",
+                step)
+          : std::string("chosen by the data: the lowest residual");
+  cal.reason = fmt::format("{}; held-out RMS residual in stops over {} points: {}", why,
+                           cal.points, scores);
   cal.response.curve = ResponseCurve::table;
   for (int c = 0; c < 3; ++c)
     cal.response.log_table[static_cast<std::size_t>(c)] =

@@ -175,6 +175,45 @@ TEST_CASE("every solver's calibrated response merges gamma brackets correctly") 
   }
 }
 
+TEST_CASE("auto: exposures in equal steps take debevec_malik and say why; others the residual") {
+  Image truth(16, 8, 3);
+  for (int y = 0; y < 8; ++y)
+    for (int x = 0; x < 16; ++x)
+      for (int c = 0; c < 3; ++c)
+        truth.at(x, y, c) = static_cast<float>(std::pow(10.0, -2.0 + 3.0 * (y * 16 + x) / 127.0));
+  auto calibrate = [&](const std::vector<double>& ex) {
+    std::vector<Image> im;
+    for (double e : ex) {
+      Image b(16, 8, 3);
+      for (std::size_t i = 0; i < b.data.size(); ++i)
+        b.data[i] = static_cast<float>(
+            std::round(255.0 * std::pow(std::min(1.0, truth.data[i] * e * 0.3), 1 / 2.2)) / 255.0);
+      im.push_back(std::move(b));
+    }
+    math::BracketSet set;
+    for (std::size_t k = 0; k < im.size(); ++k) {
+      set.images.push_back(&im[k]);
+      set.exposures.push_back(ex[k]);
+    }
+    return math::calibrate_camera_response({&set, 1}, {});
+  };
+  // 1 stop apart, listed out of order; 2 stops apart with one gap of 4 stops (still a lattice).
+  for (const std::vector<double>& ex :
+       {std::vector<double>{1, 0.5, 4, 2, 0.25, 8}, std::vector<double>{0.25, 1, 4, 64}}) {
+    const math::Calibration cal = calibrate(ex);
+    CHECK(cal.solver == "debevec_malik");
+    CHECK(cal.reason.find("stop steps, which leave a curve periodic in that step free") !=
+          std::string::npos);
+  }
+  // Uneven steps: the residual decides, and the reason says so.
+  const math::Calibration uneven = calibrate({0.3, 1.0, 1.9, 4.6, 7.0, 16.0});
+  CHECK(uneven.reason.rfind("chosen by the data: the lowest residual", 0) == 0);
+  double lowest = 1e300;
+  for (const auto& sc : uneven.scores) lowest = std::min(lowest, sc.held_out);
+  for (const auto& sc : uneven.scores)
+    if (sc.solver == uneven.solver) CHECK(sc.held_out == lowest);
+}
+
 TEST_CASE("bad brackets are user errors naming the bracket") {
   Image a(2, 2, 3, 0.5f), b(3, 2, 3, 0.5f);
   std::vector<HdrBracket> br = {{&a, 1.0}, {&b, 2.0}};
