@@ -175,7 +175,7 @@ TEST_CASE("every solver's calibrated response merges gamma brackets correctly") 
   }
 }
 
-TEST_CASE("auto: exposures in equal steps take debevec_malik and say why; others the residual") {
+TEST_CASE("auto: exposures in equal steps take debevec_malik and say why, others the residual") {
   Image truth(16, 8, 3);
   for (int y = 0; y < 8; ++y)
     for (int x = 0; x < 16; ++x)
