@@ -293,11 +293,15 @@ HdrMergeResult merge_hdr(std::span<const HdrBracket> brackets, const HdrMergeOpt
   std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
     return brackets[a].exposure < brackets[b].exposure;
   });
+  // Each bracket's exposure factor (t / t_max)^q, kept above 1e-30 so that brackets up to 32
+  // spanning more than 60 stops still weigh in float (a factor of 0 would leave a pixel that
+  // only the shortest bracket exposes unweighted, flagged as clipped).
   const double t_max = brackets[order.back()].exposure;
   for (std::size_t k : order)
     add_bracket(acc, *brackets[k].image, brackets[k].exposure,
                 options.exposure_power > 0.0
-                    ? std::pow(brackets[k].exposure / t_max, options.exposure_power)
+                    ? std::max(1e-30, std::pow(brackets[k].exposure / t_max,
+                                               options.exposure_power))
                     : 1.0,
                 static_cast<int>(k), tables, options);
   finish(acc, options);

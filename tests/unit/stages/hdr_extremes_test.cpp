@@ -70,6 +70,19 @@ TEST_CASE("brackets one stop apart and eight stops apart") {
     CHECK(eight.radiance.at(i, 0, 0) == doctest::Approx(truth.at(i, 0, 0)).epsilon(0.1));
 }
 
+TEST_CASE("brackets 80 stops apart: the short one still weighs (its t^2 factor is not 0)") {
+  // (2^-80)^2 is below the smallest float: without a floor the short bracket's weight would be
+  // 0 and a pixel only it exposes would come out flagged as clipped.
+  const double s = std::ldexp(1.0, -80);
+  const Image truth = strip({0.3, 0.3 / s});
+  const auto r = merge(render(truth, {s, 1.0}, 255), {s, 1.0});
+  check_finite(r);
+  CHECK(r.radiance.at(0, 0, 0) == doctest::Approx(0.3).epsilon(0.03));
+  CHECK(r.radiance.at(1, 0, 0) == doctest::Approx(0.3 / s).epsilon(0.03));
+  CHECK(r.flags.at(1, 0) == 0.0f);
+  CHECK(r.confidence.at(1, 0) > 0.5f);
+}
+
 TEST_CASE("a pixel clipped in every bracket is flagged and bright, one dark everywhere flagged") {
   const Image truth = strip({1e-9, 0.3, 1e9});
   const std::vector<double> ex = {0.5, 1.0, 2.0};
