@@ -293,9 +293,9 @@ HdrMergeResult merge_hdr(std::span<const HdrBracket> brackets, const HdrMergeOpt
   std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
     return brackets[a].exposure < brackets[b].exposure;
   });
-  // Each bracket's exposure factor (t / t_max)^q, kept above 1e-30 so that brackets up to 32
-  // spanning more than 60 stops still weigh in float (a factor of 0 would leave a pixel that
-  // only the shortest bracket exposes unweighted, flagged as clipped).
+  // Each bracket's exposure factor (t / t_max)^q, kept above 1e-30: with q = 2 a bracket more
+  // than 74 stops shorter than the longest would get a factor below the smallest float, 0, and
+  // a pixel only it exposes would be left unweighted and flagged as clipped.
   const double t_max = brackets[order.back()].exposure;
   for (std::size_t k : order)
     add_bracket(acc, *brackets[k].image, brackets[k].exposure,
