@@ -126,13 +126,21 @@ std::size_t fixed_value_size(const std::string& type) {
   return it == sizes.end() ? 0 : it->second;
 }
 
+/// Data windows wider than this are refused: OpenEXR allocates buffers a whole chunk of rows
+/// wide (16-256 rows; 27 rows of RGBA for a luminance/chroma file) when it opens a file, before
+/// reading a pixel, so a header of a few bytes could cost gigabytes and seconds. 65536 holds
+/// every image of the kMaxPixels cap up to an aspect of 4096:1.
+constexpr long long kMaxDataWidth = 65536;
+
 /// Walks the header attributes of an OpenEXR file the way OpenEXR 3.1 reads them (name, type
 /// name, int32 size, value; an empty name ends a header; a multi-part file has several
 /// headers, ended by an empty one) and fails when a value would need more bytes than the file
 /// has left. OpenEXR allocates (and for strings zero-fills) a value's claimed size before
 /// reading it: a 300-byte file could make it allocate 2 GiB. A small value cut short by the end
 /// of the file is left to OpenEXR's own "early end of file" message, as is everything else.
-void check_attribute_sizes(const std::filesystem::path& path, const std::string& name) {
+/// The first header's data and display windows are checked here too (check_dimensions, and
+/// kMaxDataWidth for the data window), before OpenEXR sizes its buffers by them.
+void check_header(const std::filesystem::path& path, const std::string& name) {
   constexpr long long kSmallValue = 1 << 20;
   std::ifstream in(path, std::ios::binary);
   if (!in) return;  // OpenEXR reports the open failure in its own words
@@ -180,39 +188,39 @@ void check_attribute_sizes(const std::filesystem::path& path, const std::string&
         value = size;
       }
       if (!need(attribute, value)) return;
+      if (headers == 0 && type == "box2i" &&  // 16 bytes, whatever size the file declares
+          (attribute == "dataWindow" || attribute == "displayWindow")) {
+        std::int32_t box[4] = {};
+        if (!in.read(reinterpret_cast<char*>(box), sizeof box)) return;
+        const long long w = static_cast<long long>(box[2]) - box[0] + 1;
+        const long long h = static_cast<long long>(box[3]) - box[1] + 1;
+        if (w <= 0 || h <= 0)
+          fail("{}: corrupt OpenEXR header: {} of {} x {} pixels", name, attribute, w, h);
+        if (static_cast<std::uint64_t>(w) * static_cast<std::uint64_t>(h) > kMaxPixels)
+          fail("{}: OpenEXR {} of {} x {} pixels exceeds the limit of {} pixels", name, attribute,
+               w, h, kMaxPixels);
+        if (attribute == "dataWindow" && w > kMaxDataWidth)
+          fail("{}: OpenEXR data window {} pixels wide exceeds the limit of {} pixels", name, w,
+               kMaxDataWidth);
+        continue;
+      }
       in.seekg(value, std::ios::cur);
     }
     if (!in || !multi_part || empty_header) return;
   }
 }
 
-/// The pixels of the data window `dw` placed where they belong in the display window `disp`
-/// (OpenEXR's image: a crop render or a file with overscan has a data window that differs);
-/// display pixels the data window does not cover are 0. Unchanged when the windows agree.
-Image place_in_display_window(Image data, const Imath::Box2i& dw, const Imath::Box2i& disp,
-                              const std::string& name) {
-  if (dw == disp) return data;
-  const long long w = static_cast<long long>(disp.max.x) - disp.min.x + 1;
-  const long long h = static_cast<long long>(disp.max.y) - disp.min.y + 1;
-  check_dimensions(name, w, h);
-  Image out(static_cast<int>(w), static_cast<int>(h), data.channels);
-  out.attributes = std::move(data.attributes);
-  const int x0 = std::max(dw.min.x, disp.min.x), x1 = std::min(dw.max.x, disp.max.x);
-  const int y0 = std::max(dw.min.y, disp.min.y), y1 = std::min(dw.max.y, disp.max.y);
-  const auto ch = static_cast<std::size_t>(data.channels);
-  for (int y = y0; y <= y1; ++y)
-    for (int x = x0; x <= x1; ++x) {
-      const float* src = data.pixel(x - dw.min.x, y - dw.min.y);
-      std::copy(src, src + ch, out.pixel(x - disp.min.x, y - disp.min.y));
-    }
-  return out;
+/// Rows of the data window read at a time when it is wider than the display window (overscan)
+/// or luminance/chroma: about 4 M pixels, and at least 32 rows (OpenEXR's chunks are 1-32 rows).
+int strip_rows(long long data_width) {
+  return static_cast<int>(std::max<long long>(32, (1LL << 22) / data_width));
 }
 
 }  // namespace
 
 ImageInfo exr_info(const std::filesystem::path& path) {
   const std::string name = path.string();
-  check_attribute_sizes(path, name);
+  check_header(path, name);
   return guarded(name, "read", [&] {
     Imf::InputFile file(path.c_str());
     // The image is the display window (what viewers show); see place_in_display_window().
@@ -232,49 +240,93 @@ ImageInfo exr_info(const std::filesystem::path& path) {
 
 Image read_exr(const std::filesystem::path& path) {
   const std::string name = path.string();
-  check_attribute_sizes(path, name);
+  check_header(path, name);
   return guarded(name, "read", [&] {
     Imf::InputFile file(path.c_str());
     const Imf::Header& header = file.header();
+    // The image is the display window (what viewers show): a crop render or a file with
+    // overscan has a data window that differs. Display pixels the data window does not cover
+    // are 0; data rows and columns outside the display window are not kept, and rows outside
+    // it are not read.
     const Imath::Box2i dw = header.dataWindow();
-    const long long w = static_cast<long long>(dw.max.x) - dw.min.x + 1;
-    const long long h = static_cast<long long>(dw.max.y) - dw.min.y + 1;
+    const Imath::Box2i disp = header.displayWindow();
+    const long long data_w = static_cast<long long>(dw.max.x) - dw.min.x + 1;
+    check_dimensions(name, data_w, static_cast<long long>(dw.max.y) - dw.min.y + 1);
+    const long long w = static_cast<long long>(disp.max.x) - disp.min.x + 1;
+    const long long h = static_cast<long long>(disp.max.y) - disp.min.y + 1;
     check_dimensions(name, w, h);
     const ExrPlan p = plan(name, header);
     if (!file.isComplete())
       fail("{}: truncated or incomplete OpenEXR file: some pixel data is missing", name);
     Image image(static_cast<int>(w), static_cast<int>(h), p.channels);
+    string_attributes(header, image);
+    const int x0 = std::max(dw.min.x, disp.min.x), x1 = std::min(dw.max.x, disp.max.x);
+    const int y0 = std::max(dw.min.y, disp.min.y), y1 = std::min(dw.max.y, disp.max.y);
+    if (x0 > x1 || y0 > y1) return image;  // no data pixel is displayed
+    const auto ch = static_cast<std::size_t>(p.channels);
+    auto out = [&](int x, int y) { return image.pixel(x - disp.min.x, y - disp.min.y); };
+
     if (p.layout == Layout::luminance_chroma) {
       // Luminance/chroma files need OpenEXR's RGBA interface to reconstruct RGB.
       Imf::RgbaInputFile rgba(path.c_str());
-      std::vector<Imf::Rgba> pixels(image.pixel_count());
-      rgba.setFrameBuffer(pixels.data() - dw.min.x - dw.min.y * w, 1, static_cast<std::size_t>(w));
-      rgba.readPixels(dw.min.y, dw.max.y);
-      for (std::size_t i = 0; i < pixels.size(); ++i) {
-        float* dst = image.data.data() + i * static_cast<std::size_t>(p.channels);
-        dst[0] = pixels[i].r;
-        dst[1] = pixels[i].g;
-        dst[2] = pixels[i].b;
-        if (p.channels == 4) dst[3] = pixels[i].a;
+      const int rows = strip_rows(data_w);
+      std::vector<Imf::Rgba> strip(static_cast<std::size_t>(data_w) * static_cast<std::size_t>(rows));
+      for (int ys = y0; ys <= y1; ys += rows) {
+        const int ye = std::min(y1, ys + rows - 1);
+        rgba.setFrameBuffer(strip.data() - dw.min.x - static_cast<std::ptrdiff_t>(ys) * data_w, 1,
+                            static_cast<std::size_t>(data_w));
+        rgba.readPixels(ys, ye);
+        for (int y = ys; y <= ye; ++y)
+          for (int x = x0; x <= x1; ++x) {
+            const Imf::Rgba& s = strip[static_cast<std::size_t>(y - ys) * static_cast<std::size_t>(data_w) +
+                                       static_cast<std::size_t>(x - dw.min.x)];
+            float* dst = out(x, y);
+            dst[0] = s.r;
+            dst[1] = s.g;
+            dst[2] = s.b;
+            if (ch == 4) dst[3] = s.a;
+          }
       }
-    } else {
-      Imf::FrameBuffer fb;
-      const std::size_t xs = sizeof(float) * static_cast<std::size_t>(p.channels);
-      const std::size_t ys = xs * static_cast<std::size_t>(w);
-      std::vector<std::string> names;
-      if (p.layout == Layout::single) {
-        names = {p.single};
-      } else {
-        names = {"R", "G", "B"};
-        if (p.layout == Layout::rgba) names.emplace_back("A");
-      }
-      for (std::size_t c = 0; c < names.size(); ++c)
-        fb.insert(names[c], Imf::Slice::Make(Imf::FLOAT, image.data.data() + c, dw, xs, ys));
-      file.setFrameBuffer(fb);
-      file.readPixels(dw.min.y, dw.max.y);
+      return image;
     }
-    string_attributes(header, image);
-    return place_in_display_window(std::move(image), dw, header.displayWindow(), name);
+
+    std::vector<std::string> names;
+    if (p.layout == Layout::single) {
+      names = {p.single};
+    } else {
+      names = {"R", "G", "B"};
+      if (p.layout == Layout::rgba) names.emplace_back("A");
+    }
+    const std::size_t xs = sizeof(float) * ch;
+    if (dw.min.x >= disp.min.x && dw.max.x <= disp.max.x) {
+      // Every data column is displayed: OpenEXR writes the rows straight into the image.
+      Imf::FrameBuffer fb;
+      const std::size_t ys = xs * static_cast<std::size_t>(w);
+      for (std::size_t c = 0; c < names.size(); ++c)
+        fb.insert(names[c], Imf::Slice::Make(Imf::FLOAT, image.data.data() + c, disp, xs, ys));
+      file.setFrameBuffer(fb);
+      file.readPixels(y0, y1);
+      return image;
+    }
+    // Overscan: strips of data rows, of which the displayed columns are kept.
+    const int rows = strip_rows(data_w);
+    const std::size_t ys = xs * static_cast<std::size_t>(data_w);
+    std::vector<float> strip(static_cast<std::size_t>(data_w) * static_cast<std::size_t>(rows) * ch);
+    for (int y_start = y0; y_start <= y1; y_start += rows) {
+      const int y_end = std::min(y1, y_start + rows - 1);
+      const Imath::Box2i origin(Imath::V2i(dw.min.x, y_start), Imath::V2i(dw.max.x, y_end));
+      Imf::FrameBuffer fb;
+      for (std::size_t c = 0; c < names.size(); ++c)
+        fb.insert(names[c], Imf::Slice::Make(Imf::FLOAT, strip.data() + c, origin, xs, ys));
+      file.setFrameBuffer(fb);
+      file.readPixels(y_start, y_end);
+      for (int y = y_start; y <= y_end; ++y) {
+        const float* src = strip.data() + (static_cast<std::size_t>(y - y_start) * static_cast<std::size_t>(data_w) +
+                                           static_cast<std::size_t>(x0 - dw.min.x)) * ch;
+        std::copy(src, src + static_cast<std::size_t>(x1 - x0 + 1) * ch, out(x0, y));
+      }
+    }
+    return image;
   });
 }
 

@@ -8,6 +8,8 @@
 #include <unistd.h>
 
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <optional>
 #include <string>
 
@@ -181,5 +183,30 @@ TEST_CASE("an EXR attribute claiming more bytes than the file has is refused, na
       CHECK(message.find("a.exr: corrupt OpenEXR header: attribute '") != std::string::npos);
       CHECK(message.find(" bytes, the file has ") != std::string::npos);
     }
+  }
+}
+
+TEST_CASE("an EXR data window too large or too wide is refused before OpenEXR opens the file") {
+  // Found by fuzz_image_exr (timeouts, about 19 s each under ASan): OpenEXR sizes its row
+  // buffers by the data window when it opens a file, before reading a pixel. A data window of
+  // 16777219 x 65614 pixels in a 249-byte file, and a luminance/chroma file whose data window
+  // is 2293764 pixels wide (inside the pixel cap) and its display window 4 x 2.
+  ScratchDir dir;
+  const auto corpus = std::filesystem::path(RELIGHT_SOURCE_DIR) / "tests/fuzz/corpus/image_exr";
+  const std::pair<const char*, const char*> cases[] = {
+      {"regress-data-window-1e12-pixels.exr", "OpenEXR dataWindow of 16777219 x 65614 pixels exceeds the limit"},
+      // The same window with a declared attribute size of 1526726672 bytes (OpenEXR reads a
+      // box2i's 16 bytes whatever the file declares).
+      {"regress-data-window-declared-size-wrong.exr", "OpenEXR dataWindow of 16777219 x 65614 pixels exceeds the limit"},
+      {"regress-yc-data-window-2.3M-wide.exr",
+       "OpenEXR data window 2293764 pixels wide exceeds the limit of 65536 pixels"}};
+  for (const auto& [file, expected] : cases) {
+    INFO(file);
+    std::ifstream in(corpus / file, std::ios::binary);
+    const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    REQUIRE(!bytes.empty());
+    refused_without_allocating(dir, "a.exr", bytes, expected);
+    write_bytes(dir / "b.exr", bytes);
+    CHECK(user_error([&] { read_image_info(dir / "b.exr"); }).find(expected) != std::string::npos);
   }
 }

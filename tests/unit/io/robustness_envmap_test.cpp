@@ -170,6 +170,34 @@ TEST_CASE("OpenEXR: a data window smaller than the display window is placed in i
   REQUIRE(o.width == 8);
   REQUIRE(o.height == 4);
   CHECK(o.at(0, 0, 0) == doctest::Approx(10.0f + 1.0f));  // data pixel (1, 1)
+  // Every displayed pixel of overscan and of data windows crossing the display window's edges
+  // (rows and columns on either side are not kept), and one beside it (nothing displayed).
+  const Imath::Box2i crossing[] = {big, {{-3, 2}, {5, 9}}, {{4, -6}, {12, 1}}, {{9, 0}, {12, 3}}};
+  for (const Imath::Box2i& data_window : crossing) {
+    write_windowed_exr(dir / "cross.exr", display, data_window, 1.0f);
+    const Image c = read_image(dir / "cross.exr");
+    REQUIRE(c.width == 8);
+    REQUIRE(c.height == 4);
+    for (int y = 0; y < 4; ++y)
+      for (int x = 0; x < 8; ++x)
+        for (int ch = 0; ch < 3; ++ch) {
+          const bool inside = x >= data_window.min.x && x <= data_window.max.x &&
+                              y >= data_window.min.y && y <= data_window.max.y;
+          const float want = inside ? 1.0f + 10.0f * static_cast<float>(x - data_window.min.x) +
+                                          static_cast<float>(y - data_window.min.y) + 0.1f * ch
+                                    : 0.0f;
+          CHECK(c.at(x, y, ch) == doctest::Approx(want));
+        }
+  }
+  // The widest data window read (65536 pixels, OpenEXR's row buffers are that wide), and one
+  // pixel wider, refused naming the limit.
+  write_windowed_exr(dir / "wide.exr", display, {{-30000, 0}, {35535, 3}}, 0.0f);
+  const Image wide = read_image(dir / "wide.exr");
+  CHECK(wide.at(5, 2, 2) == doctest::Approx(10.0f * 30005 + 2 + 0.2f));
+  write_windowed_exr(dir / "wider.exr", display, {{-30000, 0}, {35536, 0}}, 0.0f);
+  CHECK(user_error([&] { read_image(dir / "wider.exr"); })
+            .find("wider.exr: OpenEXR data window 65537 pixels wide exceeds the limit of 65536") !=
+        std::string::npos);
   // Equal windows with an offset origin: unchanged.
   const Imath::Box2i shifted({10, 5}, {17, 8});
   write_windowed_exr(dir / "shifted.exr", shifted, shifted, 0.0f);

@@ -105,8 +105,31 @@ TEST_CASE("EXR channel names: 1 channel is Y, RGBA has A, files with other layou
   CHECK(yc.channels == 3);
   CHECK(read_image_info(dir / "yc.exr").channels == 3);
   for (float v : yc.data) CHECK(v == doctest::Approx(0.5).epsilon(0.01));
+  // A luminance/chroma file whose data window crosses its display window: the displayed part
+  // of each (grey) data row, 0 elsewhere.
+  {
+    const Imath::Box2i display({0, 0}, {5, 3}), data({-4, 2}, {3, 7});  // even: subsampled
+    Imf::Header header(display, data);
+    std::vector<Imf::Rgba> px(8 * 6);
+    for (int y = 0; y < 6; ++y)
+      for (int x = 0; x < 8; ++x) {
+        const float v = 1.0f + static_cast<float>(y);
+        px[static_cast<std::size_t>(y * 8 + x)] = Imf::Rgba(v, v, v, 1.0f);
+      }
+    Imf::RgbaOutputFile out((dir / "yc_window.exr").c_str(), header, Imf::WRITE_YC);
+    out.setFrameBuffer(px.data() + 4 - 2 * 8, 1, 8);
+    out.writePixels(6);
+  }
+  const Image ycw = read_image(dir / "yc_window.exr");
+  REQUIRE(ycw.width == 6);
+  REQUIRE(ycw.height == 4);
+  for (int y = 0; y < 4; ++y)
+    for (int x = 0; x < 6; ++x) {
+      const float want = (x <= 3 && y >= 2) ? static_cast<float>(y - 1) : 0.0f;  // 1 + row y - 2
+      CHECK(ycw.at(x, y, 1) == doctest::Approx(want).epsilon(0.01));
+    }
   // A data window smaller than the display window is placed in the display window, 0 around
-  // it (README, "Image files": what viewers show; io/exr.cpp place_in_display_window).
+  // it (README, "Image files": what viewers show; io/exr.cpp read_exr).
   {
     Imf::Header header(Imath::Box2i({0, 0}, {9, 9}), Imath::Box2i({4, 5}, {5, 6}));
     header.channels().insert("Y", Imf::Channel(Imf::FLOAT));
