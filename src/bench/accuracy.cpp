@@ -96,6 +96,9 @@ constexpr Method kMethods[] = {
     {"office", "masks_pca", "masks + PCA-space optimisation",
      "  find_lights: {method: masks, mask_set: auto}\n"
      "  optimise: {space: pca, solver: nnls}\n"},
+    {"office", "masks_sphere", "masks + original-space optimisation, every normal",
+     "  find_lights: {method: masks, mask_set: auto}\n"
+     "  optimise: {space: original, solver: nnls, normals: sphere}\n"},
     {"office", "probes_original", "probe projection",
      "  find_lights: {method: masks, mask_set: auto}\n"
      "  optimise: {basis: probes, space: original, solver: nnls}\n"},

@@ -25,6 +25,8 @@ double relative_exposure(double shutter_s, double aperture, double iso, const st
   return shutter_s * (iso / 100.0) / (aperture * aperture);
 }
 
+double scene_radiance_exposure() { return relative_exposure(1.0, 8.0, 100.0); }
+
 double stops_between(double exposure, double reference) { return std::log2(exposure / reference); }
 
 double exposure_scale_factor(double exposure, double reference, const std::string& where) {

@@ -21,6 +21,12 @@ struct ExposureSettings {
 double relative_exposure(double shutter_s, double aperture, double iso,
                          const std::string& where = "exposure");
 
+/// The exposure at which a picture's values are the scene's radiance: 1 s at f/8, ISO 100, the
+/// sensor model s = L t (ISO/100) (8/N)^2 of synth and of the Cycles scenes. Light probes are
+/// merged to it (a probe given as one HDR image, and an env map, are taken to be in these
+/// units), so a bracketed probe and an HDR one of the same light give the same weights.
+double scene_radiance_exposure();
+
 /// Exposure difference in f-stops, log2(exposure / reference): +1 is twice as bright.
 double stops_between(double exposure, double reference);
 

@@ -17,8 +17,10 @@
 // without probes and env maps (a capture of brackets alone, like captures/memorial_debevec,
 // just merges and publishes hdr/<c>.exr), no optimise node unless the pipeline lists it.
 // Exposures: every bracket's relative exposure t (ISO/100) / N^2 is divided by the reference
-// condition's, so merged radiances are in the reference picture's units (thesis 5.4.1; this is
-// what makes a Program-mode capture consistent). Aperture and ISO the manifest leaves out are
+// condition's, so merged object radiances are in the reference picture's units (thesis 5.4.1;
+// this is what makes a Program-mode capture consistent). Probe brackets are merged in scene
+// radiance units (math::scene_radiance_exposure), the units of a probe given as one HDR image
+// and of the env map, so relit frames are the reference picture of the object in the map. Aperture and ISO the manifest leaves out are
 // read from the first bracket's EXIF block (a bracket's missing shutter is filled from its
 // EXIF exposure time by the manifest loader); a disagreement is a warning and the manifest
 // wins.
@@ -28,6 +30,7 @@
 #include <vector>
 
 #include "base/error.h"
+#include "math/exposure.h"
 #include "plan/builder.h"
 #include "plan/common.h"
 #include "plan/exposure.h"
@@ -131,8 +134,11 @@ Plan plan_office_room(const PipelineManifest& pipeline, const CaptureManifest& c
     ConditionImages pc{&c, h.out("radiance"), std::nullopt};
     if (c.probe) {
       any_probe = true;
+      // Probes in scene radiance units, the units of an HDR probe and of the env map (the
+      // object stays in the reference picture's): lighting_basis divides the map by them.
       pc.probe = add_probe(b, "", pipeline, true, capture, c,
-                           bracket_exposures(c.probe->brackets, c, s, inputs), ref_exposure);
+                           bracket_exposures(c.probe->brackets, c, s, inputs),
+                           math::scene_radiance_exposure());
     }
     conds.push_back(pc);
   }

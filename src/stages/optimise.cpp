@@ -438,11 +438,12 @@ constexpr ParamDecl kOptimiseParams[] = {
      .doc = "What the optimised weights fit."},
     {.name = "normals",
      .type = ParamType::choice,
-     .default_json = R"("sphere")",
+     .default_json = R"("visible")",
      .choices = "visible|sphere",
      .user = true,
-     .doc = "Normals of the irradiance objective: sphere (every normal alike; the default, closest "
-            "to a Cycles render of the office room) or visible (the camera's side)."},
+     .doc = "Normals of the irradiance objective: visible (the camera's side, each weighted by "
+            "its projected area; the default, closest to a Cycles render of the office room) or "
+            "sphere (every normal alike)."},
     {.name = "rescale",
      .type = ParamType::choice,
      .default_json = R"("mask_size")",

@@ -129,8 +129,8 @@ QuadraticProblem probe_problem(const std::vector<Image>& probes, const Image& en
 /// weights.json of lighting_basis or integrate), and "masks" (masks.rla; basis masks) or
 /// "probes" (one lat-long probe per condition; basis probes, and basis masks unless objective
 /// thesis). Params: basis (masks | probes, default masks), objective (masks basis: irradiance,
-/// default; radiance; thesis = eq. 5.12), normals (objective irradiance: sphere, default, or
-/// visible), rescale (mask_size | none, objective thesis), space
+/// default; radiance; thesis = eq. 5.12), normals (objective irradiance: visible, default, or
+/// sphere), rescale (mask_size | none, objective thesis), space
 /// (original | pca), solver (nnls | lbfgs | mma), upper (bound, default none), ridge (1e-9),
 /// components (0), max_evaluations (NLopt, 5000). Outputs: weights.rla, weights.json (optimised,
 /// same shape and angles) and optimise.json (per rotation: x, objective, objective_at_start (x = 1;

@@ -8,10 +8,14 @@
 # runs the default pipeline (masks + original-space optimisation) and the masks without
 # optimisation, both radiometric (`normalise: none`).
 # Asserts: the optimisation beats no optimisation in relative RMSE (absolute, brightness
-# included) on at least 2 of the 3 maps, by at least 20% on each of them, and, after the best
-# global scale, the default is within 1.6x of the basis's NNLS limit on every map (measured on
-# main after issue 14's office fixes: 40%, 63%, 67% lower; 1.39x, 1.26x, 1.08x the limit;
-# brightness still 2.25, 4.07, 4.00). Measured before the
+# included) on at least 2 of the 3 maps, by at least 20% on each of them; after the best
+# global scale, the default is within 1.6x of the basis's NNLS limit on every map; and its
+# frames carry the truth's energy (sum of the frame / sum of the truth inside the mask) within
+# 1.35x either way on every map. Measured with probes merged in scene radiance units (issue 14,
+# session 8): 18%, 55%, 79% lower; 1.37x, 1.56x, 1.05x the limit; energy 1.09, 1.09, 1.10. With the
+# probes merged in the reference picture's units (before), the energy was about 1 / (the
+# reference's first shutter) too high: brightness 2.25, 4.07, 4.00 (40%, 63%, 67% lower; 1.39x,
+# 1.26x, 1.08x the limit, normals sphere). Measured before the
 # office-room fixes of issue 14: here 48.3 -> 4.96, 219 -> 4.81, 12.2 -> 3.09 (75-98% lower;
 # the 32 px ball makes the unoptimised probe-unit weights blow up); on the 96x96 bench scene
 # 4.00 -> 2.28, 8.43 -> 3.70, 5.05 -> 2.87 (43-56% lower). Every number must be finite; the
@@ -44,10 +48,11 @@ for e in envs:
         assert not r["error"], r
         assert all(math.isfinite(r[k]) for k in ("absolute", "scaled", "brightness", "limit")), r
     gain = 1.0 - b["absolute"] / a["absolute"]
-    print("office vs Cycles, %s: masks %.3f -> optimised %.3f (%.0f%% lower), brightness %.2f -> %.2f, limit %.3f, optimised after the best scale %.3f (%.2fx the limit)"
-          % (e, a["absolute"], b["absolute"], 100 * gain, a["brightness"], b["brightness"], b["limit"], b["scaled"], b["scaled"] / b["limit"]))
+    print("office vs Cycles, %s: masks %.3f -> optimised %.3f (%.0f%% lower), brightness %.2f -> %.2f, energy %.3f, limit %.3f, optimised after the best scale %.3f (%.2fx the limit)"
+          % (e, a["absolute"], b["absolute"], 100 * gain, a["brightness"], b["brightness"], b["mean_ratio"], b["limit"], b["scaled"], b["scaled"] / b["limit"]))
     better += gain >= 0.20
     worst_ratio = max(worst_ratio, b["scaled"] / b["limit"])
+    assert 1 / 1.35 <= b["mean_ratio"] <= 1.35, "%s: the default's frames hold %.2fx the truth's energy" % (e, b["mean_ratio"])
 print("truth noise %.4f" % m["truth_noise"])
 assert better >= 2, "the optimisation is not 20% better than none on 2 of 3 env maps"
 assert worst_ratio <= 1.6, "the default is %.2fx its basis's limit after the best scale (> 1.6x)" % worst_ratio

@@ -1,6 +1,11 @@
 // Graph shape of the office-room planner (src/plan/office_room.cpp, office_relight.cpp): HDR,
 // colour scaling and subtraction per condition, the lighting basis per env map, and which
 // nodes a param change reruns.
+#include <fstream>
+#include <iterator>
+#include <regex>
+#include <string>
+
 #include "base/error.h"
 #include "plan_test_util.h"
 
@@ -146,4 +151,31 @@ TEST_CASE("office_room planner: stages.integrate (eq. 5.8) and stages.stack reac
       "render:\n  envmaps: [a.hdr]\n  rotations: 2\n";
   CHECK_THROWS_WITH_AS(plan_of(o.dir, gamma, o.capture), doctest::Contains("stack.linearise"),
                        UserError);
+}
+
+TEST_CASE("office_room planner: probe brackets are merged in scene radiance, objects in the reference's units") {
+  // A probe given as one HDR image is taken as scene radiance, and so is the env map; a
+  // bracketed probe must land in the same units (1 s at f/8, ISO 100: a picture taken at
+  // 1/4 s is divided by 0.25), or every relit frame is 1 / t_ref too bright (issue 14, the
+  // Cycles office room: 4x). The objects stay in the reference picture's units.
+  const Office o = office("office_probe_units");
+  std::ifstream in(o.capture);
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::regex hdr_probe(R"(probe: \{image: ([^,]+), circle: (\[[^\]]*\])\})");
+  REQUIRE(std::regex_search(text, hdr_probe));
+  text = std::regex_replace(text, hdr_probe, "probe: {circle: $2, brackets: [{image: $1, shutter: '1/4'}]}",
+                            std::regex_constants::format_first_only);
+  std::ofstream(o.capture) << text;
+  const plan::Plan p = plan_of(o.dir, kPipeline, o.capture);
+  const auto capture = manifest::load_capture(o.capture);
+  const std::string ref = capture.reference()->id.value;
+  const auto& probe = node(p, "hdr_probe/" + ref).params["exposures"];
+  REQUIRE(probe.size() == 1);
+  CHECK(probe[0].get<double>() == doctest::Approx(0.25));
+  // The reference's own first object bracket is exposure 1 (its units), whatever its shutter.
+  const auto& object = node(p, "hdr/" + ref).params["exposures"];
+  REQUIRE(!object.empty());
+  CHECK(object[0].get<double>() == doctest::Approx(1.0));
+  // The other probes stay single HDR images: no merge node.
+  CHECK(ids_of_kind(p, "hdr_merge").size() == capture.conditions.size() + 1);
 }
