@@ -3,7 +3,6 @@
 // nodes a param change reruns.
 #include <fstream>
 #include <iterator>
-#include <regex>
 #include <string>
 
 #include "base/error.h"
@@ -161,10 +160,18 @@ TEST_CASE("office_room planner: probe brackets are merged in scene radiance, obj
   const Office o = office("office_probe_units");
   std::ifstream in(o.capture);
   std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  const std::regex hdr_probe(R"(probe: \{image: ([^,]+), circle: (\[[^\]]*\])\})");
-  REQUIRE(std::regex_search(text, hdr_probe));
-  text = std::regex_replace(text, hdr_probe, "probe: {circle: $2, brackets: [{image: $1, shutter: '1/4'}]}",
-                            std::regex_constants::format_first_only);
+  // The first condition's "probe: {image: P, circle: [..]}" becomes one bracket at 1/4 s.
+  const std::string head = "probe: {image: ", mid = ", circle: ";
+  const std::size_t at = text.find(head);
+  REQUIRE(at != std::string::npos);
+  const std::size_t comma = text.find(mid, at);
+  const std::size_t end = text.find("]}", comma);
+  REQUIRE(comma != std::string::npos);
+  REQUIRE(end != std::string::npos);
+  const std::string image = text.substr(at + head.size(), comma - at - head.size());
+  const std::string circle = text.substr(comma + mid.size(), end + 1 - comma - mid.size());
+  text.replace(at, end + 2 - at,
+               "probe: {circle: " + circle + ", brackets: [{image: " + image + ", shutter: '1/4'}]}");
   std::ofstream(o.capture) << text;
   const plan::Plan p = plan_of(o.dir, kPipeline, o.capture);
   const auto capture = manifest::load_capture(o.capture);
