@@ -223,7 +223,7 @@ ImageInfo exr_info(const std::filesystem::path& path) {
   check_header(path, name);
   return guarded(name, "read", [&] {
     Imf::InputFile file(path.c_str());
-    // The image is the display window (what viewers show); see place_in_display_window().
+    // The image is the display window (what viewers show); see read_exr().
     const Imath::Box2i dw = file.header().displayWindow();
     const long long w = static_cast<long long>(dw.max.x) - dw.min.x + 1;
     const long long h = static_cast<long long>(dw.max.y) - dw.min.y + 1;

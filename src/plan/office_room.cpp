@@ -20,10 +20,10 @@
 // condition's, so merged object radiances are in the reference picture's units (thesis 5.4.1;
 // this is what makes a Program-mode capture consistent). Probe brackets are merged in scene
 // radiance units (math::scene_radiance_exposure), the units of a probe given as one HDR image
-// and of the env map, so relit frames are the reference picture of the object in the map. Aperture and ISO the manifest leaves out are
-// read from the first bracket's EXIF block (a bracket's missing shutter is filled from its
-// EXIF exposure time by the manifest loader); a disagreement is a warning and the manifest
-// wins.
+// and of the env map, so relit frames are the reference picture of the object in the map.
+// Aperture and ISO the manifest leaves out are read from the first bracket's EXIF block (a
+// bracket's missing shutter is filled from its EXIF exposure time by the manifest loader); a
+// disagreement is a warning and the manifest wins.
 #include "plan/office_room.h"
 
 #include <string>

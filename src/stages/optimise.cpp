@@ -453,7 +453,9 @@ constexpr ParamDecl kOptimiseParams[] = {
 };
 }  // namespace
 
-RELIGHT_STAGE_KIND(optimise) = {"optimise",      4,           kOptimiseInputs, kOptimiseOutputs,
+// Version 5: the default normals became visible (a default is not in a node's params, so
+// the version keeps results cached under the old default from being reused).
+RELIGHT_STAGE_KIND(optimise) = {"optimise",      5,           kOptimiseInputs, kOptimiseOutputs,
                                 kOptimiseParams, run_optimise};
 
 void run_optimise(const StageIO& io) {
