@@ -126,11 +126,16 @@ std::size_t fixed_value_size(const std::string& type) {
   return it == sizes.end() ? 0 : it->second;
 }
 
-/// Data windows wider than this are refused: OpenEXR allocates buffers a whole chunk of rows
-/// wide (16-256 rows; 27 rows of RGBA for a luminance/chroma file) when it opens a file, before
-/// reading a pixel, so a header of a few bytes could cost gigabytes and seconds. 65536 holds
-/// every image of the kMaxPixels cap up to an aspect of 4096:1.
+/// Limits on what OpenEXR allocates when it opens a file, before it reads a pixel: buffers a
+/// chunk of rows of the data window wide (16-256 rows; 27 rows of RGBA for a luminance/chroma
+/// file) and, for a tiled file, a whole tile per thread, whatever the image's size. Without them
+/// a header of a few hundred bytes could cost gigabytes and seconds. A data window of 65536
+/// pixels holds every image of the kMaxPixels cap up to an aspect of 4096:1; 1 MiB a row is
+/// 65536 pixels of four float channels; 64 MiB a tile is 2048 x 2048 of them (tiles are
+/// usually 32-512 pixels).
 constexpr long long kMaxDataWidth = 65536;
+constexpr long long kMaxRowBytes = 1LL << 20;
+constexpr long long kMaxTileBytes = 1LL << 26;
 
 /// Walks the header attributes of an OpenEXR file the way OpenEXR 3.1 reads them (name, type
 /// name, int32 size, value; an empty name ends a header; a multi-part file has several
@@ -138,8 +143,8 @@ constexpr long long kMaxDataWidth = 65536;
 /// has left. OpenEXR allocates (and for strings zero-fills) a value's claimed size before
 /// reading it: a 300-byte file could make it allocate 2 GiB. A small value cut short by the end
 /// of the file is left to OpenEXR's own "early end of file" message, as is everything else.
-/// The first header's data and display windows are checked here too (check_dimensions, and
-/// kMaxDataWidth for the data window), before OpenEXR sizes its buffers by them.
+/// Every header's data and display windows, channels and tile size are checked here too (the
+/// kMaxPixels cap and the limits above), before OpenEXR sizes its buffers by them.
 void check_header(const std::filesystem::path& path, const std::string& name) {
   constexpr long long kSmallValue = 1 << 20;
   std::ifstream in(path, std::ios::binary);
@@ -165,16 +170,42 @@ void check_header(const std::filesystem::path& path, const std::string& name) {
     fail("{}: corrupt OpenEXR header: attribute '{}' claims {} bytes, the file has {} left", name,
          attribute, bytes, left);
   };
+  // What one header says about the buffers OpenEXR will allocate.
+  struct Sizes {
+    long long data_width = 0;
+    long long pixel_bytes = 0;  ///< sum of the channels' sample sizes
+    long long tile_x = 0, tile_y = 0;
+  };
+  auto check_sizes = [&](const Sizes& z) {
+    if (z.data_width > kMaxDataWidth)
+      fail("{}: OpenEXR data window {} pixels wide exceeds the limit of {} pixels", name,
+           z.data_width, kMaxDataWidth);
+    if (z.data_width * z.pixel_bytes > kMaxRowBytes)
+      fail("{}: OpenEXR rows of {} bytes ({} pixels x {} bytes of channels) exceed the limit of "
+           "{} bytes",
+           name, z.data_width * z.pixel_bytes, z.data_width, z.pixel_bytes, kMaxRowBytes);
+    if (z.tile_x > kMaxDataWidth || z.tile_y > kMaxDataWidth ||  // then the product fits
+        z.tile_x * z.tile_y * std::max(z.pixel_bytes, 1LL) > kMaxTileBytes)
+      fail("{}: OpenEXR tiles of {} x {} pixels ({} bytes of channels a pixel) exceed the limit "
+           "of {} bytes a tile",
+           name, z.tile_x, z.tile_y, z.pixel_bytes, kMaxTileBytes);
+  };
   std::string attribute, type, channel;
   for (int headers = 0; headers < 1024; ++headers) {
     bool empty_header = true;
+    Sizes sizes;
     while (read_word(attribute) && !attribute.empty()) {
       empty_header = false;
       std::uint32_t size = 0;
       if (!read_word(type) || !read_u32(size)) return;
       long long value = fixed_value_size(type);
       if (type == "chlist") {  // channel names and 16 bytes each, to an empty name
-        while (read_word(channel) && !channel.empty()) in.seekg(16, std::ios::cur);
+        while (read_word(channel) && !channel.empty()) {
+          std::int32_t sample_type = 0;  // 0 uint, 1 half, 2 float
+          if (!in.read(reinterpret_cast<char*>(&sample_type), 4)) return;
+          in.seekg(12, std::ios::cur);  // pLinear, reserved, x and y sampling
+          sizes.pixel_bytes += sample_type == 1 ? 2 : 4;
+        }
         continue;
       }
       if (type == "preview") {  // width, height, then 4 bytes a pixel
@@ -188,7 +219,7 @@ void check_header(const std::filesystem::path& path, const std::string& name) {
         value = size;
       }
       if (!need(attribute, value)) return;
-      if (headers == 0 && type == "box2i" &&  // 16 bytes, whatever size the file declares
+      if (type == "box2i" &&  // 16 bytes, whatever size the file declares
           (attribute == "dataWindow" || attribute == "displayWindow")) {
         std::int32_t box[4] = {};
         if (!in.read(reinterpret_cast<char*>(box), sizeof box)) return;
@@ -199,13 +230,20 @@ void check_header(const std::filesystem::path& path, const std::string& name) {
         if (static_cast<std::uint64_t>(w) * static_cast<std::uint64_t>(h) > kMaxPixels)
           fail("{}: OpenEXR {} of {} x {} pixels exceeds the limit of {} pixels", name, attribute,
                w, h, kMaxPixels);
-        if (attribute == "dataWindow" && w > kMaxDataWidth)
-          fail("{}: OpenEXR data window {} pixels wide exceeds the limit of {} pixels", name, w,
-               kMaxDataWidth);
+        if (attribute == "dataWindow") sizes.data_width = w;
+        continue;
+      }
+      if (type == "tiledesc") {  // x size, y size (uint32), then the level mode byte
+        std::uint32_t tx = 0, ty = 0;
+        if (!read_u32(tx) || !read_u32(ty)) return;
+        sizes.tile_x = tx;
+        sizes.tile_y = ty;
+        in.seekg(value - 8, std::ios::cur);
         continue;
       }
       in.seekg(value, std::ios::cur);
     }
+    if (!empty_header) check_sizes(sizes);  // the header was read to its end
     if (!in || !multi_part || empty_header) return;
   }
 }

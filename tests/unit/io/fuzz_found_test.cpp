@@ -186,7 +186,7 @@ TEST_CASE("an EXR attribute claiming more bytes than the file has is refused, na
   }
 }
 
-TEST_CASE("an EXR data window too large or too wide is refused before OpenEXR opens the file") {
+TEST_CASE("an EXR data window too large or too wide, or tiles too large, are refused before OpenEXR opens the file") {
   // Found by fuzz_image_exr (timeouts, about 19 s each under ASan): OpenEXR sizes its row
   // buffers by the data window when it opens a file, before reading a pixel. A data window of
   // 16777219 x 65614 pixels in a 249-byte file, and a luminance/chroma file whose data window
@@ -198,6 +198,9 @@ TEST_CASE("an EXR data window too large or too wide is refused before OpenEXR op
       // The same window with a declared attribute size of 1526726672 bytes (OpenEXR reads a
       // box2i's 16 bytes whatever the file declares).
       {"regress-data-window-declared-size-wrong.exr", "OpenEXR dataWindow of 16777219 x 65614 pixels exceeds the limit"},
+      // A 4 x 2 tiled image whose tiles are 2 x 150929410 pixels: OpenEXR sizes its tile
+      // buffers by the tile (1.8 GB, zero-filled under ASan: 13 s).
+      {"regress-tile-150929410-rows.exr", "OpenEXR tiles of 2 x 150929410 pixels"},
       {"regress-yc-data-window-2.3M-wide.exr",
        "OpenEXR data window 2293764 pixels wide exceeds the limit of 65536 pixels"}};
   for (const auto& [file, expected] : cases) {

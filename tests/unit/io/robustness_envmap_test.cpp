@@ -6,6 +6,7 @@
 #include <ImfFrameBuffer.h>
 #include <ImfHeader.h>
 #include <ImfOutputFile.h>
+#include <ImfTiledOutputFile.h>
 
 #include <cmath>
 #include <limits>
@@ -204,6 +205,52 @@ TEST_CASE("OpenEXR: a data window smaller than the display window is placed in i
   const Image s = read_image(dir / "shifted.exr");
   CHECK(s.width == 8);
   CHECK(s.at(3, 2, 0) == doctest::Approx(32.0f));
+}
+
+TEST_CASE("OpenEXR: rows and tiles OpenEXR would buffer beyond the limits are refused, named") {
+  // OpenEXR allocates a chunk of rows (or a whole tile) of every channel when it opens a file.
+  ScratchDir dir;
+  auto write = [&](const std::filesystem::path& path, int w, int h, int channels, int tile) {
+    Imf::Header header(w, h);
+    std::vector<float> px(static_cast<std::size_t>(w) * h * channels, 0.5f);
+    Imf::FrameBuffer fb;
+    for (int c = 0; c < channels; ++c) {
+      static const char* const rgb[3] = {"R", "G", "B"};
+      std::string n = "c";
+      n += std::to_string(c);
+      if (channels == 3) n = rgb[c];
+      header.channels().insert(n, Imf::Channel(Imf::FLOAT));
+      fb.insert(n, Imf::Slice(Imf::FLOAT, reinterpret_cast<char*>(px.data() + c),
+                              sizeof(float) * channels, sizeof(float) * channels * w));
+    }
+    if (tile > 0) {
+      header.setTileDescription(Imf::TileDescription(tile, tile, Imf::ONE_LEVEL));
+      Imf::TiledOutputFile out(path.c_str(), header);
+      out.setFrameBuffer(fb);
+      out.writeTiles(0, out.numXTiles() - 1, 0, out.numYTiles() - 1);
+    } else {
+      Imf::OutputFile out(path.c_str(), header);
+      out.setFrameBuffer(fb);
+      out.writePixels(h);
+    }
+  };
+  // 21846 pixels of 12 float channels: 1048608 bytes a row, 32 over the limit of 1 MiB.
+  write(dir / "rows.exr", 21846, 1, 12, 0);
+  CHECK(user_error([&] { read_image(dir / "rows.exr"); })
+            .find("rows.exr: OpenEXR rows of 1048608 bytes (21846 pixels x 48 bytes of channels) "
+                  "exceed the limit of 1048576 bytes") != std::string::npos);
+  // 4096 x 4096 tiles of RGB float on a 4 x 2 image: 201 MB a tile.
+  write(dir / "big_tiles.exr", 4, 2, 3, 4096);
+  CHECK(user_error([&] { read_image_info(dir / "big_tiles.exr"); })
+            .find("big_tiles.exr: OpenEXR tiles of 4096 x 4096 pixels (12 bytes of channels a "
+                  "pixel) exceed the limit of 67108864 bytes a tile") != std::string::npos);
+  // Ordinary tiles read, and so do 2048 x 2048 ones (48 MiB of RGB float).
+  for (int tile : {16, 2048}) {
+    write(dir / "tiles.exr", 40, 20, 3, tile);
+    const Image t = read_image(dir / "tiles.exr");
+    REQUIRE(t.width == 40);
+    CHECK(t.at(39, 19, 2) == 0.5f);
+  }
 }
 
 TEST_CASE("light tables: comments, blank lines, CRLF, commas, a BOM and the optional count line") {
