@@ -44,6 +44,26 @@ bool all_finite(const Image& im) {
   return true;
 }
 
+// The scene of the calibration tests: a 16 x 8 ramp of radiance from 1e-2 to 10, and its
+// picture at exposure t by a camera with z = (0.3 X t)^(1/2.2), quantised to 8 bits.
+Image gamma_truth() {
+  Image truth(16, 8, 3);
+  for (int y = 0; y < 8; ++y)
+    for (int x = 0; x < 16; ++x)
+      for (int c = 0; c < 3; ++c)
+        truth.at(x, y, c) = static_cast<float>(std::pow(10.0, -2.0 + 3.0 * (y * 16 + x) / 127.0));
+  return truth;
+}
+
+Image gamma_picture(const Image& truth, double exposure) {
+  Image b(truth.width, truth.height, 3);
+  for (std::size_t i = 0; i < b.data.size(); ++i)
+    b.data[i] = static_cast<float>(
+        std::round(255.0 * std::pow(std::min(1.0, truth.data[i] * exposure * 0.3), 1 / 2.2)) /
+        255.0);
+  return b;
+}
+
 }  // namespace
 
 TEST_CASE("merge recovers radiance from 1e-6 to 1e6 with shutters from 1/8000 s to 30 s") {
@@ -124,21 +144,12 @@ TEST_CASE("invalid pixels (pure blue marker or mask) are excluded and flagged") 
 
 TEST_CASE("every solver's calibrated response merges gamma brackets correctly") {
   // Camera with z = X^(1/2.2): the calibrated curve must give radiance ratios like the truth.
-  Image truth(16, 8, 3);
-  for (int y = 0; y < 8; ++y)
-    for (int x = 0; x < 16; ++x)
-      for (int c = 0; c < 3; ++c)
-        truth.at(x, y, c) = static_cast<float>(std::pow(10.0, -2.0 + 3.0 * (y * 16 + x) / 127.0));
+  const Image truth = gamma_truth();
   std::vector<Image> im;
   std::vector<double> ex;
   for (int k = 0; k < 8; ++k) {
     ex.push_back(std::pow(2.0, k - 4));
-    Image b(16, 8, 3);
-    for (std::size_t i = 0; i < b.data.size(); ++i)
-      b.data[i] = static_cast<float>(
-          std::round(255.0 * std::pow(std::min(1.0, truth.data[i] * ex.back() * 0.3), 1 / 2.2)) /
-          255.0);
-    im.push_back(std::move(b));
+    im.push_back(gamma_picture(truth, ex.back()));
   }
   std::vector<HdrBracket> br;
   for (std::size_t k = 0; k < im.size(); ++k) br.push_back({&im[k], ex[k]});
@@ -150,46 +161,36 @@ TEST_CASE("every solver's calibrated response merges gamma brackets correctly") 
   // Robertson is left out: with the 58 flat points of this tiny picture its curve is off by
   // up to 20% (the held-out residual says so, and auto does not pick it).
   for (const char* solver : {"debevec_malik", "mitsunaga_nayar", "auto"}) {
-  const std::string solver_name = solver;
-  CAPTURE(solver_name);
-  math::CalibrateOptions co;
-  co.solver = solver;
-  co.lambda = 20.0;
-  HdrMergeOptions opt;
-  const math::Calibration cal = math::calibrate_camera_response({&set, 1}, co);
-  opt.response = cal.response;
-  CHECK(opt.response.curve == math::ResponseCurve::table);
-  CHECK(cal.scores.size() == 3);
-  if (solver_name == "auto") CHECK(cal.solver != "robertson");
-  const auto r = merge_hdr(br, opt);
-  // Compare ratios to a mid pixel (the calibrated curve is known up to a scale).
-  const int mid = 64 * 3;
-  const double scale = truth.data[mid] / r.radiance.data[mid];
-  int checked = 0;
-  for (std::size_t i = 0; i < truth.data.size(); ++i) {
-    if (r.confidence.data[i / 3] < 0.5f) continue;
-    CHECK(r.radiance.data[i] * scale == doctest::Approx(truth.data[i]).epsilon(0.08));
-    ++checked;
-  }
-  CHECK(checked > 200);
+    const std::string solver_name = solver;
+    CAPTURE(solver_name);
+    math::CalibrateOptions co;
+    co.solver = solver;
+    co.lambda = 20.0;
+    HdrMergeOptions opt;
+    const math::Calibration cal = math::calibrate_camera_response({&set, 1}, co);
+    opt.response = cal.response;
+    CHECK(opt.response.curve == math::ResponseCurve::table);
+    CHECK(cal.scores.size() == 3);
+    if (solver_name == "auto") CHECK(cal.solver != "robertson");
+    const auto r = merge_hdr(br, opt);
+    // Compare ratios to a mid pixel (the calibrated curve is known up to a scale).
+    const int mid = 64 * 3;
+    const double scale = truth.data[mid] / r.radiance.data[mid];
+    int checked = 0;
+    for (std::size_t i = 0; i < truth.data.size(); ++i) {
+      if (r.confidence.data[i / 3] < 0.5f) continue;
+      CHECK(r.radiance.data[i] * scale == doctest::Approx(truth.data[i]).epsilon(0.08));
+      ++checked;
+    }
+    CHECK(checked > 200);
   }
 }
 
 TEST_CASE("auto: exposures in equal steps take debevec_malik and say why, others the residual") {
-  Image truth(16, 8, 3);
-  for (int y = 0; y < 8; ++y)
-    for (int x = 0; x < 16; ++x)
-      for (int c = 0; c < 3; ++c)
-        truth.at(x, y, c) = static_cast<float>(std::pow(10.0, -2.0 + 3.0 * (y * 16 + x) / 127.0));
+  const Image truth = gamma_truth();
   auto calibrate = [&](const std::vector<double>& ex) {
     std::vector<Image> im;
-    for (double e : ex) {
-      Image b(16, 8, 3);
-      for (std::size_t i = 0; i < b.data.size(); ++i)
-        b.data[i] = static_cast<float>(
-            std::round(255.0 * std::pow(std::min(1.0, truth.data[i] * e * 0.3), 1 / 2.2)) / 255.0);
-      im.push_back(std::move(b));
-    }
+    for (double e : ex) im.push_back(gamma_picture(truth, e));
     math::BracketSet set;
     for (std::size_t k = 0; k < im.size(); ++k) {
       set.images.push_back(&im[k]);
